@@ -1,0 +1,49 @@
+"""vcm-gis's hook implementations."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+from vcm_core.cli_command import Command
+from vcm_core.components import SceneGenerator
+from vcm_core.geo import GeoPoint
+from vcm_core.plugin import hookimpl
+from vcm_core.recipe.model import LocationQuery
+
+from vcm_gis.buildings import Buildings
+
+
+@hookimpl
+def vcm_scene_generators() -> Sequence[type[SceneGenerator]]:
+    return [Buildings]
+
+
+@hookimpl
+def vcm_geocode(query: LocationQuery) -> GeoPoint | None:
+    """Postcodes: from a Code-Point Open zip, else from the recipe's GIS sources."""
+    from vcm_gis.postcodes import lookup_codepoint, lookup_in_source
+
+    if query.postcode is None:
+        return None
+    if query.gazetteer is not None:
+        return lookup_codepoint(query.gazetteer, query.postcode)
+    recipe = query.recipe
+    sources = [s.options["source"] for s in recipe.steps_using(Buildings.name)] if recipe else []
+    if not sources:
+        return None
+    error = None
+    from vcm_core.errors import LocationError
+
+    for source in sources:
+        try:
+            return lookup_in_source(source, query.postcode)
+        except LocationError as exc:
+            error = exc
+    raise error
+
+
+@hookimpl
+def vcm_cli_commands() -> Sequence[Command]:
+    from vcm_gis.sample import COMMAND
+
+    return [COMMAND]

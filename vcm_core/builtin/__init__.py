@@ -1,0 +1,24 @@
+"""The core's own plugin: glTF and PNG exporters and the base commands.
+
+It is registered through the ``vcm`` entry-point group like any other plugin.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+from vcm_core.builtin.commands import COMMANDS
+from vcm_core.builtin.exporters import GlbExporter, GltfExporter, PngExporter
+from vcm_core.cli_command import Command
+from vcm_core.components import Exporter
+from vcm_core.plugin import hookimpl
+
+
+@hookimpl
+def vcm_exporters() -> Sequence[type[Exporter]]:
+    return [GlbExporter, GltfExporter, PngExporter]
+
+
+@hookimpl
+def vcm_cli_commands() -> Sequence[Command]:
+    return COMMANDS

@@ -1,0 +1,68 @@
+"""The core exporters: GLB, glTF (JSON, embedded buffer) and a PNG preview."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import ClassVar
+
+from vcm_core.components import Exporter
+from vcm_core.context import StepContext
+from vcm_core.export import gltf_scene
+from vcm_core.params import Param, Schema
+from vcm_core.scene import Scene
+
+_LAYOUT = dict(
+    layout=Param("choice", "nodes", "nodes: one glTF node per scene node with its attributes in "
+                 "extras; merged: one mesh per tile and material with per-vertex feature IDs and "
+                 "a property table (EXT_mesh_features, EXT_structural_metadata)",
+                 choices=("nodes", "merged")),
+    tile_size_m=Param("float", 250.0, "tile edge for the merged layout", unit="m", min=10, max=100_000),
+)
+
+
+class GlbExporter(Exporter):
+    """Binary glTF 2.0 (.glb) with geo-reference and provenance in the scene extras."""
+
+    name = "core.glb"
+    format = "glb"
+    params: ClassVar[Schema] = Schema(**_LAYOUT)
+
+    def write(self, scene: Scene, path: Path, ctx: StepContext) -> None:
+        builder = gltf_scene.build(scene, self.options["layout"], self.options["tile_size_m"])
+        path.write_bytes(builder.glb())
+
+
+class GltfExporter(Exporter):
+    """glTF 2.0 JSON (.gltf) with its buffer embedded as a data URI."""
+
+    name = "core.gltf"
+    format = "gltf"
+    params: ClassVar[Schema] = Schema(**_LAYOUT)
+
+    def write(self, scene: Scene, path: Path, ctx: StepContext) -> None:
+        builder = gltf_scene.build(scene, self.options["layout"], self.options["tile_size_m"])
+        path.write_bytes(builder.gltf())
+
+
+class PngExporter(Exporter):
+    """A PNG picture of the scene, rendered offscreen, framed on it and lit by its sun."""
+
+    name = "core.png"
+    format = "png"
+    params: ClassVar[Schema] = Schema(
+        width=Param("int", 1600, "image width", unit="px", min=64, max=8192),
+        height=Param("int", 1000, "image height", unit="px", min=64, max=8192),
+        azimuth_deg=Param("float", 150.0, "where the camera stands, clockwise from north",
+                          unit="deg", min=0, max=360),
+        elevation_deg=Param("float", 40.0, "camera elevation above the horizon", unit="deg",
+                            min=5, max=90),
+        shadows=Param("bool", True, "cast the sun's shadows"),
+        background=Param("str", "#dfe9f3", "background colour"),
+    )
+
+    def write(self, scene: Scene, path: Path, ctx: StepContext) -> None:
+        from vcm_core.export.png import render_png
+
+        render_png(scene, path, width=self.options["width"], height=self.options["height"],
+                   azimuth_deg=self.options["azimuth_deg"], elevation_deg=self.options["elevation_deg"],
+                   shadows=self.options["shadows"], background=self.options["background"])

@@ -1,0 +1,10 @@
+"""First-party plugin packages, so an unknown component can say what to install.
+
+Keyed by component namespace: (distribution name, what to pass to pip from the
+repository root). Add a line when a plugin package lands.
+"""
+
+FIRST_PARTY: dict[str, tuple[str, str]] = {
+    "core": ("vcm-core", "."),
+    "gis": ("vcm-gis", "./plugins/gis"),
+}

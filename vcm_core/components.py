@@ -1,0 +1,120 @@
+"""Component base classes: what a plugin's hooks return.
+
+A component is a class with a dotted ``name`` (``<plugin>.<component>``), a
+docstring, and a typed parameter :class:`~vcm_core.params.Schema`. The runner makes
+one instance per recipe step, with the step's validated parameters.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import TYPE_CHECKING, Any, ClassVar
+
+from vcm_core.params import Schema
+
+if TYPE_CHECKING:
+    from vcm_core.context import StepContext
+    from vcm_core.scene import Primitive, Scene
+
+#: The kind names ``vcm plugins --json`` reports, keyed by hook.
+KINDS = {
+    "vcm_scene_generators": "generator",
+    "vcm_shaders": "shader",
+    "vcm_reducers": "reducer",
+    "vcm_text_analysers": "text_analyser",
+    "vcm_exporters": "exporter",
+}
+
+#: Kinds that can stand in a recipe's ``steps``.
+STEP_KINDS = ("generator", "shader", "reducer")
+
+
+class Component:
+    """Base of every component; subclasses set ``name``, ``params`` and a docstring."""
+
+    name: ClassVar[str] = ""
+    kind: ClassVar[str] = ""
+    params: ClassVar[Schema] = Schema()
+
+    def __init__(self, **values: Any) -> None:
+        checked, issues = self.params.validate(values)
+        if issues:
+            first = issues[0]
+            where = ".".join(str(p) for p in first.path) or "(parameters)"
+            raise ValueError(f"{self.name}: {where}: {first.message}")
+        self.options: dict[str, Any] = checked
+
+    @classmethod
+    def configured(cls, options: dict[str, Any]) -> Component:
+        """An instance with options the recipe validator has already checked."""
+        obj = cls.__new__(cls)
+        obj.options = dict(options)
+        return obj
+
+    @classmethod
+    def summary(cls) -> str:
+        """The first line of the docstring."""
+        doc = (cls.__doc__ or "").strip()
+        return doc.splitlines()[0] if doc else ""
+
+
+class SceneGenerator(Component):
+    """Adds content to a scene."""
+
+    kind = "generator"
+
+    def generate(self, scene: Scene, ctx: StepContext) -> None:
+        raise NotImplementedError
+
+
+class Shader(Component):
+    """Changes the look of a scene's nodes, as geometry and materials."""
+
+    kind = "shader"
+
+    def shade(self, scene: Scene, ctx: StepContext) -> None:
+        raise NotImplementedError
+
+
+class Reducer(Component):
+    """Lowers polygon counts; ``reduce_primitive`` does it for one mesh."""
+
+    kind = "reducer"
+
+    def reduce_primitive(self, primitive: Primitive, target_faces: int) -> Primitive:
+        raise NotImplementedError
+
+    def reduce(self, scene: Scene, ctx: StepContext) -> None:
+        raise NotImplementedError
+
+
+class TextAnalyser(Component):
+    """Turns text into emotion markup (a JSON-ready mapping)."""
+
+    kind = "text_analyser"
+
+    def analyse(self, text: str, speaker: str = "user") -> dict[str, Any]:
+        raise NotImplementedError
+
+
+class Exporter(Component):
+    """Writes a scene to a file; ``format`` is what recipes name in ``outputs``."""
+
+    kind = "exporter"
+    format: ClassVar[str] = ""
+
+    def write(self, scene: Scene, path: Path, ctx: StepContext) -> None:
+        """Write to ``path`` (a temporary name the runner renames on success)."""
+        raise NotImplementedError
+
+
+def run_step(component: Component, scene: Scene, ctx: StepContext) -> None:
+    """Run a step component on the scene, whatever its kind."""
+    if isinstance(component, SceneGenerator):
+        component.generate(scene, ctx)
+    elif isinstance(component, Shader):
+        component.shade(scene, ctx)
+    elif isinstance(component, Reducer):
+        component.reduce(scene, ctx)
+    else:
+        raise TypeError(f"{component.name} is a {component.kind}, not a recipe step")

@@ -1,0 +1,39 @@
+"""What a running step sees besides the scene: options, progress, warnings, counts."""
+
+from __future__ import annotations
+
+import collections
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import TYPE_CHECKING, Any, TextIO
+
+from vcm_core.progress import Progress
+
+if TYPE_CHECKING:
+    from vcm_core.recipe.model import Recipe
+
+
+@dataclass
+class StepContext:
+    """Handed to each step and exporter by the runner."""
+
+    label: str
+    base_dir: Path
+    recipe: Recipe | None = None
+    stream: TextIO | None = None
+    tty: bool | None = None
+    warnings: list[str] = field(default_factory=list)
+    counts: collections.Counter = field(default_factory=collections.Counter)
+    facts: dict[str, Any] = field(default_factory=dict)
+
+    def progress(self, total: int, label: str | None = None) -> Progress:
+        """A progress display for ``total`` units of work."""
+        return Progress(label or self.label, total, stream=self.stream, tty=self.tty)
+
+    def warn(self, message: str) -> None:
+        self.warnings.append(message)
+
+    def count(self, key: str, n: int = 1) -> None:
+        """Count something for the run report, e.g. ``skipped.self_intersection``."""
+        if n:
+            self.counts[key] += n

@@ -1,0 +1,368 @@
+"""glTF 2.0 writer: one deterministic pass from a :class:`~vcm_core.scene.Scene` to bytes.
+
+Positions are converted from ENU (z up) to glTF's y-up axes as
+``(x, y, z) = (east, up, -north)``. Output depends only on the scene, so the same
+recipe and inputs give byte-identical files.
+"""
+
+from __future__ import annotations
+
+import base64
+import json
+import math
+import struct
+from typing import Any
+
+import numpy as np
+
+from vcm_core import __version__
+from vcm_core.scene import Camera, Node, Primitive, Scene
+
+ARRAY_BUFFER, ELEMENT_ARRAY_BUFFER = 34962, 34963
+FLOAT, UNSIGNED_SHORT, UNSIGNED_INT = 5126, 5123, 5125
+_ALIGN = 8  # EXT_structural_metadata wants 8-byte aligned property buffers
+
+
+def enu_to_gltf(v: np.ndarray) -> np.ndarray:
+    """``(e, n, u)`` rows -> ``(e, u, -n)`` rows, as float32."""
+    out = np.empty((len(v), 3), dtype=np.float32)
+    out[:, 0] = v[:, 0]
+    out[:, 1] = v[:, 2]
+    out[:, 2] = -v[:, 1]
+    return out
+
+
+def _clean(value: Any) -> Any:
+    """Make metadata JSON-safe and deterministic (numpy scalars, NaN, tuples)."""
+    if isinstance(value, dict):
+        return {str(k): _clean(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [_clean(v) for v in value]
+    if isinstance(value, np.generic):
+        value = value.item()
+    if isinstance(value, float) and not math.isfinite(value):
+        return None
+    if isinstance(value, (str, int, float, bool)) or value is None:
+        return value
+    return str(value)
+
+
+class _Group:
+    """One bufferView's worth of data, built up item by item."""
+
+    def __init__(self, target: int | None, stride: int | None) -> None:
+        self.target, self.stride = target, stride
+        self.parts: list[bytes] = []
+        self.size = 0
+
+    def add(self, data: bytes) -> int:
+        offset = self.size
+        self.parts.append(data)
+        self.size += len(data)
+        pad = (-self.size) % 4
+        if pad:
+            self.parts.append(b"\0" * pad)
+            self.size += pad
+        return offset
+
+
+class GltfBuilder:
+    """Accumulates glTF JSON and binary data; :meth:`glb` or :meth:`gltf` finishes."""
+
+    def __init__(self) -> None:
+        self.doc: dict[str, Any] = {
+            "asset": {"version": "2.0", "generator": f"vcm {__version__}"},
+            "scene": 0, "scenes": [{"nodes": []}], "nodes": [], "meshes": [],
+            "materials": [], "accessors": [], "bufferViews": [], "buffers": [],
+        }
+        self.groups: dict[str, _Group] = {
+            "vec3": _Group(ARRAY_BUFFER, 12), "vec2": _Group(ARRAY_BUFFER, 8),
+            "scalar": _Group(ARRAY_BUFFER, 4), "index": _Group(ELEMENT_ARRAY_BUFFER, None),
+            "other": _Group(None, None),
+        }
+        self._group_ids = {name: i for i, name in enumerate(self.groups)}
+        self._loose: list[tuple[bytes, int]] = []  # (data, bufferView index) set at finish
+        self.extensions_used: set[str] = set()
+        self.material_index: dict[int, int] = {}
+
+    # -- accessors -------------------------------------------------------------
+    def accessor(self, group: str, array: np.ndarray, type_: str, *, minmax: bool = False) -> int:
+        array = np.ascontiguousarray(array)
+        component = {np.dtype(np.float32): FLOAT, np.dtype(np.uint16): UNSIGNED_SHORT,
+                     np.dtype(np.uint32): UNSIGNED_INT}[array.dtype]
+        offset = self.groups[group].add(array.tobytes())
+        acc: dict[str, Any] = {"bufferView": self._group_ids[group], "byteOffset": offset,
+                               "componentType": component, "count": int(len(array)), "type": type_}
+        if minmax:
+            flat = array.reshape(len(array), -1)
+            acc["min"] = [float(x) for x in flat.min(axis=0)]
+            acc["max"] = [float(x) for x in flat.max(axis=0)]
+        self.doc["accessors"].append(acc)
+        return len(self.doc["accessors"]) - 1
+
+    def loose_view(self, data: bytes) -> int:
+        """A bufferView of its own (images, property tables), 8-byte aligned.
+
+        The index returned counts loose views only; :meth:`_binary` shifts it past
+        the group views once it knows how many of those there are.
+        """
+        self._loose.append((data, len(self._loose)))
+        return len(self._loose) - 1
+
+    # -- scene parts -----------------------------------------------------------
+    def materials(self, scene: Scene) -> None:
+        textures = 0
+        for mid in sorted(scene.materials):
+            mat = scene.materials[mid]
+            entry: dict[str, Any] = {
+                "name": mat.name,
+                "pbrMetallicRoughness": {"baseColorFactor": [float(c) for c in mat.color],
+                                         "metallicFactor": float(mat.metallic),
+                                         "roughnessFactor": float(mat.roughness)},
+                "extras": {"vcm_material_id": int(mid)},
+            }
+            if mat.double_sided:
+                entry["doubleSided"] = True
+            if mat.color[3] < 1.0:
+                entry["alphaMode"] = "BLEND"
+            if mat.texture_png is not None:
+                view = self.loose_view(mat.texture_png)
+                self.doc.setdefault("images", []).append({"bufferView": view, "mimeType": "image/png"})
+                self.doc.setdefault("samplers", [{"magFilter": 9729, "minFilter": 9987,
+                                                  "wrapS": 10497, "wrapT": 10497}])
+                self.doc.setdefault("textures", []).append({"sampler": 0, "source": textures})
+                entry["pbrMetallicRoughness"]["baseColorTexture"] = {"index": textures}
+                textures += 1
+            self.material_index[mid] = len(self.doc["materials"])
+            self.doc["materials"].append(entry)
+
+    def primitive(self, prim: Primitive, extra_attributes: dict[str, int] | None = None) -> dict[str, Any]:
+        positions = enu_to_gltf(prim.vertices)
+        attrs = {"POSITION": self.accessor("vec3", positions, "VEC3", minmax=True)}
+        if prim.normals is not None:
+            attrs["NORMAL"] = self.accessor("vec3", enu_to_gltf(prim.normals.astype(np.float64)), "VEC3")
+        if prim.uvs is not None:
+            attrs["TEXCOORD_0"] = self.accessor("vec2", prim.uvs.astype(np.float32), "VEC2")
+        attrs.update(extra_attributes or {})
+        index_type = np.uint16 if len(prim.vertices) < 65536 else np.uint32
+        out: dict[str, Any] = {"attributes": attrs,
+                               "indices": self.accessor("index", prim.faces.astype(index_type).ravel(), "SCALAR"),
+                               "mode": 4}
+        if prim.material in self.material_index:
+            out["material"] = self.material_index[prim.material]
+        if prim.morph_targets:
+            out["targets"] = [
+                {"POSITION": self.accessor("vec3", enu_to_gltf(delta), "VEC3", minmax=True)}
+                for delta in prim.morph_targets.values()
+            ]
+        return out
+
+    def mesh(self, name: str, primitives: list[dict[str, Any]], target_names: list[str] | None = None) -> int:
+        mesh: dict[str, Any] = {"name": name, "primitives": primitives}
+        if target_names:
+            mesh["weights"] = [0.0] * len(target_names)
+            mesh["extras"] = {"targetNames": target_names}
+        self.doc["meshes"].append(mesh)
+        return len(self.doc["meshes"]) - 1
+
+    def node(self, entry: dict[str, Any], root: bool = True) -> int:
+        self.doc["nodes"].append(entry)
+        index = len(self.doc["nodes"]) - 1
+        if root:
+            self.doc["scenes"][0]["nodes"].append(index)
+        return index
+
+    def scene_node(self, node: Node) -> int:
+        prims = [self.primitive(p) for p in node.primitives if p.triangle_count]
+        entry: dict[str, Any] = {"name": node.name}
+        names = list(node.primitives[0].morph_targets) if node.primitives else []
+        if prims:
+            entry["mesh"] = self.mesh(node.name, prims, names or None)
+        if any(node.translation):
+            e, n, u = node.translation
+            entry["translation"] = [float(e), float(u), float(-n)]
+        extras = _clean(node.metadata)
+        if extras:
+            entry["extras"] = extras
+        index = self.node(entry)
+        if node.lods:
+            ids, coverage = [], []
+            for i, (screen, lod_prims) in enumerate(node.lods):
+                lod_entry: dict[str, Any] = {"name": f"{node.name}:lod{i + 1}"}
+                built = [self.primitive(p) for p in lod_prims if p.triangle_count]
+                if built:
+                    lod_entry["mesh"] = self.mesh(f"{node.name}:lod{i + 1}", built)
+                if "translation" in entry:
+                    lod_entry["translation"] = entry["translation"]
+                ids.append(self.node(lod_entry, root=False))
+                coverage.append(float(screen))
+            entry.setdefault("extensions", {})["MSFT_lod"] = {"ids": ids}
+            entry.setdefault("extras", {})["MSFT_screencoverage"] = coverage
+            self.extensions_used.add("MSFT_lod")
+        return index
+
+    def sun(self, scene: Scene) -> None:
+        direction = -enu_to_gltf(scene.sun.direction_to_sun()[None, :].astype(np.float64))[0].astype(np.float64)
+        ext = self.doc.setdefault("extensions", {}).setdefault("KHR_lights_punctual", {"lights": []})
+        ext["lights"].append({"name": "sun", "type": "directional",
+                              "color": [float(c) for c in scene.sun.color],
+                              "intensity": float(scene.sun.intensity_lux)})
+        self.node({"name": "sun", "rotation": _quat_from_to(np.array([0.0, 0.0, -1.0]), direction),
+                   "extensions": {"KHR_lights_punctual": {"light": len(ext["lights"]) - 1}},
+                   "extras": {"azimuth_deg": scene.sun.azimuth_deg,
+                              "elevation_deg": scene.sun.elevation_deg}})
+        self.extensions_used.add("KHR_lights_punctual")
+
+    def camera(self, cam: Camera) -> None:
+        self.doc.setdefault("cameras", []).append({
+            "name": cam.name, "type": "perspective",
+            "perspective": {"yfov": math.radians(cam.yfov_deg), "znear": 0.5, "zfar": 100000.0,
+                            "aspectRatio": float(cam.aspect)}})
+        pos = enu_to_gltf(np.array([cam.position], dtype=np.float64))[0].astype(np.float64)
+        tgt = enu_to_gltf(np.array([cam.target], dtype=np.float64))[0].astype(np.float64)
+        self.node({"name": cam.name, "camera": len(self.doc["cameras"]) - 1,
+                   "translation": [float(x) for x in pos], "rotation": _look_rotation(pos, tgt)})
+
+    def animations(self, scene: Scene, node_index: dict[str, int]) -> None:
+        for anim in scene.animations:
+            samplers, channels = [], []
+            for node_name, path, times, values in anim.channels:
+                if node_name not in node_index:
+                    continue
+                times = np.asarray(times, dtype=np.float32)
+                values = np.asarray(values, dtype=np.float32)
+                if path in ("translation", "scale"):
+                    values = enu_to_gltf(values.reshape(-1, 3).astype(np.float64))
+                    if path == "scale":
+                        values = np.abs(values)
+                kind = {"weights": "SCALAR", "translation": "VEC3", "scale": "VEC3", "rotation": "VEC4"}[path]
+                shape = {"SCALAR": -1, "VEC3": (-1, 3), "VEC4": (-1, 4)}[kind]
+                samplers.append({"input": self.accessor("other", times, "SCALAR", minmax=True),
+                                 "output": self.accessor("other", values.reshape(shape), kind),
+                                 "interpolation": "LINEAR"})
+                channels.append({"sampler": len(samplers) - 1,
+                                 "target": {"node": node_index[node_name], "path": path}})
+            if channels:
+                self.doc.setdefault("animations", []).append(
+                    {"name": anim.name, "samplers": samplers, "channels": channels})
+
+    # -- finishing -------------------------------------------------------------
+    def _binary(self) -> bytes:
+        chunks: list[bytes] = []
+        views: list[dict[str, Any]] = []
+        remap: dict[int, int] = {}
+        offset = 0
+        for name, group in self.groups.items():
+            if not group.size:
+                continue  # an empty view would be an unused object to validators
+            data = b"".join(group.parts)
+            view: dict[str, Any] = {"buffer": 0, "byteOffset": offset, "byteLength": len(data)}
+            if group.target is not None:
+                view["target"] = group.target
+            if group.stride is not None:
+                view["byteStride"] = group.stride
+            remap[self._group_ids[name]] = len(views)
+            views.append(view)
+            chunks.append(data + b"\0" * ((-len(data)) % _ALIGN))
+            offset += len(chunks[-1])
+        for acc in self.doc["accessors"]:
+            acc["bufferView"] = remap[acc["bufferView"]]
+        shift = len(views)
+        for data, _ in self._loose:
+            views.append({"buffer": 0, "byteOffset": offset, "byteLength": len(data)})
+            chunks.append(data + b"\0" * ((-len(data)) % _ALIGN))
+            offset += len(chunks[-1])
+        for holder, key in self._loose_refs():
+            holder[key] += shift
+        self.doc["bufferViews"] = views
+        if offset:
+            self.doc["buffers"] = [{"byteLength": offset}]
+        else:
+            del self.doc["buffers"], self.doc["bufferViews"]
+        return b"".join(chunks)
+
+    def _loose_refs(self):
+        for image in self.doc.get("images", []):
+            yield image, "bufferView"
+        meta = self.doc.get("extensions", {}).get("EXT_structural_metadata")
+        if meta:
+            for table in meta.get("propertyTables", []):
+                for prop in table["properties"].values():
+                    for key in ("values", "stringOffsets"):
+                        if key in prop:
+                            yield prop, key
+
+    def _finish_json(self) -> dict[str, Any]:
+        doc = self.doc
+        for key in ("meshes", "materials", "accessors", "nodes"):
+            if not doc[key]:
+                del doc[key]
+        if self.extensions_used:
+            doc["extensionsUsed"] = sorted(self.extensions_used)
+        return doc
+
+    def glb(self) -> bytes:
+        binary = self._binary()
+        doc = self._finish_json()
+        text = json.dumps(doc, separators=(",", ":"), ensure_ascii=False, allow_nan=False).encode("utf-8")
+        text += b" " * ((-len(text)) % 4)
+        parts = [struct.pack("<I4s", len(text), b"JSON"), text]
+        if binary:
+            parts += [struct.pack("<I4s", len(binary), b"BIN\0"), binary]
+        body = b"".join(parts)
+        return struct.pack("<4sII", b"glTF", 2, 12 + len(body)) + body
+
+    def gltf(self) -> bytes:
+        binary = self._binary()
+        doc = self._finish_json()
+        if "buffers" in doc:
+            doc["buffers"][0]["uri"] = "data:application/octet-stream;base64," + base64.b64encode(binary).decode()
+        return json.dumps(doc, indent=1, ensure_ascii=False, allow_nan=False).encode("utf-8") + b"\n"
+
+
+def _quat_from_to(a: np.ndarray, b: np.ndarray) -> list[float]:
+    """Unit quaternion (x, y, z, w) rotating unit vector ``a`` onto ``b``."""
+    a = a / np.linalg.norm(a)
+    b = b / np.linalg.norm(b)
+    cross = np.cross(a, b)
+    dot = float(np.dot(a, b))
+    if dot < -0.999999:
+        axis = np.cross(a, [1.0, 0.0, 0.0])
+        if np.linalg.norm(axis) < 1e-6:
+            axis = np.cross(a, [0.0, 1.0, 0.0])
+        axis /= np.linalg.norm(axis)
+        return [float(axis[0]), float(axis[1]), float(axis[2]), 0.0]
+    q = np.array([cross[0], cross[1], cross[2], 1.0 + dot])
+    q /= np.linalg.norm(q)
+    return [float(x) for x in q]
+
+
+def _look_rotation(eye: np.ndarray, target: np.ndarray) -> list[float]:
+    """Quaternion turning a glTF camera (looking down -z, y up) at ``target``."""
+    forward = target - eye
+    forward /= np.linalg.norm(forward)
+    right = np.cross(forward, [0.0, 1.0, 0.0])
+    if np.linalg.norm(right) < 1e-9:
+        right = np.array([1.0, 0.0, 0.0])
+    right /= np.linalg.norm(right)
+    up = np.cross(right, forward)
+    m = np.column_stack([right, up, -forward])  # camera axes in world coordinates
+    return _quat_from_matrix(m)
+
+
+def _quat_from_matrix(m: np.ndarray) -> list[float]:
+    trace = m[0, 0] + m[1, 1] + m[2, 2]
+    if trace > 0:
+        s = 0.5 / math.sqrt(trace + 1.0)
+        q = [(m[2, 1] - m[1, 2]) * s, (m[0, 2] - m[2, 0]) * s, (m[1, 0] - m[0, 1]) * s, 0.25 / s]
+    elif m[0, 0] > m[1, 1] and m[0, 0] > m[2, 2]:
+        s = 2.0 * math.sqrt(1.0 + m[0, 0] - m[1, 1] - m[2, 2])
+        q = [0.25 * s, (m[0, 1] + m[1, 0]) / s, (m[0, 2] + m[2, 0]) / s, (m[2, 1] - m[1, 2]) / s]
+    elif m[1, 1] > m[2, 2]:
+        s = 2.0 * math.sqrt(1.0 + m[1, 1] - m[0, 0] - m[2, 2])
+        q = [(m[0, 1] + m[1, 0]) / s, 0.25 * s, (m[1, 2] + m[2, 1]) / s, (m[0, 2] - m[2, 0]) / s]
+    else:
+        s = 2.0 * math.sqrt(1.0 + m[2, 2] - m[0, 0] - m[1, 1])
+        q = [(m[0, 2] + m[2, 0]) / s, (m[1, 2] + m[2, 1]) / s, 0.25 * s, (m[1, 0] - m[0, 1]) / s]
+    norm = math.sqrt(sum(x * x for x in q))
+    return [float(x / norm) for x in q]

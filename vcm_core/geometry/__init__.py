@@ -1,0 +1,1 @@
+"""Geometry helpers shared by generator plugins (footprint extrusion, ring checks)."""

@@ -1,0 +1,158 @@
+"""Batched prism extrusion: many footprints to flat-roofed meshes in a few numpy passes.
+
+Footprints arrive as one flat coordinate array with ring and polygon offsets, the
+layout GeoArrow and shapely's ``to_ragged_array`` use. Walls, roofs and floors of
+all footprints are built at once; only the roof triangulation (earcut) loops, and
+that loop does nothing but call earcut.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import mapbox_earcut
+import numpy as np
+
+from vcm_core.scene import Primitive
+
+
+@dataclass
+class Footprints:
+    """Polygons as flat arrays.
+
+    ``coords`` (N, 2) holds every ring's vertices without the closing repeat;
+    ring ``r`` is ``coords[ring_offsets[r]:ring_offsets[r + 1]]``; polygon ``p`` owns
+    rings ``poly_offsets[p]:poly_offsets[p + 1]``, the first being its exterior.
+    Exteriors must run counter-clockwise and holes clockwise.
+    """
+
+    coords: np.ndarray
+    ring_offsets: np.ndarray
+    poly_offsets: np.ndarray
+
+    @property
+    def count(self) -> int:
+        return len(self.poly_offsets) - 1
+
+    @classmethod
+    def from_rings(cls, polygons: list[list[np.ndarray]]) -> Footprints:
+        """From a list of polygons, each a list of (k, 2) rings (exterior first)."""
+        rings = [np.asarray(r, dtype=np.float64).reshape(-1, 2) for poly in polygons for r in poly]
+        ring_sizes = np.array([len(r) for r in rings], dtype=np.int64)
+        poly_sizes = np.array([len(p) for p in polygons], dtype=np.int64)
+        coords = np.concatenate(rings) if rings else np.zeros((0, 2))
+        return cls(coords, np.concatenate([[0], np.cumsum(ring_sizes)]),
+                   np.concatenate([[0], np.cumsum(poly_sizes)]))
+
+
+@dataclass
+class Extruded:
+    """Walls and caps (roof and floor) of every footprint, sliceable per footprint.
+
+    Wall vertices come four per footprint edge, in footprint order, so footprint
+    ``p`` owns wall vertices ``4 * coord_offsets[p]`` to ``4 * coord_offsets[p + 1]``.
+    Cap vertices are the footprint's outline twice, at the top then at the bottom.
+    """
+
+    wall_vertices: np.ndarray  # (4n, 3)
+    wall_normals: np.ndarray  # (4n, 3) float32
+    wall_faces: np.ndarray  # (2n, 3) uint32, local to each footprint's slice
+    cap_vertices: np.ndarray  # (2n, 3)
+    cap_faces: np.ndarray  # (2t, 3) uint32, local to each footprint's slice
+    cap_normals: np.ndarray  # (2n, 3) float32
+    coord_offsets: np.ndarray
+    tri_offsets: np.ndarray
+
+    def primitives(self, p: int, wall_material: int, roof_material: int) -> list[Primitive]:
+        """Footprint ``p`` as two primitives: its walls, and its roof with the floor."""
+        c0, c1 = int(self.coord_offsets[p]), int(self.coord_offsets[p + 1])
+        t0, t1 = int(self.tri_offsets[p]), int(self.tri_offsets[p + 1])
+        return [
+            Primitive(self.wall_vertices[4 * c0:4 * c1], self.wall_faces[2 * c0:2 * c1], wall_material,
+                      normals=self.wall_normals[4 * c0:4 * c1]),
+            Primitive(self.cap_vertices[2 * c0:2 * c1], self.cap_faces[2 * t0:2 * t1], roof_material,
+                      normals=self.cap_normals[2 * c0:2 * c1]),
+        ]
+
+
+def _triangulate(fp: Footprints) -> tuple[np.ndarray, np.ndarray]:
+    """Earcut every polygon; return triangles (indices local to each polygon) and counts."""
+    coords, rings, polys = fp.coords, fp.ring_offsets, fp.poly_offsets
+    ends_all = rings.astype(np.uint32)
+    earcut = mapbox_earcut.triangulate_float64
+    out: list[np.ndarray] = []
+    counts = np.zeros(fp.count, dtype=np.int64)
+    for p in range(fp.count):
+        r0, r1 = polys[p], polys[p + 1]
+        v0 = rings[r0]
+        t = earcut(coords[v0:rings[r1]], ends_all[r0 + 1:r1 + 1] - ends_all[r0])
+        counts[p] = len(t)
+        out.append(t)
+    tris = np.concatenate(out).reshape(-1, 3) if out else np.zeros((0, 3), dtype=np.uint32)
+    return tris, counts // 3
+
+
+def extrude(fp: Footprints, bottoms: np.ndarray, tops: np.ndarray) -> Extruded:
+    """Extrude each footprint from ``bottoms[p]`` to ``tops[p]`` (metres, up)."""
+    coords = fp.coords
+    n = len(coords)
+    ring_sizes = np.diff(fp.ring_offsets)
+    poly_of_ring = np.repeat(np.arange(fp.count), np.diff(fp.poly_offsets))
+    poly_of_vertex = np.repeat(poly_of_ring, ring_sizes)
+    coord_offsets = fp.ring_offsets[fp.poly_offsets]
+    local_i = np.arange(n) - coord_offsets[poly_of_vertex]
+    nxt = np.arange(1, n + 1)
+    nxt[fp.ring_offsets[1:] - 1] = fp.ring_offsets[:-1]
+    z0 = bottoms[poly_of_vertex]
+    z1 = tops[poly_of_vertex]
+
+    # Four vertices per edge a->b: a-bottom, b-bottom, b-top, a-top (counter-clockwise
+    # seen from outside, since exteriors run counter-clockwise and holes clockwise).
+    b = coords[nxt]
+    wall = np.empty((n, 4, 3), dtype=np.float32)
+    wall[:, 0, :2] = coords
+    wall[:, 1, :2] = b
+    wall[:, 2, :2] = b
+    wall[:, 3, :2] = coords
+    wall[:, :2, 2] = z0[:, None]
+    wall[:, 2:, 2] = z1[:, None]
+    d = b - coords
+    length = np.hypot(d[:, 0], d[:, 1])
+    length[length == 0] = 1.0
+    normals = np.zeros((n, 4, 3), dtype=np.float32)
+    normals[:, :, 0] = (d[:, 1] / length)[:, None]
+    normals[:, :, 1] = (-d[:, 0] / length)[:, None]
+    wall_faces = (np.array([[0, 1, 2], [0, 2, 3]], dtype=np.uint32)
+                  + (4 * local_i).astype(np.uint32)[:, None, None]).reshape(-1, 3)
+
+    tris, tri_counts = _triangulate(fp)
+    tri_poly = np.repeat(np.arange(fp.count), tri_counts)
+    # Earcut's output winding is not specified; make every roof triangle counter-clockwise.
+    if len(tris):
+        g = tris.astype(np.int64) + coord_offsets[tri_poly][:, None]
+        p0, p1, p2 = coords[g[:, 0]], coords[g[:, 1]], coords[g[:, 2]]
+        cross = (p1[:, 0] - p0[:, 0]) * (p2[:, 1] - p0[:, 1]) - (p1[:, 1] - p0[:, 1]) * (p2[:, 0] - p0[:, 0])
+        flip = cross < 0
+        tris[flip] = tris[flip][:, ::-1]
+
+    # Caps per footprint: its outline at the top, then again at the bottom.
+    k_of_vertex = np.diff(coord_offsets)[poly_of_vertex]
+    top_pos = 2 * coord_offsets[poly_of_vertex] + local_i
+    caps = np.empty((2 * n, 3), dtype=np.float32)
+    caps[top_pos, :2] = coords
+    caps[top_pos, 2] = z1
+    caps[top_pos + k_of_vertex, :2] = coords
+    caps[top_pos + k_of_vertex, 2] = z0
+    cap_normals = np.zeros((2 * n, 3), dtype=np.float32)
+    cap_normals[top_pos, 2] = 1.0
+    cap_normals[top_pos + k_of_vertex, 2] = -1.0
+    k_of_tri = np.diff(coord_offsets)[tri_poly].astype(np.uint32)
+    t = len(tris)
+    tri_offsets = np.concatenate([[0], np.cumsum(tri_counts)])
+    rank = np.arange(t) - tri_offsets[:-1][tri_poly]
+    roof_pos = 2 * tri_offsets[:-1][tri_poly] + rank
+    cap_faces = np.empty((2 * t, 3), dtype=np.uint32)
+    cap_faces[roof_pos] = tris
+    cap_faces[roof_pos + tri_counts[tri_poly]] = tris[:, ::-1] + k_of_tri[:, None]
+    return Extruded(wall.reshape(-1, 3), normals.reshape(-1, 3), wall_faces, caps, cap_faces,
+                    cap_normals, coord_offsets, tri_offsets)

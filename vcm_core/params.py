@@ -1,0 +1,198 @@
+"""Typed parameter schemas: what each component accepts, with units, ranges and help.
+
+A component declares ``params = Schema(name=Param(...), ...)``. The recipe validator
+checks a step's ``with:`` mapping against it, so every component gets the same
+errors (unknown key with close matches, wrong type, out of range) for free.
+"""
+
+from __future__ import annotations
+
+import difflib
+import math
+from collections.abc import Iterator, Mapping
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+_REQUIRED = object()
+
+#: Parameter types a schema understands, and what a recipe writes for each.
+TYPES = {
+    "str": "a string",
+    "int": "an integer",
+    "float": "a number",
+    "bool": "true or false",
+    "path": "a file path (relative to the recipe)",
+    "choice": "one of a fixed set of strings",
+    "list": "a list",
+    "mapping": "a mapping",
+    "any": "any value",
+}
+
+
+@dataclass(frozen=True)
+class Issue:
+    """One problem found while validating values against a schema."""
+
+    path: tuple[str | int, ...]
+    message: str
+    hints: tuple[str, ...] = ()
+    at_key: bool = False  # point at the key itself rather than at its value
+
+
+@dataclass(frozen=True)
+class Param:
+    """One parameter: its type, default, unit, range and help text."""
+
+    type: str
+    default: Any = _REQUIRED
+    help: str = ""
+    unit: str | None = None
+    min: float | None = None
+    max: float | None = None
+    choices: tuple[str, ...] | None = None
+    item: Param | None = None
+    fields: Schema | None = None
+    nullable: bool = False
+
+    def __post_init__(self) -> None:
+        if self.type not in TYPES:
+            raise ValueError(f"unknown parameter type {self.type!r}")
+        if self.type == "choice" and not self.choices:
+            raise ValueError("a choice parameter needs choices")
+
+    @property
+    def required(self) -> bool:
+        return self.default is _REQUIRED
+
+    def describe(self) -> dict[str, Any]:
+        """A JSON-ready description, as ``vcm plugins --json`` prints it."""
+        out: dict[str, Any] = {"type": self.type, "help": self.help}
+        if self.required:
+            out["required"] = True
+        else:
+            out["default"] = self.default
+        for key in ("unit", "min", "max"):
+            if getattr(self, key) is not None:
+                out[key] = getattr(self, key)
+        if self.choices:
+            out["choices"] = list(self.choices)
+        if self.item is not None:
+            out["item"] = self.item.describe()
+        if self.fields is not None:
+            out["fields"] = self.fields.describe()
+        if self.nullable:
+            out["nullable"] = True
+        return out
+
+    def check(self, value: Any, path: tuple[str | int, ...], base: Path | None) -> tuple[Any, list[Issue]]:
+        """Return the value converted to its type, and the problems found."""
+        if value is None:
+            if self.nullable or self.default is None:
+                return None, []
+            return None, [Issue(path, f"must be {TYPES[self.type]}, got null")]
+        kind = self.type
+        if kind == "any":
+            return value, []
+        if kind == "bool":
+            if isinstance(value, bool):
+                return value, []
+            return None, [Issue(path, f"must be true or false, got {_show(value)}")]
+        if kind in ("int", "float"):
+            if isinstance(value, bool) or not isinstance(value, (int, float)):
+                return None, [Issue(path, f"must be {TYPES[kind]}, got {_show(value)}")]
+            if kind == "int" and not float(value).is_integer():
+                return None, [Issue(path, f"must be an integer, got {value!r}")]
+            if not math.isfinite(value):
+                return None, [Issue(path, f"must be a finite number, got {value!r}")]
+            value = int(value) if kind == "int" else float(value)
+            unit = f" {self.unit}" if self.unit else ""
+            if self.min is not None and value < self.min:
+                return None, [Issue(path, f"must be at least {self.min:g}{unit}, got {value:g}")]
+            if self.max is not None and value > self.max:
+                return None, [Issue(path, f"must be at most {self.max:g}{unit}, got {value:g}")]
+            return value, []
+        if kind == "path" and isinstance(value, Path):
+            return value, []
+        if kind in ("str", "path", "choice"):
+            if not isinstance(value, str):
+                return None, [Issue(path, f"must be {TYPES[kind]}, got {_show(value)}")]
+            if kind == "path":
+                return (base / value if base is not None else Path(value)), []
+            if kind == "choice" and value not in (self.choices or ()):
+                close = difflib.get_close_matches(value, self.choices or (), n=3, cutoff=0.5)
+                hints = (f"did you mean: {', '.join(close)}?",) if close else ()
+                allowed = ", ".join(self.choices or ())
+                return None, [Issue(path, f"must be one of {allowed}; got {value!r}", hints)]
+            return value, []
+        if kind == "list":
+            if not isinstance(value, list):
+                return None, [Issue(path, f"must be a list, got {_show(value)}")]
+            if self.item is None:
+                return list(value), []
+            out, issues = [], []
+            for i, entry in enumerate(value):
+                converted, found = self.item.check(entry, (*path, i), base)
+                out.append(converted)
+                issues.extend(found)
+            return out, issues
+        # mapping
+        if not isinstance(value, Mapping):
+            return None, [Issue(path, f"must be a mapping, got {_show(value)}")]
+        if self.fields is None:
+            return dict(value), []
+        return self.fields.validate(value, path, base)
+
+
+def _show(value: Any) -> str:
+    kind = {bool: "a boolean", int: "an integer", float: "a number", str: "a string",
+            list: "a list", dict: "a mapping"}
+    for base, name in kind.items():
+        if isinstance(value, base):
+            return f"{name} ({value!r})" if base in (bool, int, float, str) else name
+    return type(value).__name__
+
+
+class Schema:
+    """An ordered set of named parameters."""
+
+    def __init__(self, **params: Param) -> None:
+        self.params: dict[str, Param] = dict(params)
+
+    def __repr__(self) -> str:
+        return f"Schema({', '.join(self.params)})"
+
+    def __iter__(self) -> Iterator[str]:
+        return iter(self.params)
+
+    def __getitem__(self, name: str) -> Param:
+        return self.params[name]
+
+    def defaults(self) -> dict[str, Any]:
+        return {k: p.default for k, p in self.params.items() if not p.required}
+
+    def describe(self) -> dict[str, Any]:
+        return {name: p.describe() for name, p in self.params.items()}
+
+    def validate(
+        self, values: Mapping[str, Any], path: tuple[str | int, ...] = (), base: Path | None = None
+    ) -> tuple[dict[str, Any], list[Issue]]:
+        """Check ``values``; return them converted, with defaults filled, and the problems."""
+        out: dict[str, Any] = {}
+        issues: list[Issue] = []
+        for key in values:
+            if key not in self.params:
+                close = difflib.get_close_matches(str(key), list(self.params), n=3, cutoff=0.5)
+                hint = f"did you mean: {', '.join(close)}?" if close else (
+                    f"known keys: {', '.join(self.params) or '(none)'}")
+                issues.append(Issue((*path, key), f"unknown key {key!r}", (hint,), at_key=True))
+        for name, param in self.params.items():
+            if name in values:
+                converted, found = param.check(values[name], (*path, name), base)
+                issues.extend(found)
+                out[name] = converted
+            elif param.required:
+                issues.append(Issue(path, f"missing required key {name!r}", (param.help,) if param.help else ()))
+            else:
+                out[name] = param.default
+        return out, issues

@@ -1,0 +1,185 @@
+"""Load and validate a recipe file: every problem is found before any step runs."""
+
+from __future__ import annotations
+
+import hashlib
+import json
+from pathlib import Path
+from typing import Any
+
+from vcm_core.components import STEP_KINDS
+from vcm_core.params import Issue, Param, Schema
+from vcm_core.recipe.errors import Mark, Problem, RecipeError
+from vcm_core.recipe.model import LocationQuery, Output, Recipe, Step
+from vcm_core.recipe.overrides import apply_overrides
+from vcm_core.recipe.yamlpos import LocDict, load_yaml, mark_at, plain, read_text
+from vcm_core.registry import Registry
+
+#: The recipe schema version this code reads.
+SCHEMA_VERSION = 1
+
+LOCATION = Schema(
+    lat=Param("float", None, "latitude of the scene origin", unit="deg", min=-90, max=90),
+    lon=Param("float", None, "longitude of the scene origin", unit="deg", min=-180, max=180),
+    height=Param("float", 0.0, "ellipsoidal height of the origin", unit="m", min=-500, max=9000),
+    radius_m=Param("float", None, "keep only what lies within this distance of the origin",
+                   unit="m", min=1, max=100_000),
+    bbox=Param("list", None, "keep only what lies in [west, south, east, north]", unit="deg",
+               item=Param("float", min=-180, max=180)),
+    postcode=Param("str", None, "a postcode to centre the scene on (looked up offline)"),
+    gazetteer=Param("path", None, "a postcode table to look the postcode up in "
+                    "(OS Code-Point Open zip); default: the steps' own sources"),
+)
+SUN = Schema(
+    azimuth_deg=Param("float", 210.0, "sun azimuth, clockwise from north", unit="deg", min=0, max=360),
+    elevation_deg=Param("float", 40.0, "sun elevation above the horizon", unit="deg", min=1, max=90),
+)
+SCENE = Schema(
+    name=Param("str", "scene", "the scene's name, written into outputs"),
+    location=Param("mapping", None, "where on Earth the scene is", fields=LOCATION),
+    sun=Param("mapping", None, "the sun's direction (later: from date, time and place)", fields=SUN),
+)
+STEP = Schema(**{
+    "use": Param("str", help="the component to run, '<plugin>.<component>'"),
+    "with": Param("mapping", {}, "the component's parameters"),
+    "name": Param("str", None, "a label for progress and the run report"),
+})
+OUTPUT = Schema(**{
+    "format": Param("str", help="an output format, e.g. glb, gltf, png"),
+    "path": Param("str", help="the file to write, relative to the recipe (or to -o DIR)"),
+    "with": Param("mapping", {}, "the exporter's parameters"),
+})
+TOP = Schema(
+    vcm=Param("int", help=f"the recipe schema version (this vcm reads {SCHEMA_VERSION})"),
+    scene=Param("mapping", {}, "the scene's name and place", fields=SCENE),
+    steps=Param("list", help="the components that build the scene, in order", item=Param("mapping")),
+    outputs=Param("list", [], "the files to write", item=Param("mapping")),
+)
+
+
+class _Collector:
+    def __init__(self, root: Any, file: str) -> None:
+        self.root, self.file, self.problems = root, file, []
+
+    def add(self, path: tuple[str | int, ...], message: str, hints: tuple[str, ...] = (),
+            at_key: bool = False) -> None:
+        mark = mark_at(self.root, path, at_key, Mark(self.file, 1, 1))
+        self.problems.append(Problem(mark, path, message, tuple(hints)))
+
+    def extend(self, issues: list[Issue]) -> None:
+        for issue in issues:
+            self.add(issue.path, issue.message, issue.hints, issue.at_key)
+
+
+def load_recipe(path: str | Path, registry: Registry, overrides: list[str] | None = None,
+                out_dir: str | Path | None = None) -> Recipe:
+    """Read, override and validate ``path``; raise :class:`RecipeError` listing all problems."""
+    path = Path(path)
+    file = str(path)
+    root = load_yaml(read_text(path), file)
+    if not isinstance(root, LocDict):
+        raise RecipeError([Problem(Mark(file, 1, 1), (), "a recipe must be a YAML mapping "
+                                   "with the keys vcm, scene, steps, outputs")])
+    apply_overrides(root, list(overrides or ()))
+    base = path.resolve().parent
+    out_base = Path(out_dir).resolve() if out_dir is not None else base
+    found = _Collector(root, file)
+
+    top, issues = TOP.validate(root, (), base)
+    found.extend(issues)
+    if top.get("vcm") is not None and top["vcm"] != SCHEMA_VERSION:
+        found.add(("vcm",), f"unsupported recipe schema version {top['vcm']}; "
+                  f"this vcm reads version {SCHEMA_VERSION}")
+
+    scene = top.get("scene") or {}
+    location = _location(scene.get("location"), found)
+
+    steps: list[Step] = []
+    for i, raw in enumerate(top.get("steps") or []):
+        if not isinstance(raw, dict):
+            continue
+        checked, issues = STEP.validate(raw, ("steps", i), base)
+        found.extend(issues)
+        use = checked.get("use")
+        if not isinstance(use, str):
+            continue
+        info = registry.components.get(use)
+        if info is None or info.kind not in STEP_KINDS:
+            what = f"{use!r} is a {info.kind}, not a recipe step" if info else f"unknown component {use!r}"
+            found.add(("steps", i, "use"), what, tuple(registry.suggest(use, STEP_KINDS)))
+            continue
+        options, issues = info.cls.params.validate(checked.get("with") or {}, ("steps", i, "with"), base)
+        found.extend(issues)
+        label = checked.get("name") or use
+        steps.append(Step(i, use, options, info.cls, label))
+    if not steps and not found.problems and isinstance(top.get("steps"), list):
+        found.add(("steps",), "a recipe needs at least one step")
+
+    outputs: list[Output] = []
+    for i, raw in enumerate(top.get("outputs") or []):
+        if not isinstance(raw, dict):
+            continue
+        checked, issues = OUTPUT.validate(raw, ("outputs", i), base)
+        found.extend(issues)
+        fmt, rel = checked.get("format"), checked.get("path")
+        if not isinstance(fmt, str) or not isinstance(rel, str):
+            continue
+        info = registry.formats.get(fmt)
+        if info is None:
+            hints = _format_hints(fmt, registry)
+            found.add(("outputs", i, "format"), f"unknown output format {fmt!r}", hints)
+            continue
+        options, issues = info.cls.params.validate(checked.get("with") or {}, ("outputs", i, "with"), base)
+        found.extend(issues)
+        if Path(rel).is_absolute() or ".." in Path(rel).parts:
+            found.add(("outputs", i, "path"), "output paths must be relative and stay below the "
+                      "output folder")
+            continue
+        outputs.append(Output(i, fmt, out_base / rel, options, info.cls))
+
+    if found.problems:
+        raise RecipeError(found.problems)
+
+    data = plain(root)
+    digest = hashlib.sha256(json.dumps(data, sort_keys=True, separators=(",", ":"),
+                                       ensure_ascii=True).encode()).hexdigest()
+    recipe = Recipe(path=path, base_dir=base, name=scene.get("name") or "scene", location=location,
+                    steps=steps, outputs=outputs, digest=digest, sun=scene.get("sun"), data=data)
+    if location is not None:
+        location.recipe = recipe
+    return recipe
+
+
+def _format_hints(fmt: str, registry: Registry) -> tuple[str, ...]:
+    import difflib
+
+    close = difflib.get_close_matches(fmt, list(registry.formats), n=3, cutoff=0.5)
+    if close:
+        return (f"did you mean: {', '.join(close)}?",)
+    return (f"known formats: {', '.join(sorted(registry.formats))}",)
+
+
+def _location(raw: dict | None, found: _Collector) -> LocationQuery | None:
+    if not raw:
+        return None
+    where = ("scene", "location")
+    has_lat, has_lon = raw.get("lat") is not None, raw.get("lon") is not None
+    if has_lat != has_lon:
+        found.add(where, "give both lat and lon, or neither")
+    if raw.get("postcode") is not None and has_lat:
+        found.add((*where, "postcode"), "give either a postcode or lat/lon, not both")
+    bbox = raw.get("bbox")
+    if bbox is not None:
+        if len(bbox) != 4 or None in bbox:
+            found.add((*where, "bbox"), "bbox must be [west, south, east, north]")
+            bbox = None
+        elif not (bbox[0] < bbox[2] and bbox[1] < bbox[3]):
+            found.add((*where, "bbox"), "bbox must have west < east and south < north")
+            bbox = None
+    if raw.get("gazetteer") is not None and raw.get("postcode") is None:
+        found.add((*where, "gazetteer"), "a gazetteer is only used with a postcode")
+    return LocationQuery(
+        lat=raw.get("lat"), lon=raw.get("lon"), height=raw.get("height") or 0.0,
+        radius_m=raw.get("radius_m"), bbox=tuple(bbox) if bbox else None,
+        postcode=raw.get("postcode"), gazetteer=raw.get("gazetteer"),
+    )

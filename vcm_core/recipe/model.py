@@ -1,0 +1,70 @@
+"""A validated recipe: what the runner executes."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from vcm_core.components import Component, Exporter
+
+
+@dataclass
+class LocationQuery:
+    """``scene.location`` as written: a position, or a place name to geocode."""
+
+    lat: float | None = None
+    lon: float | None = None
+    height: float = 0.0
+    radius_m: float | None = None
+    bbox: tuple[float, float, float, float] | None = None  # west, south, east, north (degrees)
+    postcode: str | None = None
+    gazetteer: Path | None = None
+    recipe: Recipe | None = field(default=None, repr=False)
+
+    @property
+    def has_position(self) -> bool:
+        return self.lat is not None and self.lon is not None
+
+
+@dataclass
+class Step:
+    """One ``steps[i]`` entry, resolved to its component class."""
+
+    index: int
+    use: str
+    options: dict[str, Any]
+    component: type[Component]
+    label: str
+
+    def instantiate(self) -> Component:
+        return self.component.configured(self.options)
+
+
+@dataclass
+class Output:
+    """One ``outputs[i]`` entry, resolved to its exporter."""
+
+    index: int
+    format: str
+    path: Path
+    options: dict[str, Any]
+    exporter: type[Exporter]
+
+
+@dataclass
+class Recipe:
+    """A recipe that passed validation."""
+
+    path: Path
+    base_dir: Path
+    name: str
+    location: LocationQuery | None
+    steps: list[Step]
+    outputs: list[Output]
+    digest: str
+    sun: dict[str, float] | None = None
+    data: dict[str, Any] = field(default_factory=dict, repr=False)
+
+    def steps_using(self, name: str) -> list[Step]:
+        return [s for s in self.steps if s.use == name]

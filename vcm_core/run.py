@@ -1,0 +1,140 @@
+"""Run a validated recipe: resolve the place, run the steps, write every output atomically."""
+
+from __future__ import annotations
+
+import contextlib
+import os
+import sys
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import TextIO
+
+from vcm_core.components import run_step
+from vcm_core.context import StepContext
+from vcm_core.errors import LocationError, StepError, VcmError
+from vcm_core.framing import frame_camera
+from vcm_core.geo import GeoFrame, GeoPoint
+from vcm_core.recipe.model import Recipe
+from vcm_core.registry import Registry
+from vcm_core.scene import Scene, Sun
+
+
+@dataclass
+class RunReport:
+    """What a run did: per step and output, its time, counts and warnings."""
+
+    recipe: str
+    entries: list[tuple[str, float, dict[str, int], list[str]]] = field(default_factory=list)
+    stats: dict[str, int] = field(default_factory=dict)
+    outputs: list[Path] = field(default_factory=list)
+    total_s: float = 0.0
+
+    def format(self) -> str:
+        lines = [f"run report for {self.recipe}"]
+        for label, seconds, counts, warnings in self.entries:
+            lines.append(f"  {label:<32} {seconds:8.2f} s")
+            for key in sorted(counts):
+                lines.append(f"      {key:<40} {counts[key]:>8}")
+            for warning in warnings:
+                lines.append(f"      warning: {warning}")
+        lines.append("  scene: " + ", ".join(f"{v} {k}" for k, v in self.stats.items()))
+        for path in self.outputs:
+            lines.append(f"  wrote {path}")
+        lines.append(f"  total {self.total_s:.2f} s")
+        return "\n".join(lines)
+
+    def as_dict(self) -> dict:
+        return {"recipe": self.recipe, "total_s": self.total_s, "stats": self.stats,
+                "outputs": [str(p) for p in self.outputs],
+                "entries": [{"label": label, "seconds": s, "counts": dict(c), "warnings": w}
+                            for label, s, c, w in self.entries]}
+
+
+def resolve_origin(recipe: Recipe, registry: Registry) -> GeoPoint | None:
+    """The scene origin from ``scene.location``: a position, a geocoded postcode, or None."""
+    loc = recipe.location
+    if loc is None:
+        return None
+    if loc.has_position:
+        return GeoPoint(lat=loc.lat, lon=loc.lon, height=loc.height)
+    if loc.postcode is not None:
+        point = registry.hooks.geocode(loc)
+        if point is None:
+            raise LocationError(f"{recipe.path}: no installed plugin can look up postcode "
+                                f"{loc.postcode!r}; give a gazetteer or a source with addr:postcode tags")
+        return GeoPoint(lat=point.lat, lon=point.lon, height=loc.height, label=point.label)
+    return None
+
+
+def plugin_versions(recipe: Recipe, registry: Registry) -> dict[str, str]:
+    """``{distribution: version}`` of the plugins the recipe's steps and outputs use."""
+    dists = registry.hooks.distributions()
+    used = {registry.components[s.use].plugin for s in recipe.steps}
+    used |= {registry.formats[o.format].plugin for o in recipe.outputs}
+    out = {}
+    for plugin in sorted(used):
+        name, version = dists.get(plugin, (plugin, "unknown"))
+        out[name] = version
+    return dict(sorted(out.items()))
+
+
+def run_recipe(recipe: Recipe, registry: Registry, *, stream: TextIO | None = None,
+               tty: bool | None = None) -> tuple[Scene, RunReport]:
+    """Run ``recipe``; outputs appear only if every step and every exporter succeeds."""
+    stream = stream if stream is not None else sys.stderr
+    started = time.perf_counter()
+    report = RunReport(str(recipe.path))
+    scene = Scene(name=recipe.name)
+    if recipe.sun:
+        scene.sun = Sun(azimuth_deg=recipe.sun["azimuth_deg"], elevation_deg=recipe.sun["elevation_deg"])
+    origin = resolve_origin(recipe, registry)
+    if origin is not None:
+        scene.frame = GeoFrame(origin)
+    scene.extras["recipe_digest"] = recipe.digest
+    scene.extras["plugins"] = plugin_versions(recipe, registry)
+
+    total = len(recipe.steps)
+    for n, step in enumerate(recipe.steps, start=1):
+        ctx = StepContext(label=f"[{n}/{total}] {step.label}", base_dir=recipe.base_dir, recipe=recipe,
+                          stream=stream, tty=tty)
+        stream.write(f"{ctx.label}\n")
+        t0 = time.perf_counter()
+        try:
+            run_step(step.instantiate(), scene, ctx)
+        except VcmError:
+            raise
+        except Exception as exc:  # a plugin bug: name the step, keep the cause
+            raise StepError(f"steps[{step.index}] ({step.use}) failed: {type(exc).__name__}: {exc}") from exc
+        report.entries.append((step.label, time.perf_counter() - t0, dict(ctx.counts), ctx.warnings))
+
+    if not scene.cameras:
+        scene.cameras.append(frame_camera(scene))
+    report.stats = scene.stats()
+    staged: list[tuple[Path, Path]] = []
+    try:
+        for out in recipe.outputs:
+            ctx = StepContext(label=f"output {out.format}", base_dir=recipe.base_dir, recipe=recipe,
+                              stream=stream, tty=tty)
+            t0 = time.perf_counter()
+            out.path.parent.mkdir(parents=True, exist_ok=True)
+            tmp = out.path.with_name(f".{out.path.name}.{os.getpid()}.part")
+            staged.append((tmp, out.path))
+            try:
+                out.exporter.configured(out.options).write(scene, tmp, ctx)
+            except VcmError:
+                raise
+            except Exception as exc:
+                raise StepError(f"outputs[{out.index}] ({out.format} -> {out.path}) failed: "
+                                f"{type(exc).__name__}: {exc}") from exc
+            report.entries.append((f"{out.format} -> {out.path.name}", time.perf_counter() - t0,
+                                   dict(ctx.counts), ctx.warnings))
+        for tmp, final in staged:
+            os.replace(tmp, final)
+            report.outputs.append(final)
+    finally:
+        for tmp, _ in staged:
+            with contextlib.suppress(FileNotFoundError):
+                tmp.unlink()
+    report.total_s = time.perf_counter() - started
+    return scene, report

@@ -1,0 +1,173 @@
+"""The scene model that generators fill, shaders and reducers change, and exporters write.
+
+Geometry is kept as plain numpy arrays in the local ENU frame (metres, z up), so a
+generator can build a whole city in a few vectorised passes; :meth:`Primitive.to_trimesh`
+gives a :class:`trimesh.Trimesh` view for mesh algorithms and checks.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from vcm_core.geo import GeoFrame
+
+
+@dataclass
+class Material:
+    """A named material with the integer material ID that recipes and plugins refer to."""
+
+    id: int
+    name: str
+    color: tuple[float, float, float, float] = (0.8, 0.8, 0.8, 1.0)  # linear RGBA
+    metallic: float = 0.0
+    roughness: float = 0.9
+    double_sided: bool = False
+    texture_png: bytes | None = None  # base-colour image, embedded by exporters
+
+
+@dataclass
+class Primitive:
+    """A triangle mesh with one material.
+
+    ``vertices`` are ENU metres (float64, or float32), ``faces`` index them counter-clockwise seen
+    from outside. ``normals`` are optional per-vertex normals (float32); flat-shaded
+    meshes repeat vertices per face so that each face keeps its own normal.
+    ``morph_targets`` maps a target name to per-vertex position offsets.
+    """
+
+    vertices: np.ndarray
+    faces: np.ndarray
+    material: int = 0
+    normals: np.ndarray | None = None
+    uvs: np.ndarray | None = None
+    morph_targets: dict[str, np.ndarray] = field(default_factory=dict)
+
+    def __post_init__(self) -> None:
+        v = self.vertices
+        # float32 is kept as is: batched generators build whole cities in it, and
+        # glTF stores float32 anyway (0.5 mm resolution 5 km from the origin).
+        if not (isinstance(v, np.ndarray) and v.dtype in (np.float32, np.float64) and v.ndim == 2):
+            self.vertices = np.ascontiguousarray(v, dtype=np.float64).reshape(-1, 3)
+        f = self.faces
+        if not (isinstance(f, np.ndarray) and f.dtype == np.uint32 and f.ndim == 2):
+            self.faces = np.ascontiguousarray(f, dtype=np.uint32).reshape(-1, 3)
+        if len(self.faces) and int(self.faces.max()) >= len(self.vertices):
+            raise ValueError("face index out of range")
+
+    @property
+    def triangle_count(self) -> int:
+        return int(len(self.faces))
+
+    def to_trimesh(self, merge: bool = True):  # -> trimesh.Trimesh
+        """This primitive as a trimesh; ``merge`` welds the split flat-shading vertices."""
+        import trimesh
+
+        mesh = trimesh.Trimesh(self.vertices, self.faces, process=False)
+        if merge:
+            mesh.merge_vertices(digits_vertex=6)
+        return mesh
+
+
+@dataclass
+class Node:
+    """One object of the scene (a building, a tree, a head) with its source attributes.
+
+    ``lods`` holds coarser versions of ``primitives``, finest first, each with the
+    screen coverage below which it should be shown.
+    """
+
+    name: str
+    primitives: list[Primitive] = field(default_factory=list)
+    metadata: dict[str, Any] = field(default_factory=dict)
+    kind: str = "object"
+    lods: list[tuple[float, list[Primitive]]] = field(default_factory=list)
+    translation: tuple[float, float, float] = (0.0, 0.0, 0.0)  # ENU metres
+
+    @property
+    def triangle_count(self) -> int:
+        return sum(p.triangle_count for p in self.primitives)
+
+
+@dataclass
+class Sun:
+    """A directional light: the sun seen from the scene origin."""
+
+    azimuth_deg: float = 210.0  # clockwise from north
+    elevation_deg: float = 40.0
+    intensity_lux: float = 3.0
+    color: tuple[float, float, float] = (1.0, 0.97, 0.92)
+
+    def direction_to_sun(self) -> np.ndarray:
+        """Unit ENU vector pointing from the ground towards the sun."""
+        az, el = np.radians(self.azimuth_deg), np.radians(self.elevation_deg)
+        return np.array([np.sin(az) * np.cos(el), np.cos(az) * np.cos(el), np.sin(el)])
+
+
+@dataclass
+class Camera:
+    """A perspective camera in ENU metres."""
+
+    name: str
+    position: tuple[float, float, float]
+    target: tuple[float, float, float]
+    yfov_deg: float = 40.0
+    aspect: float = 16 / 9
+
+
+@dataclass
+class Animation:
+    """A clip: per node, keyframed morph weights or transforms.
+
+    Each channel is ``(node_name, path, times, values)`` with ``path`` one of
+    ``"weights"``, ``"translation"``, ``"rotation"``, ``"scale"`` as in glTF.
+    """
+
+    name: str
+    channels: list[tuple[str, str, np.ndarray, np.ndarray]] = field(default_factory=list)
+
+
+@dataclass
+class Scene:
+    """Everything a recipe builds."""
+
+    name: str = "scene"
+    frame: GeoFrame | None = None
+    nodes: list[Node] = field(default_factory=list)
+    materials: dict[int, Material] = field(default_factory=dict)
+    sun: Sun = field(default_factory=Sun)
+    cameras: list[Camera] = field(default_factory=list)
+    animations: list[Animation] = field(default_factory=list)
+    extras: dict[str, Any] = field(default_factory=dict)
+
+    def material(self, id: int, name: str, **kwargs: Any) -> Material:
+        """Return material ``id``, creating it with ``name`` and ``kwargs`` if new."""
+        found = self.materials.get(id)
+        if found is None:
+            found = self.materials[id] = Material(id=id, name=name, **kwargs)
+        return found
+
+    def add(self, node: Node) -> Node:
+        self.nodes.append(node)
+        return node
+
+    def bounds(self) -> np.ndarray | None:
+        """``[[xmin, ymin, zmin], [xmax, ymax, zmax]]`` of all geometry, or None if empty."""
+        lo, hi = [], []
+        for node in self.nodes:
+            offset = np.asarray(node.translation)
+            for prim in node.primitives:
+                if len(prim.vertices):
+                    lo.append(prim.vertices.min(axis=0) + offset)
+                    hi.append(prim.vertices.max(axis=0) + offset)
+        if not lo:
+            return None
+        return np.array([np.min(lo, axis=0), np.max(hi, axis=0)])
+
+    def stats(self) -> dict[str, int]:
+        tris = sum(n.triangle_count for n in self.nodes)
+        verts = sum(len(p.vertices) for n in self.nodes for p in n.primitives)
+        return {"nodes": len(self.nodes), "triangles": tris, "vertices": verts,
+                "materials": len(self.materials)}

@@ -71,11 +71,13 @@ def _merged(b: GltfBuilder, scene: Scene, tile_size_m: float) -> None:
                 node = scene.nodes[fid]
                 verts.append(p.vertices + np.asarray(node.translation))
                 faces.append(p.faces.astype(np.int64) + base)
-                normals.append(p.normals if p.normals is not None else np.zeros((len(p.vertices), 3), np.float32))
+                normals.append(p.normals)
                 fids.append(np.full(len(p.vertices), fid, dtype=np.float32))
                 base += len(p.vertices)
+            # Without normals on every part, leave them out: viewers then shade flat.
+            has_normals = all(n is not None for n in normals)
             prim = Primitive(np.concatenate(verts), np.concatenate(faces), material,
-                             normals=np.concatenate(normals))
+                             normals=np.concatenate(normals) if has_normals else None)
             fid_all = np.concatenate(fids)
             feature = b.accessor("scalar", fid_all, "SCALAR")
             entry = b.primitive(prim, {"_FEATURE_ID_0": feature})

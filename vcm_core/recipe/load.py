@@ -92,7 +92,9 @@ def load_recipe(path: str | Path, registry: Registry, overrides: list[str] | Non
                   f"this vcm reads version {SCHEMA_VERSION}")
 
     scene = top.get("scene") or {}
-    location = _location(scene.get("location"), found)
+    raw_scene = root.get("scene") if isinstance(root.get("scene"), dict) else {}
+    raw_location = raw_scene.get("location") if isinstance(raw_scene.get("location"), dict) else {}
+    location = _location(scene.get("location"), raw_location, found)
 
     steps: list[Step] = []
     for i, raw in enumerate(top.get("steps") or []):
@@ -159,14 +161,15 @@ def _format_hints(fmt: str, registry: Registry) -> tuple[str, ...]:
     return (f"known formats: {', '.join(sorted(registry.formats))}",)
 
 
-def _location(raw: dict | None, found: _Collector) -> LocationQuery | None:
+def _location(raw: dict | None, written: dict, found: _Collector) -> LocationQuery | None:
+    """``raw`` holds the converted values (None where invalid); ``written`` what the file says."""
     if not raw:
         return None
     where = ("scene", "location")
-    has_lat, has_lon = raw.get("lat") is not None, raw.get("lon") is not None
+    has_lat, has_lon = written.get("lat") is not None, written.get("lon") is not None
     if has_lat != has_lon:
         found.add(where, "give both lat and lon, or neither")
-    if raw.get("postcode") is not None and has_lat:
+    if written.get("postcode") is not None and (has_lat or has_lon):
         found.add((*where, "postcode"), "give either a postcode or lat/lon, not both")
     bbox = raw.get("bbox")
     if bbox is not None:

@@ -20,6 +20,9 @@ from vcm_core.geometry.extrude import Footprints
 DOMINANT_SHARE = 0.95
 #: How far a hole that touches its outline is shrunk.
 HOLE_SHRINK_M = 0.01
+#: A hole this close to its outline counts as touching it (reprojection moves shared
+#: vertices by float noise, so exact tests would miss them).
+TOUCH_TOLERANCE_M = 0.001
 
 
 def to_shapely(fp: Footprints) -> np.ndarray:
@@ -77,7 +80,7 @@ def _shrink_touching_holes(poly: shapely.Polygon) -> tuple[shapely.Polygon, bool
     shell = shapely.LinearRing(poly.exterior.coords)
     holes, changed = [], False
     for ring in poly.interiors:
-        if shapely.intersects(shapely.LinearRing(ring.coords), shell):
+        if shapely.dwithin(shapely.LinearRing(ring.coords), shell, TOUCH_TOLERANCE_M):
             shrunk = shapely.Polygon(ring.coords).buffer(-HOLE_SHRINK_M, join_style="mitre")
             changed = True
             if isinstance(shrunk, shapely.Polygon) and not shrunk.is_empty:
@@ -90,26 +93,22 @@ def _shrink_touching_holes(poly: shapely.Polygon) -> tuple[shapely.Polygon, bool
 def repair(geoms: np.ndarray, counts: collections.Counter, min_area_m2: float = 1.0) -> np.ndarray:
     """Return repaired polygons; ``None`` marks a footprint to skip (counted)."""
     out = np.array(geoms, dtype=object)
-    valid = shapely.is_valid(geoms)
+    # Holes touching the outline first: they are often "invalid" only by float noise.
+    for i in np.flatnonzero(shapely.get_num_interior_rings(geoms) > 0):
+        fixed, changed = _shrink_touching_holes(out[i])
+        if changed:
+            counts["repaired.hole_touching_shell"] += 1
+            out[i] = fixed
+    valid = shapely.is_valid(out)
     for i in np.flatnonzero(~valid):
-        kind = _reason(shapely.is_valid_reason(geoms[i]))
-        fixed = _dominant(shapely.make_valid(geoms[i]))
+        kind = _reason(shapely.is_valid_reason(out[i]))
+        fixed = _dominant(shapely.make_valid(out[i]))
         if fixed is None or not fixed.is_valid:
             counts[f"skipped.{kind}"] += 1
             out[i] = None
         else:
             counts[f"repaired.{kind}"] += 1
             out[i] = fixed
-    with_holes = [i for i in range(len(out)) if out[i] is not None and shapely.get_num_interior_rings(out[i])]
-    for i in with_holes:
-        fixed, changed = _shrink_touching_holes(out[i])
-        if changed:
-            if fixed.is_valid:
-                counts["repaired.hole_touching_shell"] += 1
-                out[i] = fixed
-            else:
-                counts["skipped.hole_touching_shell"] += 1
-                out[i] = None
     present = np.array([g is not None for g in out], dtype=bool)
     areas = np.zeros(len(out))
     if present.any():

@@ -15,6 +15,26 @@ from vcm_gis.features import Feature, Layer
 from vcm_gis.readers.shapes import polygons_of
 
 
+def _close_rings(geometry: dict, counts: collections.Counter) -> dict:
+    """Close open rings ourselves (shapely would do it silently), counting each."""
+    kind = geometry.get("type")
+    if kind not in ("Polygon", "MultiPolygon"):
+        return geometry
+    polygons = geometry.get("coordinates") or []
+    polygons = [polygons] if kind == "Polygon" else polygons
+    fixed = []
+    for rings in polygons:
+        out = []
+        for ring in rings:
+            ring = list(ring)
+            if len(ring) >= 3 and list(ring[0]) != list(ring[-1]):
+                counts["repaired.unclosed_ring"] += 1
+                ring.append(ring[0])
+            out.append(ring)
+        fixed.append(out)
+    return {"type": kind, "coordinates": fixed[0] if kind == "Polygon" else fixed}
+
+
 def read_geojson(path: Path, *, id_field: str | None = None) -> Layer:
     counts: collections.Counter = collections.Counter()
     try:
@@ -35,8 +55,9 @@ def read_geojson(path: Path, *, id_field: str | None = None) -> Layer:
     for i, item in enumerate(items):
         props = dict(item.get("properties") or {})
         try:
-            geom = shapely.geometry.shape(item["geometry"]) if item.get("geometry") else None
-        except (KeyError, TypeError, ValueError, shapely.errors.GEOSException) as exc:
+            raw = item.get("geometry")
+            geom = shapely.geometry.shape(_close_rings(raw, counts)) if raw else None
+        except (KeyError, TypeError, ValueError, AttributeError, shapely.errors.GEOSException) as exc:
             raise InputError(f"{path}: features[{i}] has a malformed geometry: {exc}") from None
         polygons = polygons_of(geom, counts, winding_rule=True)
         if not polygons:

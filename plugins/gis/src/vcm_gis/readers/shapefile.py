@@ -76,7 +76,7 @@ def read_shapefile(path: Path, *, id_field: str | None = None, crs: str | None =
     try:
         reader = shapefile.Reader(str(path), encoding=encoding)
     except (shapefile.ShapefileException, struct.error, OSError, ValueError) as exc:
-        raise InputError(f"{path}: cannot open shapefile: {exc}") from None
+        raise InputError(f"{path}: corrupt or truncated shapefile (cannot open it: {exc})") from None
     with reader:
         if reader.shapeType not in _POLYGON_TYPES:
             raise InputError(f"{path}: holds {reader.shapeTypeName} shapes; building footprints "

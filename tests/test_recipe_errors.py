@@ -1,0 +1,154 @@
+"""Broken recipes give file:line:column, the key path, and close matches or install hints."""
+
+from __future__ import annotations
+
+import textwrap
+
+import pytest
+from example_plugins import EXAMPLE
+
+from vcm_core.recipe import RecipeError, load_recipe
+
+
+def write(tmp_path, text: str):
+    path = tmp_path / "r.yaml"
+    path.write_text(textwrap.dedent(text).lstrip())
+    return path
+
+
+GOOD = """
+vcm: 1
+scene:
+  name: t
+steps:
+  - use: example.boxes
+    with: {count: 2}
+outputs:
+  - {format: glb, path: out/t.glb}
+"""
+
+
+@pytest.fixture
+def registry(vcm_registry):
+    return vcm_registry("core", extra=[EXAMPLE])
+
+
+def problems(path, registry, **kw):
+    with pytest.raises(RecipeError) as exc:
+        load_recipe(path, registry, **kw)
+    return exc.value.problems, str(exc.value)
+
+
+def test_good_recipe_loads(tmp_path, registry):
+    recipe = load_recipe(write(tmp_path, GOOD), registry)
+    assert [s.use for s in recipe.steps] == ["example.boxes"]
+    assert recipe.steps[0].options == {"count": 2, "size_m": 10.0}
+    assert recipe.outputs[0].path == tmp_path / "out" / "t.glb"
+
+
+def test_typo_in_component_name(tmp_path, registry):
+    path = write(tmp_path, GOOD.replace("example.boxes", "example.boxs"))
+    (p,), text = problems(path, registry)
+    assert (p.mark.line, p.mark.column) == (5, 10)
+    assert p.path == ("steps", 0, "use")
+    assert "unknown component 'example.boxs'" in p.message
+    assert p.hints[0].startswith("did you mean: example.boxes")
+    assert f"{path}:5:10: error:" in text and "==> At key: steps[0].use" in text
+
+
+def test_unknown_component_of_a_known_package_says_what_to_install(tmp_path, registry):
+    (p,), _ = problems(write(tmp_path, GOOD.replace("example.boxes", "gis.buildings")), registry)
+    assert any("vcm-gis" in h and "pip install ./plugins/gis" in h for h in p.hints)
+
+
+def test_unknown_key_in_step_options(tmp_path, registry):
+    path = write(tmp_path, GOOD.replace("{count: 2}", "{count: 2, sise_m: 4}"))
+    (p,), _ = problems(path, registry)
+    assert p.path == ("steps", 0, "with", "sise_m")
+    assert (p.mark.line, p.mark.column) == (6, 22)
+    assert "unknown key 'sise_m'" in p.message and "did you mean: size_m?" in p.hints
+
+
+def test_unknown_top_level_key(tmp_path, registry):
+    (p,), _ = problems(write(tmp_path, GOOD + "outptus: []\n"), registry)
+    assert p.path == ("outptus",) and p.mark.line == 9 and "did you mean: outputs?" in p.hints
+
+
+def test_wrong_type(tmp_path, registry):
+    (p,), _ = problems(write(tmp_path, GOOD.replace("{count: 2}", "{count: two}")), registry)
+    assert p.path == ("steps", 0, "with", "count")
+    assert (p.mark.line, p.mark.column) == (6, 19)
+    assert "must be an integer" in p.message and "'two'" in p.message
+
+
+def test_out_of_range(tmp_path, registry):
+    (p,), _ = problems(write(tmp_path, GOOD.replace("{count: 2}", "{count: 500}")), registry)
+    assert "at most 100" in p.message and p.mark.line == 6
+
+
+def test_bad_indent_is_a_yaml_error_with_its_line(tmp_path, registry):
+    bad = GOOD.replace("    with: {count: 2}", "   with: {count: 2}")
+    (p,), text = problems(write(tmp_path, bad), registry)
+    assert "YAML syntax error" in p.message
+    assert p.mark.line == 6
+    assert f"{tmp_path / 'r.yaml'}:6:" in text
+
+
+def test_duplicate_key(tmp_path, registry):
+    (p,), _ = problems(write(tmp_path, GOOD.replace("  name: t", "  name: t\n  name: u")), registry)
+    assert "duplicate key 'name'" in p.message and p.mark.line == 4
+
+
+def test_schema_version(tmp_path, registry):
+    (p,), _ = problems(write(tmp_path, GOOD.replace("vcm: 1", "vcm: 2")), registry)
+    assert "unsupported recipe schema version 2" in p.message and p.mark.line == 1
+
+
+def test_unknown_output_format(tmp_path, registry):
+    (p,), _ = problems(write(tmp_path, GOOD.replace("format: glb", "format: glbb")), registry)
+    assert p.path == ("outputs", 0, "format") and p.hints[0].startswith("did you mean: glb")
+
+
+def test_all_problems_reported_at_once_in_file_order(tmp_path, registry):
+    bad = GOOD.replace("example.boxes", "example.boxs").replace("format: glb", "format: xyz") + "extra: 1\n"
+    probs, _ = problems(write(tmp_path, bad), registry)
+    assert [p.mark.line for p in probs] == sorted(p.mark.line for p in probs)
+    assert len(probs) == 3
+
+
+def test_output_path_may_not_escape(tmp_path, registry):
+    (p,), _ = problems(write(tmp_path, GOOD.replace("out/t.glb", "../t.glb")), registry)
+    assert p.path == ("outputs", 0, "path")
+
+
+def test_location_rules(tmp_path, registry):
+    bad = GOOD.replace("  name: t", "  name: t\n  location: {lat: 95, postcode: X}")
+    probs, _ = problems(write(tmp_path, bad), registry)
+    messages = " | ".join(p.message for p in probs)
+    assert "at most 90" in messages and "either a postcode or lat/lon" in messages
+
+
+def test_set_overrides_and_their_errors(tmp_path, registry):
+    path = write(tmp_path, GOOD)
+    recipe = load_recipe(path, registry, overrides=["steps[0].with.count=5", "scene.name=other"])
+    assert recipe.steps[0].options["count"] == 5 and recipe.name == "other"
+    (p,), text = problems(path, registry, overrides=["steps[0].with.count=lots"])
+    assert p.mark.file == "--set" and "must be an integer" in p.message
+    (p,), _ = problems(path, registry, overrides=["steps[3].with.count=1"])
+    assert "no such list item" in p.message
+    (p,), _ = problems(path, registry, overrides=["nonsense"])
+    assert "PATH=VALUE" in p.message
+
+
+def test_out_dir_moves_outputs(tmp_path, registry):
+    recipe = load_recipe(write(tmp_path, GOOD), registry, out_dir=tmp_path / "elsewhere")
+    assert recipe.outputs[0].path == tmp_path / "elsewhere" / "out" / "t.glb"
+
+
+def test_digest_depends_on_content_only(tmp_path, registry):
+    a = load_recipe(write(tmp_path, GOOD), registry).digest
+    other = tmp_path / "sub"
+    other.mkdir()
+    b = load_recipe(write(other, GOOD), registry).digest
+    c = load_recipe(write(other, GOOD.replace("count: 2", "count: 3")), registry).digest
+    assert a == b != c

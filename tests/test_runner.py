@@ -1,0 +1,109 @@
+"""Running recipes: outputs appear whole or not at all, with a report and progress."""
+
+from __future__ import annotations
+
+import io
+from typing import ClassVar
+
+import pytest
+from example_plugins import EXAMPLE
+
+from vcm_core.components import Exporter, SceneGenerator
+from vcm_core.errors import StepError
+from vcm_core.params import Schema
+from vcm_core.plugin import hookimpl
+from vcm_core.progress import Progress
+from vcm_core.recipe import load_recipe
+from vcm_core.run import run_recipe
+
+
+class Broken(Exporter):
+    """Writes half a file, then fails."""
+
+    name = "broken.half"
+    format = "half"
+    params: ClassVar[Schema] = Schema()
+
+    def write(self, scene, path, ctx):
+        path.write_bytes(b"partial")
+        raise RuntimeError("disk on fire")
+
+
+class BrokenPlugin:
+    @hookimpl
+    def vcm_exporters(self):
+        return [Broken]
+
+
+RECIPE = """vcm: 1
+scene: {name: t}
+steps:
+  - use: example.boxes
+outputs:
+  - {format: glb, path: out/t.glb}
+"""
+
+
+@pytest.fixture
+def registry(vcm_registry):
+    return vcm_registry("core", extra=[EXAMPLE, ("broken", BrokenPlugin())])
+
+
+def test_failed_output_leaves_no_partial_file_and_keeps_the_old_one(tmp_path, registry):
+    path = tmp_path / "r.yaml"
+    path.write_text(RECIPE)
+    run_recipe(load_recipe(path, registry), registry, stream=io.StringIO(), tty=False)
+    old = (tmp_path / "out" / "t.glb").read_bytes()
+    path.write_text(RECIPE.replace("count", "x") + "  - {format: half, path: out/h.bin}\n")
+    recipe = load_recipe(path, registry, overrides=["steps[0].with.count=7"])
+    with pytest.raises(StepError, match=r"outputs\[1\] \(half .*disk on fire"):
+        run_recipe(recipe, registry, stream=io.StringIO(), tty=False)
+    assert (tmp_path / "out" / "t.glb").read_bytes() == old
+    assert sorted(p.name for p in (tmp_path / "out").iterdir()) == ["t.glb"]
+
+
+def test_failing_step_is_named_and_writes_nothing(tmp_path, vcm_registry):
+    class Explodes(SceneGenerator):
+        """Fails halfway."""
+
+        name = "explodes.now"
+        params: ClassVar[Schema] = Schema()
+
+        def generate(self, scene, ctx):
+            raise ValueError("bad data")
+
+    class Plugin:
+        @hookimpl
+        def vcm_scene_generators(self):
+            return [Explodes]
+
+    registry = vcm_registry("core", extra=[EXAMPLE, ("explodes", Plugin())])
+    path = tmp_path / "r.yaml"
+    path.write_text(RECIPE.replace("  - use: example.boxes", "  - use: example.boxes\n  - use: explodes.now"))
+    with pytest.raises(StepError, match=r"steps\[1\] \(explodes.now\) failed: ValueError: bad data"):
+        run_recipe(load_recipe(path, registry), registry, stream=io.StringIO(), tty=False)
+    assert not (tmp_path / "out").exists()
+
+
+def test_report_counts_and_timings(tmp_path, registry):
+    path = tmp_path / "r.yaml"
+    path.write_text(RECIPE)
+    scene, report = run_recipe(load_recipe(path, registry), registry, stream=io.StringIO(), tty=False)
+    text = report.format()
+    assert "boxes" in text and "wrote" in text and "total" in text
+    assert report.stats["nodes"] == 3 and report.outputs == [tmp_path / "out" / "t.glb"]
+    assert scene.cameras and scene.cameras[0].name == "preview"
+
+
+def test_progress_plain_lines_and_bar():
+    plain = io.StringIO()
+    with Progress("work", 100, stream=plain, tty=False) as p:
+        for _ in range(100):
+            p.advance()
+    lines = plain.getvalue().splitlines()
+    assert lines[0] == "  work: 0/100 (0%)" and lines[-1] == "  work: 100/100 (100%)"
+    assert len(lines) == 5
+    bar = io.StringIO()
+    with Progress("work", 10, stream=bar, tty=True) as p:
+        p.advance(5)
+    assert "\r" in bar.getvalue() and "[" in bar.getvalue() and bar.getvalue().endswith("\n")

@@ -1,4 +1,4 @@
-"""The local ENU frame: metric, centred on the origin, reversible."""
+"""The local ENU frame: metric, centred on the origin, on the WGS 84 datum, reversible."""
 
 from __future__ import annotations
 
@@ -19,7 +19,7 @@ def test_origin_is_zero_and_axes_point_east_and_north():
 
 @pytest.mark.parametrize("epsg,x,y", [(27700, 530000.0, 180000.0), (32632, 681000.0, 5224000.0),
                                       (3857, 2776000.0, 8438000.0)])
-def test_round_trip_within_a_millimetre(epsg, x, y):
+def test_round_trip_within_a_centimetre(epsg, x, y):
     crs = CRS.from_epsg(epsg)
     from vcm_core.geo import lonlat_centre
 
@@ -28,9 +28,20 @@ def test_round_trip_within_a_millimetre(epsg, x, y):
     ys = y + np.linspace(-800, 800, 50)
     e, n = frame.to_local(crs, xs, ys)
     bx, by = frame.from_local(crs, e, n)
-    assert np.max(np.hypot(bx - xs, by - ys)) < 1e-3
+    # Datum shifts (OSGB36 -> WGS 84 by Helmert) are not exactly invertible: ~1 mm.
+    assert np.max(np.hypot(bx - xs, by - ys)) < 0.01
 
 
 def test_bad_position_is_refused():
     with pytest.raises(ValueError):
         GeoPoint(95.0, 0.0)
+
+
+def test_datum_shift_is_applied():
+    """The frame is on WGS 84, so OSGB36 grid coordinates move by the datum shift."""
+    from pyproj import Transformer
+
+    lon, lat = Transformer.from_crs(27700, 4326, always_xy=True).transform(530000.0, 180000.0)
+    frame = GeoFrame(GeoPoint(lat, lon))
+    e, n = frame.to_local(CRS.from_epsg(27700), np.array([530000.0]), np.array([180000.0]))
+    assert abs(e[0]) < 0.01 and abs(n[0]) < 0.01

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+
 import pytest
 from example_plugins import EXAMPLE, Boxes, Keywords
 

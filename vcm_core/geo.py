@@ -45,11 +45,11 @@ class GeoFrame:
         self.origin = origin
         self.crs = CRS.from_proj4(
             f"+proj=tmerc +lat_0={origin.lat!r} +lon_0={origin.lon!r} +k=1 +x_0=0 +y_0=0 "
-            "+ellps=WGS84 +units=m +no_defs +type=crs"
+            "+datum=WGS84 +units=m +no_defs +type=crs"
         )
         self._wkt = self.crs.to_wkt()
         self._proj4 = (f"+proj=tmerc +lat_0={origin.lat!r} +lon_0={origin.lon!r} +k=1 +x_0=0 +y_0=0 "
-                       "+ellps=WGS84 +units=m +no_defs")
+                       "+datum=WGS84 +units=m +no_defs")
 
     def __repr__(self) -> str:
         return f"GeoFrame(lat={self.origin.lat}, lon={self.origin.lon}, height={self.origin.height})"

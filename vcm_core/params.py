@@ -185,6 +185,9 @@ class Schema:
                 close = difflib.get_close_matches(str(key), list(self.params), n=3, cutoff=0.5)
                 hint = f"did you mean: {', '.join(close)}?" if close else (
                     f"known keys: {', '.join(self.params) or '(none)'}")
+                if isinstance(key, bool):
+                    hint = ("YAML reads an unquoted yes/no/on/off/true/false as a boolean; "
+                            "quote the key if you meant a name. " + hint)
                 issues.append(Issue((*path, key), f"unknown key {key!r}", (hint,), at_key=True))
         for name, param in self.params.items():
             if name in values:

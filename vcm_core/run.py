@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import contextlib
+import gc
 import os
 import sys
 import time
@@ -79,9 +80,32 @@ def plugin_versions(recipe: Recipe, registry: Registry) -> dict[str, str]:
     return dict(sorted(out.items()))
 
 
+@contextlib.contextmanager
+def _gc_paused():
+    """Pause the cyclic garbage collector while a run builds its scene.
+
+    A city is hundreds of thousands of long-lived objects and no reference cycles
+    to speak of; the collector would rescan them all again and again (a third of
+    the export time, measured on 100,000 buildings). Reference counting still frees
+    everything as usual.
+    """
+    was_enabled = gc.isenabled()
+    gc.disable()
+    try:
+        yield
+    finally:
+        if was_enabled:
+            gc.enable()
+
+
 def run_recipe(recipe: Recipe, registry: Registry, *, stream: TextIO | None = None,
                tty: bool | None = None) -> tuple[Scene, RunReport]:
     """Run ``recipe``; outputs appear only if every step and every exporter succeeds."""
+    with _gc_paused():
+        return _run(recipe, registry, stream=stream, tty=tty)
+
+
+def _run(recipe: Recipe, registry: Registry, *, stream: TextIO | None, tty: bool | None) -> tuple[Scene, RunReport]:
     stream = stream if stream is not None else sys.stderr
     started = time.perf_counter()
     report = RunReport(str(recipe.path))

@@ -7,7 +7,7 @@ gives a :class:`trimesh.Trimesh` view for mesh algorithms and checks.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import InitVar, dataclass, field
 from typing import Any
 
 import numpy as np
@@ -44,8 +44,10 @@ class Primitive:
     normals: np.ndarray | None = None
     uvs: np.ndarray | None = None
     morph_targets: dict[str, np.ndarray] = field(default_factory=dict)
+    #: False skips the index range check, for generators that build faces themselves.
+    check: InitVar[bool] = True
 
-    def __post_init__(self) -> None:
+    def __post_init__(self, check: bool) -> None:
         v = self.vertices
         # float32 is kept as is: batched generators build whole cities in it, and
         # glTF stores float32 anyway (0.5 mm resolution 5 km from the origin).
@@ -54,7 +56,7 @@ class Primitive:
         f = self.faces
         if not (isinstance(f, np.ndarray) and f.dtype == np.uint32 and f.ndim == 2):
             self.faces = np.ascontiguousarray(f, dtype=np.uint32).reshape(-1, 3)
-        if len(self.faces) and int(self.faces.max()) >= len(self.vertices):
+        if check and len(self.faces) and int(self.faces.max()) >= len(self.vertices):
             raise ValueError("face index out of range")
 
     @property
@@ -156,15 +158,28 @@ class Scene:
     def bounds(self) -> np.ndarray | None:
         """``[[xmin, ymin, zmin], [xmax, ymax, zmax]]`` of all geometry, or None if empty."""
         lo, hi = [], []
+        chunk: list[np.ndarray] = []
+
+        def flush() -> None:
+            # Concatenating a few thousand small arrays, then one reduction, is far
+            # cheaper than a reduction per array.
+            joined = np.concatenate(chunk)
+            lo.append(joined.min(axis=0))
+            hi.append(joined.max(axis=0))
+            chunk.clear()
+
         for node in self.nodes:
-            offset = np.asarray(node.translation)
+            moved = any(node.translation)
             for prim in node.primitives:
                 if len(prim.vertices):
-                    lo.append(prim.vertices.min(axis=0) + offset)
-                    hi.append(prim.vertices.max(axis=0) + offset)
+                    chunk.append(prim.vertices + node.translation if moved else prim.vertices)
+                    if len(chunk) >= 4096:
+                        flush()
+        if chunk:
+            flush()
         if not lo:
             return None
-        return np.array([np.min(lo, axis=0), np.max(hi, axis=0)])
+        return np.array([np.min(lo, axis=0), np.max(hi, axis=0)], dtype=np.float64)
 
     def stats(self) -> dict[str, int]:
         tris = sum(n.triangle_count for n in self.nodes)

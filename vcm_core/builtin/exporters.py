@@ -29,7 +29,8 @@ class GlbExporter(Exporter):
 
     def write(self, scene: Scene, path: Path, ctx: StepContext) -> None:
         builder = gltf_scene.build(scene, self.options["layout"], self.options["tile_size_m"])
-        path.write_bytes(builder.glb())
+        with path.open("wb") as out:
+            builder.write_glb(out)
 
 
 class GltfExporter(Exporter):

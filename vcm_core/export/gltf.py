@@ -8,10 +8,11 @@ recipe and inputs give byte-identical files.
 from __future__ import annotations
 
 import base64
+import io
 import json
 import math
 import struct
-from typing import Any
+from typing import Any, BinaryIO
 
 import numpy as np
 
@@ -21,6 +22,7 @@ from vcm_core.scene import Camera, Node, Primitive, Scene
 ARRAY_BUFFER, ELEMENT_ARRAY_BUFFER = 34962, 34963
 FLOAT, UNSIGNED_SHORT, UNSIGNED_INT = 5126, 5123, 5125
 _ALIGN = 8  # EXT_structural_metadata wants 8-byte aligned property buffers
+_SHARE_BYTES = 256  # arrays up to this size are looked up by content for an identical accessor
 
 
 def enu_to_gltf(v: np.ndarray) -> np.ndarray:
@@ -34,36 +36,98 @@ def enu_to_gltf(v: np.ndarray) -> np.ndarray:
 
 def _clean(value: Any) -> Any:
     """Make metadata JSON-safe and deterministic (numpy scalars, NaN, tuples)."""
+    kind = type(value)
+    if kind is str or kind is int or kind is bool or value is None:
+        return value
+    if kind is float:
+        return value if math.isfinite(value) else None
+    if kind is dict:
+        out = {}
+        for k, v in value.items():
+            t = type(v)
+            if t is str or t is int or t is bool or v is None:
+                out[k if type(k) is str else str(k)] = v
+            elif t is float:
+                out[k if type(k) is str else str(k)] = v if math.isfinite(v) else None
+            else:
+                out[k if type(k) is str else str(k)] = _clean(v)
+        return out
     if isinstance(value, dict):
         return {str(k): _clean(v) for k, v in value.items()}
     if isinstance(value, (list, tuple)):
         return [_clean(v) for v in value]
+    if isinstance(value, np.ndarray):
+        return _clean(value.tolist())
     if isinstance(value, np.generic):
-        value = value.item()
-    if isinstance(value, float) and not math.isfinite(value):
-        return None
-    if isinstance(value, (str, int, float, bool)) or value is None:
+        return _clean(value.item())
+    if isinstance(value, float):
+        return float(value) if math.isfinite(value) else None
+    if isinstance(value, (str, int)):
         return value
     return str(value)
 
 
 class _Group:
-    """One bufferView's worth of data, built up item by item."""
+    """One bufferView's worth of arrays, joined only when the file is written.
 
-    def __init__(self, target: int | None, stride: int | None) -> None:
-        self.target, self.stride = target, stride
-        self.parts: list[bytes] = []
+    Arrays are kept as they are added, so a city's hundreds of thousands of small
+    meshes cost one concatenation at the end instead of one conversion each. The
+    ``enu`` group holds 3-vectors in ENU order; they are turned to glTF's y-up axes,
+    and their accessors' min/max computed, in one vectorised pass.
+    """
+
+    def __init__(self, target: int | None, stride: int | None, enu: bool = False) -> None:
+        self.target, self.stride, self.enu = target, stride, enu
+        self.arrays: list[np.ndarray] = []
         self.size = 0
+        self.minmax: list[tuple[dict[str, Any], int]] = []  # (accessor, index into arrays)
 
-    def add(self, data: bytes) -> int:
+    def add(self, array: np.ndarray) -> int:
         offset = self.size
-        self.parts.append(data)
-        self.size += len(data)
+        self.arrays.append(array)
+        # ENU rows may arrive as float64; they are written as float32.
+        self.size += len(array) * 12 if self.enu else array.nbytes
         pad = (-self.size) % 4
         if pad:
-            self.parts.append(b"\0" * pad)
+            # Pad in the array's own type when it can, so a group of uint16 indices
+            # stays one dtype and joins with a single concatenate.
+            filler = array.dtype if pad % array.dtype.itemsize == 0 else np.uint8
+            self.arrays.append(np.zeros(pad // np.dtype(filler).itemsize, dtype=filler))
             self.size += pad
         return offset
+
+    def finish(self) -> np.ndarray:
+        """The group's bytes as one uint8 array (min/max filled in for ENU accessors)."""
+        if not self.enu:
+            if not self.arrays:
+                return np.zeros(0, dtype=np.uint8)
+            dtypes = {a.dtype for a in self.arrays}
+            if len(dtypes) == 1:
+                return np.concatenate([a.reshape(-1) for a in self.arrays]).view(np.uint8)
+            return np.concatenate([a.reshape(-1).view(np.uint8) for a in self.arrays])
+        rows = np.array([len(a) for a in self.arrays], dtype=np.int64)
+        enu = np.concatenate([a.astype(np.float32, copy=False) for a in self.arrays])
+        out = np.empty_like(enu)
+        out[:, 0], out[:, 1], out[:, 2] = enu[:, 0], enu[:, 2], -enu[:, 1]
+        del enu
+        if self.minmax:
+            starts = np.concatenate([[0], np.cumsum(rows)[:-1]])
+            which = np.array([i for _, i in self.minmax], dtype=np.int64)
+            seg = starts[which]
+            # reduceat over each requested array's own row range: give it the ranges
+            # [start, end) interleaved, and keep every other result.
+            bounds = np.column_stack([seg, seg + rows[which]]).ravel()
+            keep = bounds[1::2] < len(out)
+            bounds = np.minimum(bounds, len(out) - 1)
+            lo = np.minimum.reduceat(out, bounds, axis=0)[::2].tolist()
+            hi = np.maximum.reduceat(out, bounds, axis=0)[::2].tolist()
+            for k, (acc, i) in enumerate(self.minmax):
+                if keep[k]:
+                    acc["min"], acc["max"] = lo[k], hi[k]
+                else:  # the last array of the group: reduceat's range runs to the end
+                    a, b = starts[i], starts[i] + rows[i]
+                    acc["min"], acc["max"] = out[a:b].min(axis=0).tolist(), out[a:b].max(axis=0).tolist()
+        return out.reshape(-1).view(np.uint8)
 
 
 class GltfBuilder:
@@ -76,7 +140,7 @@ class GltfBuilder:
             "materials": [], "accessors": [], "bufferViews": [], "buffers": [],
         }
         self.groups: dict[str, _Group] = {
-            "vec3": _Group(ARRAY_BUFFER, 12), "vec2": _Group(ARRAY_BUFFER, 8),
+            "vec3": _Group(ARRAY_BUFFER, 12, enu=True), "vec2": _Group(ARRAY_BUFFER, 8),
             "scalar": _Group(ARRAY_BUFFER, 4), "index": _Group(ELEMENT_ARRAY_BUFFER, None),
             "other": _Group(None, None),
         }
@@ -84,21 +148,60 @@ class GltfBuilder:
         self._loose: list[tuple[bytes, int]] = []  # (data, bufferView index) set at finish
         self.extensions_used: set[str] = set()
         self.material_index: dict[int, int] = {}
+        self._accessor_cache: dict[tuple, int] = {}
+        self._accessor_by_id: dict[tuple[int, Any], tuple[np.ndarray, int]] = {}
 
     # -- accessors -------------------------------------------------------------
     def accessor(self, group: str, array: np.ndarray, type_: str, *, minmax: bool = False) -> int:
-        array = np.ascontiguousarray(array)
-        component = {np.dtype(np.float32): FLOAT, np.dtype(np.uint16): UNSIGNED_SHORT,
-                     np.dtype(np.uint32): UNSIGNED_INT}[array.dtype]
-        offset = self.groups[group].add(array.tobytes())
+        """An accessor for ``array`` (ENU rows for the ``vec3`` group, converted at the end)."""
+        g = self.groups[group]
+        if g.enu:
+            if array.ndim != 2:
+                array = array.reshape(-1, 3)
+            component = FLOAT
+        else:
+            array = np.ascontiguousarray(array)
+            component = {np.dtype(np.float32): FLOAT, np.dtype(np.uint16): UNSIGNED_SHORT,
+                         np.dtype(np.uint32): UNSIGNED_INT}[array.dtype]
+        offset = g.add(array)
         acc: dict[str, Any] = {"bufferView": self._group_ids[group], "byteOffset": offset,
                                "componentType": component, "count": int(len(array)), "type": type_}
         if minmax:
-            flat = array.reshape(len(array), -1)
-            acc["min"] = [float(x) for x in flat.min(axis=0)]
-            acc["max"] = [float(x) for x in flat.max(axis=0)]
+            if g.enu:
+                g.minmax.append((acc, len(g.arrays) - 1 - (1 if g.arrays[-1].dtype == np.uint8 else 0)))
+            else:
+                flat = array.reshape(len(array), -1)
+                acc["min"] = [float(x) for x in flat.min(axis=0)]
+                acc["max"] = [float(x) for x in flat.max(axis=0)]
         self.doc["accessors"].append(acc)
         return len(self.doc["accessors"]) - 1
+
+    def _vec3_accessor(self, array: np.ndarray) -> int:
+        offset = self.groups["vec3"].add(array)
+        self.doc["accessors"].append({"bufferView": self._group_ids["vec3"], "byteOffset": offset,
+                                      "componentType": FLOAT, "count": len(array), "type": "VEC3"})
+        return len(self.doc["accessors"]) - 1
+
+    def _shared(self, array: np.ndarray, make, variant: Any = None) -> int:
+        """The accessor for ``array``: reused when the same array object (or, for tiny
+        arrays, the same bytes) was written before, else ``make()``.
+
+        Generators that reuse one array for many meshes (extruded walls of the same
+        vertex count share their indices, caps their normals) get one accessor for all.
+        """
+        by_id = self._accessor_by_id.get((id(array), variant))
+        if by_id is not None and by_id[0] is array:
+            return by_id[1]
+        if array.nbytes <= _SHARE_BYTES:
+            key = (array.dtype.str, array.shape, array.tobytes(), variant)
+            found = self._accessor_cache.get(key)
+            if found is None:
+                found = self._accessor_cache[key] = make()
+        else:
+            found = make()
+        # Keep the array referenced, so its id cannot be reused by another one.
+        self._accessor_by_id[(id(array), variant)] = (array, found)
+        return found
 
     def loose_view(self, data: bytes) -> int:
         """A bufferView of its own (images, property tables), 8-byte aligned.
@@ -137,22 +240,29 @@ class GltfBuilder:
             self.doc["materials"].append(entry)
 
     def primitive(self, prim: Primitive, extra_attributes: dict[str, int] | None = None) -> dict[str, Any]:
-        positions = enu_to_gltf(prim.vertices)
-        attrs = {"POSITION": self.accessor("vec3", positions, "VEC3", minmax=True)}
+        # POSITION and NORMAL inline: a city writes hundreds of thousands of them.
+        vec3, accessors = self.groups["vec3"], self.doc["accessors"]
+        view = self._group_ids["vec3"]
+        n = len(prim.vertices)
+        offset = vec3.add(prim.vertices)
+        position = {"bufferView": view, "byteOffset": offset, "componentType": FLOAT, "count": n, "type": "VEC3"}
+        vec3.minmax.append((position, len(vec3.arrays) - 1))
+        accessors.append(position)
+        attrs = {"POSITION": len(accessors) - 1}
         if prim.normals is not None:
-            attrs["NORMAL"] = self.accessor("vec3", enu_to_gltf(prim.normals.astype(np.float64)), "VEC3")
+            attrs["NORMAL"] = self._shared(prim.normals, lambda: self._vec3_accessor(prim.normals))
+        faces = prim.faces
         if prim.uvs is not None:
             attrs["TEXCOORD_0"] = self.accessor("vec2", prim.uvs.astype(np.float32), "VEC2")
         attrs.update(extra_attributes or {})
-        index_type = np.uint16 if len(prim.vertices) < 65536 else np.uint32
-        out: dict[str, Any] = {"attributes": attrs,
-                               "indices": self.accessor("index", prim.faces.astype(index_type).ravel(), "SCALAR"),
-                               "mode": 4}
+        index_type = np.uint16 if n < 65536 else np.uint32
+        out: dict[str, Any] = {"attributes": attrs, "indices": self._shared(
+            faces, lambda: self.accessor("index", faces.astype(index_type).ravel(), "SCALAR"), index_type)}
         if prim.material in self.material_index:
             out["material"] = self.material_index[prim.material]
         if prim.morph_targets:
             out["targets"] = [
-                {"POSITION": self.accessor("vec3", enu_to_gltf(delta), "VEC3", minmax=True)}
+                {"POSITION": self.accessor("vec3", np.asarray(delta), "VEC3", minmax=True)}
                 for delta in prim.morph_targets.values()
             ]
         return out
@@ -247,31 +357,33 @@ class GltfBuilder:
                     {"name": anim.name, "samplers": samplers, "channels": channels})
 
     # -- finishing -------------------------------------------------------------
-    def _binary(self) -> bytes:
-        chunks: list[bytes] = []
+    def _binary(self) -> list[np.ndarray | bytes]:
+        """Lay out the buffer: returns its pieces (each padded to 8 bytes) in order."""
+        pieces: list[np.ndarray | bytes] = []
         views: list[dict[str, Any]] = []
         remap: dict[int, int] = {}
         offset = 0
         for name, group in self.groups.items():
             if not group.size:
                 continue  # an empty view would be an unused object to validators
-            data = b"".join(group.parts)
-            view: dict[str, Any] = {"buffer": 0, "byteOffset": offset, "byteLength": len(data)}
+            data = group.finish()
+            view: dict[str, Any] = {"buffer": 0, "byteOffset": offset, "byteLength": int(data.nbytes)}
             if group.target is not None:
                 view["target"] = group.target
             if group.stride is not None:
                 view["byteStride"] = group.stride
             remap[self._group_ids[name]] = len(views)
             views.append(view)
-            chunks.append(data + b"\0" * ((-len(data)) % _ALIGN))
-            offset += len(chunks[-1])
+            pieces += [data, b"\0" * ((-data.nbytes) % _ALIGN)]
+            offset += data.nbytes + (-data.nbytes) % _ALIGN
+            group.arrays = []
         for acc in self.doc["accessors"]:
             acc["bufferView"] = remap[acc["bufferView"]]
         shift = len(views)
         for data, _ in self._loose:
             views.append({"buffer": 0, "byteOffset": offset, "byteLength": len(data)})
-            chunks.append(data + b"\0" * ((-len(data)) % _ALIGN))
-            offset += len(chunks[-1])
+            pieces += [data, b"\0" * ((-len(data)) % _ALIGN)]
+            offset += len(data) + (-len(data)) % _ALIGN
         for holder, key in self._loose_refs():
             holder[key] += shift
         self.doc["bufferViews"] = views
@@ -279,7 +391,7 @@ class GltfBuilder:
             self.doc["buffers"] = [{"byteLength": offset}]
         else:
             del self.doc["buffers"], self.doc["bufferViews"]
-        return b"".join(chunks)
+        return pieces
 
     def _loose_refs(self):
         for image in self.doc.get("images", []):
@@ -301,21 +413,32 @@ class GltfBuilder:
             doc["extensionsUsed"] = sorted(self.extensions_used)
         return doc
 
-    def glb(self) -> bytes:
-        binary = self._binary()
+    def write_glb(self, out: BinaryIO) -> None:
+        """Write the GLB to ``out`` piece by piece (a city's buffer is never joined in memory)."""
+        pieces = self._binary()
         doc = self._finish_json()
         text = json.dumps(doc, separators=(",", ":"), ensure_ascii=False, allow_nan=False).encode("utf-8")
         text += b" " * ((-len(text)) % 4)
-        parts = [struct.pack("<I4s", len(text), b"JSON"), text]
-        if binary:
-            parts += [struct.pack("<I4s", len(binary), b"BIN\0"), binary]
-        body = b"".join(parts)
-        return struct.pack("<4sII", b"glTF", 2, 12 + len(body)) + body
+        bin_length = sum(p.nbytes if isinstance(p, np.ndarray) else len(p) for p in pieces)
+        total = 12 + 8 + len(text) + (8 + bin_length if bin_length else 0)
+        out.write(struct.pack("<4sII", b"glTF", 2, total))
+        out.write(struct.pack("<I4s", len(text), b"JSON"))
+        out.write(text)
+        if bin_length:
+            out.write(struct.pack("<I4s", bin_length, b"BIN\0"))
+            for piece in pieces:
+                out.write(memoryview(piece) if isinstance(piece, np.ndarray) else piece)
+
+    def glb(self) -> bytes:
+        buffer = io.BytesIO()
+        self.write_glb(buffer)
+        return buffer.getvalue()
 
     def gltf(self) -> bytes:
-        binary = self._binary()
+        pieces = self._binary()
         doc = self._finish_json()
         if "buffers" in doc:
+            binary = b"".join(bytes(memoryview(p)) if isinstance(p, np.ndarray) else p for p in pieces)
             doc["buffers"][0]["uri"] = "data:application/octet-stream;base64," + base64.b64encode(binary).decode()
         return json.dumps(doc, indent=1, ensure_ascii=False, allow_nan=False).encode("utf-8") + b"\n"
 

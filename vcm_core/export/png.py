@@ -79,7 +79,7 @@ def render_png(scene: Scene, path: Path, *, width: int = 1600, height: int = 100
     for material, mesh in _material_meshes(scene):
         mat = scene.materials.get(material)
         color = _srgb(mat.color) if mat else (0.8, 0.8, 0.8)
-        plotter.add_mesh(mesh, color=color, smooth_shading=False, ambient=0.28, diffuse=0.75,
+        plotter.add_mesh(mesh, color=color, smooth_shading=False, ambient=0.4, diffuse=0.7,
                          specular=0.05)
     if ground and bounds is not None:
         centre = bounds.mean(axis=0)

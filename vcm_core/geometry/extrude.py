@@ -52,26 +52,44 @@ class Extruded:
     Wall vertices come four per footprint edge, in footprint order, so footprint
     ``p`` owns wall vertices ``4 * coord_offsets[p]`` to ``4 * coord_offsets[p + 1]``.
     Cap vertices are the footprint's outline twice, at the top then at the bottom.
+    Wall indices and cap normals depend only on a footprint's vertex count and are
+    made once per count (see :meth:`_pattern`).
     """
 
     wall_vertices: np.ndarray  # (4n, 3)
     wall_normals: np.ndarray  # (4n, 3) float32
-    wall_faces: np.ndarray  # (2n, 3) uint32, local to each footprint's slice
     cap_vertices: np.ndarray  # (2n, 3)
     cap_faces: np.ndarray  # (2t, 3) uint32, local to each footprint's slice
-    cap_normals: np.ndarray  # (2n, 3) float32
     coord_offsets: np.ndarray
     tri_offsets: np.ndarray
+
+    def __post_init__(self) -> None:
+        self._shared: dict[tuple[str, int], np.ndarray] = {}
+
+    def _pattern(self, kind: str, k: int) -> np.ndarray:
+        """Arrays that depend only on a footprint's vertex count, made once per count, so
+        that exporters can write them once (wall indices, cap normals)."""
+        found = self._shared.get((kind, k))
+        if found is None:
+            if kind == "wall_faces":
+                found = (np.array([[0, 1, 2], [0, 2, 3]], dtype=np.uint32)
+                         + (4 * np.arange(k, dtype=np.uint32))[:, None, None]).reshape(-1, 3)
+            else:
+                found = np.zeros((2 * k, 3), dtype=np.float32)
+                found[:k, 2], found[k:, 2] = 1.0, -1.0
+            self._shared[(kind, k)] = found
+        return found
 
     def primitives(self, p: int, wall_material: int, roof_material: int) -> list[Primitive]:
         """Footprint ``p`` as two primitives: its walls, and its roof with the floor."""
         c0, c1 = int(self.coord_offsets[p]), int(self.coord_offsets[p + 1])
         t0, t1 = int(self.tri_offsets[p]), int(self.tri_offsets[p + 1])
+        k = c1 - c0
         return [
-            Primitive(self.wall_vertices[4 * c0:4 * c1], self.wall_faces[2 * c0:2 * c1], wall_material,
-                      normals=self.wall_normals[4 * c0:4 * c1]),
+            Primitive(self.wall_vertices[4 * c0:4 * c1], self._pattern("wall_faces", k), wall_material,
+                      normals=self.wall_normals[4 * c0:4 * c1], check=False),
             Primitive(self.cap_vertices[2 * c0:2 * c1], self.cap_faces[2 * t0:2 * t1], roof_material,
-                      normals=self.cap_normals[2 * c0:2 * c1]),
+                      normals=self._pattern("cap_normals", k), check=False),
         ]
 
 
@@ -122,8 +140,6 @@ def extrude(fp: Footprints, bottoms: np.ndarray, tops: np.ndarray) -> Extruded:
     normals = np.zeros((n, 4, 3), dtype=np.float32)
     normals[:, :, 0] = (d[:, 1] / length)[:, None]
     normals[:, :, 1] = (-d[:, 0] / length)[:, None]
-    wall_faces = (np.array([[0, 1, 2], [0, 2, 3]], dtype=np.uint32)
-                  + (4 * local_i).astype(np.uint32)[:, None, None]).reshape(-1, 3)
 
     tris, tri_counts = _triangulate(fp)
     tri_poly = np.repeat(np.arange(fp.count), tri_counts)
@@ -143,9 +159,6 @@ def extrude(fp: Footprints, bottoms: np.ndarray, tops: np.ndarray) -> Extruded:
     caps[top_pos, 2] = z1
     caps[top_pos + k_of_vertex, :2] = coords
     caps[top_pos + k_of_vertex, 2] = z0
-    cap_normals = np.zeros((2 * n, 3), dtype=np.float32)
-    cap_normals[top_pos, 2] = 1.0
-    cap_normals[top_pos + k_of_vertex, 2] = -1.0
     k_of_tri = np.diff(coord_offsets)[tri_poly].astype(np.uint32)
     t = len(tris)
     tri_offsets = np.concatenate([[0], np.cumsum(tri_counts)])
@@ -154,5 +167,4 @@ def extrude(fp: Footprints, bottoms: np.ndarray, tops: np.ndarray) -> Extruded:
     cap_faces = np.empty((2 * t, 3), dtype=np.uint32)
     cap_faces[roof_pos] = tris
     cap_faces[roof_pos + tri_counts[tri_poly]] = tris[:, ::-1] + k_of_tri[:, None]
-    return Extruded(wall.reshape(-1, 3), normals.reshape(-1, 3), wall_faces, caps, cap_faces,
-                    cap_normals, coord_offsets, tri_offsets)
+    return Extruded(wall.reshape(-1, 3), normals.reshape(-1, 3), caps, cap_faces, coord_offsets, tri_offsets)

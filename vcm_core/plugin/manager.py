@@ -15,7 +15,6 @@ import pluggy
 from vcm_core.plugin import ENTRY_POINT_GROUP, NAME, spec
 
 if TYPE_CHECKING:
-    from vcm_core.cli_command import Command
     from vcm_core.geo import GeoPoint
     from vcm_core.recipe.model import LocationQuery
 

@@ -7,6 +7,7 @@ import math
 import pytest
 import shapefile
 from gis_helpers import counts_of, feature, geojson_recipe, run_recipe_text, square, to_lonlat
+
 from vcm_core.errors import InputError
 
 BASE = (530000.0, 180000.0)

@@ -8,7 +8,6 @@ from pathlib import Path
 from typing import Any
 
 from vcm_core.errors import InputError
-
 from vcm_gis.features import Feature
 from vcm_gis.heights import find_field
 

@@ -3,10 +3,12 @@
 from __future__ import annotations
 
 import collections
+import warnings
 from typing import ClassVar
 
 import numpy as np
 import shapely
+
 from vcm_core.components import SceneGenerator
 from vcm_core.context import StepContext
 from vcm_core.errors import InputError
@@ -14,7 +16,6 @@ from vcm_core.geo import GeoFrame, lonlat_centre
 from vcm_core.geometry.extrude import Footprints, extrude
 from vcm_core.params import Param, Schema
 from vcm_core.scene import Node, Primitive, Scene
-
 from vcm_gis.attributes import join_table, land_use, year_built
 from vcm_gis.features import Feature, Layer
 from vcm_gis.heights import HeightRules, resolve
@@ -25,8 +26,8 @@ WALL_MATERIAL, ROOF_MATERIAL = 1, 2
 
 JOIN = Schema(
     table=Param("path", help="a .dbf or .csv attribute table"),
-    on=Param("str", help="the source field to join on"),
-    table_on=Param("str", None, "the table's field to join on (default: same name as on)"),
+    field=Param("str", help="the source's field to join on"),
+    table_field=Param("str", None, "the table's field to join on (default: the same name)"),
 )
 
 
@@ -69,7 +70,7 @@ class Buildings(SceneGenerator):
                 else f"{prior}; {layer.attribution}"
         if opt["join"]:
             j = opt["join"]
-            matched, rows = join_table(layer.features, j["table"], j["on"], j["table_on"])
+            matched, rows = join_table(layer.features, j["table"], j["field"], j["table_field"])
             counts["join.matched"] += matched
             if matched < len(layer.features):
                 ctx.warn(f"join: {len(layer.features) - matched} of {len(layer.features)} features "
@@ -83,8 +84,8 @@ def _data_centre(layer: Layer):
     if not layer.features:
         raise InputError(f"{layer.path}: no building footprints, so the scene has no centre; "
                          "give scene.location")
-    lo = np.min([f.polygons[0][0].min(axis=0) for f in layer.features], axis=0)
-    hi = np.max([f.polygons[0][0].max(axis=0) for f in layer.features], axis=0)
+    outlines = np.concatenate([f.polygons[0][0] for f in layer.features])
+    lo, hi = outlines.min(axis=0), outlines.max(axis=0)
     return lonlat_centre(layer.crs, lo[0], lo[1], hi[0], hi[1])
 
 
@@ -119,7 +120,12 @@ def build_nodes(scene: Scene, layer: Layer, opt: dict, ctx: StepContext) -> None
         counts["buildings"] += 0
         return
     coords = np.concatenate(rings)
-    e, n = scene.frame.to_local(layer.crs, coords[:, 0], coords[:, 1])
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        e, n = scene.frame.to_local(layer.crs, coords[:, 0], coords[:, 1])
+    for w in caught:  # e.g. a datum grid PROJ could not find: the report should say so
+        if str(w.message) not in ctx.warnings:
+            ctx.warn(str(w.message))
     ring_offsets = np.concatenate([[0], np.cumsum([len(r) for r in rings])])
     fp = Footprints(np.column_stack([e, n]), ring_offsets, np.concatenate([[0], np.cumsum(poly_sizes)]))
     if not np.isfinite(fp.coords).all():

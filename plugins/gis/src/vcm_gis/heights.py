@@ -13,6 +13,7 @@ import math
 import re
 from collections.abc import Mapping
 from dataclasses import dataclass
+from functools import lru_cache
 from typing import Any
 
 #: Field names taken as a height in metres, compared case-insensitively.
@@ -68,7 +69,14 @@ def parse_length(value: Any) -> float | None:
 
 
 def find_field(attrs: Mapping[str, Any], candidates: tuple[str, ...]) -> str | None:
-    lower = {k.lower(): k for k in attrs}
+    """The first of ``candidates`` among ``attrs``' keys, compared case-insensitively."""
+    return _find(tuple(attrs), candidates)
+
+
+@lru_cache(maxsize=4096)
+def _find(keys: tuple[str, ...], candidates: tuple[str, ...]) -> str | None:
+    # Features of one source share their keys, so this runs once per source and rule.
+    lower = {str(k).lower(): k for k in keys}
     for name in candidates:
         if name in lower:
             return lower[name]

@@ -9,7 +9,6 @@ from vcm_core.components import SceneGenerator
 from vcm_core.geo import GeoPoint
 from vcm_core.plugin import hookimpl
 from vcm_core.recipe.model import LocationQuery
-
 from vcm_gis.buildings import Buildings
 
 

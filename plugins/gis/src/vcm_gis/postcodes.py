@@ -12,6 +12,7 @@ from pathlib import Path
 
 import numpy as np
 from pyproj import CRS, Transformer
+
 from vcm_core.errors import InputError, LocationError
 from vcm_core.geo import GeoPoint
 

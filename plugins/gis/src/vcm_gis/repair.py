@@ -14,6 +14,7 @@ import collections
 import numpy as np
 import shapely
 from shapely import GeometryType
+
 from vcm_core.geometry.extrude import Footprints
 
 #: A repaired footprint keeps its largest piece only if that holds this share of the area.

@@ -5,7 +5,6 @@ from __future__ import annotations
 from pathlib import Path
 
 from vcm_core.errors import InputError
-
 from vcm_gis.features import Layer
 
 

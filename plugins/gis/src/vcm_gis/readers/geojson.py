@@ -9,8 +9,8 @@ from pathlib import Path
 import shapely
 from pyproj import CRS
 from pyproj.exceptions import CRSError
-from vcm_core.errors import InputError
 
+from vcm_core.errors import InputError
 from vcm_gis.features import Feature, Layer
 from vcm_gis.readers.shapes import polygons_of
 

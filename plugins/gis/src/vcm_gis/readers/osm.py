@@ -12,8 +12,8 @@ from pathlib import Path
 import numpy as np
 import osmium
 from pyproj import CRS
-from vcm_core.errors import InputError
 
+from vcm_core.errors import InputError
 from vcm_gis.features import Feature, Layer
 from vcm_gis.rings import clean_ring, signed_area
 

@@ -5,16 +5,19 @@ from __future__ import annotations
 import codecs
 import collections
 import struct
+import warnings
 from pathlib import Path
 
+import numpy as np
 import shapefile
 from pyproj import CRS
 from pyproj.exceptions import CRSError
-from vcm_core.errors import InputError
 
+from vcm_core.errors import InputError
 from vcm_gis.features import Feature, Layer
 from vcm_gis.readers.polygons import assemble
-from vcm_gis.rings import clean_ring
+from vcm_gis.readers.shp_geometry import ShpFormatError, read_polygons
+from vcm_gis.rings import clean_rings, ring_areas
 
 _POLYGON_TYPES = {shapefile.POLYGON, shapefile.POLYGONZ, shapefile.POLYGONM}
 _CPG_ALIASES = {"ansi 1252": "cp1252", "1252": "cp1252", "utf8": "utf-8", "88591": "latin-1",
@@ -72,9 +75,12 @@ def read_shapefile(path: Path, *, id_field: str | None = None, crs: str | None =
     counts: collections.Counter = collections.Counter()
     layer_crs = read_crs(path, crs)
     encoding = read_encoding(path)
-    features: list[Feature] = []
     try:
-        reader = shapefile.Reader(str(path), encoding=encoding)
+        with warnings.catch_warnings():
+            # pyshp also reads the .cpg and warns when our (normalised) name is spelt
+            # differently from the file's; both name the same codec.
+            warnings.filterwarnings("ignore", message="Specified encoding", category=UserWarning)
+            reader = shapefile.Reader(str(path), encoding=encoding)
     except (shapefile.ShapefileException, struct.error, OSError, ValueError) as exc:
         raise InputError(f"{path}: corrupt or truncated shapefile (cannot open it: {exc})") from None
     with reader:
@@ -85,30 +91,50 @@ def read_shapefile(path: Path, *, id_field: str | None = None, crs: str | None =
         if id_field is not None and id_field not in names:
             raise InputError(f"{path}: no field {id_field!r} for id_field; fields: {', '.join(names)}")
         try:
-            n_records = len(reader)
-            n_shapes = reader.numShapes if reader.numShapes is not None else n_records
-            if n_shapes != n_records:
-                raise InputError(f"{path}: {n_shapes} shapes but {n_records} attribute records; "
-                                 "the .shp, .shx and .dbf do not belong together")
-            for i, rec in enumerate(reader.iterShapeRecords()):
-                shape = rec.shape
-                if shape.shapeType == shapefile.NULL:
-                    counts["skipped.null_shape"] += 1
-                    continue
-                pts = shape.points
-                parts = list(shape.parts) + [len(pts)]
-                rings = []
-                for a, b in zip(parts[:-1], parts[1:]):
-                    ring = clean_ring(pts[a:b], counts)
-                    if ring is not None:
-                        rings.append(ring)
-                if not rings:
-                    continue
-                attrs = {k: _value(v) for k, v in zip(names, rec.record)}
-                fid = str(attrs[id_field]) if id_field else str(i)
-                features.append(Feature(fid, assemble(rings, counts, exterior_ccw=False), attrs))
-        except InputError:
-            raise
-        except (shapefile.ShapefileException, struct.error, IndexError, ValueError, UnicodeDecodeError) as exc:
+            coords, ring_offsets, record_rings, null = read_polygons(path)
+            records = [[_value(v) for v in rec] for rec in reader.iterRecords()]
+        except (ShpFormatError, shapefile.ShapefileException, struct.error, IndexError, ValueError,
+                UnicodeDecodeError, OSError) as exc:
             raise InputError(f"{path}: corrupt or truncated shapefile ({type(exc).__name__}: {exc})") from None
+    if len(records) != len(null):
+        raise InputError(f"{path}: {len(null)} shapes but {len(records)} attribute records; "
+                         "the .shp, .shx and .dbf do not belong together")
+    counts["skipped.null_shape"] += int(null.sum())
+    if not counts["skipped.null_shape"]:
+        del counts["skipped.null_shape"]
+    features = _features(path, coords, ring_offsets, record_rings, records, names, id_field, counts)
     return Layer(path, "shapefile", layer_crs, features, counts)
+
+
+def _features(path, coords, ring_offsets, record_rings, records, names, id_field, counts) -> list[Feature]:
+    n_records = len(records)
+    coords, ring_offsets, kept = clean_rings(coords, ring_offsets, counts)
+    ring_record = np.repeat(np.arange(n_records), np.diff(record_rings))[kept]
+    areas = ring_areas(coords, ring_offsets)
+    per_record = np.bincount(ring_record, minlength=n_records)
+    single = per_record[ring_record] == 1
+    # Shapefile exteriors run clockwise: a lone counter-clockwise ring is wrongly wound.
+    counts["repaired.winding"] += int((single & (areas > 0)).sum())
+    if not counts["repaired.winding"]:
+        del counts["repaired.winding"]
+    # Lone rings become counter-clockwise, in one gather.
+    sizes = np.diff(ring_offsets)
+    ring_of_point = np.repeat(np.arange(len(sizes)), sizes)
+    flip = (single & (areas < 0))[ring_of_point]
+    p = np.arange(len(coords))
+    first, last = ring_offsets[:-1][ring_of_point], ring_offsets[1:][ring_of_point] - 1
+    coords = coords[np.where(flip, first + last - p, p)]
+
+    id_col = names.index(id_field) if id_field else None
+    ring_start = np.searchsorted(ring_record, np.arange(n_records))
+    features: list[Feature] = []
+    for i in np.flatnonzero(per_record):
+        r0 = int(ring_start[i])
+        k = int(per_record[i])
+        rings = [coords[ring_offsets[r]:ring_offsets[r + 1]] for r in range(r0, r0 + k)]
+        polygons = [rings] if k == 1 else assemble(rings, counts, exterior_ccw=False)
+        rec = records[i]
+        attrs = dict(zip(names, rec))
+        fid = str(rec[id_col]) if id_col is not None else str(int(i))
+        features.append(Feature(fid, polygons, attrs))
+    return features

@@ -1,0 +1,25 @@
+#!/usr/bin/env bash
+# Install vcm (core and every plugin under plugins/) into .venv, the Node test tools,
+# and the default recipe's sample data. Safe to run again.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+python=${PYTHON:-python3}
+[ -x .venv/bin/python ] || "$python" -m venv .venv
+.venv/bin/python -m pip install --quiet --disable-pip-version-check --upgrade pip setuptools wheel
+
+editables=(-e ".[test]")
+for plugin in plugins/*/; do
+  [ -f "$plugin/pyproject.toml" ] && editables+=(-e "$plugin")
+done
+echo "installing vcm-core and ${#editables[@]} packages' worth of plugins into .venv" >&2
+.venv/bin/python -m pip install --quiet --disable-pip-version-check "${editables[@]}"
+
+if command -v npm >/dev/null 2>&1; then
+  echo "installing the Khronos glTF validator (npm gltf-validator)" >&2
+  npm install --silent
+else
+  echo "npm not found: glTF validation tests will be skipped" >&2
+fi
+
+.venv/bin/vcm gis fetch-sample

@@ -9,10 +9,14 @@ python=${PYTHON:-python3}
 .venv/bin/python -m pip install --quiet --disable-pip-version-check --upgrade pip setuptools wheel
 
 editables=(-e ".[test]")
+plugins=0
 for plugin in plugins/*/; do
-  [ -f "$plugin/pyproject.toml" ] && editables+=(-e "$plugin")
+  if [ -f "$plugin/pyproject.toml" ]; then
+    editables+=(-e "$plugin")
+    plugins=$((plugins + 1))
+  fi
 done
-echo "installing vcm-core and ${#editables[@]} packages' worth of plugins into .venv" >&2
+echo "installing vcm-core and $plugins plugin(s) into .venv" >&2
 .venv/bin/python -m pip install --quiet --disable-pip-version-check "${editables[@]}"
 
 if command -v npm >/dev/null 2>&1; then

@@ -51,3 +51,26 @@ def test_many_footprints_slice_independently():
         m, _, roof = mesh_of(ex, p)
         assert m.is_watertight
         assert roof.vertices[:, 2].max() == pytest.approx(p + 1)
+
+
+def test_roofs_face_up_whatever_earcut_returns(monkeypatch):
+    """Roofs come out counter-clockwise (normal up) even if earcut's winding changes."""
+    import mapbox_earcut
+
+    from vcm_core.geometry import extrude as mod
+
+    real = mapbox_earcut.triangulate_float64
+
+    def clockwise(v, ends):
+        return real(v, ends).reshape(-1, 3)[:, ::-1].ravel()
+
+    monkeypatch.setattr(mod.mapbox_earcut, "triangulate_float64", clockwise)
+    ex = extrude(Footprints.from_rings([[SQUARE], [L_SHAPE + 50]]), np.zeros(2), np.full(2, 3.0))
+    for p in range(2):
+        m, _, roof = mesh_of(ex, p)
+        assert m.is_watertight and m.volume > 0
+        k = len(roof.vertices) // 2
+        top = roof.faces[: len(roof.faces) // 2]
+        v = roof.vertices[top]
+        cross = np.cross(v[:, 1] - v[:, 0], v[:, 2] - v[:, 0])[:, 2]
+        assert (cross > 0).all() and top.max() < k

@@ -110,6 +110,12 @@ def _triangulate(fp: Footprints) -> tuple[np.ndarray, np.ndarray]:
     return tris, counts // 3
 
 
+def _cross(coords: np.ndarray, tri: np.ndarray) -> np.ndarray:
+    """Twice the signed area of each triangle (rows of global vertex indices)."""
+    p0, p1, p2 = coords[tri[:, 0]], coords[tri[:, 1]], coords[tri[:, 2]]
+    return (p1[:, 0] - p0[:, 0]) * (p2[:, 1] - p0[:, 1]) - (p1[:, 1] - p0[:, 1]) * (p2[:, 0] - p0[:, 0])
+
+
 def extrude(fp: Footprints, bottoms: np.ndarray, tops: np.ndarray) -> Extruded:
     """Extrude each footprint from ``bottoms[p]`` to ``tops[p]`` (metres, up)."""
     coords = fp.coords
@@ -143,13 +149,23 @@ def extrude(fp: Footprints, bottoms: np.ndarray, tops: np.ndarray) -> Extruded:
 
     tris, tri_counts = _triangulate(fp)
     tri_poly = np.repeat(np.arange(fp.count), tri_counts)
-    # Earcut's output winding is not specified; make every roof triangle counter-clockwise.
+    # Earcut's output winding is not documented (mapbox_earcut gives counter-clockwise
+    # here); it is the same for all triangles of one polygon, so test each polygon's
+    # first triangle and flip whole polygons, falling back to a per-triangle test where
+    # that first triangle is degenerate.
     if len(tris):
-        g = tris.astype(np.int64) + coord_offsets[tri_poly][:, None]
-        p0, p1, p2 = coords[g[:, 0]], coords[g[:, 1]], coords[g[:, 2]]
-        cross = (p1[:, 0] - p0[:, 0]) * (p2[:, 1] - p0[:, 1]) - (p1[:, 1] - p0[:, 1]) * (p2[:, 0] - p0[:, 0])
-        flip = cross < 0
-        tris[flip] = tris[flip][:, ::-1]
+        tri_start = np.concatenate([[0], np.cumsum(tri_counts)])[:-1]
+        has = tri_counts > 0
+        cross = np.zeros(fp.count)
+        cross[has] = _cross(coords, tris[tri_start[has]].astype(np.int64) + coord_offsets[:-1][has][:, None])
+        flat = has & (np.abs(cross) < 1e-9)
+        if flat.any():
+            sel = np.flatnonzero(flat[tri_poly])
+            c = _cross(coords, tris[sel].astype(np.int64) + coord_offsets[tri_poly[sel]][:, None])
+            np.add.at(cross, tri_poly[sel], c)
+        flip = (cross < 0)[tri_poly]
+        if flip.any():
+            tris[flip] = tris[flip][:, ::-1]
 
     # Caps per footprint: its outline at the top, then again at the bottom.
     k_of_vertex = np.diff(coord_offsets)[poly_of_vertex]

@@ -155,3 +155,17 @@ def test_kouvola_extract(tmp_path):
     counts = counts_of(report)
     assert len(scene.nodes) >= 2100
     assert counts["buildings"] == len(scene.nodes)
+
+
+def test_bounding_box_clips_the_selection(tmp_path):
+    path = shared_file("osm/Helsinki.osm.pbf")
+    west, south, east, north = 24.940, 60.168, 24.946, 60.171
+    text = geojson_recipe(path).replace(
+        "scene: {name: t}", f"scene: {{name: t, location: {{bbox: [{west}, {south}, {east}, {north}]}}}}")
+    scene, report = run_recipe_text(tmp_path, text)
+    assert 0 < len(scene.nodes) < 200 and counts_of(report)["clipped.outside_area"] > 100
+    (x0, x1), (y0, y1) = scene.frame.lonlat_to_local(np.array([west, east]), np.array([south, north]))
+    box = shapely.box(x0 - 1, y0 - 1, x1 + 1, y1 + 1)  # the box's edges bow by well under 1 m
+    for node in scene.nodes:
+        roof = node.primitives[1].vertices[:, :2]
+        assert shapely.intersects(shapely.MultiPoint(roof).convex_hull, box), node.name

@@ -7,4 +7,5 @@ repository root). Add a line when a plugin package lands.
 FIRST_PARTY: dict[str, tuple[str, str]] = {
     "core": ("vcm-core", "."),
     "gis": ("vcm-gis", "./plugins/gis"),
+    "emotion": ("vcm-emotion", "./plugins/emotion"),
 }

@@ -1,0 +1,139 @@
+"""Accuracy of vcm-emotion on human-labelled text, against NRCLex and text2emotion in the same run.
+
+    .venv/bin/python benchmarks/emotion_eval.py [--data ../shared/data/emotion] [--peers PYTHON]
+
+For each TSV (columns text, label, intensity, ...; labels happy, sad, fear,
+surprise, anger, disgust, neutral) it prints macro-F1 over the seven labels,
+per-label F1, and the Pearson correlation of intensity where the set has one.
+The peers run in the Python given by ``--peers`` (a virtual environment with
+``pip install nrclex text2emotion``), since their dependencies (TextBlob, NLTK)
+are not the project's.
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import json
+import math
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+LABELS = ("happy", "sad", "anger", "fear", "disgust", "surprise", "neutral")
+PERSPECTIVE = {"semeval2007": "any"}  # headlines: readers' emotions, not the writer's
+
+PEER_CODE = r'''
+import json, sys, collections
+name = sys.argv[1]
+texts = json.load(sys.stdin)
+out = []
+if name == "nrclex":
+    from nrclex import NRCLex
+    keep = {"joy": "happy", "sadness": "sad", "anger": "anger", "fear": "fear", "disgust": "disgust",
+            "surprise": "surprise"}
+    for t in texts:
+        freq = NRCLex(t).raw_emotion_scores
+        cands = {keep[k]: v for k, v in freq.items() if k in keep}
+        out.append(max(sorted(cands), key=lambda k: cands[k]) if cands else "neutral")
+else:
+    import text2emotion as te
+    keep = {"Happy": "happy", "Angry": "anger", "Surprise": "surprise", "Sad": "sad", "Fear": "fear"}
+    for t in texts:
+        s = te.get_emotion(t)
+        best = max(sorted(s), key=lambda k: s[k]) if s else None
+        out.append(keep[best] if best and s[best] > 0 else "neutral")
+json.dump(out, sys.stdout)
+'''
+
+
+def read_set(path: Path) -> tuple[list[str], list[str], list[float | None]]:
+    texts, labels, intensities = [], [], []
+    with path.open(encoding="utf-8", newline="") as fh:
+        reader = csv.reader(fh, delimiter="\t", quoting=csv.QUOTE_NONE)
+        next(reader)
+        for row in reader:
+            texts.append(row[0])
+            labels.append(row[1])
+            intensities.append(float(row[2]) if len(row) > 2 and row[2] else None)
+    return texts, labels, intensities
+
+
+def f1_scores(gold: list[str], pred: list[str]) -> tuple[float, dict[str, float]]:
+    per = {}
+    for label in LABELS:
+        tp = sum(1 for g, p in zip(gold, pred) if g == label and p == label)
+        fp = sum(1 for g, p in zip(gold, pred) if g != label and p == label)
+        fn = sum(1 for g, p in zip(gold, pred) if g == label and p != label)
+        per[label] = 0.0 if tp == 0 else 2 * tp / (2 * tp + fp + fn)
+    present = [label for label in LABELS if label in gold]
+    return sum(per[label] for label in present) / len(present), per
+
+
+def pearson(xs: list[float], ys: list[float]) -> float:
+    n = len(xs)
+    if n < 3:
+        return float("nan")
+    mx, my = sum(xs) / n, sum(ys) / n
+    sx = math.sqrt(sum((x - mx) ** 2 for x in xs))
+    sy = math.sqrt(sum((y - my) ** 2 for y in ys))
+    return sum((x - mx) * (y - my) for x, y in zip(xs, ys)) / (sx * sy) if sx and sy else float("nan")
+
+
+def ours(texts: list[str], perspective: str) -> tuple[list[str], list[int], float]:
+    from vcm_emotion.analyser import Analyser, Settings
+
+    analyser = Analyser(settings=Settings(perspective=perspective))
+    t0 = time.perf_counter()
+    preds, levels = [], []
+    for text in texts:
+        analyser.reset()  # each item stands alone
+        r = analyser.analyse(text)
+        preds.append(r["emotion"] or "neutral")
+        levels.append(r["intensity"])
+    return preds, levels, time.perf_counter() - t0
+
+
+def peer(python: str, name: str, texts: list[str]) -> list[str] | None:
+    done = subprocess.run([python, "-c", PEER_CODE, name], input=json.dumps(texts), capture_output=True,
+                          text=True, check=False)
+    if done.returncode != 0:
+        print(f"  ({name} failed: {done.stderr.strip().splitlines()[-1] if done.stderr.strip() else '?'})")
+        return None
+    return json.loads(done.stdout)
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    default_data = Path(__file__).resolve().parents[2] / "shared" / "data" / "emotion"
+    parser.add_argument("--data", type=Path, default=default_data)
+    parser.add_argument("--peers", default=None, help="python of an environment with nrclex and text2emotion")
+    parser.add_argument("--per-class", action="store_true", help="print per-label F1")
+    args = parser.parse_args()
+    sets = sorted(args.data.glob("*.tsv"))
+    if not sets:
+        sys.exit(f"no TSV files in {args.data}")
+    print(f"{'set':<28} {'n':>6} {'vcm':>6} {'NRCLex':>7} {'t2e':>6} {'r(int)':>7} {'vcm s/s':>9}")
+    for path in sets:
+        texts, gold, intensity = read_set(path)
+        perspective = next((v for k, v in PERSPECTIVE.items() if path.name.startswith(k)), "speaker")
+        pred, levels, seconds = ours(texts, perspective)
+        macro, per = f1_scores(gold, pred)
+        row = [f"{path.stem:<28}", f"{len(texts):>6}", f"{macro:>6.3f}"]
+        peers = {}
+        for name in ("nrclex", "text2emotion"):
+            got = peer(args.peers, name, texts) if args.peers else None
+            peers[name] = f1_scores(gold, got)[0] if got else None
+            row.append(f"{peers[name]:>7.3f}" if peers[name] is not None else f"{'-':>7}")
+        pairs = [(lv, i) for lv, i, g in zip(levels, intensity, gold) if i is not None and g != "neutral"]
+        r = pearson([float(a) for a, _ in pairs], [b for _, b in pairs]) if pairs else float("nan")
+        row.append(f"{r:>7.3f}" if not math.isnan(r) else f"{'-':>7}")
+        row.append(f"{len(texts) / seconds:>9,.0f}")
+        print(" ".join(row))
+        if args.per_class:
+            print("   " + "  ".join(f"{k} {v:.2f}" for k, v in per.items() if k in gold))
+
+
+if __name__ == "__main__":
+    main()

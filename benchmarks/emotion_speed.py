@@ -1,0 +1,92 @@
+"""Speed of vcm-emotion against VADER measured in the same run.
+
+    .venv/bin/python benchmarks/emotion_speed.py --peers /path/to/venv/bin/python
+
+Prints sentences/s for vcm-emotion and for VADER (vaderSentiment, run in the peer
+environment, timed inside it on the same sentences), per-message latency
+percentiles on real dialogue lines, and the time of a 100,000-word article.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from emotion_eval import read_set  # noqa: E402
+
+VADER_CODE = r'''
+import json, sys, time
+from vaderSentiment.vaderSentiment import SentimentIntensityAnalyzer
+texts = json.load(sys.stdin)
+a = SentimentIntensityAnalyzer()
+for t in texts[:500]:
+    a.polarity_scores(t)
+t0 = time.perf_counter()
+for t in texts:
+    a.polarity_scores(t)
+print(len(texts) / (time.perf_counter() - t0))
+'''
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    default_data = Path(__file__).resolve().parents[2] / "shared" / "data" / "emotion"
+    parser.add_argument("--data", type=Path, default=default_data)
+    parser.add_argument("--peers", default=None, help="python of an environment with vaderSentiment")
+    args = parser.parse_args()
+    from vcm_emotion.analyser import Analyser
+
+    texts: list[str] = []
+    for path in sorted(args.data.glob("*.tsv")):
+        texts += read_set(path)[0]
+    dialogue = read_set(args.data / "dailydialog_validation.tsv")[0]
+
+    a = Analyser()
+    for t in texts[:500]:
+        a.analyse(t)
+    t0 = time.perf_counter()
+    for t in texts:
+        a.analyse(t)
+    ours = len(texts) / (time.perf_counter() - t0)
+    vader = None
+    if args.peers:
+        done = subprocess.run([args.peers, "-c", VADER_CODE], input=json.dumps(texts), capture_output=True,
+                              text=True, check=True)
+        vader = float(done.stdout.strip())
+    print(f"messages: {len(texts):,} from the four dev sets")
+    print(f"vcm-emotion  {ours:>10,.0f} messages/s")
+    if vader:
+        print(f"VADER        {vader:>10,.0f} messages/s   ratio {ours / vader:.2f}x")
+
+    latencies = []
+    for t in dialogue:
+        s = time.perf_counter()
+        a.analyse(t, "chat")
+        latencies.append(time.perf_counter() - s)
+    latencies.sort()
+
+    def pct(p: float) -> float:
+        return latencies[min(len(latencies) - 1, int(p * len(latencies)))] * 1000
+
+    print(f"chat latency (DailyDialog lines, mood kept): p50 {pct(0.5):.3f} ms, p99 {pct(0.99):.3f} ms, "
+          f"max {latencies[-1] * 1000:.3f} ms")
+
+    words: list[str] = []
+    while len(words) < 100_000:
+        for t in texts:
+            words += t.split()
+            if len(words) >= 100_000:
+                break
+    article = " ".join(words[:100_000])
+    t0 = time.perf_counter()
+    doc = Analyser().analyse_document(article)
+    print(f"100,000-word article: {time.perf_counter() - t0:.2f} s, {len(doc['sentences']):,} sentences")
+
+
+if __name__ == "__main__":
+    main()

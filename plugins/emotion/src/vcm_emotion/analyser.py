@@ -1,0 +1,307 @@
+"""The rule-based parser and the per-speaker mood (the paper's engine).
+
+Every sentence result lists the words that fired and the rules that changed
+them, so each emotion can be explained.
+"""
+
+from __future__ import annotations
+
+import collections
+from dataclasses import dataclass, field
+from typing import Any
+
+from vcm_emotion.lexicon import CATEGORIES, POLARITY, Entry, Lexicon
+from vcm_emotion.text import Sentence, split_sentences, tokenize
+from vcm_emotion.words import (
+    CLAUSE_BREAKS,
+    CONDITIONALS,
+    DIMINISHERS,
+    FIRST_PERSON,
+    FUTURE,
+    INTENSIFIERS,
+    JOINING,
+    NEGATORS,
+    PAST,
+    QUESTION_OPENERS,
+    SECOND_PERSON,
+    THIRD_PERSON,
+)
+
+#: The paper's mood weights, current sentence first, then up to five before it.
+MOOD_WEIGHTS = (1.0, 0.5, 0.4, 0.3, 0.2, 0.1)
+MAX_TEXT_CHARS = 20_000_000  # a 100,000-word article is about 600,000 characters
+
+
+@dataclass
+class Settings:
+    """Tunable parts of the rules (``emotion.rules`` parameters)."""
+
+    perspective: str = "speaker"  # "speaker": first person and present tense only; "any": every clause
+    threshold: float = 1.0  # least score a sentence needs to carry an emotion (tuned on the dev sets)
+    ambiguous_weight: float = 0.6
+    negation_window: int = 3
+    exclamation_score: float = 1.0  # how much each exclamation step adds to a word's score
+
+
+@dataclass
+class Hit:
+    index: int
+    end: int
+    entry: Entry
+    intensity: int
+    weight: float
+    rules: list[str] = field(default_factory=list)
+
+
+class Mood:
+    """A speaker's recent sentences and the mood they add up to (formulas 3 and 5)."""
+
+    def __init__(self) -> None:
+        self.history: collections.deque[tuple[str | None, int]] = collections.deque(maxlen=len(MOOD_WEIGHTS))
+
+    def push(self, emotion: str | None, intensity: int) -> None:
+        self.history.appendleft((emotion, intensity))
+
+    def brief(self) -> tuple[str | None, float, bool]:
+        """The dominant emotion, its intensity, and whether it is the only one on top."""
+        e: dict[str, float] = {}
+        total = 0.0
+        for alpha, (emotion, intensity) in zip(MOOD_WEIGHTS, self.history):
+            total += alpha
+            if emotion is not None:
+                e[emotion] = e.get(emotion, 0.0) + alpha * intensity
+        if not e:
+            return None, 0.0, False
+        top = max(e.values())
+        best = [c for c in CATEGORIES if e.get(c) == top]
+        return best[0], round(min(3.0, top / total), 2), len(best) == 1
+
+    def state(self) -> dict[str, Any]:
+        """E[x] per category, the AWEMI, and the dominant emotion with its intensity."""
+        e = dict.fromkeys(CATEGORIES, 0.0)
+        signed = 0.0
+        weights = MOOD_WEIGHTS[: len(self.history)]
+        for alpha, (emotion, intensity) in zip(weights, self.history):
+            if emotion is not None:
+                e[emotion] += alpha * intensity
+                signed += alpha * POLARITY[emotion] * intensity
+        total = sum(weights) or 1.0
+        best = max(CATEGORIES, key=lambda c: (e[c], -CATEGORIES.index(c)))
+        unique = e[best] > 0 and sum(1 for c in CATEGORIES if e[c] == e[best]) == 1
+        # Mood intensity: the weighted mean intensity of the dominant emotion (0-3).
+        return {"emotion": best if e[best] > 0 else None, "intensity": round(min(3.0, e[best] / total), 2),
+                "single": unique, "awemi": round(signed / total, 4), "E": {k: round(v, 4) for k, v in e.items()}}
+
+
+class Analyser:
+    """Emotion markup for messages; keeps a mood per speaker."""
+
+    def __init__(self, lexicon: Lexicon | None = None, settings: Settings | None = None) -> None:
+        self.lexicon = lexicon or Lexicon.base()
+        self.settings = settings or Settings()
+        self.moods: dict[str, Mood] = collections.defaultdict(Mood)
+
+    def reset(self, speaker: str | None = None) -> None:
+        if speaker is None:
+            self.moods.clear()
+        else:
+            self.moods.pop(speaker, None)
+
+    # -- the public calls ------------------------------------------------------
+    def analyse(self, text: str, speaker: str = "user") -> dict[str, Any]:
+        """Markup for one message: its emotion, its sentences, and the speaker's mood."""
+        if len(text) > MAX_TEXT_CHARS:
+            raise ValueError(f"text of {len(text):,} characters is over the {MAX_TEXT_CHARS:,} limit")
+        mood = self.moods[speaker]
+        results = []
+        for sentence in split_sentences(text, self.lexicon.emoticon_set):
+            result = self._sentence(sentence, mood)
+            mood.push(result["emotion"], result["intensity"])
+            emotion, intensity, _ = mood.brief()
+            result["mood"] = {"emotion": emotion, "intensity": intensity}
+            results.append(result)
+        strongest = max(results, key=lambda r: (r["intensity"], r["start"]), default=None)
+        state = mood.state()
+        return {"text": text, "speaker": speaker,
+                "emotion": strongest["emotion"] if strongest and strongest["emotion"] else None,
+                "intensity": strongest["intensity"] if strongest else 0,
+                "sentences": results,
+                "mood": {"emotion": state["emotion"], "intensity": state["intensity"], "awemi": state["awemi"],
+                         "E": state["E"]}}
+
+    def analyse_document(self, text: str) -> dict[str, Any]:
+        """Per-sentence results of a whole article and its distribution of emotions."""
+        self.reset("document")
+        out = self.analyse(text, speaker="document")
+        counts = collections.Counter(s["emotion"] or "neutral" for s in out["sentences"])
+        weight = collections.Counter()
+        for s in out["sentences"]:
+            if s["emotion"]:
+                weight[s["emotion"]] += s["intensity"]
+        n = max(len(out["sentences"]), 1)
+        out["distribution"] = {k: round(counts.get(k, 0) / n, 4) for k in (*CATEGORIES, "neutral")}
+        out["intensity_weighted"] = {k: weight.get(k, 0) for k in CATEGORIES}
+        self.reset("document")
+        return out
+
+    # -- the rules -------------------------------------------------------------
+    def _sentence(self, sentence: Sentence, mood: Mood) -> dict[str, Any]:
+        lex, cfg = self.lexicon, self.settings
+        tokenize(sentence, lex.emoticon_set)
+        tokens = sentence.tokens
+        rules: list[str] = []
+        out = {"start": sentence.start, "end": sentence.end, "text": sentence.text, "emotion": None,
+               "intensity": 0, "emotions": {}, "words": [], "rules": rules}
+        symbols = [lex.emoticons[e] for e in sentence.emoticons]
+        symbols += [lex.acronyms[t] for t in tokens if t in lex.acronyms]
+        if symbols:
+            # Emoticons and acronyms override the words ("I hate you :-)" is happy).
+            best = max(symbols, key=lambda e: e.intensity)
+            level = min(3, best.intensity + (1 if sentence.exclamations else 0))
+            rules.append("emoticon-override")
+            out.update(emotion=best.category, intensity=level, emotions={best.category: level},
+                       words=[{"word": e.word, "category": e.category, "intensity": e.intensity, "rules": []}
+                              for e in symbols])
+            return out
+        hits = self._hits(tokens)
+        if not hits:
+            return out  # only sentences with an emotional word are analysed further
+        if sentence.question or (tokens and tokens[0] in QUESTION_OPENERS and sentence.question):
+            rules.append("question")
+            out["words"] = [self._word(h) for h in hits]
+            return out
+        clause_of = self._clauses(tokens)
+        conditional = any(t in CONDITIONALS for t in tokens)
+        kept: list[Hit] = []
+        for h in hits:
+            if self._negated(tokens, h.index, clause_of):
+                h.rules.append("negated")
+                continue
+            if cfg.perspective == "speaker":
+                person = self._person(tokens, h.index, clause_of)
+                if person == "other":
+                    h.rules.append("not-first-person")
+                    continue
+                if self._not_present(tokens, h.index, clause_of):
+                    h.rules.append("not-present-tense")
+                    continue
+            level = h.intensity
+            boost = self._intensifiers(tokens, h.index)
+            if boost > 0:
+                h.rules.append(f"intensifier+{boost}")
+            elif boost < 0:
+                h.rules.append("diminisher-1")
+            level += boost
+            if h.index in sentence.shouted:
+                level += 1
+                h.rules.append("capitals+1")
+            if conditional:
+                level -= 1
+                h.rules.append("condition-1")
+            h.intensity = max(1, min(3, level))
+            kept.append(h)
+        words = [self._word(h) for h in hits]
+        out["words"] = words
+        if not kept:
+            return out
+        scores: dict[str, float] = collections.defaultdict(float)
+        levels: dict[str, int] = collections.defaultdict(int)
+        bump = (2 if sentence.exclamations >= 3 else 1) if sentence.exclamations else 0
+        if bump:
+            rules.append(f"exclamation+{bump}")
+        for h in kept:
+            scores[h.entry.category] += (h.intensity + cfg.exclamation_score * bump) * h.weight
+            levels[h.entry.category] = min(3, max(levels[h.entry.category], h.intensity + bump))
+        signs = {POLARITY[c] for c in scores}
+        if len(signs) == 2:
+            m, _, single = mood.brief()
+            if m is not None and single:
+                pick = m  # the mood's own category, at the lowest intensity
+                rules.append(f"conflict-resolved-by-mood:{m}")
+                out.update(emotion=pick, intensity=1, emotions={pick: 1})
+                return out
+            rules.append("conflict-kept")
+        elif len(scores) > 1 and any(t in JOINING for t in tokens):
+            rules.append("combined")
+        best = max(scores, key=lambda c: (scores[c], levels[c], -CATEGORIES.index(c)))
+        if scores[best] < cfg.threshold:
+            rules.append("below-threshold")
+            return out
+        out.update(emotion=best, intensity=levels[best],
+                   emotions={c: levels[c] for c in sorted(scores, key=lambda c: -scores[c])})
+        return out
+
+    def _hits(self, tokens: list[str]) -> list[Hit]:
+        lex, cfg = self.lexicon, self.settings
+        hits: list[Hit] = []
+        i, n = 0, len(tokens)
+        starts = lex.phrase_starts
+        while i < n:
+            for size in starts.get(tokens[i], ()):
+                entry = lex.phrases.get(tuple(tokens[i:i + size])) if i + size <= n else None
+                if entry is not None:
+                    if entry.category:  # an idiom without emotion just hides its words
+                        hits.append(Hit(i, i + size, entry, entry.intensity, 1.0, ["phrase"]))
+                    i += size
+                    break
+            else:
+                word = tokens[i]
+                if len(word) > 1 and word not in NEGATORS and word not in INTENSIFIERS:
+                    entry, how = lex.lookup(word)
+                    if entry is not None and entry.category:
+                        weight = cfg.ambiguous_weight if entry.ambiguous else 1.0
+                        hits.append(Hit(i, i + 1, entry, entry.intensity, weight, [how] if how else []))
+                i += 1
+        return hits
+
+    @staticmethod
+    def _word(h: Hit) -> dict[str, Any]:
+        return {"word": h.entry.word, "category": h.entry.category, "intensity": h.intensity,
+                "ambiguous": h.entry.ambiguous, "rules": h.rules}
+
+    @staticmethod
+    def _clauses(tokens: list[str]) -> list[int]:
+        clause, out = 0, []
+        for t in tokens:
+            if t in CLAUSE_BREAKS:
+                clause += 1
+            out.append(clause)
+        return out
+
+    def _negated(self, tokens: list[str], index: int, clause_of: list[int]) -> bool:
+        lo = max(0, index - self.settings.negation_window)
+        return any(tokens[j] in NEGATORS and clause_of[j] == clause_of[index] for j in range(lo, index))
+
+    @staticmethod
+    def _person(tokens: list[str], index: int, clause_of: list[int]) -> str:
+        clause = clause_of[index]
+        first = other = False
+        for j, t in enumerate(tokens):
+            if clause_of[j] != clause:
+                continue
+            if t in FIRST_PERSON:
+                first = True
+            elif (t in SECOND_PERSON or t in THIRD_PERSON) and j < index:
+                other = True
+        if first:
+            return "speaker"
+        return "other" if other else "assumed"  # no subject: the speaker is assumed
+
+    @staticmethod
+    def _not_present(tokens: list[str], index: int, clause_of: list[int]) -> bool:
+        clause = clause_of[index]
+        return any((t in PAST or t in FUTURE) and clause_of[j] == clause for j, t in enumerate(tokens[:index]))
+
+    @staticmethod
+    def _intensifiers(tokens: list[str], index: int) -> int:
+        boost, j = 0, index - 1
+        while j >= 0 and j >= index - 3:
+            t = tokens[j]
+            if t in INTENSIFIERS:
+                boost += 1
+            elif t in DIMINISHERS or (t == "of" and j > 0 and tokens[j - 1] in ("kind", "sort")):
+                return -1
+            elif t not in ("a", "the", "feel", "feeling", "am", "is", "are", "be"):
+                break
+            j -= 1
+        return min(boost, 2)

@@ -1,0 +1,181 @@
+"""The emotion lexicon: words, phrases, emoticons and acronyms, with custom layers.
+
+The base lexicon ships as ``data/lexicon.tsv`` (built by
+``scripts/build_lexicon.py``); phrases and emoticons are the team's own lists.
+A domain dictionary (YAML or CSV) layers entries on top: its words replace the
+base's, and ``none`` removes a word.
+"""
+
+from __future__ import annotations
+
+import csv
+from dataclasses import dataclass
+from functools import lru_cache
+from importlib import resources
+from pathlib import Path
+
+import yaml
+
+from vcm_core.errors import InputError
+from vcm_emotion.text import words as words_of
+
+CATEGORIES = ("happy", "sad", "anger", "fear", "disgust", "surprise")
+POLARITY = {"happy": 1, "surprise": 1, "sad": -1, "anger": -1, "fear": -1, "disgust": -1}
+_PREFIX_NEGATING = ("un", "dis", "non", "in", "im")
+_SUFFIXES = (("ily", "y"), ("ly", ""), ("ness", ""), ("iness", "y"), ("est", ""), ("iest", "y"), ("er", ""),
+             ("ful", ""), ("fully", ""), ("ing", ""), ("ing", "e"), ("ed", ""), ("ed", "e"), ("s", ""),
+             ("es", ""), ("ies", "y"))
+
+
+@dataclass(frozen=True)
+class Entry:
+    """One lexicon entry."""
+
+    word: str
+    category: str
+    intensity: int
+    ambiguous: bool = False
+    pos: str = ""
+    source: str = ""
+
+
+def _rows(name: str) -> list[list[str]]:
+    text = resources.files("vcm_emotion").joinpath("data", name).read_text(encoding="utf-8")
+    return [line.split("\t") for line in text.splitlines() if line and not line.startswith("#")]
+
+
+class Lexicon:
+    """Word, phrase and emoticon look-ups, with affix handling for unknown words."""
+
+    def __init__(self, words: dict[str, Entry], phrases: dict[tuple[str, ...], Entry],
+                 emoticons: dict[str, Entry], acronyms: dict[str, Entry]) -> None:
+        self.words, self.phrases, self.emoticons, self.acronyms = words, phrases, emoticons, acronyms
+        self.max_phrase = max((len(p) for p in phrases), default=1)
+        # First word -> the lengths of the phrases it starts, longest first.
+        starts: dict[str, set[int]] = {}
+        for key in phrases:
+            starts.setdefault(key[0], set()).add(len(key))
+        self.phrase_starts = {w: tuple(sorted(sizes, reverse=True)) for w, sizes in starts.items()}
+        self.emoticon_set = frozenset(emoticons)
+        self._affix: dict[str, Entry | None] = {}
+
+    def __len__(self) -> int:
+        return len(self.words) + len(self.phrases) + len(self.emoticons) + len(self.acronyms)
+
+    @classmethod
+    def base(cls) -> Lexicon:
+        return _base()
+
+    def lookup(self, word: str) -> tuple[Entry | None, str | None]:
+        """The entry for ``word`` and, when affixes were needed, how it was found."""
+        entry = self.words.get(word)
+        if entry is not None:
+            return entry, None
+        if word in self._affix:
+            found = self._affix[word]
+            return found, ("affix" if found else None)
+        found = None
+        if len(word) > 4:
+            for suffix, repl in _SUFFIXES:
+                if word.endswith(suffix) and len(word) - len(suffix) >= 3:
+                    base = self.words.get(word[: -len(suffix)] + repl)
+                    if base is not None:
+                        bump = 1 if suffix in ("est", "iest") else 0
+                        found = Entry(word, base.category, min(3, base.intensity + bump), True, base.pos, "suffix")
+                        break
+            if found is None:
+                for prefix in _PREFIX_NEGATING:
+                    if word.startswith(prefix) and word[len(prefix):] in self.words:
+                        # "unhappy" absent from the lexicon: the prefix negates, and a negated
+                        # emotion carries none (it does not imply the opposite).
+                        found = Entry(word, "", 0, True, "", "negating-prefix")
+                        break
+        if len(self._affix) < 100_000:
+            self._affix[word] = found
+        return found, ("affix" if found else None)
+
+    def layered(self, path: Path) -> Lexicon:
+        """A copy with a domain dictionary (YAML mapping or CSV rows) on top."""
+        words, phrases = dict(self.words), dict(self.phrases)
+        for word, category, intensity in read_domain(path):
+            key = tuple(words_of(word))
+            if category is None:
+                words.pop(word, None)
+                phrases.pop(key, None)
+                continue
+            entry = Entry(word, category, intensity, False, "", f"domain:{path.name}")
+            if len(key) > 1:
+                phrases[key] = entry
+            else:
+                words[word] = entry
+        return Lexicon(words, phrases, self.emoticons, self.acronyms)
+
+
+def read_domain(path: Path) -> list[tuple[str, str | None, int]]:
+    """(word, category or None, intensity) rows of a domain dictionary, checked."""
+    if not path.exists():
+        raise InputError(f"{path}: dictionary not found")
+    rows: list[tuple[str, str | None, int]] = []
+    if path.suffix.lower() in (".yaml", ".yml"):
+        try:
+            doc = yaml.safe_load(path.read_text(encoding="utf-8")) or {}
+        except yaml.YAMLError as exc:
+            raise InputError(f"{path}: not valid YAML: {exc}") from None
+        entries = doc.get("words", doc) if isinstance(doc, dict) else None
+        if not isinstance(entries, dict):
+            raise InputError(f"{path}: expected a mapping of word: {{category, intensity}}")
+        for word, spec in entries.items():
+            if spec in (None, "none"):
+                rows.append((str(word).lower(), None, 0))
+                continue
+            if isinstance(spec, str):
+                spec = {"category": spec}
+            rows.append(_checked(path, str(word), spec.get("category"), spec.get("intensity", 2)))
+    elif path.suffix.lower() == ".csv":
+        with path.open(newline="", encoding="utf-8") as fh:
+            for n, row in enumerate(csv.reader(fh), start=1):
+                if not row or row[0].startswith("#") or (n == 1 and row[0].lower() == "word"):
+                    continue
+                category = row[1] if len(row) > 1 else None
+                if category in (None, "", "none"):
+                    rows.append((row[0].lower(), None, 0))
+                    continue
+                rows.append(_checked(path, row[0], category, row[2] if len(row) > 2 else 2, line=n))
+    else:
+        raise InputError(f"{path}: dictionaries are .yaml or .csv")
+    return rows
+
+
+def _checked(path: Path, word: str, category, intensity, line: int | None = None) -> tuple[str, str, int]:
+    where = f"{path}:{line}" if line else f"{path}: {word!r}"
+    if category not in CATEGORIES:
+        raise InputError(f"{where}: category must be one of {', '.join(CATEGORIES)}, got {category!r}")
+    try:
+        level = int(intensity)
+    except (TypeError, ValueError):
+        raise InputError(f"{where}: intensity must be 1, 2 or 3, got {intensity!r}") from None
+    if level not in (1, 2, 3):
+        raise InputError(f"{where}: intensity must be 1, 2 or 3, got {level}")
+    return word.lower().strip(), category, level
+
+
+@lru_cache(maxsize=1)
+def _base() -> Lexicon:
+    words = {}
+    for word, pos, category, intensity, ambiguous, source in _rows("lexicon.tsv"):
+        words[word] = Entry(word, category, int(intensity), ambiguous == "1", pos, source)
+    phrases = {}
+    for phrase, category, intensity in _rows("phrases.tsv"):
+        category = "" if category == "none" else category  # an idiom that hides its words
+        phrases[tuple(words_of(phrase))] = Entry(phrase, category, int(intensity), False, "phrase", "phrase")
+    for word in list(words):
+        if " " in word:  # WordNet's multi-word lemmas are phrases
+            e = words.pop(word)
+            phrases.setdefault(tuple(word.split()), e)
+    emoticons, acronyms = {}, {}
+    for token, category, intensity in _rows("emoticons.tsv"):
+        if token.isalpha():  # chat acronyms match any case: lol, LOL, xD, XD
+            acronyms[token.lower()] = Entry(token.lower(), category, int(intensity), False, "acronym", "acronym")
+        else:
+            emoticons[token] = Entry(token, category, int(intensity), False, "emoticon", "emoticon")
+    return Lexicon(words, phrases, emoticons, acronyms)

@@ -1,0 +1,92 @@
+"""The component, the CLI (text, --json, --jsonl), domain dictionaries and document mode."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+
+import pytest
+
+from vcm_core.errors import InputError
+from vcm_core.testing import CommandContract, TextAnalyserContract
+from vcm_emotion.component import make_analyser
+
+
+class TestRulesAnalyser(TextAnalyserContract):
+    component = "emotion.rules"
+
+    def sample_texts(self):
+        return [*super().sample_texts(), "", "!!!", "Mr. Smith is 3.5 m tall. I hate you :-)"]
+
+
+class TestEmotionCommand(CommandContract):
+    command = "emotion"
+
+
+def vcm(*args, stdin=None):
+    return subprocess.run([sys.executable, "-m", "vcm_core.cli", "emotion", *args], input=stdin,
+                          capture_output=True, text=True, timeout=120, check=False)
+
+
+def test_cli_human_readable():
+    done = vcm("analyse", "I am so happy to see you!")
+    assert done.returncode == 0, done.stderr
+    assert done.stdout.startswith("happy (intensity 3)") and "happy=happy/intensifier+1" in done.stdout
+
+
+def test_cli_json():
+    result = json.loads(vcm("analyse", "--json", "I am furious!").stdout)
+    assert result["emotion"] == "anger" and result["sentences"][0]["words"][0]["word"] == "furious"
+
+
+def test_cli_jsonl_keeps_mood_unless_independent():
+    lines = "I am so sad.\nI am miserable.\nHello there.\n"
+    out = [json.loads(x) for x in vcm("analyse", "--jsonl", stdin=lines).stdout.splitlines()]
+    assert [o["emotion"] for o in out] == ["sad", "sad", None]
+    assert out[2]["mood"]["emotion"] == "sad"
+    for o in out:
+        assert {"text", "emotion", "intensity", "sentences", "mood"} <= set(o)
+        assert 0 <= o["intensity"] <= 3
+    independent = [json.loads(x) for x in vcm("analyse", "--jsonl", "--independent", stdin=lines).stdout.splitlines()]
+    assert independent[2]["mood"]["emotion"] is None
+
+
+def test_stock_market_domain():
+    plain = make_analyser(perspective="any")
+    market = make_analyser(perspective="any", dictionary="stock_market")
+    text = "Shares plunged after the report."
+    assert plain.analyse(text)["emotion"] is None
+    assert market.analyse(text)["emotion"] == "fear"
+    assert market.analyse("Tesla stock soared to a record high!")["emotion"] == "happy"
+    assert market.analyse("The bear market continues.")["emotion"] is None
+
+
+def test_custom_csv_dictionary_and_its_errors(tmp_path):
+    path = tmp_path / "d.csv"
+    path.write_text("word,category,intensity\nbrexit,fear,2\n")
+    assert make_analyser(dictionary=path).analyse("Brexit.")["emotion"] == "fear"
+    path.write_text("word,category,intensity\nbrexit,worry,2\n")
+    with pytest.raises(InputError, match=r"d\.csv:2: category must be one of"):
+        make_analyser(dictionary=path)
+    with pytest.raises(InputError, match="dictionary not found"):
+        make_analyser(dictionary=tmp_path / "none.yaml")
+
+
+def test_document_mode_distribution():
+    a = make_analyser(perspective="any")
+    doc = a.analyse_document("The team won. Fans were thrilled! Then the stadium collapsed. People were terrified.")
+    assert len(doc["sentences"]) == 4
+    dist = doc["distribution"]
+    assert abs(sum(dist.values()) - 1.0) < 1e-6 and dist["happy"] >= 0.25 and dist["fear"] >= 0.25
+
+
+def test_lexicon_has_categories_intensities_and_ambiguity():
+    from vcm_emotion.lexicon import CATEGORIES, Lexicon
+
+    lex = Lexicon.base()
+    assert len(lex.words) > 10_000 and len(lex.phrases) > 100 and len(lex.emoticons) > 40
+    assert {e.category for e in lex.words.values()} == set(CATEGORIES)
+    assert {e.intensity for e in lex.words.values()} == {1, 2, 3}
+    assert any(e.ambiguous for e in lex.words.values()) and not all(e.ambiguous for e in lex.words.values())
+    assert lex.words["furious"].category == "anger" and lex.words["terrified"].intensity == 3

@@ -1,0 +1,146 @@
+"""Each parser rule, on the paper's example sentences and our own."""
+
+from __future__ import annotations
+
+import pytest
+
+from vcm_emotion.analyser import MOOD_WEIGHTS, Analyser, Mood, Settings
+
+
+@pytest.fixture
+def a():
+    return Analyser()
+
+
+def first(a, text, speaker="user"):
+    result = a.analyse(text, speaker)
+    return result["sentences"][0], result
+
+
+def test_only_sentences_with_emotional_words_are_analysed(a):
+    s, r = first(a, "The train leaves at nine.")
+    assert r["emotion"] is None and s["words"] == [] and s["rules"] == []
+
+
+def test_first_person_counts_and_others_do_not(a):
+    assert first(a, "I am happy.")[1]["emotion"] == "happy"
+    s, r = first(a, "She is happy.")
+    assert r["emotion"] is None and s["words"][0]["rules"] == ["not-first-person"]
+    assert first(a, "You make me happy.")[1]["emotion"] == "happy"  # "me": the speaker's feeling
+
+
+def test_no_subject_assumes_the_speaker(a):
+    s, r = first(a, "Apprehensively happy.")
+    assert r["emotion"] in ("happy", "fear") and not any("not-first-person" in w["rules"] for w in s["words"])
+    assert first(Analyser(), "so happy")[1]["emotion"] == "happy"
+
+
+def test_a_question_carries_no_emotion(a):
+    s, r = first(a, "Are you happy?")
+    assert r["emotion"] is None and "question" in s["rules"]
+
+
+def test_negation_carries_no_emotion_and_no_opposite(a):
+    s, r = first(a, "I am not happy.")
+    assert r["emotion"] is None and s["words"][0]["rules"] == ["negated"]
+    assert first(a, "I'm never sad")[1]["emotion"] is None
+    assert first(a, "I don't hate it")[1]["emotion"] is None
+
+
+def test_same_sign_emotions_joined_by_a_conjunction_combine(a):
+    s, r = first(a, "I am surprised and happy.")
+    assert set(s["emotions"]) == {"surprise", "happy"} and "combined" in s["rules"]
+
+
+def test_a_condition_lowers_intensity(a):
+    plain = first(Analyser(), "I'm very happy.")[1]["intensity"]
+    s, r = first(Analyser(), "I'm very happy when she's there.")
+    assert r["emotion"] == "happy" and r["intensity"] == plain - 1
+    assert "condition-1" in s["words"][0]["rules"]
+    s, r = first(Analyser(), "I'm happy when she's there!")  # the paper's example
+    assert r["emotion"] == "happy" and "condition-1" in s["words"][0]["rules"]
+
+
+def test_exclamations_and_repeated_intensifiers_raise_intensity(a):
+    base = first(Analyser(), "I am sad.")[1]["intensity"]
+    assert base == 2
+    assert first(Analyser(), "I am very very sad.")[1]["intensity"] == 3
+    assert first(Analyser(), "I am sad!")[1]["intensity"] == 3
+    assert first(Analyser(), "I am a bit sad.")[1]["intensity"] == 1
+    s, _ = first(Analyser(), "very very sorry")
+    assert s["words"][0]["rules"] == ["intensifier+2"]
+    assert first(Analyser(), "I am glad!!!")[0]["rules"][0] == "exclamation+2"
+
+
+def test_emoticons_and_acronyms_override_the_words(a):
+    s, r = first(a, "I hate you :-)")
+    assert r["emotion"] == "happy" and "emoticon-override" in s["rules"]
+    assert first(Analyser(), "that exam LOL")[1]["emotion"] == "happy"
+    assert first(Analyser(), "I love it :'(")[1]["emotion"] == "sad"
+
+
+def test_only_present_tense_counts(a):
+    s, r = first(a, "I was happy yesterday.")
+    assert r["emotion"] is None and s["words"][0]["rules"] == ["not-present-tense"]
+    assert first(a, "I will be sad.")[1]["emotion"] is None
+    assert first(a, "I am sad.")[1]["emotion"] == "sad"
+
+
+def test_any_perspective_counts_every_clause():
+    b = Analyser(settings=Settings(perspective="any"))
+    assert b.analyse("She was furious.")["emotion"] == "anger"
+
+
+def test_conflict_resolves_through_a_single_mood(a):
+    a.analyse("I am so sad.", "ann")
+    a.analyse("I am miserable.", "ann")
+    s, r = first(a, "I am happy but scared.", "ann")
+    assert r["emotion"] == "sad" and r["intensity"] == 1
+    assert any(rule.startswith("conflict-resolved-by-mood:sad") for rule in s["rules"])
+
+
+def test_conflict_without_a_mood_keeps_both(a):
+    s, r = first(a, "I am happy but scared.", "bob")
+    assert "conflict-kept" in s["rules"] and set(s["emotions"]) == {"happy", "fear"}
+
+
+def test_mood_weights_and_formulas():
+    assert MOOD_WEIGHTS == (1.0, 0.5, 0.4, 0.3, 0.2, 0.1)
+    m = Mood()
+    for emotion, level in [("happy", 3), (None, 0), ("sad", 2)]:
+        m.push(emotion, level)
+    state = m.state()
+    # Latest first: sad 2 (alpha 1.0), none (0.5), happy 3 (0.4).
+    assert state["E"]["sad"] == 2.0 and state["E"]["happy"] == pytest.approx(1.2)
+    assert state["awemi"] == pytest.approx((-2.0 + 1.2) / 1.9, abs=1e-4)
+    assert state["emotion"] == "sad" and state["intensity"] == pytest.approx(2.0 / 1.9, abs=0.01)
+    for _ in range(10):
+        m.push(None, 0)
+    assert m.state()["emotion"] is None  # only the last six sentences count
+
+
+def test_mood_is_per_speaker(a):
+    a.analyse("I am furious!", "ann")
+    assert a.analyse("Hello.", "ann")["mood"]["emotion"] == "anger"
+    assert a.analyse("Hello.", "bob")["mood"]["emotion"] is None
+
+
+def test_phrases_carry_what_their_words_do_not(a):
+    assert first(a, "I am over the moon")[1]["emotion"] == "happy"
+    assert first(Analyser(), "I got cold feet")[1]["emotion"] == "fear"
+    assert first(Analyser(), "I'm afraid I can't come")[1]["emotion"] is None  # politeness, not fear
+
+
+def test_affixes_for_words_not_in_the_lexicon(a):
+    entry, how = a.lexicon.lookup("gladnesses")
+    assert entry is None or entry.category == "happy"
+    entry, how = a.lexicon.lookup("unsurprised")
+    if entry is not None:
+        assert entry.category in ("", "surprise")
+
+
+def test_every_result_explains_itself(a):
+    r = a.analyse("I am extremely angry!!! Really.")
+    s = r["sentences"][0]
+    assert s["words"][0]["word"] == "angry" and "intensifier+1" in s["words"][0]["rules"]
+    assert r["sentences"][0]["start"] == 0 and r["text"][s["start"]:s["end"]] == s["text"]

@@ -22,11 +22,30 @@ import time
 from pathlib import Path
 
 LABELS = ("happy", "sad", "anger", "fear", "disgust", "surprise", "neutral")
-PERSPECTIVE = {"semeval2007": "any"}  # headlines: readers' emotions, not the writer's
+# The first-person, present-tense rules are the paper's rules for chat: dialogue gets
+# them; posts, tweets and headlines (whose labels are the writer's or reader's emotion
+# about anyone) are read with every clause counting.
+PERSPECTIVE = {"dailydialog": "speaker"}
 
 PEER_CODE = r'''
-import json, sys, collections
+import json, os, re, sys, collections
 name = sys.argv[1]
+# Offline stand-ins for NLTK's downloadable data, which no package registry ships:
+# WordNet 3.0 from Debian's wordnet-base (copied into an NLTK data folder by the
+# benchmark), sentence splitting at .!? instead of the Punkt model, and, for
+# text2emotion, scikit-learn's English stop-word list instead of NLTK's.
+import nltk, nltk.tokenize
+nltk.data.path.insert(0, os.environ["VCM_NLTK_DATA"])
+def _sentences(text, language="english"):
+    return [s for s in re.split(r"(?<=[.!?])\s+", text) if s]
+nltk.tokenize.sent_tokenize = _sentences
+nltk.sent_tokenize = _sentences
+try:
+    import textblob.tokenizers
+    textblob.tokenizers.sent_tokenize = _sentences
+    textblob.tokenizers.SentenceTokenizer.tokenize = lambda self, text: _sentences(text)
+except ImportError:
+    pass
 texts = json.load(sys.stdin)
 out = []
 if name == "nrclex":
@@ -34,10 +53,15 @@ if name == "nrclex":
     keep = {"joy": "happy", "sadness": "sad", "anger": "anger", "fear": "fear", "disgust": "disgust",
             "surprise": "surprise"}
     for t in texts:
-        freq = NRCLex(t).raw_emotion_scores
+        lex = NRCLex()
+        lex.load_raw_text(t)
+        freq = lex.raw_emotion_scores
         cands = {keep[k]: v for k, v in freq.items() if k in keep}
         out.append(max(sorted(cands), key=lambda k: cands[k]) if cands else "neutral")
 else:
+    from nltk.corpus import stopwords
+    from sklearn.feature_extraction.text import ENGLISH_STOP_WORDS
+    stopwords.words = lambda language="english": sorted(ENGLISH_STOP_WORDS)
     import text2emotion as te
     keep = {"Happy": "happy", "Angry": "anger", "Surprise": "surprise", "Sad": "sad", "Fear": "fear"}
     for t in texts:
@@ -95,9 +119,43 @@ def ours(texts: list[str], perspective: str) -> tuple[list[str], list[int], floa
     return preds, levels, time.perf_counter() - t0
 
 
+LEXNAMES = ["adj.all", "adj.pert", "adv.all", "noun.Tops", "noun.act", "noun.animal", "noun.artifact",
+            "noun.attribute", "noun.body", "noun.cognition", "noun.communication", "noun.event", "noun.feeling",
+            "noun.food", "noun.group", "noun.location", "noun.motive", "noun.object", "noun.person",
+            "noun.phenomenon", "noun.plant", "noun.possession", "noun.process", "noun.quantity", "noun.relation",
+            "noun.shape", "noun.state", "noun.substance", "noun.time", "verb.body", "verb.change",
+            "verb.cognition", "verb.communication", "verb.competition", "verb.consumption", "verb.contact",
+            "verb.creation", "verb.emotion", "verb.motion", "verb.perception", "verb.possession", "verb.social",
+            "verb.stative", "verb.weather", "adj.ppl"]
+
+
+def nltk_data(wordnet: Path = Path("/usr/share/wordnet")) -> Path:
+    """An NLTK data folder holding Debian's WordNet 3.0 (NLTK refuses paths outside its folders)."""
+    import shutil
+    import tempfile
+
+    root = Path(tempfile.mkdtemp(prefix="vcm-nltk-"))
+    target = root / "corpora" / "wordnet"
+    target.mkdir(parents=True)
+    for f in wordnet.iterdir():
+        if f.is_file():
+            shutil.copy(f, target / f.name)
+    lex = "".join(f"{i:02d}\t{name}\t{3 if name.startswith('adj') else 4 if name.startswith('adv') else 1 if name.startswith('noun') else 2}\n"
+                  for i, name in enumerate(LEXNAMES))
+    (target / "lexnames").write_text(lex)
+    return root
+
+
+_NLTK_DATA: Path | None = None
+
+
 def peer(python: str, name: str, texts: list[str]) -> list[str] | None:
+    global _NLTK_DATA
+    if _NLTK_DATA is None:
+        _NLTK_DATA = nltk_data()
+    env = dict(__import__("os").environ, VCM_NLTK_DATA=str(_NLTK_DATA))
     done = subprocess.run([python, "-c", PEER_CODE, name], input=json.dumps(texts), capture_output=True,
-                          text=True, check=False)
+                          text=True, check=False, env=env)
     if done.returncode != 0:
         print(f"  ({name} failed: {done.stderr.strip().splitlines()[-1] if done.stderr.strip() else '?'})")
         return None
@@ -117,7 +175,7 @@ def main() -> None:
     print(f"{'set':<28} {'n':>6} {'vcm':>6} {'NRCLex':>7} {'t2e':>6} {'r(int)':>7} {'vcm s/s':>9}")
     for path in sets:
         texts, gold, intensity = read_set(path)
-        perspective = next((v for k, v in PERSPECTIVE.items() if path.name.startswith(k)), "speaker")
+        perspective = next((v for k, v in PERSPECTIVE.items() if path.name.startswith(k)), "any")
         pred, levels, seconds = ours(texts, perspective)
         macro, per = f1_scores(gold, pred)
         row = [f"{path.stem:<28}", f"{len(texts):>6}", f"{macro:>6.3f}"]

@@ -31,7 +31,7 @@ RANK = {"seed": 0, "synonym": 1, "derived": 2, "similar": 3, "inflection": 4}
 MAX_DEPTH = 3
 FEELING = {12, 37}  # WordNet lexicographer files noun.feeling and verb.emotion
 MAX_SENSES = 8
-MAX_FREQUENCY = 20  # sense-tagged occurrences in WordNet's concordance (cntlist.rev)
+MAX_FREQUENCY = 8  # sense-tagged occurrences in WordNet's concordance (cntlist.rev)
 
 
 def read_tsv(path: Path) -> list[list[str]]:
@@ -240,8 +240,10 @@ def build(wordnet_root: Path, vader_path: Path | None) -> list[tuple[str, str, s
         # Ambiguous: reached from two categories, very polysemous, rated inconsistently
         # by VADER's raters, or only reached through neighbours of a seed's senses.
         rivals = sum(1 for c in cats.values() if c[3] == "seed") if how == "seed" else len(cats)
-        ambiguous = int(rivals > 1 or senses >= (6 if how == "seed" else 4)
-                        or (v is not None and v[1] > 1.3) or how == "similar")
+        if how == "seed":  # the team chose these: only a rival seed or heavy polysemy makes one ambiguous
+            ambiguous = int(rivals > 1 or senses >= 6)
+        else:
+            ambiguous = int(rivals > 1 or senses >= 4 or (v is not None and v[1] > 1.3) or how == "similar")
         rows.append((word, pos, cat, intensity, ambiguous, how))
     rows.sort()
     return rows

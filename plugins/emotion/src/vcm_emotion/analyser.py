@@ -24,6 +24,7 @@ from vcm_emotion.words import (
     PAST,
     QUESTION_OPENERS,
     SECOND_PERSON,
+    SURPRISE_CUES,
     THIRD_PERSON,
 )
 
@@ -162,6 +163,14 @@ class Analyser:
             out.update(emotion=best.category, intensity=level, emotions={best.category: level},
                        words=[{"word": e.word, "category": e.category, "intensity": e.intensity, "rules": []}
                               for e in symbols])
+            return out
+        if sentence.question and 0 < len(tokens) <= 4 and all(t in SURPRISE_CUES or t in ("is", "that", "are",
+                                                                                             "you", "it") for t in tokens) \
+                and any(t in SURPRISE_CUES for t in tokens):
+            # "Really?", "What?!", "Is that so?": a question that only echoes is surprise.
+            rules.append("surprise-question")
+            out.update(emotion="surprise", intensity=1 + min(sentence.exclamations, 2),
+                       emotions={"surprise": 1 + min(sentence.exclamations, 2)})
             return out
         hits = self._hits(tokens)
         if not hits:

@@ -49,3 +49,7 @@ TITLES = frozenset({"mr", "mrs", "ms", "dr", "prof", "st", "sr", "jr", "mt", "ge
                     "jul", "aug", "sep", "sept", "oct", "nov", "dec"})
 #: Abbreviations that end a sentence only before a capitalised word.
 ABBREVIATIONS = frozenset({"etc", "e.g", "i.e", "a.m", "p.m", "u.s", "u.k", "e.u", "al", "ph.d", "b.a", "m.a"})
+
+#: Words that make a short question an expression of surprise ("Really?", "What?!").
+SURPRISE_CUES = frozenset({"really", "what", "seriously", "oh", "wow", "whoa", "huh", "so", "kidding",
+                           "sure", "truly", "indeed", "no", "way", "god", "gosh", "believe"})

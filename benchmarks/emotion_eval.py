@@ -140,8 +140,8 @@ def nltk_data(wordnet: Path = Path("/usr/share/wordnet")) -> Path:
     for f in wordnet.iterdir():
         if f.is_file():
             shutil.copy(f, target / f.name)
-    lex = "".join(f"{i:02d}\t{name}\t{3 if name.startswith('adj') else 4 if name.startswith('adv') else 1 if name.startswith('noun') else 2}\n"
-                  for i, name in enumerate(LEXNAMES))
+    syntactic = {"adj": 3, "adv": 4, "noun": 1, "verb": 2}
+    lex = "".join(f"{i:02d}\t{name}\t{syntactic[name.split('.')[0]]}\n" for i, name in enumerate(LEXNAMES))
     (target / "lexnames").write_text(lex)
     return root
 

@@ -128,7 +128,8 @@ def test_mood_is_per_speaker(a):
 def test_phrases_carry_what_their_words_do_not(a):
     assert first(a, "I am over the moon")[1]["emotion"] == "happy"
     assert first(Analyser(), "I got cold feet")[1]["emotion"] == "fear"
-    assert first(Analyser(), "I'm afraid I can't come")[1]["emotion"] is None  # politeness, not fear
+    s, r = first(Analyser(), "I'm afraid I can't come")  # regret, not fear
+    assert r["emotion"] == "sad" and r["intensity"] == 1 and s["words"][0]["rules"] == ["phrase"]
 
 
 def test_affixes_for_words_not_in_the_lexicon(a):

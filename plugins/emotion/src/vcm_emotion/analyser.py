@@ -30,7 +30,8 @@ from vcm_emotion.words import (
 
 #: The paper's mood weights, current sentence first, then up to five before it.
 MOOD_WEIGHTS = (1.0, 0.5, 0.4, 0.3, 0.2, 0.1)
-MAX_TEXT_CHARS = 20_000_000  # a 100,000-word article is about 600,000 characters
+MAX_TEXT_CHARS = 20_000_000
+ECHO_WORDS = frozenset({"is", "that", "are", "you", "it", "this"})  # "Is that so?", "Are you sure?"  # a 100,000-word article is about 600,000 characters
 
 
 @dataclass
@@ -164,9 +165,8 @@ class Analyser:
                        words=[{"word": e.word, "category": e.category, "intensity": e.intensity, "rules": []}
                               for e in symbols])
             return out
-        if sentence.question and 0 < len(tokens) <= 4 and all(t in SURPRISE_CUES or t in ("is", "that", "are",
-                                                                                             "you", "it") for t in tokens) \
-                and any(t in SURPRISE_CUES for t in tokens):
+        if sentence.question and 0 < len(tokens) <= 4 and any(t in SURPRISE_CUES for t in tokens) \
+                and all(t in SURPRISE_CUES or t in ECHO_WORDS for t in tokens):
             # "Really?", "What?!", "Is that so?": a question that only echoes is surprise.
             rules.append("surprise-question")
             out.update(emotion="surprise", intensity=1 + min(sentence.exclamations, 2),

@@ -31,6 +31,7 @@ from vcm_emotion.words import (
 #: The paper's mood weights, current sentence first, then up to five before it.
 MOOD_WEIGHTS = (1.0, 0.5, 0.4, 0.3, 0.2, 0.1)
 MAX_TEXT_CHARS = 20_000_000  # a 100,000-word article is about 600,000 characters
+_UNSEEN = object()
 ECHO_WORDS = frozenset({"is", "that", "are", "you", "it", "this"})  # "Is that so?", "Are you sure?"
 
 
@@ -102,6 +103,7 @@ class Analyser:
         self.lexicon = lexicon or Lexicon.base()
         self.settings = settings or Settings()
         self.moods: dict[str, Mood] = collections.defaultdict(Mood)
+        self._entry_of: dict[str, tuple[Entry, str | None] | None] = {}
 
     def reset(self, speaker: str | None = None) -> None:
         if speaker is None:
@@ -243,25 +245,43 @@ class Analyser:
     def _hits(self, tokens: list[str]) -> list[Hit]:
         lex, cfg = self.lexicon, self.settings
         hits: list[Hit] = []
+        starts, entry_of = lex.phrase_starts, self._entry_of
         i, n = 0, len(tokens)
-        starts = lex.phrase_starts
         while i < n:
-            for size in starts.get(tokens[i], ()):
-                entry = lex.phrases.get(tuple(tokens[i:i + size])) if i + size <= n else None
-                if entry is not None:
-                    if entry.category:  # an idiom without emotion just hides its words
-                        hits.append(Hit(i, i + size, entry, entry.intensity, 1.0, ["phrase"]))
-                    i += size
-                    break
-            else:
-                word = tokens[i]
-                if len(word) > 1 and word not in NEGATORS and word not in INTENSIFIERS:
-                    entry, how = lex.lookup(word)
-                    if entry is not None and entry.category:
-                        weight = cfg.ambiguous_weight if entry.ambiguous else 1.0
-                        hits.append(Hit(i, i + 1, entry, entry.intensity, weight, [how] if how else []))
-                i += 1
+            word = tokens[i]
+            sizes = starts.get(word)
+            if sizes:
+                for size in sizes:
+                    entry = lex.phrases.get(tuple(tokens[i:i + size])) if i + size <= n else None
+                    if entry is not None:
+                        if entry.category:  # an idiom without emotion just hides its words
+                            hits.append(Hit(i, i + size, entry, entry.intensity, 1.0, ["phrase"]))
+                        i += size
+                        break
+                else:
+                    sizes = None
+                if sizes:
+                    continue
+            found = entry_of.get(word, _UNSEEN)
+            if found is _UNSEEN:
+                found = self._classify(word)
+            if found is not None:
+                entry, how = found
+                weight = cfg.ambiguous_weight if entry.ambiguous else 1.0
+                hits.append(Hit(i, i + 1, entry, entry.intensity, weight, [how] if how else []))
+            i += 1
         return hits
+
+    def _classify(self, word: str):
+        """(entry, how) for an emotional word, None otherwise; remembered per word."""
+        found = None
+        if len(word) > 1 and word not in NEGATORS and word not in INTENSIFIERS:
+            entry, how = self.lexicon.lookup(word)
+            if entry is not None and entry.category:
+                found = (entry, how)
+        if len(self._entry_of) < 200_000:
+            self._entry_of[word] = found
+        return found
 
     @staticmethod
     def _word(h: Hit) -> dict[str, Any]:

@@ -82,18 +82,15 @@ class Mood:
     def state(self) -> dict[str, Any]:
         """E[x] per category, the AWEMI, and the dominant emotion with its intensity."""
         e = dict.fromkeys(CATEGORIES, 0.0)
-        signed = 0.0
-        weights = MOOD_WEIGHTS[: len(self.history)]
-        for alpha, (emotion, intensity) in zip(weights, self.history):
+        signed = total = 0.0
+        for alpha, (emotion, intensity) in zip(MOOD_WEIGHTS, self.history):
+            total += alpha
             if emotion is not None:
                 e[emotion] += alpha * intensity
                 signed += alpha * POLARITY[emotion] * intensity
-        total = sum(weights) or 1.0
-        best = max(CATEGORIES, key=lambda c: (e[c], -CATEGORIES.index(c)))
-        unique = e[best] > 0 and sum(1 for c in CATEGORIES if e[c] == e[best]) == 1
-        # Mood intensity: the weighted mean intensity of the dominant emotion (0-3).
-        return {"emotion": best if e[best] > 0 else None, "intensity": round(min(3.0, e[best] / total), 2),
-                "single": unique, "awemi": round(signed / total, 4), "E": {k: round(v, 4) for k, v in e.items()}}
+        emotion, intensity, single = self.brief()
+        return {"emotion": emotion, "intensity": intensity, "single": single,
+                "awemi": round(signed / (total or 1.0), 4), "E": {k: round(v, 4) for k, v in e.items()}}
 
 
 class Analyser:
@@ -104,6 +101,8 @@ class Analyser:
         self.settings = settings or Settings()
         self.moods: dict[str, Mood] = collections.defaultdict(Mood)
         self._entry_of: dict[str, tuple[Entry, str | None] | None] = {}
+        self._seen: set[str] = set()  # words classified so far
+        self._emotional: set[str] = set()  # those of them that carry an emotion
 
     def reset(self, speaker: str | None = None) -> None:
         if speaker is None:
@@ -174,9 +173,11 @@ class Analyser:
             out.update(emotion="surprise", intensity=1 + min(sentence.exclamations, 2),
                        emotions={"surprise": 1 + min(sentence.exclamations, 2)})
             return out
+        if not self._may_hit(tokens):
+            return out  # only sentences with an emotional word are analysed further
         hits = self._hits(tokens)
         if not hits:
-            return out  # only sentences with an emotional word are analysed further
+            return out
         if sentence.question or (tokens and tokens[0] in QUESTION_OPENERS and sentence.question):
             rules.append("question")
             out["words"] = [self._word(h) for h in hits]
@@ -272,6 +273,14 @@ class Analyser:
             i += 1
         return hits
 
+    def _may_hit(self, tokens: list[str]) -> bool:
+        """Whether any token can be emotional, tested with set operations (most chat is not)."""
+        emotional, seen = self._emotional, self._seen
+        if not emotional.isdisjoint(tokens) or not self.lexicon.phrase_start_set.isdisjoint(tokens):
+            return True
+        new = [t for t in tokens if t not in seen]
+        return any(self._classify(t) is not None for t in new)
+
     def _classify(self, word: str):
         """(entry, how) for an emotional word, None otherwise; remembered per word."""
         found = None
@@ -281,6 +290,9 @@ class Analyser:
                 found = (entry, how)
         if len(self._entry_of) < 200_000:
             self._entry_of[word] = found
+            self._seen.add(word)
+            if found is not None:
+                self._emotional.add(word)
         return found
 
     @staticmethod

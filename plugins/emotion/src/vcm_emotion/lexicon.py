@@ -56,6 +56,7 @@ class Lexicon:
         for key in phrases:
             starts.setdefault(key[0], set()).add(len(key))
         self.phrase_starts = {w: tuple(sorted(sizes, reverse=True)) for w, sizes in starts.items()}
+        self.phrase_start_set = frozenset(self.phrase_starts)
         self.emoticon_set = frozenset(emoticons)
         self._affix: dict[str, Entry | None] = {}
 

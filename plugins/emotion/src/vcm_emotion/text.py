@@ -112,6 +112,7 @@ def split_sentences(text: str, emoticons: frozenset[str] = frozenset()) -> list[
 _TOKEN = re.compile(r"[a-z0-9]+(?:['’][a-z]+)?|[,;:—-]")
 _EMOTICON_CHARS = frozenset(":;=^<>_")  # every symbolic emoticon in the table has one of these
 _UPPER_RUN = re.compile(r"[A-Z]{3}")
+_CHAT_CONTRACTIONS = frozenset(w for w in CONTRACTIONS if "'" not in w)
 _TAILS = {"re": "are", "ve": "have", "ll": "will", "d": "would", "m": "am"}
 
 

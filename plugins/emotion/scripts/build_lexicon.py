@@ -28,7 +28,14 @@ POLARITY = {"happy": 1, "surprise": 1, "sad": -1, "anger": -1, "fear": -1, "disg
 POS_FILES = {"n": "noun", "v": "verb", "a": "adj", "r": "adv"}
 SENSES = {"n": 2, "v": 2, "a": 3, "r": 1}  # how many of a seed's senses to follow
 RANK = {"seed": 0, "synonym": 1, "derived": 2, "similar": 3, "inflection": 4}
-MAX_DEPTH = 3
+
+
+def rank_of(how: str) -> float:
+    """Seeds first, then synonyms, derived forms, neighbours by depth, inflections."""
+    base, _, depth = how.partition(":")
+    return (int(depth) if depth else 0) * 10 + RANK[base]
+MAX_DEPTH = 6
+TRUSTED_DEPTH = 3  # words further than this from a seed are kept, as weak evidence only
 FEELING = {12, 37}  # WordNet lexicographer files noun.feeling and verb.emotion
 MAX_SENSES = 8
 MAX_FREQUENCY = 8  # sense-tagged occurrences in WordNet's concordance (cntlist.rev)
@@ -174,8 +181,8 @@ def build(wordnet_root: Path, vader_path: Path | None) -> list[tuple[str, str, s
             return
         intensity = max(1, min(3, intensity))
         prior = found[word].get(cat)
-        if prior is None or RANK[how] < prior[0]:
-            found[word][cat] = (RANK[how], intensity, pos, how)
+        if prior is None or rank_of(how) < prior[0]:
+            found[word][cat] = (rank_of(how), intensity, pos, how)
 
     seeds = [(r[0], r[1], int(r[2]), r[3], len(r) < 5 or r[4] != "no")
              for r in read_tsv(HERE / "lexicon_sources" / "seeds.tsv")]
@@ -197,12 +204,13 @@ def build(wordnet_root: Path, vader_path: Path | None) -> list[tuple[str, str, s
         seen.add((pos, offset, cat))
         words, ptrs = wn.synsets[(pos, offset)]
         for lemma in words:
-            add(lemma, pos, cat, intensity, "synonym" if depth == 0 else "similar")
+            add(lemma, pos, cat, intensity, "synonym" if depth == 0 else f"similar:{depth}")
         for sym, target, tpos, _source, dest in ptrs:
             if (tpos, target) not in wn.synsets:
                 continue
             if sym == "+" and dest:
-                add(wn.synsets[(tpos, target)][0][dest - 1], tpos, cat, intensity, "derived")
+                add(wn.synsets[(tpos, target)][0][dest - 1], tpos, cat, intensity,
+                    f"derived:{depth}" if depth else "derived")
                 if depth < MAX_DEPTH:
                     queue.append((tpos, target, cat, intensity, depth + 1))
             elif depth < MAX_DEPTH and (sym in ("&", "$") or (sym == "~" and wn.lexfile[(tpos, target)] in FEELING)):
@@ -217,14 +225,15 @@ def build(wordnet_root: Path, vader_path: Path | None) -> list[tuple[str, str, s
             del found[word]
     # Inflections of the lemmas found so far (not of forms made here).
     for word in list(found):
-        for cat, (_, intensity, pos, _) in list(found[word].items()):
+        for cat, (_, intensity, pos, base_how) in list(found[word].items()):
             if (word.replace(" ", "_"), pos) not in wn.index:
                 continue
+            depth = base_how.partition(":")[2]
             for form, fpos, bump in inflections(word, pos, wn):
                 derived_pos = fpos != pos
                 if derived_pos and (form, fpos) not in wn.index and form not in vader:
                     continue  # -ly and -ness only where WordNet or VADER knows the word
-                add(form, fpos, cat, intensity + bump, "inflection")
+                add(form, fpos, cat, intensity + bump, f"inflection:{depth}" if depth else "inflection")
     rows = []
     for word, cats in found.items():
         cat, (rank, intensity, pos, how) = min(cats.items(), key=lambda kv: (kv[1][0], -kv[1][1], kv[0]))
@@ -239,11 +248,15 @@ def build(wordnet_root: Path, vader_path: Path | None) -> list[tuple[str, str, s
             intensity = 3 if abs(mean) >= 2.5 else 2 if abs(mean) >= 1.5 else 1
         # Ambiguous: reached from two categories, very polysemous, rated inconsistently
         # by VADER's raters, or only reached through neighbours of a seed's senses.
-        rivals = sum(1 for c in cats.values() if c[3] == "seed") if how == "seed" else len(cats)
+        # Rival categories: other seeds for a seed; for the rest, categories reached as
+        # closely as the trusted depth (a rival five steps out is noise, not ambiguity).
+        rivals = sum(1 for c in cats.values() if c[3] == "seed") if how == "seed" else \
+            sum(1 for c in cats.values() if c[0] <= rank_of(f"similar:{TRUSTED_DEPTH}"))
         if how == "seed":  # the team chose these: only a rival seed or heavy polysemy makes one ambiguous
             ambiguous = int(rivals > 1 or senses >= 6)
         else:
-            ambiguous = int(rivals > 1 or senses >= 4 or (v is not None and v[1] > 1.3) or how == "similar")
+            ambiguous = int(rivals > 1 or senses >= 4 or (v is not None and v[1] > 1.3) or how.startswith("similar")
+                            or rank_of(how) >= 20)
         rows.append((word, pos, cat, intensity, ambiguous, how))
     rows.sort()
     return rows

@@ -85,7 +85,8 @@ def test_lexicon_has_categories_intensities_and_ambiguity():
     from vcm_emotion.lexicon import CATEGORIES, Lexicon
 
     lex = Lexicon.base()
-    assert len(lex.words) > 10_000 and len(lex.phrases) > 100 and len(lex.emoticons) > 40
+    assert len(lex) >= 21_000  # the paper's size
+    assert len(lex.words) > 20_000 and len(lex.phrases) > 100 and len(lex.emoticons) > 40
     assert {e.category for e in lex.words.values()} == set(CATEGORIES)
     assert {e.intensity for e in lex.words.values()} == {1, 2, 3}
     assert any(e.ambiguous for e in lex.words.values()) and not all(e.ambiguous for e in lex.words.values())

@@ -43,6 +43,8 @@ class Settings:
     threshold: float = 1.0  # least score a sentence needs to carry an emotion (tuned on the dev sets)
     ambiguous_weight: float = 0.6
     negation_window: int = 3
+    trusted_depth: int = 3  # WordNet steps from a seed within which a word keeps the ambiguous weight
+    distant_weight: float = 0.1  # the weight of words further out: they only tip close calls
     exclamation_score: float = 1.0  # how much each exclamation step adds to a word's score
 
 
@@ -268,7 +270,10 @@ class Analyser:
                 found = self._classify(word)
             if found is not None:
                 entry, how = found
-                weight = cfg.ambiguous_weight if entry.ambiguous else 1.0
+                # Ambiguous words count less, and neighbours far from a seed less still.
+                weight = 1.0
+                if entry.ambiguous:
+                    weight = cfg.ambiguous_weight if entry.depth <= cfg.trusted_depth else cfg.distant_weight
                 hits.append(Hit(i, i + 1, entry, entry.intensity, weight, [how] if how else []))
             i += 1
         return hits

@@ -38,6 +38,12 @@ class Entry:
     pos: str = ""
     source: str = ""
 
+    @property
+    def depth(self) -> int:
+        """How many WordNet steps from a seed (0 for seeds, their synonyms and the team's lists)."""
+        _, _, depth = self.source.partition(":")
+        return int(depth) if depth.isdigit() else 0
+
 
 def _rows(name: str) -> list[list[str]]:
     text = resources.files("vcm_emotion").joinpath("data", name).read_text(encoding="utf-8")

@@ -145,3 +145,17 @@ def test_every_result_explains_itself(a):
     s = r["sentences"][0]
     assert s["words"][0]["word"] == "angry" and "intensifier+1" in s["words"][0]["rules"]
     assert r["sentences"][0]["start"] == 0 and r["text"][s["start"]:s["end"]] == s["text"]
+
+
+def test_in_posts_a_question_is_curiosity():
+    b = Analyser(settings=Settings(perspective="any"))
+    s, r = first(b, "Why did they split?")
+    assert r["emotion"] == "surprise" and r["intensity"] == 1 and s["rules"] == ["curious-question"]
+    assert first(b, "Why am I so angry?")[1]["emotion"] == "anger"
+    assert first(Analyser(), "Why did they split?")[1]["emotion"] is None  # chat: no emotion
+
+
+def test_an_echo_question_is_surprise(a):
+    s, r = first(a, "Really?!")
+    assert r["emotion"] == "surprise" and s["rules"] == ["surprise-question"]
+    assert first(Analyser(), "Is that so?")[1]["emotion"] == "surprise"

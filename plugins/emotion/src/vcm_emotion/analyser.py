@@ -22,7 +22,6 @@ from vcm_emotion.words import (
     JOINING,
     NEGATORS,
     PAST,
-    QUESTION_OPENERS,
     SECOND_PERSON,
     SURPRISE_CUES,
     THIRD_PERSON,
@@ -175,12 +174,18 @@ class Analyser:
             out.update(emotion="surprise", intensity=1 + min(sentence.exclamations, 2),
                        emotions={"surprise": 1 + min(sentence.exclamations, 2)})
             return out
-        if not self._may_hit(tokens):
+        hits = self._hits(tokens) if self._may_hit(tokens) else []
+        if sentence.question and cfg.perspective == "any":
+            # In posts and articles a question voices curiosity or confusion (GoEmotions
+            # files both under surprise): surprise at the lowest intensity, unless the
+            # question itself carries another emotion.
+            if not hits:
+                rules.append("curious-question")
+                out.update(emotion="surprise", intensity=1, emotions={"surprise": 1})
+                return out
+        elif not hits:
             return out  # only sentences with an emotional word are analysed further
-        hits = self._hits(tokens)
-        if not hits:
-            return out
-        if sentence.question or (tokens and tokens[0] in QUESTION_OPENERS and sentence.question):
+        elif sentence.question:
             rules.append("question")
             out["words"] = [self._word(h) for h in hits]
             return out

@@ -27,6 +27,8 @@ from vcm_emotion.words import (
     THIRD_PERSON,
 )
 
+OTHER_PERSON = SECOND_PERSON | THIRD_PERSON
+
 #: The paper's mood weights, current sentence first, then up to five before it.
 MOOD_WEIGHTS = (1.0, 0.5, 0.4, 0.3, 0.2, 0.1)
 MAX_TEXT_CHARS = 20_000_000  # a 100,000-word article is about 600,000 characters
@@ -82,7 +84,7 @@ class Mood:
 
     def state(self) -> dict[str, Any]:
         """E[x] per category, the AWEMI, and the dominant emotion with its intensity."""
-        e = dict.fromkeys(CATEGORIES, 0.0)
+        e = {"happy": 0.0, "sad": 0.0, "anger": 0.0, "fear": 0.0, "disgust": 0.0, "surprise": 0.0}
         signed = total = 0.0
         for alpha, (emotion, intensity) in zip(MOOD_WEIGHTS, self.history):
             total += alpha
@@ -157,7 +159,8 @@ class Analyser:
         out = {"start": sentence.start, "end": sentence.end, "text": sentence.text, "emotion": None,
                "intensity": 0, "emotions": {}, "words": [], "rules": rules}
         symbols = [lex.emoticons[e] for e in sentence.emoticons]
-        symbols += [lex.acronyms[t] for t in tokens if t in lex.acronyms]
+        if not lex.acronym_set.isdisjoint(tokens):
+            symbols += [lex.acronyms[t] for t in tokens if t in lex.acronyms]
         if symbols:
             # Emoticons and acronyms override the words ("I hate you :-)" is happy).
             best = max(symbols, key=lambda e: e.intensity)
@@ -189,29 +192,49 @@ class Analyser:
             rules.append("question")
             out["words"] = [self._word(h) for h in hits]
             return out
-        clause_of = self._clauses(tokens)
-        conditional = any(t in CONDITIONALS for t in tokens)
+        # One pass over the tokens collects what every rule needs, per clause.
+        clause, clause_of, negators = 0, [], []
+        first: set[int] = set()
+        other_at: dict[int, int] = {}
+        tense_at: dict[int, int] = {}
+        conditional = False
+        for j, t in enumerate(tokens):
+            if t in CLAUSE_BREAKS:
+                clause += 1
+            clause_of.append(clause)
+            if t in FIRST_PERSON:
+                first.add(clause)
+            elif t in OTHER_PERSON:
+                other_at.setdefault(clause, j)
+            if t in PAST or t in FUTURE:
+                tense_at.setdefault(clause, j)
+            if t in NEGATORS:
+                negators.append(j)
+            elif t in CONDITIONALS:
+                conditional = True
+        speaker_only = cfg.perspective == "speaker"
+        window = cfg.negation_window
         kept: list[Hit] = []
         for h in hits:
-            if self._negated(tokens, h.index, clause_of):
+            i, c = h.index, clause_of[h.index]
+            if any(i - window <= j < i and clause_of[j] == c for j in negators):
                 h.rules.append("negated")
                 continue
-            if cfg.perspective == "speaker":
-                person = self._person(tokens, h.index, clause_of)
-                if person == "other":
+            if speaker_only:
+                if c not in first and other_at.get(c, i) < i:
                     h.rules.append("not-first-person")
                     continue
-                if self._not_present(tokens, h.index, clause_of):
+                if tense_at.get(c, i) < i:
                     h.rules.append("not-present-tense")
                     continue
             level = h.intensity
-            boost = self._intensifiers(tokens, h.index)
+            boost = self._intensifiers(tokens, i)
             if boost > 0:
                 h.rules.append(f"intensifier+{boost}")
             elif boost < 0:
                 h.rules.append("diminisher-1")
             level += boost
-            if h.index in sentence.shouted:
+            if i in sentence.shouted:
                 level += 1
                 h.rules.append("capitals+1")
             if conditional:
@@ -223,14 +246,15 @@ class Analyser:
         out["words"] = words
         if not kept:
             return out
-        scores: dict[str, float] = collections.defaultdict(float)
-        levels: dict[str, int] = collections.defaultdict(int)
+        scores: dict[str, float] = {}
+        levels: dict[str, int] = {}
         bump = (2 if sentence.exclamations >= 3 else 1) if sentence.exclamations else 0
         if bump:
             rules.append(f"exclamation+{bump}")
         for h in kept:
-            scores[h.entry.category] += (h.intensity + cfg.exclamation_score * bump) * h.weight
-            levels[h.entry.category] = min(3, max(levels[h.entry.category], h.intensity + bump))
+            cat = h.entry.category
+            scores[cat] = scores.get(cat, 0.0) + (h.intensity + cfg.exclamation_score * bump) * h.weight
+            levels[cat] = min(3, max(levels.get(cat, 0), h.intensity + bump))
         signs = {POLARITY[c] for c in scores}
         if len(signs) == 2:
             m, _, single = mood.brief()
@@ -310,7 +334,6 @@ class Analyser:
         return {"word": h.entry.word, "category": h.entry.category, "intensity": h.intensity,
                 "ambiguous": h.entry.ambiguous, "rules": h.rules}
 
-    @staticmethod
     def _clauses(tokens: list[str]) -> list[int]:
         clause, out = 0, []
         for t in tokens:
@@ -319,11 +342,6 @@ class Analyser:
             out.append(clause)
         return out
 
-    def _negated(self, tokens: list[str], index: int, clause_of: list[int]) -> bool:
-        lo = max(0, index - self.settings.negation_window)
-        return any(tokens[j] in NEGATORS and clause_of[j] == clause_of[index] for j in range(lo, index))
-
-    @staticmethod
     def _person(tokens: list[str], index: int, clause_of: list[int]) -> str:
         clause = clause_of[index]
         first = other = False
@@ -338,7 +356,6 @@ class Analyser:
             return "speaker"
         return "other" if other else "assumed"  # no subject: the speaker is assumed
 
-    @staticmethod
     def _not_present(tokens: list[str], index: int, clause_of: list[int]) -> bool:
         clause = clause_of[index]
         return any((t in PAST or t in FUTURE) and clause_of[j] == clause for j, t in enumerate(tokens[:index]))

@@ -64,6 +64,7 @@ class Lexicon:
         self.phrase_starts = {w: tuple(sorted(sizes, reverse=True)) for w, sizes in starts.items()}
         self.phrase_start_set = frozenset(self.phrase_starts)
         self.emoticon_set = frozenset(emoticons)
+        self.acronym_set = frozenset(acronyms)
         self._affix: dict[str, Entry | None] = {}
 
     def __len__(self) -> int:

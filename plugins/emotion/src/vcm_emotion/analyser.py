@@ -334,32 +334,6 @@ class Analyser:
         return {"word": h.entry.word, "category": h.entry.category, "intensity": h.intensity,
                 "ambiguous": h.entry.ambiguous, "rules": h.rules}
 
-    def _clauses(tokens: list[str]) -> list[int]:
-        clause, out = 0, []
-        for t in tokens:
-            if t in CLAUSE_BREAKS:
-                clause += 1
-            out.append(clause)
-        return out
-
-    def _person(tokens: list[str], index: int, clause_of: list[int]) -> str:
-        clause = clause_of[index]
-        first = other = False
-        for j, t in enumerate(tokens):
-            if clause_of[j] != clause:
-                continue
-            if t in FIRST_PERSON:
-                first = True
-            elif (t in SECOND_PERSON or t in THIRD_PERSON) and j < index:
-                other = True
-        if first:
-            return "speaker"
-        return "other" if other else "assumed"  # no subject: the speaker is assumed
-
-    def _not_present(tokens: list[str], index: int, clause_of: list[int]) -> bool:
-        clause = clause_of[index]
-        return any((t in PAST or t in FUTURE) and clause_of[j] == clause for j, t in enumerate(tokens[:index]))
-
     @staticmethod
     def _intensifiers(tokens: list[str], index: int) -> int:
         boost, j = 0, index - 1

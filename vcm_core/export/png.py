@@ -83,7 +83,7 @@ def render_png(scene: Scene, path: Path, *, width: int = 1600, height: int = 100
                          specular=0.05)
     if ground and bounds is not None:
         centre = bounds.mean(axis=0)
-        size = float(max(bounds[1][0] - bounds[0][0], bounds[1][1] - bounds[0][1])) * 1.4 + 20.0
+        size = float(max(bounds[1][0] - bounds[0][0], bounds[1][1] - bounds[0][1])) * 1.15 + 20.0
         plane = pv.Plane(center=(centre[0], centre[1], bounds[0][2] - 0.05), direction=(0, 0, 1),
                          i_size=size, j_size=size)
         plotter.add_mesh(plane, color=(0.86, 0.87, 0.84), ambient=0.45, diffuse=0.6, specular=0.0)

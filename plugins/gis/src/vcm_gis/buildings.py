@@ -160,8 +160,8 @@ def build_nodes(scene: Scene, layer: Layer, opt: dict, ctx: StepContext) -> None
     ex = extrude(footprints, bottoms, tops)
     progress.advance(1)
 
-    scene.material(WALL_MATERIAL, "wall", color=(0.80, 0.74, 0.64, 1.0), roughness=0.9)
-    scene.material(ROOF_MATERIAL, "roof", color=(0.45, 0.42, 0.42, 1.0), roughness=0.8)
+    scene.material(WALL_MATERIAL, "wall", color=(0.82, 0.74, 0.60, 1.0), roughness=0.9)
+    scene.material(ROOF_MATERIAL, "roof", color=(0.30, 0.31, 0.34, 1.0), roughness=0.8)
     polys_of_feature: dict[int, list[int]] = collections.defaultdict(list)
     for p, fi in enumerate(feature_of_poly):
         polys_of_feature[int(fi)].append(p)

@@ -1,0 +1,116 @@
+"""Straight skeleton and hipped roofs: partitions, planes, heights, closed volumes."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+import shapely
+import trimesh
+
+from vcm_core.geometry.skeleton import SkeletonError, hipped_faces, hipped_roof
+
+SHAPES = {
+    "rectangle": [[0, 0], [10, 0], [10, 6], [0, 6]],
+    "square": [[0, 0], [8, 0], [8, 8], [0, 8]],
+    "L": [[0, 0], [20, 0], [20, 6], [6, 6], [6, 16], [0, 16]],
+    "T": [[0, 0], [24, 0], [24, 6], [15, 6], [15, 18], [9, 18], [9, 6], [0, 6]],
+    "U": [[0, 0], [20, 0], [20, 16], [14, 16], [14, 6], [6, 6], [6, 16], [0, 16]],
+    "E": [[0, 0], [12, 0], [12, 3], [4, 3], [4, 5], [12, 5], [12, 8], [4, 8], [4, 10], [12, 10], [12, 13], [0, 13]],
+    "H": [[0, 0], [4, 0], [4, 5], [8, 5], [8, 0], [12, 0], [12, 14], [8, 14], [8, 9], [4, 9], [4, 14], [0, 14]],
+    "cross": [[4, 0], [8, 0], [8, 4], [12, 4], [12, 8], [8, 8], [8, 12], [4, 12], [4, 8], [0, 8], [0, 4], [4, 4]],
+    "stairs": [[0, 0], [10, 0], [10, 2], [8, 2], [8, 4], [6, 4], [6, 6], [4, 6], [4, 8], [2, 8], [2, 10], [0, 10]],
+}
+
+
+def random_star(rng, k):
+    angles = np.sort(rng.uniform(0, 2 * np.pi, k))
+    radii = rng.uniform(4, 15, k)
+    return np.column_stack([np.cos(angles) * radii, np.sin(angles) * radii])
+
+
+def check_partition(points, pts, faces, samples=4000, seed=0):
+    """Every point of the footprint lies in exactly one face; each face's times are its plane."""
+    poly = shapely.Polygon(points)
+    rings = [shapely.Polygon([q for q, _ in f]) for f in faces]
+    assert all(r.is_valid for r in rings)
+    assert sum(r.area for r in rings) == pytest.approx(poly.area, rel=1e-9)
+    rng = np.random.default_rng(seed)
+    lo, hi = np.array(poly.bounds[:2]), np.array(poly.bounds[2:])
+    p = rng.uniform(lo, hi, (samples, 2))
+    inside = shapely.contains_xy(poly, p[:, 0], p[:, 1])
+    count = sum(shapely.contains_xy(r, p[:, 0], p[:, 1]).astype(int) for r in rings)
+    assert (count[inside] == 1).all() and (count[~inside] == 0).all()
+    n = len(pts)
+    for k, ring in enumerate(faces):
+        a, b = pts[k], pts[(k + 1) % n]
+        d = (b - a) / np.linalg.norm(b - a)
+        normal = np.array([-d[1], d[0]])
+        for q, t in ring:
+            assert float(np.dot(np.array(q) - a, normal)) == pytest.approx(t, abs=1e-9)
+
+
+@pytest.mark.parametrize("name", list(SHAPES))
+def test_skeleton_partitions_named_footprints(name):
+    pts, faces = hipped_faces(np.array(SHAPES[name], float))
+    assert len(faces) == len(pts)
+    check_partition(SHAPES[name], pts, faces)
+
+
+def test_skeleton_partitions_random_star_polygons():
+    rng = np.random.default_rng(42)
+    done = 0
+    while done < 150:
+        p = random_star(rng, int(rng.integers(3, 16)))
+        if not shapely.Polygon(p).is_valid:
+            continue
+        pts, faces = hipped_faces(p)
+        check_partition(p, pts, faces, samples=800, seed=done)
+        done += 1
+
+
+def closed_volume(points, eave, **roof):
+    verts, tris, outline = hipped_roof(np.array(points, float), eave, **roof)
+    k = len(outline)
+    base = len(verts)
+    floor = np.column_stack([outline, np.zeros(k)])
+    allv = np.vstack([verts, floor])
+    walls = [(base + i, base + (i + 1) % k, (i + 1) % k) for i in range(k)] + \
+            [(base + i, (i + 1) % k, i) for i in range(k)]
+    # The floor: the outline triangulated, facing down.
+    import mapbox_earcut
+
+    ft = mapbox_earcut.triangulate_float64(outline, np.array([k], np.uint32)).reshape(-1, 3)
+    floor_tris = [(base + a, base + c, base + b) for a, b, c in ft]
+    mesh = trimesh.Trimesh(allv, np.vstack([tris, walls, floor_tris]), process=False)
+    mesh.merge_vertices()
+    return mesh, verts
+
+
+def test_hipped_rectangle_volume_and_ridge_height():
+    pitch = 30.0
+    mesh, verts = closed_volume(SHAPES["rectangle"], 3.0, pitch_deg=pitch)
+    assert mesh.is_watertight and mesh.is_winding_consistent
+    h = 3.0 * np.tan(np.radians(pitch))  # half the 6 m width, at the pitch
+    assert verts[:, 2].max() == pytest.approx(3.0 + h, abs=0.01)
+    roof_volume = h * 6.0 / 6.0 * (3 * 10.0 - 6.0)  # hip roof: h W (3L - W) / 6
+    assert mesh.volume == pytest.approx(10 * 6 * 3.0 + roof_volume, rel=1e-9)
+
+
+def test_pyramid_on_a_square_reaches_the_height_asked():
+    mesh, verts = closed_volume(SHAPES["square"], 0.0, height=5.0)
+    assert verts[:, 2].max() == pytest.approx(5.0, abs=1e-9)
+    assert mesh.volume == pytest.approx(64 * 5.0 / 3.0, rel=1e-9)
+
+
+@pytest.mark.parametrize("name", ["L", "T", "U", "E", "H", "cross"])
+def test_hipped_roofs_on_complex_footprints_close_their_walls(name):
+    mesh, verts = closed_volume(SHAPES[name], 4.0, pitch_deg=35.0)
+    assert mesh.is_watertight and mesh.is_winding_consistent and mesh.volume > 0
+    # Every roof triangle faces up.
+    roof = trimesh.Trimesh(*hipped_roof(np.array(SHAPES[name], float), 4.0, pitch_deg=35.0)[:2], process=False)
+    assert (roof.face_normals[:, 2] > 0).all()
+
+
+def test_degenerate_input_is_refused():
+    with pytest.raises(SkeletonError):
+        hipped_faces(np.array([[0, 0], [1, 0], [2, 0]], float))

@@ -1,0 +1,345 @@
+"""The straight skeleton of a simple polygon, and the hipped roof it defines.
+
+Each edge of the footprint moves inward at unit speed; the polygon's vertices
+slide along the angle bisectors. Two kinds of events change the wavefront: an edge
+shrinks to nothing (its two vertices meet), or a reflex vertex runs into an edge
+and splits the polygon in two. The traces of the vertices are the skeleton's arcs;
+every original edge sweeps one face, and a point's distance from its face's edge
+is the time the wavefront reached it, so a roof of pitch ``p`` has height
+``t * tan(p)`` there.
+
+Event-driven, after Felkel and Obdrzalek (1998), recomputing all candidate events
+after each one: O(n^3) for n vertices, milliseconds for a building footprint.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+EPS = 1e-9
+
+
+class SkeletonError(ValueError):
+    """The polygon is not simple enough (or too degenerate) for a straight skeleton."""
+
+
+@dataclass
+class _Vertex:
+    origin: np.ndarray  # position at time t0
+    t0: float
+    velocity: np.ndarray
+    left: int  # index of the original edge arriving at this vertex
+    right: int  # index of the original edge leaving it
+
+    def at(self, t: float) -> np.ndarray:
+        return self.origin + self.velocity * (t - self.t0)
+
+    def reflex(self, normals: np.ndarray) -> bool:
+        # For a counter-clockwise polygon, a right turn from the arriving edge's
+        # direction to the leaving edge's direction is a reflex vertex.
+        a, b = normals[self.left], normals[self.right]
+        return float(a[0] * b[1] - a[1] * b[0]) < -EPS
+
+
+@dataclass(frozen=True)
+class Arc:
+    """A skeleton arc from (start, t_start) to (end, t_end), between two edges' faces."""
+
+    start: tuple[float, float]
+    t_start: float
+    end: tuple[float, float]
+    t_end: float
+    left: int
+    right: int
+
+
+def _velocity(na: np.ndarray, nb: np.ndarray) -> np.ndarray:
+    """The vertex velocity that keeps both adjacent edges moving inward at unit speed."""
+    det = na[0] * nb[1] - na[1] * nb[0]
+    if abs(det) < 1e-12:
+        if float(np.dot(na, nb)) > 0:
+            return na.copy()  # collinear edges: the vertex moves with them
+        # Antiparallel edges whose wavefronts have met: the region between them has no
+        # width left, so the vertex stays where it is while the rest of its wavefront
+        # collapses onto it (a ridge's end).
+        return np.zeros(2)
+    # Solve v . na = 1, v . nb = 1.
+    return np.array([(nb[1] - na[1]) / det, (na[0] - nb[0]) / det])
+
+
+def _clean(points: np.ndarray) -> np.ndarray:
+    """Counter-clockwise, without repeated or collinear vertices."""
+    pts = np.asarray(points, dtype=np.float64).reshape(-1, 2)
+    if len(pts) > 1 and np.allclose(pts[0], pts[-1]):
+        pts = pts[:-1]
+    area = 0.5 * float(np.dot(pts[:, 0], np.roll(pts[:, 1], -1)) - np.dot(pts[:, 1], np.roll(pts[:, 0], -1)))
+    if area < 0:
+        pts = pts[::-1]
+    changed = True
+    while changed and len(pts) >= 3:
+        changed = False
+        keep = []
+        n = len(pts)
+        for i in range(n):
+            a, b, c = pts[i - 1], pts[i], pts[(i + 1) % n]
+            if np.linalg.norm(b - a) < 1e-9:
+                changed = True
+                continue
+            cross = (b[0] - a[0]) * (c[1] - b[1]) - (b[1] - a[1]) * (c[0] - b[0])
+            if abs(cross) < 1e-12 * max(1.0, np.linalg.norm(b - a) * np.linalg.norm(c - b)) and \
+                    float(np.dot(b - a, c - b)) > 0:
+                changed = True
+                continue
+            keep.append(b)
+        pts = np.array(keep) if keep else np.zeros((0, 2))
+    if len(pts) < 3:
+        raise SkeletonError("fewer than three distinct vertices")
+    return pts
+
+
+def straight_skeleton(points: np.ndarray) -> tuple[np.ndarray, list[Arc]]:
+    """The cleaned, counter-clockwise outline and the skeleton arcs of a simple polygon."""
+    pts = _clean(points)
+    n = len(pts)
+    d = np.roll(pts, -1, axis=0) - pts
+    d /= np.linalg.norm(d, axis=1)[:, None]
+    normals = np.column_stack([-d[:, 1], d[:, 0]])  # inward, for counter-clockwise outlines
+    lavs: list[list[_Vertex]] = [[
+        _Vertex(pts[i].copy(), 0.0, _velocity(normals[i - 1], normals[i]), (i - 1) % n, i) for i in range(n)]]
+    arcs: list[Arc] = []
+    now = 0.0
+    for _ in range(20 * n * n + 100):
+        lavs = [lav for lav in lavs if _finish_small(lav, now, arcs)]
+        if not lavs:
+            break
+        event = _next_event(lavs, pts, normals, now)
+        if event is None:
+            raise SkeletonError("no next event: the polygon may self-intersect")
+        t, kind, li, i, j = event
+        now = max(now, t)
+        lav = lavs[li]
+        if kind == "edge":
+            a, b = lav[i], lav[(i + 1) % len(lav)]
+            point = (a.at(now) + b.at(now)) / 2.0
+            _arc(arcs, a, point, now)
+            _arc(arcs, b, point, now)
+            merged = _Vertex(point, now, np.zeros(2), a.left, b.right)
+            if len(lav) > 3:
+                merged.velocity = _velocity(normals[merged.left], normals[merged.right])
+            if (i + 1) % len(lav) == 0:  # b is lav[0]
+                lav = [merged, *lav[1:i]]
+            else:
+                lav = [*lav[:i], merged, *lav[i + 2:]]
+            lavs[li] = lav
+        else:
+            r = lav[i]
+            x_index = j
+            hit = r.at(now)
+            _arc(arcs, r, hit, now)
+            e = lav[x_index].right
+            n1 = _Vertex(hit.copy(), now, np.zeros(2), e, r.right)
+            n2 = _Vertex(hit.copy(), now, np.zeros(2), r.left, e)
+            m = len(lav)
+            # LAV 1: n1, the vertices after r up to x; LAV 2: n2, those after x up to before r.
+            first, second = [n1], [n2]
+            k = (i + 1) % m
+            while True:
+                first.append(lav[k])
+                if k == x_index:
+                    break
+                k = (k + 1) % m
+            k = (x_index + 1) % m
+            while k != i:
+                second.append(lav[k])
+                k = (k + 1) % m
+            for part, v in ((first, n1), (second, n2)):
+                if len(part) > 2:
+                    v.velocity = _velocity(normals[v.left], normals[v.right])
+            lavs[li] = first
+            lavs.append(second)
+    else:
+        raise SkeletonError("too many events")
+    return pts, arcs
+
+
+def _arc(arcs: list[Arc], v: _Vertex, point: np.ndarray, t: float) -> None:
+    if np.linalg.norm(point - v.origin) > 1e-9 or t - v.t0 > 1e-9:
+        arcs.append(Arc((float(v.origin[0]), float(v.origin[1])), v.t0, (float(point[0]), float(point[1])), t,
+                        v.left, v.right))
+
+
+def _finish_small(lav: list[_Vertex], now: float, arcs: list[Arc]) -> bool:
+    """Close a wavefront that has no area left (two vertices, or all on one line).
+
+    Returns whether the wavefront still moves. A flat wavefront is a ridge: each
+    stretch of it lies between the face of an edge seen from one side and the face
+    of an edge seen from the other.
+    """
+    if len(lav) < 2:
+        return False
+    pos = [v.at(now) for v in lav]
+    if len(lav) >= 3:
+        pairs = [(i, j) for i in range(len(pos)) for j in range(i)]
+        far = max(pairs, key=lambda ij: np.linalg.norm(pos[ij[0]] - pos[ij[1]]))
+        span = pos[far[0]] - pos[far[1]]
+        length = float(np.linalg.norm(span))
+        if length < 1e-12:
+            u = np.array([1.0, 0.0])
+        else:
+            u = span / length
+        off = max(abs(float((p - pos[0])[0] * u[1] - (p - pos[0])[1] * u[0])) for p in pos)
+        if off > 1e-7:
+            return True
+    else:
+        span = pos[1] - pos[0]
+        length = float(np.linalg.norm(span))
+        u = span / length if length > 1e-12 else np.array([1.0, 0.0])
+    for v in lav:  # vertices created at ``now`` are already where they stop
+        if now - v.t0 > 1e-12:
+            _arc(arcs, v, v.at(now), now)
+    base = pos[0]
+    coord = [float(np.dot(p - base, u)) for p in pos]
+    forward, backward = [], []
+    m = len(lav)
+    for i in range(m):
+        a, b, e = coord[i], coord[(i + 1) % m], lav[i].right
+        if b > a + 1e-9:
+            forward.append((a, b, e))
+        elif a > b + 1e-9:
+            backward.append((b, a, e))
+    cuts = sorted({round(c, 9) for c in coord})
+    exact = {round(c, 9): pos[i] for i, c in enumerate(coord)}
+    for c0, c1 in zip(cuts, cuts[1:]):
+        mid = (c0 + c1) / 2
+        f = next((e for a, b, e in forward if a - 1e-9 <= mid <= b + 1e-9), None)
+        g = next((e for a, b, e in backward if a - 1e-9 <= mid <= b + 1e-9), None)
+        if f is not None and g is not None:
+            p0, p1 = exact[c0], exact[c1]
+            arcs.append(Arc((float(p0[0]), float(p0[1])), now, (float(p1[0]), float(p1[1])), now, f, g))
+    return False
+
+
+def _next_event(lavs, pts, normals, now):
+    best = None
+    for li, lav in enumerate(lavs):
+        m = len(lav)
+        for i in range(m):
+            a, b = lav[i], lav[(i + 1) % m]
+            e = a.right
+            dirv = np.array([normals[e][1], -normals[e][0]])  # the edge's direction
+            c = (b.origin - b.velocity * b.t0) - (a.origin - a.velocity * a.t0)
+            w = b.velocity - a.velocity
+            wd = float(np.dot(w, dirv))
+            if float(np.dot(c + w * now, dirv)) <= 1e-9:
+                # Already of no length (several events at one instant): collapse it now.
+                if best is None or now < best[0] - 1e-12:
+                    best = (now, "edge", li, i, None)
+                continue
+            if wd < -EPS:
+                t = -float(np.dot(c, dirv)) / wd
+                if t >= now - 1e-9 and (best is None or t < best[0] - 1e-12):
+                    best = (max(t, now), "edge", li, i, None)
+        for i in range(m):
+            r = lav[i]
+            if not r.reflex(normals):
+                continue
+            base = r.origin - r.velocity * r.t0
+            for k in range(m):
+                x, y = lav[k], lav[(k + 1) % m]
+                if x is r or y is r:
+                    continue
+                e = x.right
+                ne = normals[e]
+                denom = 1.0 - float(np.dot(r.velocity, ne))
+                if denom <= EPS:
+                    continue
+                t = float(np.dot(base - pts[e], ne)) / denom
+                if t < now - 1e-9 or (best is not None and t >= best[0] - 1e-12):
+                    continue
+                hit = base + r.velocity * t
+                dirv = np.array([ne[1], -ne[0]])
+                xa, ya = x.at(t), y.at(t)
+                length = float(np.dot(ya - xa, dirv))
+                s = float(np.dot(hit - xa, dirv))
+                if -1e-9 <= s <= length + 1e-9 and length > 1e-9:
+                    best = (max(t, now), "split", li, i, k)
+    return best
+
+
+def hipped_faces(points: np.ndarray) -> tuple[np.ndarray, list[list[tuple[tuple[float, float], float]]]]:
+    """The outline and, per outline edge, its roof face as a ring of (point, time)."""
+    pts, arcs = straight_skeleton(points)
+    n = len(pts)
+    faces = []
+    for k in range(n):
+        a, b = pts[k], pts[(k + 1) % n]
+        links: dict[tuple[int, int], list[tuple[tuple[float, float], float]]] = {}
+
+        def key(p):
+            return (round(p[0] * 1e6), round(p[1] * 1e6))
+
+        for arc in arcs:
+            if k in (arc.left, arc.right):
+                links.setdefault(key(arc.start), []).append((arc.end, arc.t_end))
+                links.setdefault(key(arc.end), []).append((arc.start, arc.t_start))
+        ring = [((float(a[0]), float(a[1])), 0.0), ((float(b[0]), float(b[1])), 0.0)]
+        seen = {key(a), key(b)}
+        current = key(b)
+        for _ in range(len(arcs) + 2):
+            step = next((p for p in links.get(current, []) if key(p[0]) not in seen), None)
+            if step is None:
+                break
+            ring.append(step)
+            seen.add(key(step[0]))
+            current = key(step[0])
+        faces.append(ring)
+    return pts, faces
+
+
+def hipped_roof(points: np.ndarray, eave_z: float, *, pitch_deg: float | None = None,
+                height: float | None = None) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """A hipped roof on a simple footprint: (vertices, triangles, outline).
+
+    Give the roof's ``pitch_deg`` or its ``height`` above the eaves (the highest
+    ridge). Vertices are shared between faces, and the outline (counter-clockwise)
+    sits at ``eave_z``, so the roof closes a wall prism of the same outline.
+    """
+    import mapbox_earcut
+
+    pts, faces = hipped_faces(points)
+    top = max(t for ring in faces for _, t in ring)
+    if height is not None:
+        slope = height / top if top > 0 else 0.0
+    elif pitch_deg is not None:
+        slope = float(np.tan(np.radians(pitch_deg)))
+    else:
+        raise ValueError("give pitch_deg or height")
+    index: dict[tuple[int, int], int] = {}
+    verts: list[tuple[float, float, float]] = []
+
+    def vid(p: tuple[float, float], t: float) -> int:
+        key = (round(p[0] * 1e6), round(p[1] * 1e6))
+        found = index.get(key)
+        if found is None:
+            found = index[key] = len(verts)
+            verts.append((p[0], p[1], eave_z + t * slope))
+        return found
+
+    for i in range(len(pts)):  # the outline first, in order
+        vid((float(pts[i][0]), float(pts[i][1])), 0.0)
+    tris: list[tuple[int, int, int]] = []
+    for ring in faces:
+        if len(ring) < 3:
+            continue
+        xy = np.array([p for p, _ in ring], dtype=np.float64)
+        ids = [vid(p, t) for p, t in ring]
+        local = mapbox_earcut.triangulate_float64(xy - xy[0], np.array([len(xy)], dtype=np.uint32)).reshape(-1, 3)
+        for a, b, c in local:
+            pa, pb, pc = xy[a], xy[b], xy[c]
+            cross = (pb[0] - pa[0]) * (pc[1] - pa[1]) - (pb[1] - pa[1]) * (pc[0] - pa[0])
+            if abs(cross) < 1e-14:
+                continue
+            tris.append((ids[a], ids[b], ids[c]) if cross > 0 else (ids[a], ids[c], ids[b]))
+    return np.array(verts, dtype=np.float64), np.array(tris, dtype=np.int64), pts

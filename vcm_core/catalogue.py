@@ -8,4 +8,5 @@ FIRST_PARTY: dict[str, tuple[str, str]] = {
     "core": ("vcm-core", "."),
     "gis": ("vcm-gis", "./plugins/gis"),
     "emotion": ("vcm-emotion", "./plugins/emotion"),
+    "building_creator": ("vcm-building-creator", "./plugins/building_creator"),
 }

@@ -78,7 +78,10 @@ class Node:
     """One object of the scene (a building, a tree, a head) with its source attributes.
 
     ``lods`` holds coarser versions of ``primitives``, finest first, each with the
-    screen coverage below which it should be shown.
+    screen coverage below which it should be shown. ``footprint`` keeps, for
+    buildings, the polygons their geometry was made from (each a list of (k, 2)
+    ENU rings, exterior counter-clockwise first), so later steps such as roof
+    builders can rebuild them; it is not exported.
     """
 
     name: str
@@ -87,6 +90,7 @@ class Node:
     kind: str = "object"
     lods: list[tuple[float, list[Primitive]]] = field(default_factory=list)
     translation: tuple[float, float, float] = (0.0, 0.0, 0.0)  # ENU metres
+    footprint: list[list[np.ndarray]] | None = None
 
     @property
     def triangle_count(self) -> int:

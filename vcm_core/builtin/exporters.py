@@ -57,6 +57,8 @@ class PngExporter(Exporter):
                           unit="deg", min=0, max=360),
         elevation_deg=Param("float", 40.0, "camera elevation above the horizon", unit="deg",
                             min=5, max=90),
+        fov_deg=Param("float", 30.0, "vertical field of view (smaller looks flatter, from further away)",
+                      unit="deg", min=5, max=90),
         shadows=Param("bool", True, "cast the sun's shadows"),
         background=Param("str", "#dfe9f3", "background colour"),
     )
@@ -66,4 +68,5 @@ class PngExporter(Exporter):
 
         render_png(scene, path, width=self.options["width"], height=self.options["height"],
                    azimuth_deg=self.options["azimuth_deg"], elevation_deg=self.options["elevation_deg"],
-                   shadows=self.options["shadows"], background=self.options["background"])
+                   shadows=self.options["shadows"], background=self.options["background"],
+                   fov_deg=self.options["fov_deg"])

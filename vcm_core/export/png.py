@@ -67,7 +67,8 @@ def _shadow_mesh(scene: Scene, ground_z: float):
 
 def render_png(scene: Scene, path: Path, *, width: int = 1600, height: int = 1000,
                azimuth_deg: float = 150.0, elevation_deg: float = 40.0,
-               background: str = "#dfe9f3", ground: bool = True, shadows: bool = True) -> None:
+               background: str = "#dfe9f3", ground: bool = True, shadows: bool = True,
+               fov_deg: float = 30.0) -> None:
     """Render ``scene`` to ``path`` as a PNG."""
     os.environ.setdefault("VTK_DEFAULT_OPENGL_WINDOW", "vtkEGLRenderWindow")
     import pyvista as pv
@@ -92,7 +93,7 @@ def render_png(scene: Scene, path: Path, *, width: int = 1600, height: int = 100
             plotter.add_mesh(shadow, color=(0.55, 0.57, 0.60), ambient=1.0, diffuse=0.0, specular=0.0,
                              lighting=False)
     cam = frame_camera(scene, azimuth_deg=azimuth_deg, elevation_deg=elevation_deg,
-                       aspect=width / height)
+                       aspect=width / height, yfov_deg=fov_deg)
     plotter.camera.position = cam.position
     plotter.camera.focal_point = cam.target
     plotter.camera.up = (0.0, 0.0, 1.0)

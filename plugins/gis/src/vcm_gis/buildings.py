@@ -171,7 +171,8 @@ def build_nodes(scene: Scene, layer: Layer, opt: dict, ctx: StepContext) -> None
         prims = [ex.primitives(p, WALL_MATERIAL, ROOF_MATERIAL) for p in polys_of_feature[fi]]
         node_prims = prims[0] if len(prims) == 1 else _merge(prims)
         scene.add(Node(name=f.id, primitives=node_prims, kind="building",
-                       metadata=_metadata(f, h, layer.kind)))
+                       metadata=_metadata(f, h, layer.kind),
+                       footprint=[footprints.rings(p) for p in polys_of_feature[fi]]))
         if k % step == step - 1:
             progress.advance(1)
     counts["buildings"] += len(polys_of_feature)

@@ -1,0 +1,150 @@
+"""The ``building_creator.roofs`` step: roofs and storeys for buildings, from tags or a recipe."""
+
+from __future__ import annotations
+
+import collections
+from typing import ClassVar
+
+import numpy as np
+
+from vcm_building_creator.shapes import SHAPES
+from vcm_building_creator.solid import FLOOR, ROOF, SLAB, build
+from vcm_building_creator.tags import roof_from_attributes, roof_height
+from vcm_core.components import SceneGenerator
+from vcm_core.context import StepContext
+from vcm_core.errors import InputError
+from vcm_core.geo import GeoFrame, GeoPoint
+from vcm_core.params import Param, Schema
+from vcm_core.scene import Node, Primitive, Scene
+
+FOOTPRINT = Schema(
+    name=Param("str", help="the building's node name"),
+    points=Param("list", help="outline [[east, north], ...] in metres around the scene origin",
+                 item=Param("list", item=Param("float"))),
+    height_m=Param("float", help="height of the roof's top above the ground", unit="m", min=1, max=1000),
+    min_height_m=Param("float", 0.0, "height of the building's base", unit="m", min=0, max=999),
+    roof_shape=Param("choice", None, "roof shape (default: the step's default_shape)", choices=SHAPES,
+                     nullable=True),
+    roof_height_m=Param("float", None, "roof height (default: the step's)", unit="m", min=0, max=300),
+    levels=Param("int", None, "storeys below the roof", min=1, max=200),
+)
+
+
+class Roofs(SceneGenerator):
+    """Roofs, storeys and per-storey materials for the scene's buildings and for drawn footprints.
+
+    Existing buildings (from ``gis.buildings``) get the roof their ``roof:shape``,
+    ``roof:height`` and ``roof:levels`` attributes ask for, or the recipe's
+    defaults; where a shape cannot be built on a footprint, the next simpler one is,
+    and the run report counts why.
+    """
+
+    name = "building_creator.roofs"
+    params: ClassVar[Schema] = Schema(
+        default_shape=Param("choice", "flat", "shape for buildings without roof:shape", choices=SHAPES),
+        roof_height_m=Param("float", 3.0, "roof height without roof:height or roof:levels", unit="m",
+                            min=0, max=100),
+        max_roof_share=Param("float", 0.5, "the roof takes at most this share of a building's height",
+                             min=0.05, max=0.95),
+        storey_height_m=Param("float", 3.0, "storey height, for roof:levels and storeys", unit="m",
+                              min=1.5, max=10),
+        footprints=Param("list", [], "buildings drawn in the recipe", item=Param("mapping", fields=FOOTPRINT)),
+        origin=Param("list", None, "[lat, lon] for drawn footprints when the scene has no location",
+                     item=Param("float")),
+    )
+
+    def generate(self, scene: Scene, ctx: StepContext) -> None:
+        opt = self.options
+        if scene.frame is None:
+            if opt["origin"] is None:
+                if not any(n.footprint for n in scene.nodes) and opt["footprints"]:
+                    raise InputError(f"{self.name}: drawn footprints need scene.location or the origin option")
+            else:
+                scene.frame = GeoFrame(GeoPoint(lat=opt["origin"][0], lon=opt["origin"][1]))
+        counts: collections.Counter = ctx.counts
+        existing = [n for n in scene.nodes if n.kind == "building" and n.footprint]
+        with ctx.progress(len(existing) + len(opt["footprints"])) as progress:
+            for node in existing:
+                self._rebuild(node, counts)
+                progress.advance()
+            for spec in opt["footprints"]:
+                node = Node(spec["name"], kind="building", footprint=[[np.asarray(spec["points"], float)]],
+                            metadata={"id": spec["name"], "source": "recipe", "height_m": spec["height_m"],
+                                      "min_height_m": spec["min_height_m"],
+                                      "attributes": {k: v for k, v in spec.items() if k != "points"}})
+                if spec["levels"]:
+                    node.metadata["levels"] = spec["levels"]
+                self._rebuild(node, counts, spec["roof_shape"], spec["roof_height_m"])
+                scene.add(node)
+                progress.advance()
+        used = {p.material for n in scene.nodes for p in n.primitives}
+        _materials(scene, used)
+
+    def _rebuild(self, node: Node, counts: collections.Counter, shape: str | None = None,
+                 height: float | None = None) -> None:
+        opt, meta = self.options, node.metadata
+        attrs = meta.get("attributes") or {}
+        asked, note = (shape, None) if shape else roof_from_attributes(attrs, opt["default_shape"])
+        if note:
+            counts[note] += 1
+        top = float(meta.get("height_m", 10.0))
+        base = float(meta.get("min_height_m", 0.0))
+        rh = height if height is not None else roof_height(attrs, opt["storey_height_m"], opt["roof_height_m"])
+        if asked == "flat":
+            rh = 0.0
+        rh = min(rh, opt["max_roof_share"] * (top - base))
+        eave = top - rh
+        levels = meta.get("levels")
+        if levels:
+            n = max(1, int(round(float(levels))))
+            storeys = [(eave - base) * (i + 1) / n for i in range(n - 1)]
+        else:
+            storeys = list(np.arange(opt["storey_height_m"], eave - base, opt["storey_height_m"]))
+        if any(len(polygon) > 1 for polygon in node.footprint or []):
+            # Courtyards: the skeleton here handles simple outlines only, so the
+            # extruded block stays (flat) and the report says so.
+            counts["roof.fallback.holes"] += 1
+            return
+        parts, shapes, reasons = [], [], []
+        for polygon in node.footprint or []:
+            built = build(polygon[0], base, eave, asked, rh, storeys)
+            parts.append(built)
+            shapes.append(built.shape)
+            if built.reason:
+                reasons.append(built.reason)
+                counts[f"roof.fallback.{asked}->{built.shape}"] += 1
+        if not parts:
+            return
+        counts[f"roof.{shapes[0]}"] += 1
+        node.primitives = _merge([p for b in parts for p in b.primitives])
+        meta.update(roof_shape=shapes[0], roof_shape_asked=asked, roof_height_m=round(rh, 4),
+                    eave_height_m=round(eave, 4))
+        if reasons:
+            meta["roof_fallback"] = "; ".join(sorted(set(reasons)))
+
+
+def _merge(prims: list[Primitive]) -> list[Primitive]:
+    """One primitive per material."""
+    by: dict[int, list[Primitive]] = collections.defaultdict(list)
+    for p in prims:
+        by[p.material].append(p)
+    out = []
+    for material in sorted(by):
+        group = by[material]
+        base = np.cumsum([0] + [len(p.vertices) for p in group[:-1]])
+        out.append(Primitive(np.concatenate([p.vertices for p in group]),
+                             np.concatenate([p.faces + np.uint32(b) for p, b in zip(group, base)]),
+                             material, normals=np.concatenate([p.normals for p in group])))
+    return out
+
+
+def _materials(scene: Scene, used: set[int]) -> None:
+    """Distinct plain colours per material ID in use (textures come from recipes)."""
+    scene.material(ROOF, "roof", color=(0.42, 0.16, 0.10, 1.0), roughness=0.8)  # tiles, unless a step set it
+    if SLAB in used:
+        scene.material(SLAB, "slab", color=(0.5, 0.5, 0.5, 1.0))
+    for i in range(40):
+        if FLOOR + i not in used:
+            continue
+        shade = 0.86 - 0.10 * (i % 2) - 0.02 * (i // 2 % 5)
+        scene.material(FLOOR + i, f"storey {i}", color=(shade, shade * 0.92, shade * 0.80, 1.0), roughness=0.9)

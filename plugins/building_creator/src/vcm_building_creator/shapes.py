@@ -1,0 +1,243 @@
+"""Roof shapes on a simple footprint (no holes), as 3D triangles and wall tops.
+
+Every builder takes a counter-clockwise outline (k, 2), the eave height and the
+roof height, and returns a :class:`Roof`: the roof's triangles, and for each
+outline edge the polyline its wall's top follows (more than two points where a
+gable rises above the eaves). Walls built to those tops, a floor and the roof
+close a watertight solid.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import mapbox_earcut
+import numpy as np
+
+from vcm_core.geometry.skeleton import SkeletonError, hipped_faces
+
+SHAPES = ("flat", "gabled", "cross_gabled", "hipped", "cross_hipped", "pyramidal", "mansard", "shed")
+
+
+class ShapeError(ValueError):
+    """This shape cannot be built on this footprint (the caller falls back)."""
+
+
+@dataclass
+class Roof:
+    triangles: list[np.ndarray] = field(default_factory=list)  # each (3, 3), counter-clockwise from above
+    tops: list[list[np.ndarray]] = field(default_factory=list)  # per edge: points from its start to its end
+    ridge_z: float = 0.0
+
+
+def _earcut(xy: np.ndarray) -> np.ndarray:
+    t = mapbox_earcut.triangulate_float64(xy - xy[0], np.array([len(xy)], dtype=np.uint32)).reshape(-1, 3)
+    a, b, c = xy[t[:, 0]], xy[t[:, 1]], xy[t[:, 2]]
+    cross = (b[:, 0] - a[:, 0]) * (c[:, 1] - a[:, 1]) - (b[:, 1] - a[:, 1]) * (c[:, 0] - a[:, 0])
+    t = t[np.abs(cross) > 1e-14]
+    flip = cross[np.abs(cross) > 1e-14] < 0
+    t[flip] = t[flip][:, ::-1]
+    return t
+
+
+def _flat_tops(outline: np.ndarray, z: float) -> list[list[np.ndarray]]:
+    n = len(outline)
+    return [[np.array([*outline[i], z]), np.array([*outline[(i + 1) % n], z])] for i in range(n)]
+
+
+def _lift(xy: np.ndarray, z: np.ndarray) -> np.ndarray:
+    return np.column_stack([xy, z])
+
+
+def flat(outline: np.ndarray, eave: float, height: float) -> Roof:
+    pts = _lift(outline, np.full(len(outline), eave))
+    return Roof([pts[t] for t in _earcut(outline)], _flat_tops(outline, eave), eave)
+
+
+def shed(outline: np.ndarray, eave: float, height: float, direction_deg: float | None = None) -> Roof:
+    """A single sloped plane, lowest along the longest edge (or falling towards ``direction_deg``)."""
+    n = len(outline)
+    if direction_deg is None:
+        lengths = np.linalg.norm(np.roll(outline, -1, axis=0) - outline, axis=1)
+        i = int(np.argmax(lengths))
+        d = outline[(i + 1) % n] - outline[i]
+        down = np.array([d[1], -d[0]]) / np.linalg.norm(d)  # outward normal of the longest edge
+    else:
+        az = np.radians(direction_deg)
+        down = np.array([np.sin(az), np.cos(az)])  # the way the roof faces (downhill), clockwise from north
+    s = outline @ -down
+    z = eave + height * (s - s.min()) / max(s.max() - s.min(), 1e-9)
+    pts = _lift(outline, z)
+    tops = [[pts[i], pts[(i + 1) % n]] for i in range(n)]
+    return Roof([pts[t] for t in _earcut(outline)], tops, float(z.max()))
+
+
+def _skeleton(outline: np.ndarray, eave: float, height: float):
+    try:
+        pts, faces = hipped_faces(outline)
+    except SkeletonError as exc:
+        raise ShapeError(f"no straight skeleton: {exc}") from None
+    top = max(t for ring in faces for _, t in ring)
+    if top <= 0:
+        raise ShapeError("degenerate footprint")
+    return pts, faces, height / top
+
+
+def _face_triangles(ring_xy: np.ndarray, ring_z: np.ndarray) -> list[np.ndarray]:
+    pts = _lift(ring_xy, ring_z)
+    return [pts[t] for t in _earcut(ring_xy)]
+
+
+def hipped(outline: np.ndarray, eave: float, height: float) -> Roof:
+    pts, faces, slope = _skeleton(outline, eave, height)
+    tris = []
+    for ring in faces:
+        if len(ring) >= 3:
+            xy = np.array([p for p, _ in ring])
+            tris += _face_triangles(xy, eave + slope * np.array([t for _, t in ring]))
+    return Roof(tris, _flat_tops(pts, eave), eave + height)
+
+
+def gabled(outline: np.ndarray, eave: float, height: float) -> Roof:
+    """Hipped, with each hip-end triangle turned into a vertical gable above its edge.
+
+    A hip end is an edge whose skeleton face is a triangle; its apex moves out onto
+    the edge's line at the same height, so the neighbouring faces reach the gable.
+    On a rectangle this is the classic gabled roof, on L, T and U footprints the
+    cross-gabled one.
+    """
+    pts, faces, slope = _skeleton(outline, eave, height)
+    n = len(pts)
+
+    def key(p):
+        return (round(p[0] * 1e6), round(p[1] * 1e6))
+
+    ends = [k for k, ring in enumerate(faces) if len(ring) == 3]
+    apex_users: dict[tuple[int, int], list[int]] = {}
+    for k in ends:
+        apex_users.setdefault(key(faces[k][2][0]), []).append(k)
+    moved: dict[tuple[int, int], np.ndarray] = {}
+    gables: dict[int, np.ndarray] = {}
+    for apex, users in apex_users.items():
+        if len(users) > 2:
+            raise ShapeError("hip ends meet at one point (a pyramid): no ridge to gable")
+        if len(users) == 2:  # a square-ish end: gable only one of the two, the shorter edge
+            users = [min(users, key=lambda k: np.linalg.norm(pts[(k + 1) % n] - pts[k]))]
+        k = users[0]
+        a, b = pts[k], pts[(k + 1) % n]
+        p = np.array(faces[k][2][0])
+        d = (b - a) / np.linalg.norm(b - a)
+        foot = a + d * float(np.dot(p - a, d))
+        moved[apex] = foot
+        gables[k] = np.array([*foot, eave + slope * faces[k][2][1]])
+    tris = []
+    for k, ring in enumerate(faces):
+        if k in gables or len(ring) < 3:
+            continue
+        xy = np.array([moved.get(key(p), np.array(p)) for p, _ in ring])
+        tris += _face_triangles(xy, eave + slope * np.array([t for _, t in ring]))
+    tops = _flat_tops(pts, eave)
+    for k, apex in gables.items():
+        tops[k] = [tops[k][0], apex, tops[k][1]]
+    return Roof(tris, tops, eave + height)
+
+
+def pyramidal(outline: np.ndarray, eave: float, height: float) -> Roof:
+    """All faces meet at one apex above the centroid (the footprint must be star-shaped around it)."""
+    n = len(outline)
+    x, y = outline[:, 0], outline[:, 1]
+    xn, yn = np.roll(x, -1), np.roll(y, -1)
+    cross = x * yn - xn * y
+    area = 0.5 * float(cross.sum())
+    cx = float(np.sum((x + xn) * cross)) / (6 * area)
+    cy = float(np.sum((y + yn) * cross)) / (6 * area)
+    c = np.array([cx, cy])
+    tris = []
+    apex = np.array([cx, cy, eave + height])
+    for i in range(n):
+        a, b = outline[i], outline[(i + 1) % n]
+        if (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]) <= 1e-9:
+            raise ShapeError("the footprint is not star-shaped around its centroid")
+        tris.append(np.array([[*a, eave], [*b, eave], apex]))
+    return Roof(tris, _flat_tops(outline, eave), eave + height)
+
+
+def _is_convex(outline: np.ndarray) -> bool:
+    d = np.roll(outline, -1, axis=0) - outline
+    cross = d[:, 0] * np.roll(d[:, 1], -1) - d[:, 1] * np.roll(d[:, 0], -1)
+    return bool((cross > -1e-12).all())
+
+
+def _cross(outline: np.ndarray, eave: float, height: float, hips: bool) -> Roof:
+    """Ridges from the centre to every edge, with a gable (or a hip) at each end.
+
+    For convex footprints; on footprints with inner corners the skeleton roofs
+    already cross (``gabled`` and ``hipped`` give the cross forms there).
+    """
+    n = len(outline)
+    c = outline.mean(axis=0)
+    centre = np.array([*c, eave + height])
+    inset = 0.0
+    if hips:  # hip ends set in by a third of the centre's distance to the nearest edge
+        gaps = []
+        for i in range(n):
+            e = outline[(i + 1) % n] - outline[i]
+            normal = np.array([-e[1], e[0]]) / np.linalg.norm(e)
+            gaps.append(abs(float(np.dot(c - outline[i], normal))))
+        inset = 0.35 * min(gaps)
+    tris, tops = [], _flat_tops(outline, eave)
+    for i in range(n):
+        a, b = outline[i], outline[(i + 1) % n]
+        m = (a + b) / 2
+        d = (b - a) / np.linalg.norm(b - a)
+        normal = np.array([-d[1], d[0]])
+        top = np.array([*(m + normal * inset), eave + height])
+        A, B = np.array([*a, eave]), np.array([*b, eave])
+        tris += [np.array([A, top, centre]), np.array([top, B, centre])]
+        if hips:
+            tris.append(np.array([A, B, top]))
+        else:
+            tops[i] = [A, top, B]
+    return Roof(tris, tops, eave + height)
+
+
+def cross_gabled(outline: np.ndarray, eave: float, height: float) -> Roof:
+    return _cross(outline, eave, height, hips=False) if _is_convex(outline) else gabled(outline, eave, height)
+
+
+def cross_hipped(outline: np.ndarray, eave: float, height: float) -> Roof:
+    return _cross(outline, eave, height, hips=True) if _is_convex(outline) else hipped(outline, eave, height)
+
+
+def mansard(outline: np.ndarray, eave: float, height: float, lower_share: float = 0.7) -> Roof:
+    """A steep lower slope up to a break line set in from the walls, then a low hipped top."""
+    pts, faces, slope = _skeleton(outline, eave, height)
+    first_event = min(t for ring in faces for _, t in ring if t > 0)
+    inset = min(0.6 * first_event, 0.25 * max(t for ring in faces for _, t in ring))
+    n = len(pts)
+    d = np.roll(pts, -1, axis=0) - pts
+    d /= np.linalg.norm(d, axis=1)[:, None]
+    normals = np.column_stack([-d[:, 1], d[:, 0]])
+    inner = []
+    for i in range(n):  # the wavefront at time ``inset``: each vertex along its bisector
+        na, nb = normals[i - 1], normals[i]
+        det = na[0] * nb[1] - na[1] * nb[0]
+        v = np.array([(nb[1] - na[1]) / det, (na[0] - nb[0]) / det]) if abs(det) > 1e-12 else na
+        inner.append(pts[i] + v * inset)
+    inner = np.array(inner)
+    z_break = eave + lower_share * height
+    tris = []
+    for i in range(n):
+        j = (i + 1) % n
+        A, B = np.array([*pts[i], eave]), np.array([*pts[j], eave])
+        C, D = np.array([*inner[j], z_break]), np.array([*inner[i], z_break])
+        tris += [np.array([A, B, C]), np.array([A, C, D])]
+    upper = hipped(inner, z_break, height * (1 - lower_share))
+    return Roof(tris + upper.triangles, _flat_tops(pts, eave), eave + height)
+
+
+BUILDERS = {"flat": flat, "gabled": gabled, "cross_gabled": cross_gabled, "hipped": hipped,
+            "cross_hipped": cross_hipped, "pyramidal": pyramidal, "mansard": mansard, "shed": shed}
+#: What to try when a shape cannot be built on a footprint.
+FALLBACK = {"pyramidal": "hipped", "gabled": "hipped", "cross_gabled": "gabled", "cross_hipped": "hipped",
+            "mansard": "hipped", "hipped": "flat", "shed": "flat"}

@@ -1,0 +1,40 @@
+"""From a building's attributes (OSM tags or fields of the same names) to a roof."""
+
+from __future__ import annotations
+
+from typing import Any
+
+from vcm_gis.heights import parse_length
+
+#: OSM roof:shape values (Simple 3D Buildings) -> the shape built, and whether that is exact.
+OSM_SHAPES = {
+    "flat": ("flat", True), "gabled": ("gabled", True), "hipped": ("hipped", True),
+    "pyramidal": ("pyramidal", True), "skillion": ("shed", True), "mansard": ("mansard", True),
+    "cross_gabled": ("cross_gabled", True), "crosspitched": ("cross_gabled", True),
+    "cross_hipped": ("cross_hipped", True), "half-hipped": ("hipped", False), "gambrel": ("gabled", False),
+    "saltbox": ("gabled", False), "side_hipped": ("hipped", False), "dome": ("pyramidal", False),
+    "onion": ("pyramidal", False), "round": ("gabled", False),
+}
+
+
+def roof_from_attributes(attrs: dict[str, Any], default_shape: str) -> tuple[str, str | None]:
+    """The shape to build and, when the tag's shape is not built exactly, a report key."""
+    raw = attrs.get("roof:shape")
+    if raw in (None, ""):
+        return default_shape, None
+    value = str(raw).strip().lower().replace(" ", "_")
+    if value in OSM_SHAPES:
+        shape, exact = OSM_SHAPES[value]
+        return shape, None if exact else f"roof.approximated.{value}->{shape}"
+    return default_shape, "roof.unknown_shape"
+
+
+def roof_height(attrs: dict[str, Any], storey_m: float, default_m: float) -> float:
+    """roof:height, else roof:levels x storey height, else the default."""
+    h = parse_length(attrs.get("roof:height"))
+    if h is not None and 0 <= h < 300:
+        return h
+    levels = parse_length(attrs.get("roof:levels"))
+    if levels is not None and 0 <= levels < 50:
+        return levels * storey_m
+    return default_m

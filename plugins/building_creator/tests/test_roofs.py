@@ -1,0 +1,73 @@
+"""Every roof shape on rectangles and L/T/U footprints: closed, right height, right volume."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+import trimesh
+
+from vcm_building_creator.shapes import SHAPES
+from vcm_building_creator.solid import FLOOR, ROOF, SLAB, build
+
+RECT = np.array([[0, 0], [10, 0], [10, 6], [0, 6]], float)
+FOOTPRINTS = {
+    "rectangle": RECT,
+    "L": np.array([[0, 0], [20, 0], [20, 6], [6, 6], [6, 16], [0, 16]], float),
+    "T": np.array([[0, 0], [24, 0], [24, 6], [15, 6], [15, 18], [9, 18], [9, 6], [0, 6]], float),
+    "U": np.array([[0, 0], [20, 0], [20, 16], [14, 16], [14, 6], [6, 6], [6, 16], [0, 16]], float),
+}
+
+
+def solid(built):
+    verts = np.concatenate([p.vertices for p in built.primitives])
+    offsets = np.cumsum([0] + [len(p.vertices) for p in built.primitives[:-1]])
+    faces = np.concatenate([p.faces.astype(np.int64) + o for p, o in zip(built.primitives, offsets)])
+    mesh = trimesh.Trimesh(verts, faces, process=False)
+    mesh.merge_vertices(digits_vertex=6)
+    return mesh
+
+
+@pytest.mark.parametrize("footprint", list(FOOTPRINTS))
+@pytest.mark.parametrize("shape", SHAPES)
+def test_every_shape_is_closed_and_reaches_its_ridge(shape, footprint):
+    built = build(FOOTPRINTS[footprint], 0.0, 6.0, shape, 3.0, [3.0])
+    mesh = solid(built)
+    assert mesh.is_watertight and mesh.is_winding_consistent and mesh.volume > 0
+    top = max(float(p.vertices[:, 2].max()) for p in built.primitives)
+    expected = 6.0 if built.shape == "flat" else 9.0
+    assert top == pytest.approx(expected, abs=0.01)
+    assert built.shape == shape or built.reason  # a fallback always says why
+
+
+@pytest.mark.parametrize("shape,roof_volume", [
+    ("flat", 0.0),
+    ("gabled", 6 * 3 / 2 * 10),  # a triangular prism along the ridge
+    ("hipped", 3 * 6 * (3 * 10 - 6) / 6),  # h W (3L - W) / 6
+    ("pyramidal", 10 * 6 * 3 / 3),
+    ("shed", 10 * 6 * 3 / 2),
+])
+def test_volumes_match_the_analytic_ones_on_a_rectangle(shape, roof_volume):
+    mesh = solid(build(RECT, 0.0, 6.0, shape, 3.0))
+    assert mesh.volume == pytest.approx(60 * 6 + roof_volume, rel=1e-6)
+
+
+def test_gabled_rectangle_has_gables_on_its_short_ends():
+    built = build(RECT, 0.0, 6.0, "gabled", 3.0)
+    walls = np.concatenate([p.vertices for p in built.primitives if p.material >= FLOOR])
+    high = walls[walls[:, 2] > 8.99]
+    assert len(high) and set(np.round(high[:, 0], 6)) <= {0.0, 10.0}  # the apexes stand on the short walls
+    assert np.allclose(high[:, 1], 3.0)
+
+
+def test_storeys_get_their_own_material_ids():
+    built = build(RECT, 0.0, 9.0, "hipped", 3.0, [3.0, 6.0])
+    materials = {p.material for p in built.primitives}
+    assert materials == {SLAB, ROOF, FLOOR, FLOOR + 1, FLOOR + 2}
+    ground = next(p for p in built.primitives if p.material == FLOOR)
+    assert ground.vertices[:, 2].max() == pytest.approx(3.0)
+
+
+def test_pyramid_on_an_l_falls_back_and_says_why():
+    odd = np.array([[0, 0], [20, 0], [20, 2], [2, 2], [2, 20], [0, 20]], float)
+    built = build(odd, 0.0, 6.0, "pyramidal", 3.0)
+    assert built.shape == "hipped" and "not star-shaped" in built.reason

@@ -1,0 +1,72 @@
+"""The ``building_creator.roofs`` step on drawn footprints and on OSM buildings."""
+
+from __future__ import annotations
+
+import io
+from pathlib import Path
+
+import numpy as np
+
+from vcm_core.recipe import load_recipe
+from vcm_core.registry import Registry
+from vcm_core.run import run_recipe
+from vcm_core.testing import GeneratorContract
+from vcm_core.testing.data import shared_file
+from vcm_core.testing.gltf import assert_valid_gltf
+
+ROOT = Path(__file__).resolve().parents[3]
+
+
+class TestRoofs(GeneratorContract):
+    component = "building_creator.roofs"
+
+    def valid_params(self, tmp_path):
+        return {"origin": [60.17, 24.94], "footprints": [
+            {"name": "a", "points": [[0, 0], [10, 0], [10, 6], [0, 6]], "height_m": 9, "roof_shape": "hipped"},
+            {"name": "b", "points": [[20, 0], [40, 0], [40, 6], [26, 6], [26, 16], [20, 16]], "height_m": 12,
+             "roof_shape": "gabled", "levels": 3}]}
+
+
+def run(path, *overrides, out=None):
+    registry = Registry()
+    recipe = load_recipe(path, registry, list(overrides), out_dir=out)
+    return run_recipe(recipe, registry, stream=io.StringIO(), tty=False)
+
+
+def counts(report):
+    out = {}
+    for _, _, c, _ in report.entries:
+        out.update(c)
+    return out
+
+
+def test_roof_gallery_recipe(tmp_path):
+    scene, report = run(ROOT / "recipes" / "roof_gallery.yaml", out=tmp_path)
+    assert len(scene.nodes) == 16
+    assert {n.metadata["roof_shape"] for n in scene.nodes} == {
+        "flat", "gabled", "cross_gabled", "hipped", "cross_hipped", "pyramidal", "mansard", "shed"}
+    assert_valid_gltf(tmp_path / "out" / "roof_gallery.glb")
+
+
+def test_osm_roof_tags_decide_the_shape(tmp_path):
+    pbf = shared_file("osm/Helsinki.osm.pbf")
+    scene, report = run(ROOT / "recipes" / "helsinki_roofs.yaml", f"steps[0].with.source={pbf}",
+                        "outputs[1].with.width=320", "outputs[1].with.height=200", out=tmp_path)
+    c = counts(report)
+    by_tag = {}
+    for n in scene.nodes:
+        tag = n.metadata["attributes"].get("roof:shape")
+        if tag and "roof_shape" in n.metadata:
+            by_tag.setdefault(tag, set()).add(n.metadata["roof_shape_asked"])
+    from vcm_building_creator.tags import OSM_SHAPES
+
+    assert {"gabled", "pyramidal", "dome"} <= set(by_tag)
+    for tag, asked in by_tag.items():  # each tag asked for the shape it maps to
+        assert asked == {OSM_SHAPES[tag][0]}, tag
+    assert c["roof.fallback.holes"] > 0 and c["roof.gabled"] > 100
+    assert any(k.startswith("roof.approximated.dome") for k in c)
+    assert_valid_gltf(tmp_path / "out" / "helsinki_roofs.glb")
+    # Roof heights are kept below the building's top: every node still tops out at its height.
+    for n in scene.nodes:
+        top = max(float(p.vertices[:, 2].max()) for p in n.primitives)
+        assert top == np.float32(n.metadata["height_m"]) or abs(top - n.metadata["height_m"]) < 0.01

@@ -14,6 +14,7 @@ import resource
 import time
 
 import numpy as np
+
 from vcm_building_creator.shapes import SHAPES
 from vcm_building_creator.solid import build
 

@@ -17,6 +17,16 @@ from vcm_core.geo import GeoFrame, GeoPoint
 from vcm_core.params import Param, Schema
 from vcm_core.scene import Node, Primitive, Scene
 
+PLAN = Schema(
+    path=Param("path", help="a DXF ground plan; closed polylines are footprints"),
+    layer=Param("str", None, "the layer holding the footprints (default: every layer)"),
+    height_m=Param("float", 9.0, "height of the roof's top", unit="m", min=1, max=1000),
+    roof_shape=Param("choice", None, "roof shape (default: the step's)", choices=SHAPES, nullable=True),
+    levels=Param("int", None, "storeys below the roof", min=1, max=200),
+    offset=Param("list", [0.0, 0.0], "[east, north] metres added to the plan's coordinates",
+                 item=Param("float")),
+)
+
 FOOTPRINT = Schema(
     name=Param("str", help="the building's node name"),
     points=Param("list", help="outline [[east, north], ...] in metres around the scene origin",
@@ -51,23 +61,35 @@ class Roofs(SceneGenerator):
         footprints=Param("list", [], "buildings drawn in the recipe", item=Param("mapping", fields=FOOTPRINT)),
         origin=Param("list", None, "[lat, lon] for drawn footprints when the scene has no location",
                      item=Param("float")),
+        plans=Param("list", [], "DXF ground plans whose closed polylines become buildings",
+                    item=Param("mapping", fields=PLAN)),
     )
 
     def generate(self, scene: Scene, ctx: StepContext) -> None:
         opt = self.options
+        counts: collections.Counter = ctx.counts
         if scene.frame is None:
             if opt["origin"] is None:
-                if not any(n.footprint for n in scene.nodes) and opt["footprints"]:
+                if not any(n.footprint for n in scene.nodes) and (opt["footprints"] or opt["plans"]):
                     raise InputError(f"{self.name}: drawn footprints need scene.location or the origin option")
             else:
                 scene.frame = GeoFrame(GeoPoint(lat=opt["origin"][0], lon=opt["origin"][1]))
-        counts: collections.Counter = ctx.counts
         existing = [n for n in scene.nodes if n.kind == "building" and n.footprint]
-        with ctx.progress(len(existing) + len(opt["footprints"])) as progress:
+        drawn = list(opt["footprints"])
+        for plan in opt["plans"]:
+            from vcm_building_creator.plans import read_dxf_footprints
+
+            outlines, scale = read_dxf_footprints(plan["path"], plan["layer"])
+            counts["plans.footprints"] += len(outlines)
+            for k, ring in enumerate(outlines):
+                drawn.append({"name": f"{plan['path'].stem}:{k}", "points": (ring + plan["offset"]).tolist(),
+                              "height_m": plan["height_m"], "min_height_m": 0.0, "roof_shape": plan["roof_shape"],
+                              "roof_height_m": None, "levels": plan["levels"]})
+        with ctx.progress(len(existing) + len(drawn)) as progress:
             for node in existing:
                 self._rebuild(node, counts)
                 progress.advance()
-            for spec in opt["footprints"]:
+            for spec in drawn:
                 node = Node(spec["name"], kind="building", footprint=[[np.asarray(spec["points"], float)]],
                             metadata={"id": spec["name"], "source": "recipe", "height_m": spec["height_m"],
                                       "min_height_m": spec["min_height_m"],

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import collections
+from pathlib import Path
 from typing import ClassVar
 
 import numpy as np
@@ -10,6 +11,7 @@ import numpy as np
 from vcm_building_creator.shapes import SHAPES
 from vcm_building_creator.solid import FLOOR, ROOF, SLAB, build
 from vcm_building_creator.tags import roof_from_attributes, roof_height
+from vcm_building_creator.texturing import apply_textures
 from vcm_core.components import SceneGenerator
 from vcm_core.context import StepContext
 from vcm_core.errors import InputError
@@ -63,6 +65,8 @@ class Roofs(SceneGenerator):
                      item=Param("float")),
         plans=Param("list", [], "DXF ground plans whose closed polylines become buildings",
                     item=Param("mapping", fields=PLAN)),
+        textures=Param("mapping", {}, "images by material ID, e.g. {2: roof.png, 10: facade.png} "
+                       "(paths relative to the recipe); without them each ID has a plain colour"),
     )
 
     def generate(self, scene: Scene, ctx: StepContext) -> None:
@@ -101,6 +105,11 @@ class Roofs(SceneGenerator):
                 progress.advance()
         used = {p.material for n in scene.nodes for p in n.primitives}
         _materials(scene, used)
+        if opt["textures"]:
+            base = ctx.base_dir
+            textures = {k: (base / v if not Path(str(v)).is_absolute() else Path(str(v)))
+                        for k, v in opt["textures"].items()}
+            counts["textures.materials"] += apply_textures(scene, textures, opt["storey_height_m"])
 
     def _rebuild(self, node: Node, counts: collections.Counter, shape: str | None = None,
                  height: float | None = None) -> None:
@@ -154,9 +163,10 @@ def _merge(prims: list[Primitive]) -> list[Primitive]:
     for material in sorted(by):
         group = by[material]
         base = np.cumsum([0] + [len(p.vertices) for p in group[:-1]])
+        uvs = np.concatenate([p.uvs for p in group]) if all(p.uvs is not None for p in group) else None
         out.append(Primitive(np.concatenate([p.vertices for p in group]),
                              np.concatenate([p.faces + np.uint32(b) for p, b in zip(group, base)]),
-                             material, normals=np.concatenate([p.normals for p in group])))
+                             material, normals=np.concatenate([p.normals for p in group]), uvs=uvs))
     return out
 
 

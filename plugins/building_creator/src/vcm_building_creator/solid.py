@@ -7,11 +7,13 @@ from dataclasses import dataclass
 import numpy as np
 
 from vcm_building_creator.shapes import BUILDERS, FALLBACK, Roof, ShapeError, _earcut
+from vcm_building_creator.texturing import metre_uvs
 from vcm_core.scene import Primitive
 
 #: Material IDs: the ground slab, the roof, and storey ``i`` (0 = ground floor) at FLOOR + i.
 SLAB, ROOF, FLOOR = 3, 2, 10
 MAX_FLOORS = 40
+ROOF_TILE_M = 3.0  # a roof image covers this many metres of slope
 
 
 @dataclass
@@ -82,6 +84,16 @@ def build(outline: np.ndarray, base: float, eave: float, shape: str, roof_height
     floor_xy = outline
     slab = [np.column_stack([floor_xy[t[::-1]], np.full(3, base)]) for t in _earcut(floor_xy)]
     prims = [_flat_primitive(slab, SLAB)]
-    prims += [_flat_primitive(tris, m) for m, tris in sorted(walls.items())]
-    prims.append(_flat_primitive(roof.triangles, ROOF))
+    for m, tris in sorted(walls.items()):
+        prim = _flat_primitive(tris, m)
+        k = m - FLOOR
+        z0, z1 = cuts[k], cuts[k + 1]
+        # A facade image tiles once per storey: v runs 0..1 up each storey (on into a
+        # gable above the eaves), u the same metres along the wall.
+        prim.uvs = metre_uvs(prim, z1 - z0, base_z=z0)
+        prims.append(prim)
+    roof_prim = _flat_primitive(roof.triangles, ROOF)
+    roof_prim.uvs = metre_uvs(roof_prim, ROOF_TILE_M)
+    prims.append(roof_prim)
+    prims[0].uvs = metre_uvs(prims[0], ROOF_TILE_M)
     return Built([p for p in prims if p.triangle_count], built_shape, reason, roof.ridge_z)

@@ -9,6 +9,8 @@ steps:
   - use: building_creator.roofs
     with:
       roof_height_m: 4
+      cornice_m: 0.2
+      plinth_m: 0.15
       footprints:
         - {name: flat_rect, points: [[0, 0], [12, 0], [12, 8], [0, 8]], height_m: 10, levels: 2, roof_shape: flat}
         - {name: flat_L, points: [[0, 24], [14, 24], [14, 30], [6, 30], [6, 38], [0, 38]], height_m: 10, levels: 2, roof_shape: flat}

@@ -71,3 +71,31 @@ def test_pyramid_on_an_l_falls_back_and_says_why():
     odd = np.array([[0, 0], [20, 0], [20, 2], [2, 2], [2, 20], [0, 20]], float)
     built = build(odd, 0.0, 6.0, "pyramidal", 3.0)
     assert built.shape == "hipped" and "not star-shaped" in built.reason
+
+
+def test_cornices_and_plinth_are_closed_bands_of_the_right_size():
+    from vcm_building_creator.solid import INSET, Insets
+
+    plain = solid(build(RECT, 0.0, 6.0, "flat", 0.0, [3.0]))
+    banded = build(RECT, 0.0, 6.0, "flat", 0.0, [3.0], Insets(cornice_m=0.2, cornice_height_m=0.3,
+                                                                 plinth_m=0.1, plinth_height_m=0.5))
+    mesh = solid(banded)
+    assert mesh.is_watertight and mesh.is_winding_consistent
+    band = next(p for p in banded.primitives if p.material == INSET)
+    assert band.vertices[:, 0].min() == pytest.approx(-0.2) and band.vertices[:, 0].max() == pytest.approx(10.2)
+    inner = 9.998 * 5.998  # bands reach 1 mm into the wall
+    ring = (10.4 * 6.4 - inner) * 0.3 * 2 + (10.2 * 6.2 - inner) * 0.5  # two cornices and the plinth
+    assert mesh.volume == pytest.approx(plain.volume + ring, rel=1e-6)
+
+
+def test_terrace_sets_the_top_storey_back():
+    from vcm_building_creator.solid import Insets
+
+    built = build(RECT, 0.0, 9.0, "hipped", 2.0, [3.0, 6.0], Insets(terrace_m=1.0))
+    mesh = solid(built)
+    assert mesh.is_watertight and mesh.is_winding_consistent
+    top = np.concatenate([p.vertices for p in built.primitives])
+    above = top[top[:, 2] > 6.0 + 1e-6]
+    assert above[:, 0].min() == pytest.approx(1.0) and above[:, 0].max() == pytest.approx(9.0)
+    upper_roof = 2.0 * 4.0 * (3 * 8.0 - 4.0) / 6  # hipped on the 8 x 4 set-back storey
+    assert mesh.volume == pytest.approx(60 * 6 + 8 * 4 * 3 + upper_roof, rel=1e-6)

@@ -9,7 +9,7 @@ from typing import ClassVar
 import numpy as np
 
 from vcm_building_creator.shapes import SHAPES
-from vcm_building_creator.solid import FLOOR, ROOF, SLAB, build
+from vcm_building_creator.solid import FLOOR, INSET, ROOF, SLAB, Insets, build
 from vcm_building_creator.tags import roof_from_attributes, roof_height
 from vcm_building_creator.texturing import apply_textures
 from vcm_core.components import SceneGenerator
@@ -65,6 +65,12 @@ class Roofs(SceneGenerator):
                      item=Param("float")),
         plans=Param("list", [], "DXF ground plans whose closed polylines become buildings",
                     item=Param("mapping", fields=PLAN)),
+        cornice_m=Param("float", 0.0, "a band standing out this far at each storey line and at the eaves",
+                        unit="m", min=0, max=2),
+        plinth_m=Param("float", 0.0, "a ground ring standing out this far at the foot of the walls",
+                       unit="m", min=0, max=2),
+        terrace_m=Param("float", 0.0, "set the top storey (with the roof) back this far", unit="m",
+                        min=0, max=20),
         textures=Param("mapping", {}, "images by material ID, e.g. {2: roof.png, 10: facade.png} "
                        "(paths relative to the recipe); without them each ID has a plain colour"),
     )
@@ -138,7 +144,8 @@ class Roofs(SceneGenerator):
             return
         parts, shapes, reasons = [], [], []
         for polygon in node.footprint or []:
-            built = build(polygon[0], base, eave, asked, rh, storeys)
+            built = build(polygon[0], base, eave, asked, rh, storeys,
+                          Insets(cornice_m=opt["cornice_m"], plinth_m=opt["plinth_m"], terrace_m=opt["terrace_m"]))
             parts.append(built)
             shapes.append(built.shape)
             if built.reason:
@@ -175,6 +182,8 @@ def _materials(scene: Scene, used: set[int]) -> None:
     scene.material(ROOF, "roof", color=(0.42, 0.16, 0.10, 1.0), roughness=0.8)  # tiles, unless a step set it
     if SLAB in used:
         scene.material(SLAB, "slab", color=(0.5, 0.5, 0.5, 1.0))
+    if INSET in used:
+        scene.material(INSET, "cornice", color=(0.93, 0.91, 0.86, 1.0), roughness=0.7)
     for i in range(40):
         if FLOOR + i not in used:
             continue

@@ -11,9 +11,55 @@ from vcm_building_creator.texturing import metre_uvs
 from vcm_core.scene import Primitive
 
 #: Material IDs: the ground slab, the roof, and storey ``i`` (0 = ground floor) at FLOOR + i.
-SLAB, ROOF, FLOOR = 3, 2, 10
+SLAB, ROOF, INSET, FLOOR = 3, 2, 4, 10
 MAX_FLOORS = 40
 ROOF_TILE_M = 3.0  # a roof image covers this many metres of slope
+
+
+@dataclass(frozen=True)
+class Insets:
+    """Set-offs from the plain block, in metres (0 leaves each out)."""
+
+    cornice_m: float = 0.0  # how far a band at each storey line and at the eaves stands out
+    cornice_height_m: float = 0.3
+    plinth_m: float = 0.0  # a ground ring standing out at the foot of the walls
+    plinth_height_m: float = 0.6
+    terrace_m: float = 0.0  # how far the top storey (with the roof) is set back
+
+
+def _offset(outline: np.ndarray, distance: float) -> np.ndarray | None:
+    """The outline moved outward (positive) or inward by ``distance``, corner for corner."""
+    import shapely
+
+    grown = shapely.Polygon(outline).buffer(distance, join_style="mitre", mitre_limit=10.0)
+    if not isinstance(grown, shapely.Polygon) or grown.is_empty:
+        return None
+    ring = np.asarray(shapely.orient_polygons(grown).exterior.coords)[:-1, :2]
+    return ring if len(ring) >= 3 else None
+
+
+def _band(inner: np.ndarray, outer: np.ndarray, z0: float, z1: float) -> list[np.ndarray]:
+    """A closed ring solid between two outlines (counter-clockwise), from z0 to z1."""
+    import mapbox_earcut
+
+    tris: list[np.ndarray] = []
+    xy = np.vstack([outer, inner[::-1]])  # earcut wants the hole clockwise
+    t = mapbox_earcut.triangulate_float64(xy, np.array([len(outer), len(xy)], dtype=np.uint32)).reshape(-1, 3)
+    for a, b, c in t:
+        pa, pb, pc = xy[a], xy[b], xy[c]
+        cross = (pb[0] - pa[0]) * (pc[1] - pa[1]) - (pb[1] - pa[1]) * (pc[0] - pa[0])
+        if abs(cross) < 1e-14:
+            continue
+        up = [pa, pb, pc] if cross > 0 else [pa, pc, pb]
+        tris.append(np.array([[*q, z1] for q in up]))
+        tris.append(np.array([[*q, z0] for q in up[::-1]]))
+    for ring, outward in ((outer, True), (inner, False)):
+        n = len(ring)
+        for i in range(n):
+            a, b = ring[i], ring[(i + 1) % n]
+            quad = _wall(a, b, z0, z1) if outward else _wall(b, a, z0, z1)
+            tris.extend(quad)
+    return tris
 
 
 @dataclass
@@ -56,16 +102,31 @@ def _wall(a: np.ndarray, b: np.ndarray, z0: float, z1: float) -> list[np.ndarray
 
 
 def build(outline: np.ndarray, base: float, eave: float, shape: str, roof_height: float,
-          floor_heights: list[float] | None = None) -> Built:
+          floor_heights: list[float] | None = None, insets: Insets | None = None) -> Built:
     """The solid for one outline (counter-clockwise, no holes).
 
     ``floor_heights`` are the heights above ``base`` where storeys end (the last
-    one at the eaves); each storey's walls get their own material ID.
+    one at the eaves); each storey's walls get their own material ID. ``insets``
+    add cornice bands, a plinth and a set-back top storey; each is its own closed
+    shell beside the main one.
     """
     outline = np.asarray(outline, dtype=np.float64)
-    roof, built_shape, reason = roof_for(shape, outline, eave, roof_height)
+    insets = insets or Insets()
     levels = sorted({float(h) for h in (floor_heights or []) if 0 < h < eave - base - 1e-6})
     cuts = [base] + [base + h for h in levels][: MAX_FLOORS - 1] + [eave]
+    if insets.terrace_m > 0 and len(cuts) >= 3:
+        inner = _offset(outline, -insets.terrace_m)
+        if inner is not None:
+            lower = build(outline, base, cuts[-2], "flat", 0.0, [c - base for c in cuts[1:-2]],
+                          Insets(insets.cornice_m, insets.cornice_height_m, insets.plinth_m, insets.plinth_height_m))
+            upper = build(inner, cuts[-2], eave, shape, roof_height, None,
+                          Insets(insets.cornice_m, insets.cornice_height_m))
+            top = len(cuts) - 2
+            for p in upper.primitives:  # the set-back storey keeps its own storey material
+                if p.material == FLOOR:
+                    p.material = FLOOR + top
+            return Built(lower.primitives + upper.primitives, upper.shape, upper.reason, upper.ridge_z)
+    roof, built_shape, reason = roof_for(shape, outline, eave, roof_height)
     walls: dict[int, list[np.ndarray]] = {}
     n = len(outline)
     for i in range(n):
@@ -92,6 +153,23 @@ def build(outline: np.ndarray, base: float, eave: float, shape: str, roof_height
         # gable above the eaves), u the same metres along the wall.
         prim.uvs = metre_uvs(prim, z1 - z0, base_z=z0)
         prims.append(prim)
+    extras: list[np.ndarray] = []
+    # Bands reach 1 mm into the wall, so they are shells of their own rather than
+    # sharing (and doubling) the wall's edges.
+    embedded = _offset(outline, -0.001)
+    if insets.cornice_m > 0 and embedded is not None:
+        outer = _offset(outline, insets.cornice_m)
+        if outer is not None:
+            for z in cuts[1:]:
+                extras += _band(embedded, outer, z - insets.cornice_height_m, z)
+    if insets.plinth_m > 0 and embedded is not None:
+        outer = _offset(outline, insets.plinth_m)
+        if outer is not None:
+            extras += _band(embedded, outer, base, base + min(insets.plinth_height_m, eave - base))
+    if extras:
+        band = _flat_primitive(extras, INSET)
+        band.uvs = metre_uvs(band, ROOF_TILE_M)
+        prims.append(band)
     roof_prim = _flat_primitive(roof.triangles, ROOF)
     roof_prim.uvs = metre_uvs(roof_prim, ROOF_TILE_M)
     prims.append(roof_prim)

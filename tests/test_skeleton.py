@@ -7,7 +7,7 @@ import pytest
 import shapely
 import trimesh
 
-from vcm_core.geometry.skeleton import SkeletonError, hipped_faces, hipped_roof
+from vcm_core.geometry.skeleton import SkeletonError, edges_of, hipped_faces, hipped_roof
 
 SHAPES = {
     "rectangle": [[0, 0], [10, 0], [10, 6], [0, 6]],
@@ -28,21 +28,19 @@ def random_star(rng, k):
     return np.column_stack([np.cos(angles) * radii, np.sin(angles) * radii])
 
 
-def check_partition(points, pts, faces, samples=4000, seed=0):
+def check_partition(points, rings, faces, samples=4000, seed=0, holes=()):
     """Every point of the footprint lies in exactly one face; each face's times are its plane."""
-    poly = shapely.Polygon(points)
-    rings = [shapely.Polygon([q for q, _ in f]) for f in faces]
-    assert all(r.is_valid for r in rings)
-    assert sum(r.area for r in rings) == pytest.approx(poly.area, rel=1e-9)
+    poly = shapely.Polygon(points, holes)
+    cells = [shapely.Polygon([q for q, _ in f]) for f in faces]
+    assert all(c.is_valid for c in cells)
+    assert sum(c.area for c in cells) == pytest.approx(poly.area, rel=1e-9)
     rng = np.random.default_rng(seed)
     lo, hi = np.array(poly.bounds[:2]), np.array(poly.bounds[2:])
     p = rng.uniform(lo, hi, (samples, 2))
     inside = shapely.contains_xy(poly, p[:, 0], p[:, 1])
-    count = sum(shapely.contains_xy(r, p[:, 0], p[:, 1]).astype(int) for r in rings)
+    count = sum(shapely.contains_xy(c, p[:, 0], p[:, 1]).astype(int) for c in cells)
     assert (count[inside] == 1).all() and (count[~inside] == 0).all()
-    n = len(pts)
-    for k, ring in enumerate(faces):
-        a, b = pts[k], pts[(k + 1) % n]
+    for ring, (a, b) in zip(faces, edges_of(rings)):
         d = (b - a) / np.linalg.norm(b - a)
         normal = np.array([-d[1], d[0]])
         for q, t in ring:
@@ -51,9 +49,9 @@ def check_partition(points, pts, faces, samples=4000, seed=0):
 
 @pytest.mark.parametrize("name", list(SHAPES))
 def test_skeleton_partitions_named_footprints(name):
-    pts, faces = hipped_faces(np.array(SHAPES[name], float))
-    assert len(faces) == len(pts)
-    check_partition(SHAPES[name], pts, faces)
+    rings, faces = hipped_faces(np.array(SHAPES[name], float))
+    assert len(faces) == len(rings[0])
+    check_partition(SHAPES[name], rings, faces)
 
 
 def test_skeleton_partitions_random_star_polygons():
@@ -63,8 +61,8 @@ def test_skeleton_partitions_random_star_polygons():
         p = random_star(rng, int(rng.integers(3, 16)))
         if not shapely.Polygon(p).is_valid:
             continue
-        pts, faces = hipped_faces(p)
-        check_partition(p, pts, faces, samples=800, seed=done)
+        rings, faces = hipped_faces(p)
+        check_partition(p, rings, faces, samples=800, seed=done)
         done += 1
 
 
@@ -114,3 +112,28 @@ def test_hipped_roofs_on_complex_footprints_close_their_walls(name):
 def test_degenerate_input_is_refused():
     with pytest.raises(SkeletonError):
         hipped_faces(np.array([[0, 0], [1, 0], [2, 0]], float))
+
+
+@pytest.mark.parametrize("outer,hole", [
+    ([[0, 0], [20, 0], [20, 14], [0, 14]], [[6, 4], [14, 4], [14, 10], [6, 10]]),  # a courtyard block
+    ([[0, 0], [30, 0], [30, 30], [0, 30]], [[5, 5], [12, 5], [12, 25], [5, 25]]),  # an off-centre yard
+    ([[0, 0], [24, 0], [24, 6], [15, 6], [15, 18], [9, 18], [9, 6], [0, 6]], [[2, 2], [6, 2], [6, 4], [2, 4]]),
+])
+def test_skeleton_with_a_courtyard(outer, hole):
+    rings, faces = hipped_faces(np.array(outer, float), [np.array(hole, float)])
+    assert len(faces) == len(rings[0]) + len(rings[1])
+    check_partition(outer, rings, faces, holes=[hole])
+
+
+def test_skeleton_with_random_holes():
+    rng = np.random.default_rng(5)
+    done = 0
+    while done < 40:
+        outer = random_star(rng, int(rng.integers(5, 12))) * 2.0
+        hole = random_star(rng, int(rng.integers(3, 7))) * 0.25 + rng.uniform(-3, 3, 2)
+        poly = shapely.Polygon(outer, [hole])
+        if not poly.is_valid or not shapely.Polygon(outer).contains(shapely.Polygon(hole).buffer(0.5)):
+            continue
+        rings, faces = hipped_faces(outer, [hole])
+        check_partition(outer, rings, faces, samples=600, seed=done, holes=[hole])
+        done += 1

@@ -99,15 +99,26 @@ def _clean(points: np.ndarray) -> np.ndarray:
     return pts
 
 
-def straight_skeleton(points: np.ndarray) -> tuple[np.ndarray, list[Arc]]:
-    """The cleaned, counter-clockwise outline and the skeleton arcs of a simple polygon."""
-    pts = _clean(points)
-    n = len(pts)
-    d = np.roll(pts, -1, axis=0) - pts
+def straight_skeleton(points: np.ndarray, holes=()) -> tuple[list[np.ndarray], list[Arc]]:
+    """The cleaned rings (outline counter-clockwise first, then holes clockwise) and the
+    skeleton arcs of a polygon. Edges are numbered ring after ring."""
+    rings = [_clean(points)] + [_clean(h)[::-1] for h in holes]
+    pts = np.concatenate(rings)
+    starts = np.cumsum([0] + [len(r) for r in rings])
+    nxt = np.arange(1, len(pts) + 1)
+    nxt[starts[1:] - 1] = starts[:-1]
+    d = pts[nxt] - pts
     d /= np.linalg.norm(d, axis=1)[:, None]
-    normals = np.column_stack([-d[:, 1], d[:, 0]])  # inward, for counter-clockwise outlines
-    lavs: list[list[_Vertex]] = [[
-        _Vertex(pts[i].copy(), 0.0, _velocity(normals[i - 1], normals[i]), (i - 1) % n, i) for i in range(n)]]
+    normals = np.column_stack([-d[:, 1], d[:, 0]])  # to the left: into the polygon's material
+    lavs: list[list[_Vertex]] = []
+    for r in range(len(rings)):
+        a, b = starts[r], starts[r + 1]
+        ring_lav = []
+        for i in range(a, b):
+            prev = i - 1 if i > a else b - 1
+            ring_lav.append(_Vertex(pts[i].copy(), 0.0, _velocity(normals[prev], normals[i]), prev, i))
+        lavs.append(ring_lav)
+    n = len(pts)
     arcs: list[Arc] = []
     now = 0.0
     for _ in range(20 * n * n + 100):
@@ -117,9 +128,27 @@ def straight_skeleton(points: np.ndarray) -> tuple[np.ndarray, list[Arc]]:
         event = _next_event(lavs, pts, normals, now)
         if event is None:
             raise SkeletonError("no next event: the polygon may self-intersect")
-        t, kind, li, i, j = event
+        t, kind, li, i, j, lj = event
         now = max(now, t)
         lav = lavs[li]
+        if kind == "merge":
+            # A reflex vertex of one wavefront meets an edge of another (a hole's):
+            # the two become one.
+            other = lavs[lj]
+            r = lav[i]
+            hit = r.at(now)
+            _arc(arcs, r, hit, now)
+            e = other[j].right
+            n2 = _Vertex(hit.copy(), now, np.zeros(2), r.left, e)
+            n1 = _Vertex(hit.copy(), now, np.zeros(2), e, r.right)
+            m = len(other)
+            merged = [n2, *[other[(j + 1 + q) % m] for q in range(m)], n1,
+                      *[lav[(i + 1 + q) % len(lav)] for q in range(len(lav) - 1)]]
+            for v in (n1, n2):
+                v.velocity = _velocity(normals[v.left], normals[v.right])
+            lavs[li] = merged
+            del lavs[lj]
+            continue
         if kind == "edge":
             a, b = lav[i], lav[(i + 1) % len(lav)]
             point = (a.at(now) + b.at(now)) / 2.0
@@ -161,7 +190,7 @@ def straight_skeleton(points: np.ndarray) -> tuple[np.ndarray, list[Arc]]:
             lavs.append(second)
     else:
         raise SkeletonError("too many events")
-    return pts, arcs
+    return rings, arcs
 
 
 def _arc(arcs: list[Arc], v: _Vertex, point: np.ndarray, t: float) -> None:
@@ -235,55 +264,67 @@ def _next_event(lavs, pts, normals, now):
             if float(np.dot(c + w * now, dirv)) <= 1e-9:
                 # Already of no length (several events at one instant): collapse it now.
                 if best is None or now < best[0] - 1e-12:
-                    best = (now, "edge", li, i, None)
+                    best = (now, "edge", li, i, None, None)
                 continue
             if wd < -EPS:
                 t = -float(np.dot(c, dirv)) / wd
                 if t >= now - 1e-9 and (best is None or t < best[0] - 1e-12):
-                    best = (max(t, now), "edge", li, i, None)
+                    best = (max(t, now), "edge", li, i, None, None)
         for i in range(m):
             r = lav[i]
             if not r.reflex(normals):
                 continue
             base = r.origin - r.velocity * r.t0
-            for k in range(m):
-                x, y = lav[k], lav[(k + 1) % m]
-                if x is r or y is r:
-                    continue
-                e = x.right
-                ne = normals[e]
-                denom = 1.0 - float(np.dot(r.velocity, ne))
-                if denom <= EPS:
-                    continue
-                t = float(np.dot(base - pts[e], ne)) / denom
-                if t < now - 1e-9 or (best is not None and t >= best[0] - 1e-12):
-                    continue
-                hit = base + r.velocity * t
-                dirv = np.array([ne[1], -ne[0]])
-                xa, ya = x.at(t), y.at(t)
-                length = float(np.dot(ya - xa, dirv))
-                s = float(np.dot(hit - xa, dirv))
-                if -1e-9 <= s <= length + 1e-9 and length > 1e-9:
-                    best = (max(t, now), "split", li, i, k)
+            for lj, target in enumerate(lavs):
+                mt = len(target)
+                for k in range(mt):
+                    x, y = target[k], target[(k + 1) % mt]
+                    if x is r or y is r:
+                        continue
+                    e = x.right
+                    ne = normals[e]
+                    denom = 1.0 - float(np.dot(r.velocity, ne))
+                    if denom <= EPS:
+                        continue
+                    t = float(np.dot(base - pts[e], ne)) / denom
+                    if t < now - 1e-9 or (best is not None and t >= best[0] - 1e-12):
+                        continue
+                    hit = base + r.velocity * t
+                    dirv = np.array([ne[1], -ne[0]])
+                    xa, ya = x.at(t), y.at(t)
+                    length = float(np.dot(ya - xa, dirv))
+                    s = float(np.dot(hit - xa, dirv))
+                    if -1e-9 <= s <= length + 1e-9 and length > 1e-9:
+                        best = (max(t, now), "split" if lj == li else "merge", li, i, k, lj)
     return best
 
 
-def hipped_faces(points: np.ndarray) -> tuple[np.ndarray, list[list[tuple[tuple[float, float], float]]]]:
-    """The outline and, per outline edge, its roof face as a ring of (point, time)."""
-    pts, arcs = straight_skeleton(points)
-    n = len(pts)
+def edges_of(rings: list[np.ndarray]) -> list[tuple[np.ndarray, np.ndarray]]:
+    """(start, end) of every edge, numbered as :func:`straight_skeleton` numbers them."""
+    return [(ring[i], ring[(i + 1) % len(ring)]) for ring in rings for i in range(len(ring))]
+
+
+Face = list[tuple[tuple[float, float], float]]  # a ring of (point, time)
+
+
+def hipped_faces(points: np.ndarray, holes=()) -> tuple[list[np.ndarray], list[Face]]:
+    """The cleaned rings and, per edge, its roof face as a ring of (point, time)."""
+    rings, arcs = straight_skeleton(points, holes)
     faces = []
-    for k in range(n):
-        a, b = pts[k], pts[(k + 1) % n]
+
+    def key(p):
+        return (round(p[0] * 1e6), round(p[1] * 1e6))
+
+    by_edge: dict[int, list[Arc]] = {}
+    for arc in arcs:
+        by_edge.setdefault(arc.left, []).append(arc)
+        if arc.right != arc.left:
+            by_edge.setdefault(arc.right, []).append(arc)
+    for k, (a, b) in enumerate(edges_of(rings)):
         links: dict[tuple[int, int], list[tuple[tuple[float, float], float]]] = {}
-
-        def key(p):
-            return (round(p[0] * 1e6), round(p[1] * 1e6))
-
-        for arc in arcs:
-            if k in (arc.left, arc.right):
-                links.setdefault(key(arc.start), []).append((arc.end, arc.t_end))
-                links.setdefault(key(arc.end), []).append((arc.start, arc.t_start))
+        for arc in by_edge.get(k, []):
+            links.setdefault(key(arc.start), []).append((arc.end, arc.t_end))
+            links.setdefault(key(arc.end), []).append((arc.start, arc.t_start))
         ring = [((float(a[0]), float(a[1])), 0.0), ((float(b[0]), float(b[1])), 0.0)]
         seen = {key(a), key(b)}
         current = key(b)
@@ -295,7 +336,7 @@ def hipped_faces(points: np.ndarray) -> tuple[np.ndarray, list[list[tuple[tuple[
             seen.add(key(step[0]))
             current = key(step[0])
         faces.append(ring)
-    return pts, faces
+    return rings, faces
 
 
 def hipped_roof(points: np.ndarray, eave_z: float, *, pitch_deg: float | None = None,
@@ -308,7 +349,8 @@ def hipped_roof(points: np.ndarray, eave_z: float, *, pitch_deg: float | None = 
     """
     import mapbox_earcut
 
-    pts, faces = hipped_faces(points)
+    rings, faces = hipped_faces(points)
+    pts = rings[0]
     top = max(t for ring in faces for _, t in ring)
     if height is not None:
         slope = height / top if top > 0 else 0.0

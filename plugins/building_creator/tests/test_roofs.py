@@ -99,3 +99,18 @@ def test_terrace_sets_the_top_storey_back():
     assert above[:, 0].min() == pytest.approx(1.0) and above[:, 0].max() == pytest.approx(9.0)
     upper_roof = 2.0 * 4.0 * (3 * 8.0 - 4.0) / 6  # hipped on the 8 x 4 set-back storey
     assert mesh.volume == pytest.approx(60 * 6 + 8 * 4 * 3 + upper_roof, rel=1e-6)
+
+
+@pytest.mark.parametrize("shape,expected", [("hipped", "hipped"), ("gabled", "gabled"), ("flat", "flat"),
+                                            ("shed", "shed"), ("pyramidal", "hipped"), ("mansard", "hipped")])
+def test_courtyard_buildings_are_closed(shape, expected):
+    outer = np.array([[0, 0], [20, 0], [20, 14], [0, 14]], float)
+    yard = np.array([[6, 4], [6, 10], [14, 10], [14, 4]], float)  # clockwise
+    built = build(outer, 0.0, 6.0, shape, 2.0, [3.0], holes=[yard])
+    mesh = solid(built)
+    assert built.shape == expected
+    assert mesh.is_watertight and mesh.is_winding_consistent
+    inner = (20 * 14 - 8 * 6) * 6.0  # the block without its yard, to the eaves
+    assert mesh.volume > inner - 1e-6
+    if shape == "flat":
+        assert mesh.volume == pytest.approx(inner)

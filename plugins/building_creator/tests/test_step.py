@@ -61,9 +61,9 @@ def test_osm_roof_tags_decide_the_shape(tmp_path):
     from vcm_building_creator.tags import OSM_SHAPES
 
     assert {"gabled", "pyramidal", "dome"} <= set(by_tag)
-    for tag, asked in by_tag.items():  # each tag asked for the shape it maps to
-        assert asked == {OSM_SHAPES[tag][0]}, tag
-    assert c["roof.fallback.holes"] > 0 and c["roof.gabled"] > 100
+    for tag, asked in by_tag.items():  # each tag asked for the shape it maps to (unknown: the default)
+        assert asked == {OSM_SHAPES[tag][0] if tag in OSM_SHAPES else "gabled"}, tag
+    assert c["roof.courtyards"] > 20 and c["roof.gabled"] > 100 and c["roof.unknown_shape"] >= 1
     assert any(k.startswith("roof.approximated.dome") for k in c)
     assert_valid_gltf(tmp_path / "out" / "helsinki_roofs.glb")
     # Roof heights are kept below the building's top: every node still tops out at its height.

@@ -137,15 +137,13 @@ class Roofs(SceneGenerator):
             storeys = [(eave - base) * (i + 1) / n for i in range(n - 1)]
         else:
             storeys = list(np.arange(opt["storey_height_m"], eave - base, opt["storey_height_m"]))
-        if any(len(polygon) > 1 for polygon in node.footprint or []):
-            # Courtyards: the skeleton here handles simple outlines only, so the
-            # extruded block stays (flat) and the report says so.
-            counts["roof.fallback.holes"] += 1
-            return
         parts, shapes, reasons = [], [], []
         for polygon in node.footprint or []:
+            if len(polygon) > 1:
+                counts["roof.courtyards"] += 1
             built = build(polygon[0], base, eave, asked, rh, storeys,
-                          Insets(cornice_m=opt["cornice_m"], plinth_m=opt["plinth_m"], terrace_m=opt["terrace_m"]))
+                          Insets(cornice_m=opt["cornice_m"], plinth_m=opt["plinth_m"], terrace_m=opt["terrace_m"]),
+                          holes=polygon[1:])
             parts.append(built)
             shapes.append(built.shape)
             if built.reason:

@@ -14,7 +14,7 @@ from dataclasses import dataclass, field
 import mapbox_earcut
 import numpy as np
 
-from vcm_core.geometry.skeleton import SkeletonError, hipped_faces
+from vcm_core.geometry.skeleton import SkeletonError, edges_of, hipped_faces
 
 SHAPES = ("flat", "gabled", "cross_gabled", "hipped", "cross_hipped", "pyramidal", "mansard", "shed")
 
@@ -30,8 +30,10 @@ class Roof:
     ridge_z: float = 0.0
 
 
-def _earcut(xy: np.ndarray) -> np.ndarray:
-    t = mapbox_earcut.triangulate_float64(xy - xy[0], np.array([len(xy)], dtype=np.uint32)).reshape(-1, 3)
+def _earcut(xy: np.ndarray, ends: list[int] | None = None) -> np.ndarray:
+    """Triangles (indices into ``xy``) counter-clockwise; ``ends`` closes rings (holes after the first)."""
+    ends_arr = np.array(ends if ends else [len(xy)], dtype=np.uint32)
+    t = mapbox_earcut.triangulate_float64(xy - xy[0], ends_arr).reshape(-1, 3)
     a, b, c = xy[t[:, 0]], xy[t[:, 1]], xy[t[:, 2]]
     cross = (b[:, 0] - a[:, 0]) * (c[:, 1] - a[:, 1]) - (b[:, 1] - a[:, 1]) * (c[:, 0] - a[:, 0])
     t = t[np.abs(cross) > 1e-14]
@@ -40,21 +42,33 @@ def _earcut(xy: np.ndarray) -> np.ndarray:
     return t
 
 
-def _flat_tops(outline: np.ndarray, z: float) -> list[list[np.ndarray]]:
-    n = len(outline)
-    return [[np.array([*outline[i], z]), np.array([*outline[(i + 1) % n], z])] for i in range(n)]
+def _flat_tops(outline: np.ndarray, z: float, holes=()) -> list[list[np.ndarray]]:
+    """Wall tops at ``z`` for every edge, outline first, then each hole."""
+    return [[np.array([*a, z]), np.array([*b, z])] for a, b in edges_of([outline, *holes])]
+
+
+def _with_holes(outline: np.ndarray, holes) -> tuple[np.ndarray, list[int]]:
+    xy = np.vstack([outline, *holes]) if holes else outline
+    ends = list(np.cumsum([len(outline)] + [len(h) for h in holes]))
+    return xy, ends
+
+
+def _no_holes(holes, shape: str) -> None:
+    if len(holes):
+        raise ShapeError(f"{shape} roofs are not built over courtyards")
 
 
 def _lift(xy: np.ndarray, z: np.ndarray) -> np.ndarray:
     return np.column_stack([xy, z])
 
 
-def flat(outline: np.ndarray, eave: float, height: float) -> Roof:
-    pts = _lift(outline, np.full(len(outline), eave))
-    return Roof([pts[t] for t in _earcut(outline)], _flat_tops(outline, eave), eave)
+def flat(outline: np.ndarray, eave: float, height: float, holes=()) -> Roof:
+    xy, ends = _with_holes(outline, holes)
+    pts = _lift(xy, np.full(len(xy), eave))
+    return Roof([pts[t] for t in _earcut(xy, ends)], _flat_tops(outline, eave, holes), eave)
 
 
-def shed(outline: np.ndarray, eave: float, height: float, direction_deg: float | None = None) -> Roof:
+def shed(outline: np.ndarray, eave: float, height: float, holes=(), direction_deg: float | None = None) -> Roof:
     """A single sloped plane, lowest along the longest edge (or falling towards ``direction_deg``)."""
     n = len(outline)
     if direction_deg is None:
@@ -65,22 +79,28 @@ def shed(outline: np.ndarray, eave: float, height: float, direction_deg: float |
     else:
         az = np.radians(direction_deg)
         down = np.array([np.sin(az), np.cos(az)])  # the way the roof faces (downhill), clockwise from north
-    s = outline @ -down
-    z = eave + height * (s - s.min()) / max(s.max() - s.min(), 1e-9)
-    pts = _lift(outline, z)
-    tops = [[pts[i], pts[(i + 1) % n]] for i in range(n)]
-    return Roof([pts[t] for t in _earcut(outline)], tops, float(z.max()))
+    s0 = outline @ -down
+    lo, span = s0.min(), max(s0.max() - s0.min(), 1e-9)
+    xy, ends = _with_holes(outline, holes)
+    z = eave + height * (xy @ -down - lo) / span
+    pts = _lift(xy, z)
+
+    def at(p):
+        return np.array([*p, eave + height * (float(p @ -down) - lo) / span])
+
+    tops = [[at(a), at(b)] for a, b in edges_of([outline, *holes])]
+    return Roof([pts[t] for t in _earcut(xy, ends)], tops, float(z.max()))
 
 
-def _skeleton(outline: np.ndarray, eave: float, height: float):
+def _skeleton(outline: np.ndarray, eave: float, height: float, holes=()):
     try:
-        pts, faces = hipped_faces(outline)
+        rings, faces = hipped_faces(outline, holes)
     except SkeletonError as exc:
         raise ShapeError(f"no straight skeleton: {exc}") from None
     top = max(t for ring in faces for _, t in ring)
     if top <= 0:
         raise ShapeError("degenerate footprint")
-    return pts, faces, height / top
+    return rings, faces, height / top
 
 
 def _face_triangles(ring_xy: np.ndarray, ring_z: np.ndarray) -> list[np.ndarray]:
@@ -88,17 +108,17 @@ def _face_triangles(ring_xy: np.ndarray, ring_z: np.ndarray) -> list[np.ndarray]
     return [pts[t] for t in _earcut(ring_xy)]
 
 
-def hipped(outline: np.ndarray, eave: float, height: float) -> Roof:
-    pts, faces, slope = _skeleton(outline, eave, height)
+def hipped(outline: np.ndarray, eave: float, height: float, holes=()) -> Roof:
+    rings, faces, slope = _skeleton(outline, eave, height, holes)
     tris = []
     for ring in faces:
         if len(ring) >= 3:
             xy = np.array([p for p, _ in ring])
             tris += _face_triangles(xy, eave + slope * np.array([t for _, t in ring]))
-    return Roof(tris, _flat_tops(pts, eave), eave + height)
+    return Roof(tris, _flat_tops(rings[0], eave, rings[1:]), eave + height)
 
 
-def gabled(outline: np.ndarray, eave: float, height: float) -> Roof:
+def gabled(outline: np.ndarray, eave: float, height: float, holes=()) -> Roof:
     """Hipped, with each hip-end triangle turned into a vertical gable above its edge.
 
     A hip end is an edge whose skeleton face is a triangle; its apex moves out onto
@@ -106,8 +126,8 @@ def gabled(outline: np.ndarray, eave: float, height: float) -> Roof:
     On a rectangle this is the classic gabled roof, on L, T and U footprints the
     cross-gabled one.
     """
-    pts, faces, slope = _skeleton(outline, eave, height)
-    n = len(pts)
+    rings, faces, slope = _skeleton(outline, eave, height, holes)
+    edges = edges_of(rings)
 
     def key(p):
         return (round(p[0] * 1e6), round(p[1] * 1e6))
@@ -122,9 +142,9 @@ def gabled(outline: np.ndarray, eave: float, height: float) -> Roof:
         if len(users) > 2:
             raise ShapeError("hip ends meet at one point (a pyramid): no ridge to gable")
         if len(users) == 2:  # a square-ish end: gable only one of the two, the shorter edge
-            users = [min(users, key=lambda k: np.linalg.norm(pts[(k + 1) % n] - pts[k]))]
+            users = [min(users, key=lambda k: np.linalg.norm(edges[k][1] - edges[k][0]))]
         k = users[0]
-        a, b = pts[k], pts[(k + 1) % n]
+        a, b = edges[k]
         p = np.array(faces[k][2][0])
         d = (b - a) / np.linalg.norm(b - a)
         foot = a + d * float(np.dot(p - a, d))
@@ -136,14 +156,15 @@ def gabled(outline: np.ndarray, eave: float, height: float) -> Roof:
             continue
         xy = np.array([moved.get(key(p), np.array(p)) for p, _ in ring])
         tris += _face_triangles(xy, eave + slope * np.array([t for _, t in ring]))
-    tops = _flat_tops(pts, eave)
+    tops = _flat_tops(rings[0], eave, rings[1:])
     for k, apex in gables.items():
         tops[k] = [tops[k][0], apex, tops[k][1]]
     return Roof(tris, tops, eave + height)
 
 
-def pyramidal(outline: np.ndarray, eave: float, height: float) -> Roof:
+def pyramidal(outline: np.ndarray, eave: float, height: float, holes=()) -> Roof:
     """All faces meet at one apex above the centroid (the footprint must be star-shaped around it)."""
+    _no_holes(holes, "pyramidal")
     n = len(outline)
     x, y = outline[:, 0], outline[:, 1]
     xn, yn = np.roll(x, -1), np.roll(y, -1)
@@ -201,17 +222,21 @@ def _cross(outline: np.ndarray, eave: float, height: float, hips: bool) -> Roof:
     return Roof(tris, tops, eave + height)
 
 
-def cross_gabled(outline: np.ndarray, eave: float, height: float) -> Roof:
+def cross_gabled(outline: np.ndarray, eave: float, height: float, holes=()) -> Roof:
+    _no_holes(holes, "cross-gabled")
     return _cross(outline, eave, height, hips=False) if _is_convex(outline) else gabled(outline, eave, height)
 
 
-def cross_hipped(outline: np.ndarray, eave: float, height: float) -> Roof:
+def cross_hipped(outline: np.ndarray, eave: float, height: float, holes=()) -> Roof:
+    _no_holes(holes, "cross-hipped")
     return _cross(outline, eave, height, hips=True) if _is_convex(outline) else hipped(outline, eave, height)
 
 
-def mansard(outline: np.ndarray, eave: float, height: float, lower_share: float = 0.7) -> Roof:
+def mansard(outline: np.ndarray, eave: float, height: float, holes=(), lower_share: float = 0.7) -> Roof:
     """A steep lower slope up to a break line set in from the walls, then a low hipped top."""
-    pts, faces, slope = _skeleton(outline, eave, height)
+    _no_holes(holes, "mansard")
+    rings, faces, slope = _skeleton(outline, eave, height)
+    pts = rings[0]
     first_event = min(t for ring in faces for _, t in ring if t > 0)
     inset = min(0.6 * first_event, 0.25 * max(t for ring in faces for _, t in ring))
     n = len(pts)

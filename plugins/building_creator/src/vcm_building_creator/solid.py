@@ -70,7 +70,8 @@ class Built:
     ridge_z: float
 
 
-def roof_for(shape: str, outline: np.ndarray, eave: float, height: float) -> tuple[Roof, str, str | None]:
+def roof_for(shape: str, outline: np.ndarray, eave: float, height: float,
+             holes=()) -> tuple[Roof, str, str | None]:
     """Build ``shape``, falling back to simpler shapes when it cannot be built here."""
     reason = None
     current = shape
@@ -78,12 +79,12 @@ def roof_for(shape: str, outline: np.ndarray, eave: float, height: float) -> tup
         try:
             if height <= 1e-6 and current != "flat":
                 raise ShapeError("no roof height")
-            return BUILDERS[current](outline, eave, height), current, reason
+            return BUILDERS[current](outline, eave, height, holes), current, reason
         except ShapeError as exc:
             reason = reason or f"{current}: {exc}"
             current = FALLBACK.get(current, "flat")
             if current == "flat":
-                return BUILDERS["flat"](outline, eave, 0.0), "flat", reason
+                return BUILDERS["flat"](outline, eave, 0.0, holes), "flat", reason
 
 
 def _flat_primitive(tris: list[np.ndarray], material: int) -> Primitive:
@@ -102,7 +103,7 @@ def _wall(a: np.ndarray, b: np.ndarray, z0: float, z1: float) -> list[np.ndarray
 
 
 def build(outline: np.ndarray, base: float, eave: float, shape: str, roof_height: float,
-          floor_heights: list[float] | None = None, insets: Insets | None = None) -> Built:
+          floor_heights: list[float] | None = None, insets: Insets | None = None, holes=()) -> Built:
     """The solid for one outline (counter-clockwise, no holes).
 
     ``floor_heights`` are the heights above ``base`` where storeys end (the last
@@ -111,10 +112,11 @@ def build(outline: np.ndarray, base: float, eave: float, shape: str, roof_height
     shell beside the main one.
     """
     outline = np.asarray(outline, dtype=np.float64)
+    holes = [np.asarray(h, dtype=np.float64) for h in holes]
     insets = insets or Insets()
     levels = sorted({float(h) for h in (floor_heights or []) if 0 < h < eave - base - 1e-6})
     cuts = [base] + [base + h for h in levels][: MAX_FLOORS - 1] + [eave]
-    if insets.terrace_m > 0 and len(cuts) >= 3:
+    if insets.terrace_m > 0 and len(cuts) >= 3 and not holes:
         inner = _offset(outline, -insets.terrace_m)
         if inner is not None:
             lower = build(outline, base, cuts[-2], "flat", 0.0, [c - base for c in cuts[1:-2]],
@@ -126,11 +128,15 @@ def build(outline: np.ndarray, base: float, eave: float, shape: str, roof_height
                 if p.material == FLOOR:
                     p.material = FLOOR + top
             return Built(lower.primitives + upper.primitives, upper.shape, upper.reason, upper.ridge_z)
-    roof, built_shape, reason = roof_for(shape, outline, eave, roof_height)
+    roof, built_shape, reason = roof_for(shape, outline, eave, roof_height, holes)
+    if built_shape == "flat" and shape != "flat" and roof_height > 0:
+        # Fell back all the way: a flat top at the building's full height, not at the eaves.
+        flat_top = build(outline, base, eave + roof_height, "flat", 0.0, floor_heights, insets, holes)
+        return Built(flat_top.primitives, "flat", reason, flat_top.ridge_z)
     walls: dict[int, list[np.ndarray]] = {}
-    n = len(outline)
-    for i in range(n):
-        a, b = outline[i], outline[(i + 1) % n]
+    from vcm_core.geometry.skeleton import edges_of
+
+    for i, (a, b) in enumerate(edges_of([outline, *holes])):
         for k, (z0, z1) in enumerate(zip(cuts[:-1], cuts[1:])):
             walls.setdefault(FLOOR + k, []).extend(_wall(a, b, z0, z1))
         top = roof.tops[i]
@@ -142,8 +148,9 @@ def build(outline: np.ndarray, base: float, eave: float, shape: str, roof_height
             for j in range(1, len(upper) - 1):
                 tri = np.array([upper[0], upper[j], upper[j + 1]])
                 walls.setdefault(FLOOR + len(cuts) - 2, []).append(tri)
-    floor_xy = outline
-    slab = [np.column_stack([floor_xy[t[::-1]], np.full(3, base)]) for t in _earcut(floor_xy)]
+    floor_xy = np.vstack([outline, *holes]) if holes else outline
+    ends = list(np.cumsum([len(outline)] + [len(h) for h in holes]))
+    slab = [np.column_stack([floor_xy[t[::-1]], np.full(3, base)]) for t in _earcut(floor_xy, ends)]
     prims = [_flat_primitive(slab, SLAB)]
     for m, tris in sorted(walls.items()):
         prim = _flat_primitive(tris, m)

@@ -74,3 +74,16 @@ def test_roofs_face_up_whatever_earcut_returns(monkeypatch):
         v = roof.vertices[top]
         cross = np.cross(v[:, 1] - v[:, 0], v[:, 2] - v[:, 0])[:, 2]
         assert (cross > 0).all() and top.max() < k
+
+
+def test_scene_bounds_over_views_match_a_plain_reduction():
+    from vcm_core.scene import Node, Primitive, Scene
+
+    polys = [[SQUARE + i * 30] for i in range(20)]
+    ex = extrude(Footprints.from_rings(polys), np.zeros(20), np.arange(1, 21, dtype=float))
+    scene = Scene()
+    for p in range(0, 20, 3):  # only some footprints: the views leave gaps in the base arrays
+        scene.add(Node(f"n{p}", ex.primitives(p, 1, 2)))
+    scene.add(Node("moved", [Primitive([[0, 0, 0], [1, 0, 0], [0, 1, 0]], [[0, 1, 2]])], translation=(-5, -6, 0)))
+    every = np.concatenate([pr.vertices + n.translation for n in scene.nodes for pr in n.primitives])
+    assert np.allclose(scene.bounds(), [every.min(axis=0), every.max(axis=0)])

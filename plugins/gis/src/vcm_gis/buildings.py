@@ -166,13 +166,17 @@ def build_nodes(scene: Scene, layer: Layer, opt: dict, ctx: StepContext) -> None
     for p, fi in enumerate(feature_of_poly):
         polys_of_feature[int(fi)].append(p)
     step = max(len(polys_of_feature) // max(progress.total - progress.done, 1), 1)
+    # Footprint rings kept on each node for later steps (roof builders); plain Python
+    # offsets make the 100,000 slices cheap.
+    coords, ring_at, poly_at = footprints.coords, footprints.ring_offsets.tolist(), footprints.poly_offsets.tolist()
     for k, fi in enumerate(sorted(polys_of_feature)):
         f, h = features[fi], heights[fi]
         prims = [ex.primitives(p, WALL_MATERIAL, ROOF_MATERIAL) for p in polys_of_feature[fi]]
         node_prims = prims[0] if len(prims) == 1 else _merge(prims)
         scene.add(Node(name=f.id, primitives=node_prims, kind="building",
                        metadata=_metadata(f, h, layer.kind),
-                       footprint=[footprints.rings(p) for p in polys_of_feature[fi]]))
+                       footprint=[[coords[ring_at[r]:ring_at[r + 1]] for r in range(poly_at[p], poly_at[p + 1])]
+                                  for p in polys_of_feature[fi]]))
         if k % step == step - 1:
             progress.advance(1)
     counts["buildings"] += len(polys_of_feature)

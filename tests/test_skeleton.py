@@ -137,3 +137,32 @@ def test_skeleton_with_random_holes():
         rings, faces = hipped_faces(outer, [hole])
         check_partition(outer, rings, faces, samples=600, seed=done, holes=[hole])
         done += 1
+
+
+@pytest.fixture(params=["scalar", "vectorised"])
+def event_search(request, monkeypatch):
+    from vcm_core.geometry import skeleton
+
+    monkeypatch.setattr(skeleton, "VECTOR_FROM", 10_000 if request.param == "scalar" else 0)
+    return request.param
+
+
+@pytest.mark.parametrize("name", list(SHAPES))
+def test_both_event_searches_agree(name, event_search):
+    rings, faces = hipped_faces(np.array(SHAPES[name], float))
+    check_partition(SHAPES[name], rings, faces)
+
+
+def test_both_event_searches_on_random_polygons_and_courtyards(event_search):
+    rng = np.random.default_rng(11)
+    done = 0
+    while done < 40:
+        outer = random_star(rng, int(rng.integers(4, 16))) * 2.0
+        hole = random_star(rng, int(rng.integers(3, 7))) * 0.25 + rng.uniform(-3, 3, 2)
+        holes = [hole] if done % 2 else []
+        poly = shapely.Polygon(outer, holes)
+        if not poly.is_valid or (holes and not shapely.Polygon(outer).contains(shapely.Polygon(hole).buffer(0.5))):
+            continue
+        rings, faces = hipped_faces(outer, holes)
+        check_partition(outer, rings, faces, samples=500, seed=done, holes=holes)
+        done += 1

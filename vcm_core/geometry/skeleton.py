@@ -121,7 +121,8 @@ def straight_skeleton(points: np.ndarray, holes=()) -> tuple[list[np.ndarray], l
     n = len(pts)
     arcs: list[Arc] = []
     now = 0.0
-    for _ in range(20 * n * n + 100):
+    # A straight skeleton has O(n) events; more means degenerate input going round in circles.
+    for _ in range(12 * n + 50):
         lavs = [lav for lav in lavs if _finish_small(lav, now, arcs)]
         if not lavs:
             break
@@ -210,15 +211,17 @@ def _finish_small(lav: list[_Vertex], now: float, arcs: list[Arc]) -> bool:
         return False
     pos = [v.at(now) for v in lav]
     if len(lav) >= 3:
-        pairs = [(i, j) for i in range(len(pos)) for j in range(i)]
-        far = max(pairs, key=lambda ij: np.linalg.norm(pos[ij[0]] - pos[ij[1]]))
-        span = pos[far[0]] - pos[far[1]]
+        p = np.array(pos)
+        area = 0.5 * float(np.dot(p[:, 0], np.roll(p[:, 1], -1)) - np.dot(p[:, 1], np.roll(p[:, 0], -1)))
+        extent = float(np.ptp(p, axis=0).max())
+        if abs(area) > 1e-7 * max(extent, 1.0):
+            return True  # it still encloses area: not flat (cheap test first)
+        gaps = np.linalg.norm(p[:, None, :] - p[None, :, :], axis=2)
+        i, j = np.unravel_index(int(np.argmax(gaps)), gaps.shape)
+        span = p[i] - p[j]
         length = float(np.linalg.norm(span))
-        if length < 1e-12:
-            u = np.array([1.0, 0.0])
-        else:
-            u = span / length
-        off = max(abs(float((p - pos[0])[0] * u[1] - (p - pos[0])[1] * u[0])) for p in pos)
+        u = span / length if length > 1e-12 else np.array([1.0, 0.0])
+        off = np.abs((p[:, 0] - p[0, 0]) * u[1] - (p[:, 1] - p[0, 1]) * u[0]).max()
         if off > 1e-7:
             return True
     else:
@@ -250,7 +253,79 @@ def _finish_small(lav: list[_Vertex], now: float, arcs: list[Arc]) -> bool:
     return False
 
 
+#: Wavefronts with more vertices than this use the vectorised event search.
+VECTOR_FROM = 24
+
+
 def _next_event(lavs, pts, normals, now):
+    if sum(len(lav) for lav in lavs) > VECTOR_FROM:
+        return _next_event_vectorised(lavs, pts, normals, now)
+    return _next_event_scalar(lavs, pts, normals, now)
+
+
+def _next_event_vectorised(lavs, pts, normals, now):
+    """:func:`_next_event_scalar` in numpy: the same events, in the same order of preference."""
+    verts = [v for lav in lavs for v in lav]
+    n = len(verts)
+    lav_of = np.concatenate([np.full(len(lav), li) for li, lav in enumerate(lavs)])
+    pos_in = np.concatenate([np.arange(len(lav)) for lav in lavs])
+    starts = np.concatenate([[0], np.cumsum([len(lav) for lav in lavs])])
+    nxt = np.arange(1, n + 1)
+    nxt[starts[1:] - 1] = starts[:-1]
+    base = np.array([v.origin - v.velocity * v.t0 for v in verts])
+    vel = np.array([v.velocity for v in verts])
+    right = np.array([v.right for v in verts])
+    left = np.array([v.left for v in verts])
+    candidates = []  # (t, order key, event)
+    # Edge events: each vertex with the next one.
+    dirv = np.column_stack([normals[right, 1], -normals[right, 0]])
+    c = base[nxt] - base
+    w = vel[nxt] - vel
+    wd = np.einsum("ij,ij->i", w, dirv)
+    now_len = np.einsum("ij,ij->i", c + w * now, dirv)
+    gone = now_len <= 1e-9
+    with np.errstate(divide="ignore", invalid="ignore"):
+        t_edge = np.where(wd < -EPS, -np.einsum("ij,ij->i", c, dirv) / wd, np.inf)
+    t_edge = np.where(gone, now, t_edge)
+    ok = gone | ((wd < -EPS) & (t_edge >= now - 1e-9))
+    for i in np.flatnonzero(ok):
+        candidates.append((max(float(t_edge[i]), now), (int(lav_of[i]), 0, int(pos_in[i]), 0, 0),
+                           ("edge", int(lav_of[i]), int(pos_in[i]), None, None)))
+    # Split and merge events: each reflex vertex against every edge not its own.
+    na, nb = normals[left], normals[right]
+    reflex = np.flatnonzero(na[:, 0] * nb[:, 1] - na[:, 1] * nb[:, 0] < -EPS)
+    if len(reflex):
+        ne = normals[right]  # edge k starts at vertex k
+        denom = 1.0 - vel[reflex] @ ne.T  # (R, E)
+        num = np.einsum("rd,ed->re", base[reflex], ne) - np.einsum("ed,ed->e", pts[right], ne)[None, :]
+        with np.errstate(divide="ignore", invalid="ignore"):
+            t = np.where(denom > EPS, num / denom, np.inf)
+        with np.errstate(invalid="ignore"):  # rows with no hit (t = inf) give NaN, filtered below
+            hit = base[reflex][:, None, :] + vel[reflex][:, None, :] * t[:, :, None]
+            xa = base[None, :, :] + vel[None, :, :] * t[:, :, None]
+            ya = base[nxt][None, :, :] + vel[nxt][None, :, :] * t[:, :, None]
+            edge_dir = np.column_stack([ne[:, 1], -ne[:, 0]])[None, :, :]
+            length = np.einsum("red,red->re", ya - xa, np.broadcast_to(edge_dir, xa.shape))
+            along = np.einsum("red,red->re", hit - xa, np.broadcast_to(edge_dir, xa.shape))
+        own = (np.arange(n)[None, :] == reflex[:, None]) | (nxt[None, :] == reflex[:, None])
+        with np.errstate(invalid="ignore"):
+            valid = (np.isfinite(t) & (t >= now - 1e-9) & ~own & (along >= -1e-9) & (along <= length + 1e-9)
+                     & (length > 1e-9))
+        for ri, k in zip(*np.nonzero(valid)):
+            r = reflex[ri]
+            li, lj = int(lav_of[r]), int(lav_of[k])
+            kind = "split" if li == lj else "merge"
+            candidates.append((max(float(t[ri, k]), now), (li, 1, int(pos_in[r]), lj, int(pos_in[k])),
+                               (kind, li, int(pos_in[r]), int(pos_in[k]), lj)))
+    if not candidates:
+        return None
+    tmin = min(cand[0] for cand in candidates)
+    t_best, _, event = min((cand for cand in candidates if cand[0] <= tmin + 1e-12), key=lambda cand: cand[1])
+    kind, li, i, j, lj = event
+    return (t_best, kind, li, i, j, lj)
+
+
+def _next_event_scalar(lavs, pts, normals, now):
     best = None
     for li, lav in enumerate(lavs):
         m = len(lav)

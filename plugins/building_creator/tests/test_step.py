@@ -50,7 +50,7 @@ def test_roof_gallery_recipe(tmp_path):
 
 def test_osm_roof_tags_decide_the_shape(tmp_path):
     pbf = shared_file("osm/Helsinki.osm.pbf")
-    scene, report = run(ROOT / "recipes" / "helsinki_roofs.yaml", f"steps[0].with.source={pbf}",
+    scene, report = run(ROOT / "recipes" / "default.yaml", f"steps[0].with.source={pbf}",
                         "outputs[1].with.width=320", "outputs[1].with.height=200", out=tmp_path)
     c = counts(report)
     by_tag = {}
@@ -65,7 +65,7 @@ def test_osm_roof_tags_decide_the_shape(tmp_path):
         assert asked == {OSM_SHAPES[tag][0] if tag in OSM_SHAPES else "gabled"}, tag
     assert c["roof.courtyards"] > 20 and c["roof.gabled"] > 100 and c["roof.unknown_shape"] >= 1
     assert any(k.startswith("roof.approximated.dome") for k in c)
-    assert_valid_gltf(tmp_path / "out" / "helsinki_roofs.glb")
+    assert_valid_gltf(tmp_path / "out" / "helsinki.glb")
     # Roof heights are kept below the building's top: every node still tops out at its height.
     for n in scene.nodes:
         top = max(float(p.vertices[:, 2].max()) for p in n.primitives)

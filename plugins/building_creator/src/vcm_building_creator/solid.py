@@ -89,7 +89,10 @@ def roof_for(shape: str, outline: np.ndarray, eave: float, height: float,
 
 def _flat_primitive(tris: list[np.ndarray], material: int) -> Primitive:
     arr = np.asarray(tris, dtype=np.float64).reshape(-1, 3, 3)
-    normal = np.cross(arr[:, 1] - arr[:, 0], arr[:, 2] - arr[:, 0])
+    e1, e2 = arr[:, 1] - arr[:, 0], arr[:, 2] - arr[:, 0]
+    normal = np.column_stack([e1[:, 1] * e2[:, 2] - e1[:, 2] * e2[:, 1],
+                              e1[:, 2] * e2[:, 0] - e1[:, 0] * e2[:, 2],
+                              e1[:, 0] * e2[:, 1] - e1[:, 1] * e2[:, 0]])
     length = np.linalg.norm(normal, axis=1)
     keep = length > 1e-12
     arr, normal = arr[keep], normal[keep] / length[keep][:, None]
@@ -163,7 +166,7 @@ def build(outline: np.ndarray, base: float, eave: float, shape: str, roof_height
     extras: list[np.ndarray] = []
     # Bands reach 1 mm into the wall, so they are shells of their own rather than
     # sharing (and doubling) the wall's edges.
-    embedded = _offset(outline, -0.001)
+    embedded = _offset(outline, -0.001) if (insets.cornice_m > 0 or insets.plinth_m > 0) else None
     if insets.cornice_m > 0 and embedded is not None:
         outer = _offset(outline, insets.cornice_m)
         if outer is not None:

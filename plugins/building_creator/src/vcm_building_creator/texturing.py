@@ -34,9 +34,12 @@ def metre_uvs(prim: Primitive, storey_m: float, base_z: float = 0.0) -> np.ndarr
     flat = hl < 1e-9
     horiz[flat] = (1.0, 0.0, 0.0)
     horiz /= np.linalg.norm(horiz, axis=1)[:, None]
-    upslope = np.cross(n, horiz)
-    roof_u = np.einsum("ij,ij->i", v, horiz) / storey_m
-    roof_v = np.einsum("ij,ij->i", v, upslope) / storey_m
+    # upslope = n x horiz, written out: np.cross costs more than the rest on small arrays
+    upslope = np.column_stack([n[:, 1] * horiz[:, 2] - n[:, 2] * horiz[:, 1],
+                               n[:, 2] * horiz[:, 0] - n[:, 0] * horiz[:, 2],
+                               n[:, 0] * horiz[:, 1] - n[:, 1] * horiz[:, 0]])
+    roof_u = (v * horiz).sum(axis=1) / storey_m
+    roof_v = (v * upslope).sum(axis=1) / storey_m
     uv[:, 0] = np.where(up, roof_u, wall_u)
     uv[:, 1] = np.where(up, roof_v, wall_v)
     return uv

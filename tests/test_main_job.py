@@ -1,4 +1,4 @@
-"""The shipped recipes run, validate, and give the same bytes twice."""
+"""The main job and the shipped recipes: they run, validate, and give the same bytes twice."""
 
 from __future__ import annotations
 
@@ -13,7 +13,7 @@ import pytest
 from vcm_core.testing.data import shared_file
 from vcm_core.testing.gltf import assert_valid_gltf
 
-ROOT = Path(__file__).resolve().parents[3]
+ROOT = Path(__file__).resolve().parents[1]
 
 
 def vcm(*args):
@@ -45,10 +45,13 @@ def test_default_recipe_glb_validates(default_runs):
     doc = json.loads(data[20:20 + jlen])
     extras = doc["scenes"][0]["extras"]
     assert extras["origin"]["lat"] == 60.1716 and extras["plugins"]["vcm-gis"] == "0.1.0"
+    assert extras["plugins"]["vcm-building-creator"] == "0.1.0"
     assert doc["asset"]["copyright"].startswith("© OpenStreetMap contributors")
     buildings = [n for n in doc["nodes"] if n.get("extras", {}).get("source") == "osm"]
     assert len(buildings) > 300
     assert all({"height_m", "height_source", "min_height_m", "attributes"} <= set(n["extras"]) for n in buildings)
+    shapes = {n["extras"].get("roof_shape") for n in buildings}
+    assert {"gabled", "pyramidal"} <= shapes  # real roofs: from roof:shape tags, gabled elsewhere
     assert "run report" in done.stdout and "buildings" in done.stdout
 
 
@@ -90,6 +93,6 @@ def test_merged_layout_of_a_city_validates(tmp_path):
 
 
 def test_validate_command_on_the_shipped_recipes():
-    for recipe in ("default.yaml", "zug.yaml"):
+    for recipe in ("default.yaml", "zug.yaml", "roof_gallery.yaml"):
         done = vcm("validate", str(ROOT / "recipes" / recipe))
         assert done.returncode == 0, done.stderr

@@ -177,7 +177,9 @@ def _merge(prims: list[Primitive]) -> list[Primitive]:
 
 def _materials(scene: Scene, used: set[int]) -> None:
     """Distinct plain colours per material ID in use (textures come from recipes)."""
-    scene.material(ROOF, "roof", color=(0.42, 0.16, 0.10, 1.0), roughness=0.8)  # tiles, unless a step set it
+    # The roofs are this step's now: give them a tile colour even where an earlier step
+    # (gis.buildings) defined the roof material for its flat tops.
+    scene.material(ROOF, "roof").color = (0.42, 0.16, 0.10, 1.0)
     if SLAB in used:
         scene.material(SLAB, "slab", color=(0.5, 0.5, 0.5, 1.0))
     if INSET in used:

@@ -148,6 +148,7 @@ class GltfBuilder:
         self._loose: list[tuple[bytes, int]] = []  # (data, bufferView index) set at finish
         self.extensions_used: set[str] = set()
         self.material_index: dict[int, int] = {}
+        self.textured: set[int] = set()
         self._accessor_cache: dict[tuple, int] = {}
         self._accessor_by_id: dict[tuple[int, Any], tuple[np.ndarray, int]] = {}
 
@@ -229,6 +230,7 @@ class GltfBuilder:
             if mat.color[3] < 1.0:
                 entry["alphaMode"] = "BLEND"
             if mat.texture_png is not None:
+                self.textured.add(mid)
                 view = self.loose_view(mat.texture_png)
                 self.doc.setdefault("images", []).append({"bufferView": view, "mimeType": "image/png"})
                 self.doc.setdefault("samplers", [{"magFilter": 9729, "minFilter": 9987,
@@ -252,7 +254,9 @@ class GltfBuilder:
         if prim.normals is not None:
             attrs["NORMAL"] = self._shared(prim.normals, lambda: self._vec3_accessor(prim.normals))
         faces = prim.faces
-        if prim.uvs is not None:
+        if prim.uvs is not None and prim.material in self.textured:
+            # UVs only where a texture reads them: elsewhere they are dead weight
+            # (and "unused object" notes from validators).
             attrs["TEXCOORD_0"] = self.accessor("vec2", prim.uvs.astype(np.float32), "VEC2")
         attrs.update(extra_attributes or {})
         index_type = np.uint16 if n < 65536 else np.uint32

@@ -114,3 +114,22 @@ def test_courtyard_buildings_are_closed(shape, expected):
     assert mesh.volume > inner - 1e-6
     if shape == "flat":
         assert mesh.volume == pytest.approx(inner)
+
+
+@pytest.mark.parametrize("shape", ["dome", "onion"])
+@pytest.mark.parametrize("footprint", ["rectangle", "octagon"])
+def test_domes_are_closed_and_reach_their_top(shape, footprint):
+    ring = RECT if footprint == "rectangle" else np.column_stack(
+        [np.cos(np.linspace(0, 2 * np.pi, 9)[:-1]), np.sin(np.linspace(0, 2 * np.pi, 9)[:-1])]) * 6
+    built = build(ring, 0.0, 8.0, shape, 5.0, [4.0])
+    mesh = solid(built)
+    assert built.shape == shape and mesh.is_watertight and mesh.is_winding_consistent
+    assert max(float(p.vertices[:, 2].max()) for p in built.primitives) == pytest.approx(13.0, abs=0.01)
+    if shape == "onion":  # it swells past the walls
+        roof = next(p for p in built.primitives if p.material == ROOF)
+        assert np.abs(roof.vertices[:, :2]).max() > np.abs(ring).max() * 1.1
+
+
+def test_dome_on_an_l_falls_back():
+    built = build(np.array([[0, 0], [20, 0], [20, 2], [2, 2], [2, 20], [0, 20]], float), 0.0, 6.0, "dome", 3.0)
+    assert built.shape == "hipped" and "not star-shaped" in built.reason

@@ -64,7 +64,9 @@ def test_osm_roof_tags_decide_the_shape(tmp_path):
     for tag, asked in by_tag.items():  # each tag asked for the shape it maps to (unknown: the default)
         assert asked == {OSM_SHAPES[tag][0] if tag in OSM_SHAPES else "gabled"}, tag
     assert c["roof.courtyards"] > 20 and c["roof.gabled"] > 100 and c["roof.unknown_shape"] >= 1
-    assert any(k.startswith("roof.approximated.dome") for k in c)
+    assert any(k.startswith("roof.approximated.round") for k in c)  # round is still approximated
+    dome = [n for n in scene.nodes if n.metadata["attributes"].get("roof:shape") == "dome"]
+    assert dome and all(n.metadata["roof_shape_asked"] == "dome" for n in dome)
     assert_valid_gltf(tmp_path / "out" / "helsinki.glb")
     # Roof heights are kept below the building's top: every node still tops out at its height.
     for n in scene.nodes:

@@ -8,7 +8,7 @@ from typing import ClassVar
 
 import numpy as np
 
-from vcm_building_creator.shapes import SHAPES
+from vcm_building_creator.shapes import EXTRA_SHAPES, SHAPES
 from vcm_building_creator.solid import FLOOR, INSET, ROOF, SLAB, Insets, build
 from vcm_building_creator.tags import roof_from_attributes, roof_height
 from vcm_building_creator.texturing import apply_textures
@@ -23,7 +23,8 @@ PLAN = Schema(
     path=Param("path", help="a DXF ground plan; closed polylines are footprints"),
     layer=Param("str", None, "the layer holding the footprints (default: every layer)"),
     height_m=Param("float", 9.0, "height of the roof's top", unit="m", min=1, max=1000),
-    roof_shape=Param("choice", None, "roof shape (default: the step's)", choices=SHAPES, nullable=True),
+    roof_shape=Param("choice", None, "roof shape (default: the step's)", choices=SHAPES + EXTRA_SHAPES,
+                     nullable=True),
     levels=Param("int", None, "storeys below the roof", min=1, max=200),
     offset=Param("list", [0.0, 0.0], "[east, north] metres added to the plan's coordinates",
                  item=Param("float")),
@@ -35,8 +36,8 @@ FOOTPRINT = Schema(
                  item=Param("list", item=Param("float"))),
     height_m=Param("float", help="height of the roof's top above the ground", unit="m", min=1, max=1000),
     min_height_m=Param("float", 0.0, "height of the building's base", unit="m", min=0, max=999),
-    roof_shape=Param("choice", None, "roof shape (default: the step's default_shape)", choices=SHAPES,
-                     nullable=True),
+    roof_shape=Param("choice", None, "roof shape (default: the step's default_shape)",
+                     choices=SHAPES + EXTRA_SHAPES, nullable=True),
     roof_height_m=Param("float", None, "roof height (default: the step's)", unit="m", min=0, max=300),
     levels=Param("int", None, "storeys below the roof", min=1, max=200),
 )
@@ -53,7 +54,8 @@ class Roofs(SceneGenerator):
 
     name = "building_creator.roofs"
     params: ClassVar[Schema] = Schema(
-        default_shape=Param("choice", "flat", "shape for buildings without roof:shape", choices=SHAPES),
+        default_shape=Param("choice", "flat", "shape for buildings without roof:shape",
+                            choices=SHAPES + EXTRA_SHAPES),
         roof_height_m=Param("float", 3.0, "roof height without roof:height or roof:levels", unit="m",
                             min=0, max=100),
         max_roof_share=Param("float", 0.5, "the roof takes at most this share of a building's height",

@@ -17,6 +17,8 @@ import numpy as np
 from vcm_core.geometry.skeleton import SkeletonError, edges_of, hipped_faces
 
 SHAPES = ("flat", "gabled", "cross_gabled", "hipped", "cross_hipped", "pyramidal", "mansard", "shed")
+#: Simple 3D Buildings shapes beyond the paper's eight that are built as their own forms.
+EXTRA_SHAPES = ("dome", "onion")
 
 
 class ShapeError(ValueError):
@@ -183,6 +185,53 @@ def pyramidal(outline: np.ndarray, eave: float, height: float, holes=()) -> Roof
     return Roof(tris, _flat_tops(outline, eave), eave + height)
 
 
+def _centroid(outline: np.ndarray) -> np.ndarray:
+    x, y = outline[:, 0], outline[:, 1]
+    xn, yn = np.roll(x, -1), np.roll(y, -1)
+    cross = x * yn - xn * y
+    area = 0.5 * float(cross.sum())
+    return np.array([float(np.sum((x + xn) * cross)) / (6 * area), float(np.sum((y + yn) * cross)) / (6 * area)])
+
+
+def _lofted(outline: np.ndarray, eave: float, height: float, holes, profile, shape: str) -> Roof:
+    """Rings of the outline scaled about its centroid, stacked up to an apex.
+
+    ``profile`` lists (height share, scale) from the eaves (0, 1) to the top (1, 0);
+    the footprint must be star-shaped around its centroid.
+    """
+    _no_holes(holes, shape)
+    c = _centroid(outline)
+    n = len(outline)
+    for i in range(n):
+        a, b = outline[i], outline[(i + 1) % n]
+        if (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]) <= 1e-9:
+            raise ShapeError("the footprint is not star-shaped around its centroid")
+    rings = [np.column_stack([c + (outline - c) * scale, np.full(n, eave + height * share)])
+             for share, scale in profile[:-1]]
+    apex = np.array([*c, eave + height])
+    tris = []
+    for lower, upper in zip(rings[:-1], rings[1:]):
+        for i in range(n):
+            j = (i + 1) % n
+            tris += [np.array([lower[i], lower[j], upper[j]]), np.array([lower[i], upper[j], upper[i]])]
+    top = rings[-1]
+    tris += [np.array([top[i], top[(i + 1) % n], apex]) for i in range(n)]
+    return Roof(tris, _flat_tops(outline, eave), eave + height)
+
+
+def dome(outline: np.ndarray, eave: float, height: float, holes=()) -> Roof:
+    """A dome: a quarter circle in profile."""
+    angles = np.linspace(0, np.pi / 2, 9)
+    return _lofted(outline, eave, height, holes, list(zip(np.sin(angles), np.cos(angles))), "dome")
+
+
+def onion(outline: np.ndarray, eave: float, height: float, holes=()) -> Roof:
+    """An onion dome: it swells past the walls, then draws to a point."""
+    profile = [(0.0, 1.0), (0.12, 1.16), (0.3, 1.24), (0.48, 1.12), (0.63, 0.82), (0.78, 0.45), (0.9, 0.18),
+               (1.0, 0.0)]
+    return _lofted(outline, eave, height, holes, profile, "onion")
+
+
 def _is_convex(outline: np.ndarray) -> bool:
     d = np.roll(outline, -1, axis=0) - outline
     cross = d[:, 0] * np.roll(d[:, 1], -1) - d[:, 1] * np.roll(d[:, 0], -1)
@@ -262,7 +311,9 @@ def mansard(outline: np.ndarray, eave: float, height: float, holes=(), lower_sha
 
 
 BUILDERS = {"flat": flat, "gabled": gabled, "cross_gabled": cross_gabled, "hipped": hipped,
-            "cross_hipped": cross_hipped, "pyramidal": pyramidal, "mansard": mansard, "shed": shed}
+            "cross_hipped": cross_hipped, "pyramidal": pyramidal, "mansard": mansard, "shed": shed,
+            "dome": dome, "onion": onion}
 #: What to try when a shape cannot be built on a footprint.
-FALLBACK = {"pyramidal": "hipped", "gabled": "hipped", "cross_gabled": "gabled", "cross_hipped": "hipped",
+FALLBACK = {"dome": "pyramidal", "onion": "dome",
+            "pyramidal": "hipped", "gabled": "hipped", "cross_gabled": "gabled", "cross_hipped": "hipped",
             "mansard": "hipped", "hipped": "flat", "shed": "flat"}

@@ -12,8 +12,8 @@ OSM_SHAPES = {
     "pyramidal": ("pyramidal", True), "skillion": ("shed", True), "mansard": ("mansard", True),
     "cross_gabled": ("cross_gabled", True), "crosspitched": ("cross_gabled", True),
     "cross_hipped": ("cross_hipped", True), "half-hipped": ("hipped", False), "gambrel": ("gabled", False),
-    "saltbox": ("gabled", False), "side_hipped": ("hipped", False), "dome": ("pyramidal", False),
-    "onion": ("pyramidal", False), "round": ("gabled", False),
+    "saltbox": ("gabled", False), "side_hipped": ("hipped", False), "dome": ("dome", True),
+    "onion": ("onion", True), "round": ("gabled", False),
 }
 
 

@@ -133,3 +133,15 @@ def test_domes_are_closed_and_reach_their_top(shape, footprint):
 def test_dome_on_an_l_falls_back():
     built = build(np.array([[0, 0], [20, 0], [20, 2], [2, 2], [2, 20], [0, 20]], float), 0.0, 6.0, "dome", 3.0)
     assert built.shape == "hipped" and "not star-shaped" in built.reason
+
+
+def test_round_roof_is_a_barrel_vault_over_the_long_side():
+    built = build(RECT, 0.0, 6.0, "round", 3.0)
+    mesh = solid(built)
+    assert built.shape == "round" and mesh.is_watertight and mesh.is_winding_consistent
+    # A half-cylinder of radius 3 (the 6 m width) and height 3 along the 10 m side, as 10 segments.
+    vault = 10 * 0.5 * 3 * 3 * 10 * np.sin(2 * np.pi / 20)  # polygon area of the half-circle x length
+    assert mesh.volume == pytest.approx(60 * 6 + vault, rel=1e-6)
+    assert built.ridge_z == pytest.approx(9.0)
+    l_shape = build(FOOTPRINTS["L"], 0.0, 6.0, "round", 3.0)
+    assert l_shape.shape == "gabled" and "rectangular" in l_shape.reason

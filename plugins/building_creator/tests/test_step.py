@@ -64,9 +64,9 @@ def test_osm_roof_tags_decide_the_shape(tmp_path):
     for tag, asked in by_tag.items():  # each tag asked for the shape it maps to (unknown: the default)
         assert asked == {OSM_SHAPES[tag][0] if tag in OSM_SHAPES else "gabled"}, tag
     assert c["roof.courtyards"] > 20 and c["roof.gabled"] > 100 and c["roof.unknown_shape"] >= 1
-    assert any(k.startswith("roof.approximated.round") for k in c)  # round is still approximated
-    dome = [n for n in scene.nodes if n.metadata["attributes"].get("roof:shape") == "dome"]
-    assert dome and all(n.metadata["roof_shape_asked"] == "dome" for n in dome)
+    for value in ("dome", "round"):  # built as their own forms now
+        tagged = [n for n in scene.nodes if n.metadata["attributes"].get("roof:shape") == value]
+        assert tagged and all(n.metadata["roof_shape_asked"] == value for n in tagged)
     assert_valid_gltf(tmp_path / "out" / "helsinki.glb")
     # Roof heights are kept below the building's top: every node still tops out at its height.
     for n in scene.nodes:

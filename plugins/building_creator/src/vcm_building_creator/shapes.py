@@ -18,7 +18,7 @@ from vcm_core.geometry.skeleton import SkeletonError, edges_of, hipped_faces
 
 SHAPES = ("flat", "gabled", "cross_gabled", "hipped", "cross_hipped", "pyramidal", "mansard", "shed")
 #: Simple 3D Buildings shapes beyond the paper's eight that are built as their own forms.
-EXTRA_SHAPES = ("dome", "onion")
+EXTRA_SHAPES = ("dome", "onion", "round")
 
 
 class ShapeError(ValueError):
@@ -232,6 +232,33 @@ def onion(outline: np.ndarray, eave: float, height: float, holes=()) -> Roof:
     return _lofted(outline, eave, height, holes, profile, "onion")
 
 
+def round_roof(outline: np.ndarray, eave: float, height: float, holes=(), segments: int = 10) -> Roof:
+    """A barrel vault along the longer side of a rectangular footprint (OSM roof:shape=round)."""
+    _no_holes(holes, "round")
+    if len(outline) != 4:
+        raise ShapeError("round roofs need a rectangular footprint")
+    sides = [outline[(i + 1) % 4] - outline[i] for i in range(4)]
+    for i in range(4):
+        if abs(float(np.dot(sides[i], sides[(i + 1) % 4]))) > 1e-6 * np.linalg.norm(sides[i]) ** 2:
+            raise ShapeError("round roofs need a rectangular footprint")
+    # Walk from the start of a short side: the vault's ends stand on the short sides.
+    k = 0 if np.linalg.norm(sides[0]) <= np.linalg.norm(sides[1]) else 1
+    a, b, c, d = (outline[(k + i) % 4] for i in range(4))  # a-b short, b-c long, c-d short, d-a long
+    angles = np.linspace(0.0, np.pi, segments + 1)
+    share = (1 - np.cos(angles)) / 2  # across the span, from a (0) to b (1)
+    lift = eave + height * np.sin(angles)
+    arc_ab = [np.array([*(a + (b - a) * s), z]) for s, z in zip(share, lift)]
+    arc_dc = [np.array([*(d + (c - d) * s), z]) for s, z in zip(share, lift)]
+    tris = []
+    for i in range(segments):
+        p0, p1, q0, q1 = arc_ab[i], arc_ab[i + 1], arc_dc[i], arc_dc[i + 1]
+        tris += [np.array([p0, p1, q0]), np.array([q0, p1, q1])]
+    tops = _flat_tops(outline, eave)
+    tops[k % 4] = arc_ab  # the end over a-b, from a to b
+    tops[(k + 2) % 4] = [arc_dc[i] for i in range(segments, -1, -1)]  # over c-d, from c to d
+    return Roof(tris, tops, eave + height)
+
+
 def _is_convex(outline: np.ndarray) -> bool:
     d = np.roll(outline, -1, axis=0) - outline
     cross = d[:, 0] * np.roll(d[:, 1], -1) - d[:, 1] * np.roll(d[:, 0], -1)
@@ -312,8 +339,8 @@ def mansard(outline: np.ndarray, eave: float, height: float, holes=(), lower_sha
 
 BUILDERS = {"flat": flat, "gabled": gabled, "cross_gabled": cross_gabled, "hipped": hipped,
             "cross_hipped": cross_hipped, "pyramidal": pyramidal, "mansard": mansard, "shed": shed,
-            "dome": dome, "onion": onion}
+            "dome": dome, "onion": onion, "round": round_roof}
 #: What to try when a shape cannot be built on a footprint.
-FALLBACK = {"dome": "pyramidal", "onion": "dome",
+FALLBACK = {"dome": "pyramidal", "onion": "dome", "round": "gabled",
             "pyramidal": "hipped", "gabled": "hipped", "cross_gabled": "gabled", "cross_hipped": "hipped",
             "mansard": "hipped", "hipped": "flat", "shed": "flat"}

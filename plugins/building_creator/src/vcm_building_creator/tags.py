@@ -13,7 +13,7 @@ OSM_SHAPES = {
     "cross_gabled": ("cross_gabled", True), "crosspitched": ("cross_gabled", True),
     "cross_hipped": ("cross_hipped", True), "half-hipped": ("hipped", False), "gambrel": ("gabled", False),
     "saltbox": ("gabled", False), "side_hipped": ("hipped", False), "dome": ("dome", True),
-    "onion": ("onion", True), "round": ("gabled", False),
+    "onion": ("onion", True), "round": ("round", True),
 }
 
 

@@ -145,3 +145,23 @@ def test_round_roof_is_a_barrel_vault_over_the_long_side():
     assert built.ridge_z == pytest.approx(9.0)
     l_shape = build(FOOTPRINTS["L"], 0.0, 6.0, "round", 3.0)
     assert l_shape.shape == "gabled" and "rectangular" in l_shape.reason
+
+
+@pytest.mark.parametrize("shape", ["gambrel", "saltbox", "half_hipped", "round"])
+def test_rectangle_only_shapes_are_closed(shape):
+    built = build(RECT, 0.0, 6.0, shape, 3.0, [3.0])
+    mesh = solid(built)
+    assert built.shape == shape and mesh.is_watertight and mesh.is_winding_consistent
+    assert max(float(p.vertices[:, 2].max()) for p in built.primitives) == pytest.approx(9.0, abs=0.01)
+    roof = next(p for p in built.primitives if p.material == ROOF)
+    assert (roof.normals[:, 2] > 0).all()
+
+
+def test_saltbox_and_half_hipped_volumes():
+    saltbox = solid(build(RECT, 0.0, 6.0, "saltbox", 3.0))
+    assert saltbox.volume == pytest.approx(60 * 6 + 6 * 3 / 2 * 10)  # any triangle over the span: W h / 2
+    half = solid(build(RECT, 0.0, 6.0, "half_hipped", 3.0))
+    full_gable = 60 * 6 + 6 * 3 / 2 * 10
+    # Each half-hip cuts a pyramid off the gabled prism: base (W/2) wide at the gable's top, run W/4, height H/2.
+    cut = 2 * (1 / 3) * (0.5 * 3.0 * 1.5) * 3.0 * 0.5 / 1.0
+    assert half.volume < full_gable and half.volume == pytest.approx(full_gable - cut, rel=0.02)

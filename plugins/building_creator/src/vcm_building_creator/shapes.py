@@ -18,7 +18,7 @@ from vcm_core.geometry.skeleton import SkeletonError, edges_of, hipped_faces
 
 SHAPES = ("flat", "gabled", "cross_gabled", "hipped", "cross_hipped", "pyramidal", "mansard", "shed")
 #: Simple 3D Buildings shapes beyond the paper's eight that are built as their own forms.
-EXTRA_SHAPES = ("dome", "onion", "round")
+EXTRA_SHAPES = ("dome", "onion", "round", "gambrel", "saltbox", "half_hipped")
 
 
 class ShapeError(ValueError):
@@ -232,31 +232,85 @@ def onion(outline: np.ndarray, eave: float, height: float, holes=()) -> Roof:
     return _lofted(outline, eave, height, holes, profile, "onion")
 
 
-def round_roof(outline: np.ndarray, eave: float, height: float, holes=(), segments: int = 10) -> Roof:
-    """A barrel vault along the longer side of a rectangular footprint (OSM roof:shape=round)."""
-    _no_holes(holes, "round")
+def _upward(tris: list[np.ndarray]) -> list[np.ndarray]:
+    """Triangles wound so that they face up (every roof face here does)."""
+    out = []
+    for t in tris:
+        e1, e2 = t[1] - t[0], t[2] - t[0]
+        out.append(t if e1[0] * e2[1] - e1[1] * e2[0] >= 0 else t[[0, 2, 1]])
+    return out
+
+
+def _rectangle(outline: np.ndarray, holes, shape: str):
+    """Corners a, b, c, d with a-b a short side (counter-clockwise), for rectangle-only shapes."""
+    _no_holes(holes, shape)
     if len(outline) != 4:
-        raise ShapeError("round roofs need a rectangular footprint")
+        raise ShapeError(f"{shape} roofs need a rectangular footprint")
     sides = [outline[(i + 1) % 4] - outline[i] for i in range(4)]
     for i in range(4):
         if abs(float(np.dot(sides[i], sides[(i + 1) % 4]))) > 1e-6 * np.linalg.norm(sides[i]) ** 2:
-            raise ShapeError("round roofs need a rectangular footprint")
-    # Walk from the start of a short side: the vault's ends stand on the short sides.
+            raise ShapeError(f"{shape} roofs need a rectangular footprint")
     k = 0 if np.linalg.norm(sides[0]) <= np.linalg.norm(sides[1]) else 1
-    a, b, c, d = (outline[(k + i) % 4] for i in range(4))  # a-b short, b-c long, c-d short, d-a long
-    angles = np.linspace(0.0, np.pi, segments + 1)
-    share = (1 - np.cos(angles)) / 2  # across the span, from a (0) to b (1)
-    lift = eave + height * np.sin(angles)
-    arc_ab = [np.array([*(a + (b - a) * s), z]) for s, z in zip(share, lift)]
-    arc_dc = [np.array([*(d + (c - d) * s), z]) for s, z in zip(share, lift)]
+    return k, [outline[(k + i) % 4] for i in range(4)]
+
+
+def _vault(outline, eave, height, holes, shape, profile) -> Roof:
+    """A roof whose cross-section ``profile`` (share across the short side, share of the
+    height) runs the length of a rectangle, with gable walls at both ends."""
+    k, (a, b, c, d) = _rectangle(outline, holes, shape)
+    arc_ab = [np.array([*(a + (b - a) * s), eave + height * z]) for s, z in profile]
+    arc_dc = [np.array([*(d + (c - d) * s), eave + height * z]) for s, z in profile]
     tris = []
-    for i in range(segments):
+    for i in range(len(profile) - 1):
         p0, p1, q0, q1 = arc_ab[i], arc_ab[i + 1], arc_dc[i], arc_dc[i + 1]
         tris += [np.array([p0, p1, q0]), np.array([q0, p1, q1])]
     tops = _flat_tops(outline, eave)
     tops[k % 4] = arc_ab  # the end over a-b, from a to b
-    tops[(k + 2) % 4] = [arc_dc[i] for i in range(segments, -1, -1)]  # over c-d, from c to d
-    return Roof(tris, tops, eave + height)
+    tops[(k + 2) % 4] = arc_dc[::-1]  # over c-d, from c to d
+    return Roof(_upward(tris), tops, eave + height * max(z for _, z in profile))
+
+
+def round_roof(outline: np.ndarray, eave: float, height: float, holes=(), segments: int = 10) -> Roof:
+    """A barrel vault along the longer side of a rectangular footprint (OSM roof:shape=round)."""
+    angles = np.linspace(0.0, np.pi, segments + 1)
+    return _vault(outline, eave, height, holes, "round", list(zip((1 - np.cos(angles)) / 2, np.sin(angles))))
+
+
+def gambrel(outline: np.ndarray, eave: float, height: float, holes=()) -> Roof:
+    """Two slopes a side, the lower steep: a barn roof along the longer side of a rectangle."""
+    return _vault(outline, eave, height, holes, "gambrel",
+                  [(0.0, 0.0), (0.18, 0.68), (0.5, 1.0), (0.82, 0.68), (1.0, 0.0)])
+
+
+def saltbox(outline: np.ndarray, eave: float, height: float, holes=()) -> Roof:
+    """A gabled roof whose ridge stands off-centre: one slope short and steep, one long."""
+    return _vault(outline, eave, height, holes, "saltbox", [(0.0, 0.0), (0.35, 1.0), (1.0, 0.0)])
+
+
+def half_hipped(outline: np.ndarray, eave: float, height: float, holes=(), gable_share: float = 0.5) -> Roof:
+    """A gabled roof whose gables stop at ``gable_share`` of the height, with small hips above."""
+    k, (a, b, c, d) = _rectangle(outline, holes, "half-hipped")
+    width, length = float(np.linalg.norm(b - a)), float(np.linalg.norm(c - b))
+    ey, ex = (b - a) / width, (c - b) / length
+    run = (width / 2) * (1 - gable_share)  # the hips keep the long slopes' pitch
+    if 2 * run >= length:
+        raise ShapeError("too short for half-hips")
+
+    def at(x, y, z):
+        return np.array([*(a + ex * x + ey * y), eave + height * z])
+
+    y1 = (width / 2) * gable_share
+    A, B, C, D = at(0, 0, 0), at(0, width, 0), at(length, width, 0), at(length, 0, 0)
+    p1, p2 = at(0, y1, gable_share), at(0, width - y1, gable_share)
+    q1, q2 = at(length, y1, gable_share), at(length, width - y1, gable_share)
+    r1, r2 = at(run, width / 2, 1.0), at(length - run, width / 2, 1.0)
+    tris = [np.array([A, D, q1]), np.array([A, q1, r2]), np.array([A, r2, r1]), np.array([A, r1, p1]),
+            np.array([C, B, p2]), np.array([C, p2, r1]), np.array([C, r1, r2]), np.array([C, r2, q2]),
+            np.array([p1, r1, p2]), np.array([q2, r2, q1])]
+    tops = _flat_tops(outline, eave)
+    tops[k % 4] = [A, p1, p2, B]
+    tops[(k + 2) % 4] = [C, q2, q1, D]
+    return Roof(_upward(tris), tops, eave + height)
 
 
 def _is_convex(outline: np.ndarray) -> bool:
@@ -339,8 +393,10 @@ def mansard(outline: np.ndarray, eave: float, height: float, holes=(), lower_sha
 
 BUILDERS = {"flat": flat, "gabled": gabled, "cross_gabled": cross_gabled, "hipped": hipped,
             "cross_hipped": cross_hipped, "pyramidal": pyramidal, "mansard": mansard, "shed": shed,
-            "dome": dome, "onion": onion, "round": round_roof}
+            "dome": dome, "onion": onion, "round": round_roof, "gambrel": gambrel, "saltbox": saltbox,
+            "half_hipped": half_hipped}
 #: What to try when a shape cannot be built on a footprint.
-FALLBACK = {"dome": "pyramidal", "onion": "dome", "round": "gabled",
+FALLBACK = {"dome": "pyramidal", "onion": "dome", "round": "gabled", "gambrel": "gabled", "saltbox": "gabled",
+            "half_hipped": "hipped",
             "pyramidal": "hipped", "gabled": "hipped", "cross_gabled": "gabled", "cross_hipped": "hipped",
             "mansard": "hipped", "hipped": "flat", "shed": "flat"}

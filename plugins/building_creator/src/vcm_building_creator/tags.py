@@ -11,8 +11,8 @@ OSM_SHAPES = {
     "flat": ("flat", True), "gabled": ("gabled", True), "hipped": ("hipped", True),
     "pyramidal": ("pyramidal", True), "skillion": ("shed", True), "mansard": ("mansard", True),
     "cross_gabled": ("cross_gabled", True), "crosspitched": ("cross_gabled", True),
-    "cross_hipped": ("cross_hipped", True), "half-hipped": ("hipped", False), "gambrel": ("gabled", False),
-    "saltbox": ("gabled", False), "side_hipped": ("hipped", False), "dome": ("dome", True),
+    "cross_hipped": ("cross_hipped", True), "half-hipped": ("half_hipped", True), "gambrel": ("gambrel", True),
+    "saltbox": ("saltbox", True), "side_hipped": ("hipped", False), "dome": ("dome", True),
     "onion": ("onion", True), "round": ("round", True),
 }
 

@@ -7,6 +7,7 @@ one instance per recipe step, with the step's validated parameters.
 
 from __future__ import annotations
 
+from abc import ABC, abstractmethod
 from pathlib import Path
 from typing import TYPE_CHECKING, Any, ClassVar
 
@@ -29,7 +30,7 @@ KINDS = {
 STEP_KINDS = ("generator", "shader", "reducer")
 
 
-class Component:
+class Component(ABC):  # noqa: B024 - the kinds below declare the abstract methods
     """Base of every component; subclasses set ``name``, ``params`` and a docstring."""
 
     name: ClassVar[str] = ""
@@ -63,8 +64,9 @@ class SceneGenerator(Component):
 
     kind = "generator"
 
+    @abstractmethod
     def generate(self, scene: Scene, ctx: StepContext) -> None:
-        raise NotImplementedError
+        """See the class docstring."""
 
 
 class Shader(Component):
@@ -72,8 +74,9 @@ class Shader(Component):
 
     kind = "shader"
 
+    @abstractmethod
     def shade(self, scene: Scene, ctx: StepContext) -> None:
-        raise NotImplementedError
+        """See the class docstring."""
 
 
 class Reducer(Component):
@@ -81,11 +84,13 @@ class Reducer(Component):
 
     kind = "reducer"
 
+    @abstractmethod
     def reduce_primitive(self, primitive: Primitive, target_faces: int) -> Primitive:
-        raise NotImplementedError
+        """See the class docstring."""
 
+    @abstractmethod
     def reduce(self, scene: Scene, ctx: StepContext) -> None:
-        raise NotImplementedError
+        """See the class docstring."""
 
 
 class TextAnalyser(Component):
@@ -93,8 +98,9 @@ class TextAnalyser(Component):
 
     kind = "text_analyser"
 
+    @abstractmethod
     def analyse(self, text: str, speaker: str = "user") -> dict[str, Any]:
-        raise NotImplementedError
+        """See the class docstring."""
 
 
 class Exporter(Component):
@@ -103,9 +109,9 @@ class Exporter(Component):
     kind = "exporter"
     format: ClassVar[str] = ""
 
+    @abstractmethod
     def write(self, scene: Scene, path: Path, ctx: StepContext) -> None:
         """Write to ``path`` (a temporary name the runner renames on success)."""
-        raise NotImplementedError
 
 
 def run_step(component: Component, scene: Scene, ctx: StepContext) -> None:

@@ -34,11 +34,6 @@ class Footprints:
     def count(self) -> int:
         return len(self.poly_offsets) - 1
 
-    def rings(self, p: int) -> list[np.ndarray]:
-        """Polygon ``p``'s rings (views), exterior first."""
-        r0, r1 = self.poly_offsets[p], self.poly_offsets[p + 1]
-        return [self.coords[self.ring_offsets[r]:self.ring_offsets[r + 1]] for r in range(r0, r1)]
-
     @classmethod
     def from_rings(cls, polygons: list[list[np.ndarray]]) -> Footprints:
         """From a list of polygons, each a list of (k, 2) rings (exterior first)."""

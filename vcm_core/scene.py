@@ -73,6 +73,26 @@ class Primitive:
         return mesh
 
 
+def merge_by_material(prims: list[Primitive]) -> list[Primitive]:
+    """One primitive per material (in material order), concatenating the given ones.
+
+    Normals and UVs are kept when every merged primitive has them.
+    """
+    by: dict[int, list[Primitive]] = {}
+    for p in prims:
+        by.setdefault(p.material, []).append(p)
+    out = []
+    for material in sorted(by):
+        group = by[material]
+        base = np.cumsum([0] + [len(p.vertices) for p in group[:-1]])
+        normals = np.concatenate([p.normals for p in group]) if all(p.normals is not None for p in group) else None
+        uvs = np.concatenate([p.uvs for p in group]) if all(p.uvs is not None for p in group) else None
+        out.append(Primitive(np.concatenate([p.vertices for p in group]),
+                             np.concatenate([p.faces + np.uint32(b) for p, b in zip(group, base)]),
+                             material, normals=normals, uvs=uvs))
+    return out
+
+
 @dataclass
 class Node:
     """One object of the scene (a building, a tree, a head) with its source attributes.

@@ -17,7 +17,7 @@ from vcm_core.context import StepContext
 from vcm_core.errors import InputError
 from vcm_core.geo import GeoFrame, GeoPoint
 from vcm_core.params import Param, Schema
-from vcm_core.scene import Node, Primitive, Scene
+from vcm_core.scene import Node, Scene, merge_by_material
 
 PLAN = Schema(
     path=Param("path", help="a DXF ground plan; closed polylines are footprints"),
@@ -154,27 +154,11 @@ class Roofs(SceneGenerator):
         if not parts:
             return
         counts[f"roof.{shapes[0]}"] += 1
-        node.primitives = _merge([p for b in parts for p in b.primitives])
+        node.primitives = merge_by_material([p for b in parts for p in b.primitives])
         meta.update(roof_shape=shapes[0], roof_shape_asked=asked, roof_height_m=round(rh, 4),
                     eave_height_m=round(eave, 4))
         if reasons:
             meta["roof_fallback"] = "; ".join(sorted(set(reasons)))
-
-
-def _merge(prims: list[Primitive]) -> list[Primitive]:
-    """One primitive per material."""
-    by: dict[int, list[Primitive]] = collections.defaultdict(list)
-    for p in prims:
-        by[p.material].append(p)
-    out = []
-    for material in sorted(by):
-        group = by[material]
-        base = np.cumsum([0] + [len(p.vertices) for p in group[:-1]])
-        uvs = np.concatenate([p.uvs for p in group]) if all(p.uvs is not None for p in group) else None
-        out.append(Primitive(np.concatenate([p.vertices for p in group]),
-                             np.concatenate([p.faces + np.uint32(b) for p, b in zip(group, base)]),
-                             material, normals=np.concatenate([p.normals for p in group]), uvs=uvs))
-    return out
 
 
 def _materials(scene: Scene, used: set[int]) -> None:

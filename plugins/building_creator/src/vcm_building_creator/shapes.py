@@ -167,21 +167,10 @@ def gabled(outline: np.ndarray, eave: float, height: float, holes=()) -> Roof:
 def pyramidal(outline: np.ndarray, eave: float, height: float, holes=()) -> Roof:
     """All faces meet at one apex above the centroid (the footprint must be star-shaped around it)."""
     _no_holes(holes, "pyramidal")
+    c = _star_centre(outline)
     n = len(outline)
-    x, y = outline[:, 0], outline[:, 1]
-    xn, yn = np.roll(x, -1), np.roll(y, -1)
-    cross = x * yn - xn * y
-    area = 0.5 * float(cross.sum())
-    cx = float(np.sum((x + xn) * cross)) / (6 * area)
-    cy = float(np.sum((y + yn) * cross)) / (6 * area)
-    c = np.array([cx, cy])
-    tris = []
-    apex = np.array([cx, cy, eave + height])
-    for i in range(n):
-        a, b = outline[i], outline[(i + 1) % n]
-        if (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]) <= 1e-9:
-            raise ShapeError("the footprint is not star-shaped around its centroid")
-        tris.append(np.array([[*a, eave], [*b, eave], apex]))
+    apex = np.array([*c, eave + height])
+    tris = [np.array([[*outline[i], eave], [*outline[(i + 1) % n], eave], apex]) for i in range(n)]
     return Roof(tris, _flat_tops(outline, eave), eave + height)
 
 
@@ -193,6 +182,17 @@ def _centroid(outline: np.ndarray) -> np.ndarray:
     return np.array([float(np.sum((x + xn) * cross)) / (6 * area), float(np.sum((y + yn) * cross)) / (6 * area)])
 
 
+def _star_centre(outline: np.ndarray) -> np.ndarray:
+    """The centroid, when every edge sees it on its inner side (else ShapeError)."""
+    c = _centroid(outline)
+    n = len(outline)
+    for i in range(n):
+        a, b = outline[i], outline[(i + 1) % n]
+        if (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]) <= 1e-9:
+            raise ShapeError("the footprint is not star-shaped around its centroid")
+    return c
+
+
 def _lofted(outline: np.ndarray, eave: float, height: float, holes, profile, shape: str) -> Roof:
     """Rings of the outline scaled about its centroid, stacked up to an apex.
 
@@ -200,12 +200,8 @@ def _lofted(outline: np.ndarray, eave: float, height: float, holes, profile, sha
     the footprint must be star-shaped around its centroid.
     """
     _no_holes(holes, shape)
-    c = _centroid(outline)
+    c = _star_centre(outline)
     n = len(outline)
-    for i in range(n):
-        a, b = outline[i], outline[(i + 1) % n]
-        if (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]) <= 1e-9:
-            raise ShapeError("the footprint is not star-shaped around its centroid")
     rings = [np.column_stack([c + (outline - c) * scale, np.full(n, eave + height * share)])
              for share, scale in profile[:-1]]
     apex = np.array([*c, eave + height])

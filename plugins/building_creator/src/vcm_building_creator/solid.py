@@ -8,6 +8,7 @@ import numpy as np
 
 from vcm_building_creator.shapes import BUILDERS, FALLBACK, Roof, ShapeError, _earcut
 from vcm_building_creator.texturing import metre_uvs
+from vcm_core.geometry.skeleton import edges_of
 from vcm_core.scene import Primitive
 
 #: Material IDs: the ground slab, the roof, and storey ``i`` (0 = ground floor) at FLOOR + i.
@@ -137,8 +138,6 @@ def build(outline: np.ndarray, base: float, eave: float, shape: str, roof_height
         flat_top = build(outline, base, eave + roof_height, "flat", 0.0, floor_heights, insets, holes)
         return Built(flat_top.primitives, "flat", reason, flat_top.ridge_z)
     walls: dict[int, list[np.ndarray]] = {}
-    from vcm_core.geometry.skeleton import edges_of
-
     for i, (a, b) in enumerate(edges_of([outline, *holes])):
         for k, (z0, z1) in enumerate(zip(cuts[:-1], cuts[1:])):
             walls.setdefault(FLOOR + k, []).extend(_wall(a, b, z0, z1))

@@ -56,7 +56,6 @@ class Lexicon:
     def __init__(self, words: dict[str, Entry], phrases: dict[tuple[str, ...], Entry],
                  emoticons: dict[str, Entry], acronyms: dict[str, Entry]) -> None:
         self.words, self.phrases, self.emoticons, self.acronyms = words, phrases, emoticons, acronyms
-        self.max_phrase = max((len(p) for p in phrases), default=1)
         # First word -> the lengths of the phrases it starts, longest first.
         starts: dict[str, set[int]] = {}
         for key in phrases:

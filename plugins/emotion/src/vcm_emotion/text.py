@@ -34,14 +34,6 @@ class Sentence:
     shouted: set[int] = field(default_factory=set)  # token indices written in capitals
 
 
-def _terminal_run(chunk: str) -> str:
-    core = chunk.rstrip(_CLOSERS)
-    i = len(core)
-    while i > 0 and core[i - 1] in ".!?":
-        i -= 1
-    return core[i:]
-
-
 def _is_url_or_email(chunk: str) -> bool:
     return "://" in chunk or chunk.lower().startswith("www.") or ("@" in chunk and "." in chunk.split("@")[-1])
 

@@ -9,7 +9,6 @@ THIRD_PERSON = frozenset({"he", "him", "his", "himself", "she", "her", "hers", "
 #: Auxiliaries by tense; only present-tense emotions count for chat.
 PAST = frozenset({"was", "were", "had", "did", "been", "used"})
 FUTURE = frozenset({"will", "shall", "gonna"})
-PRESENT = frozenset({"am", "is", "are", "do", "does", "have", "has", "feel", "feels"})
 NEGATORS = frozenset({"not", "no", "never", "nothing", "nobody", "none", "neither", "nor", "without",
                       "hardly", "barely", "cannot", "nowhere", "nope", "nah"})
 #: Conjunctions split a sentence into clauses; the first group joins like with like.
@@ -22,9 +21,6 @@ INTENSIFIERS = frozenset({"very", "so", "really", "extremely", "too", "totally",
                           "highly", "insanely", "seriously", "such", "sooo", "soooo", "veryy", "damn"})
 DIMINISHERS = frozenset({"slightly", "somewhat", "bit", "little", "kinda", "sorta", "rather", "fairly",
                          "mildly", "partly", "almost"})
-QUESTION_OPENERS = frozenset({"are", "is", "am", "do", "does", "did", "can", "could", "would", "will",
-                              "should", "shall", "have", "has", "was", "were", "who", "what", "why", "how",
-                              "where", "when", "which"})
 
 #: Chat spellings and contractions, expanded before the rules run.
 CONTRACTIONS = {

@@ -15,7 +15,7 @@ from vcm_core.errors import InputError
 from vcm_core.geo import GeoFrame, lonlat_centre
 from vcm_core.geometry.extrude import Footprints, extrude
 from vcm_core.params import Param, Schema
-from vcm_core.scene import Node, Primitive, Scene
+from vcm_core.scene import Node, Scene, merge_by_material
 from vcm_gis.attributes import join_table, land_use, year_built
 from vcm_gis.features import Feature, Layer
 from vcm_gis.heights import HeightRules, resolve
@@ -172,7 +172,7 @@ def build_nodes(scene: Scene, layer: Layer, opt: dict, ctx: StepContext) -> None
     for k, fi in enumerate(sorted(polys_of_feature)):
         f, h = features[fi], heights[fi]
         prims = [ex.primitives(p, WALL_MATERIAL, ROOF_MATERIAL) for p in polys_of_feature[fi]]
-        node_prims = prims[0] if len(prims) == 1 else _merge(prims)
+        node_prims = prims[0] if len(prims) == 1 else merge_by_material([q for ps in prims for q in ps])
         scene.add(Node(name=f.id, primitives=node_prims, kind="building",
                        metadata=_metadata(f, h, layer.kind),
                        footprint=[[coords[ring_at[r]:ring_at[r + 1]] for r in range(poly_at[p], poly_at[p + 1])]
@@ -181,18 +181,6 @@ def build_nodes(scene: Scene, layer: Layer, opt: dict, ctx: StepContext) -> None
             progress.advance(1)
     counts["buildings"] += len(polys_of_feature)
     progress.close()
-
-
-def _merge(prims: list[list[Primitive]]) -> list[Primitive]:
-    """One wall and one roof primitive for a feature made of several footprints."""
-    out = []
-    for slot in range(2):
-        parts = [p[slot] for p in prims]
-        base = np.cumsum([0] + [len(p.vertices) for p in parts[:-1]])
-        out.append(Primitive(np.concatenate([p.vertices for p in parts]),
-                             np.concatenate([p.faces + np.uint32(b) for p, b in zip(parts, base)]),
-                             parts[0].material, normals=np.concatenate([p.normals for p in parts])))
-    return out
 
 
 def _metadata(f: Feature, h, kind: str) -> dict:

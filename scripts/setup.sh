@@ -20,10 +20,11 @@ echo "installing vcm-core and $plugins plugin(s) into .venv" >&2
 .venv/bin/python -m pip install --quiet --disable-pip-version-check "${editables[@]}"
 
 if command -v npm >/dev/null 2>&1; then
-  echo "installing the Khronos glTF validator (npm gltf-validator)" >&2
+  echo "installing the Node test tools (npm gltf-validator, three)" >&2
   npm install --silent
 else
   echo "npm not found: glTF validation tests will be skipped" >&2
 fi
 
 .venv/bin/vcm gis fetch-sample
+.venv/bin/vcm face fetch-assets

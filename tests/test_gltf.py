@@ -2,31 +2,13 @@
 
 from __future__ import annotations
 
-import json
-import struct
-
 import numpy as np
 import pytest
 
 from vcm_core.export.gltf_scene import build
 from vcm_core.scene import Animation, Node, Primitive
 from vcm_core.testing.contracts import sample_scene
-from vcm_core.testing.gltf import assert_valid_gltf
-
-
-def read_glb(data: bytes) -> tuple[dict, bytes]:
-    magic, version, total = struct.unpack_from("<4sII", data, 0)
-    assert (magic, version, total) == (b"glTF", 2, len(data))
-    jlen, jtype = struct.unpack_from("<I4s", data, 12)
-    assert jtype == b"JSON"
-    doc = json.loads(data[20:20 + jlen])
-    rest = data[20 + jlen:]
-    binary = b""
-    if rest:
-        blen, btype = struct.unpack_from("<I4s", rest, 0)
-        assert btype == b"BIN\0"
-        binary = rest[8:8 + blen]
-    return doc, binary
+from vcm_core.testing.gltf import assert_valid_gltf, read_glb
 
 
 def accessor_array(doc, binary, index):

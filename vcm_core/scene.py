@@ -35,7 +35,10 @@ class Primitive:
     ``vertices`` are ENU metres (float64, or float32), ``faces`` index them counter-clockwise seen
     from outside. ``normals`` are optional per-vertex normals (float32); flat-shaded
     meshes repeat vertices per face so that each face keeps its own normal.
-    ``morph_targets`` maps a target name to per-vertex position offsets.
+    ``morph_targets`` maps a target name to per-vertex position offsets. Skinned
+    primitives (of a node with a :class:`Skeleton`) give each vertex up to four
+    ``joints`` (indices into the skeleton, uint8 or uint16) and their ``weights``
+    (float32, rows summing to 1).
     """
 
     vertices: np.ndarray
@@ -44,6 +47,8 @@ class Primitive:
     normals: np.ndarray | None = None
     uvs: np.ndarray | None = None
     morph_targets: dict[str, np.ndarray] = field(default_factory=dict)
+    joints: np.ndarray | None = None
+    weights: np.ndarray | None = None
     #: False skips the index range check, for generators that build faces themselves.
     check: InitVar[bool] = True
 
@@ -94,6 +99,21 @@ def merge_by_material(prims: list[Primitive]) -> list[Primitive]:
 
 
 @dataclass
+class Skeleton:
+    """Joints that deform a node's primitives (a glTF skin).
+
+    ``parents`` index earlier joints (-1 for the root, which comes first); ``rest``
+    holds each joint's position in the node's frame (ENU metres). Joints carry no
+    rest rotation, so an animation's rotation of a joint turns it about its rest
+    position in the node's axes.
+    """
+
+    names: list[str]
+    parents: list[int]
+    rest: np.ndarray
+
+
+@dataclass
 class Node:
     """One object of the scene (a building, a tree, a head) with its source attributes.
 
@@ -111,6 +131,7 @@ class Node:
     lods: list[tuple[float, list[Primitive]]] = field(default_factory=list)
     translation: tuple[float, float, float] = (0.0, 0.0, 0.0)  # ENU metres
     footprint: list[list[np.ndarray]] | None = None
+    skeleton: Skeleton | None = None
 
     @property
     def triangle_count(self) -> int:
@@ -149,6 +170,8 @@ class Animation:
 
     Each channel is ``(node_name, path, times, values)`` with ``path`` one of
     ``"weights"``, ``"translation"``, ``"rotation"``, ``"scale"`` as in glTF.
+    Vectors and rotation quaternions (x, y, z, w) are in ENU axes; a joint of a
+    node's skeleton is addressed as ``"<node>:<joint>"``.
     """
 
     name: str

@@ -20,7 +20,7 @@ from vcm_core import __version__
 from vcm_core.scene import Camera, Node, Primitive, Scene
 
 ARRAY_BUFFER, ELEMENT_ARRAY_BUFFER = 34962, 34963
-FLOAT, UNSIGNED_SHORT, UNSIGNED_INT = 5126, 5123, 5125
+FLOAT, UNSIGNED_BYTE, UNSIGNED_SHORT, UNSIGNED_INT = 5126, 5121, 5123, 5125
 _ALIGN = 8  # EXT_structural_metadata wants 8-byte aligned property buffers
 _SHARE_BYTES = 256  # arrays up to this size are looked up by content for an identical accessor
 
@@ -142,7 +142,8 @@ class GltfBuilder:
         self.groups: dict[str, _Group] = {
             "vec3": _Group(ARRAY_BUFFER, 12, enu=True), "vec2": _Group(ARRAY_BUFFER, 8),
             "scalar": _Group(ARRAY_BUFFER, 4), "index": _Group(ELEMENT_ARRAY_BUFFER, None),
-            "other": _Group(None, None),
+            "joints4": _Group(ARRAY_BUFFER, 4), "joints8": _Group(ARRAY_BUFFER, 8), "vec4": _Group(ARRAY_BUFFER, 16),
+            "other": _Group(None, None), "ibm": _Group(None, None),  # validators want skins' matrices apart
         }
         self._group_ids = {name: i for i, name in enumerate(self.groups)}
         self._loose: list[tuple[bytes, int]] = []  # (data, bufferView index) set at finish
@@ -151,6 +152,8 @@ class GltfBuilder:
         self.textured: set[int] = set()
         self._accessor_cache: dict[tuple, int] = {}
         self._accessor_by_id: dict[tuple[int, Any], tuple[np.ndarray, int]] = {}
+        #: "<node>:<joint>" -> glTF node index, for animations of skeletons
+        self.joint_nodes: dict[str, int] = {}
 
     # -- accessors -------------------------------------------------------------
     def accessor(self, group: str, array: np.ndarray, type_: str, *, minmax: bool = False) -> int:
@@ -162,8 +165,8 @@ class GltfBuilder:
             component = FLOAT
         else:
             array = np.ascontiguousarray(array)
-            component = {np.dtype(np.float32): FLOAT, np.dtype(np.uint16): UNSIGNED_SHORT,
-                         np.dtype(np.uint32): UNSIGNED_INT}[array.dtype]
+            component = {np.dtype(np.float32): FLOAT, np.dtype(np.uint8): UNSIGNED_BYTE,
+                         np.dtype(np.uint16): UNSIGNED_SHORT, np.dtype(np.uint32): UNSIGNED_INT}[array.dtype]
         offset = g.add(array)
         acc: dict[str, Any] = {"bufferView": self._group_ids[group], "byteOffset": offset,
                                "componentType": component, "count": int(len(array)), "type": type_}
@@ -258,6 +261,13 @@ class GltfBuilder:
             # UVs only where a texture reads them: elsewhere they are dead weight
             # (and "unused object" notes from validators).
             attrs["TEXCOORD_0"] = self.accessor("vec2", prim.uvs.astype(np.float32), "VEC2")
+        if prim.joints is not None and prim.weights is not None:
+            weights = np.asarray(prim.weights, dtype=np.float32)
+            # glTF wants unused influences to name joint 0.
+            joints = np.where(weights > 0, prim.joints, 0)
+            joints = joints.astype(np.uint8) if int(joints.max(initial=0)) < 256 else joints.astype(np.uint16)
+            attrs["JOINTS_0"] = self.accessor("joints4" if joints.dtype == np.uint8 else "joints8", joints, "VEC4")
+            attrs["WEIGHTS_0"] = self.accessor("vec4", weights, "VEC4")
         attrs.update(extra_attributes or {})
         index_type = np.uint16 if n < 65536 else np.uint32
         out: dict[str, Any] = {"attributes": attrs, "indices": self._shared(
@@ -265,11 +275,36 @@ class GltfBuilder:
         if prim.material in self.material_index:
             out["material"] = self.material_index[prim.material]
         if prim.morph_targets:
-            out["targets"] = [
-                {"POSITION": self.accessor("vec3", np.asarray(delta), "VEC3", minmax=True)}
-                for delta in prim.morph_targets.values()
-            ]
+            out["targets"] = [{"POSITION": self._morph_accessor(np.asarray(delta))}
+                              for delta in prim.morph_targets.values()]
         return out
+
+    def _morph_accessor(self, delta: np.ndarray) -> int:
+        """A morph target's offsets, as a sparse accessor when most vertices do not move.
+
+        Face blendshapes move a few hundred of a head's thousands of vertices, so the
+        sparse form is several times smaller and every glTF 2.0 loader reads it.
+        """
+        moved = np.flatnonzero(np.any(delta != 0, axis=1))
+        if len(moved) * 2 >= len(delta):
+            return self.accessor("vec3", delta, "VEC3", minmax=True)
+        values = enu_to_gltf(delta[moved].astype(np.float64))
+        index_type = np.uint16 if len(delta) < 65536 else np.uint32
+        other = self.groups["other"]
+        index_offset = other.add(moved.astype(index_type))
+        value_offset = other.add(values)
+        lo = np.minimum(values.min(axis=0), 0.0) if len(moved) else np.zeros(3)
+        hi = np.maximum(values.max(axis=0), 0.0) if len(moved) else np.zeros(3)
+        view = self._group_ids["other"]
+        acc: dict[str, Any] = {"componentType": FLOAT, "count": int(len(delta)), "type": "VEC3",
+                               "min": [float(x) for x in lo], "max": [float(x) for x in hi]}
+        if len(moved):
+            acc["sparse"] = {"count": int(len(moved)),
+                             "indices": {"bufferView": view, "byteOffset": index_offset,
+                                         "componentType": UNSIGNED_SHORT if index_type is np.uint16 else UNSIGNED_INT},
+                             "values": {"bufferView": view, "byteOffset": value_offset}}
+        self.doc["accessors"].append(acc)
+        return len(self.doc["accessors"]) - 1
 
     def mesh(self, name: str, primitives: list[dict[str, Any]], target_names: list[str] | None = None) -> int:
         mesh: dict[str, Any] = {"name": name, "primitives": primitives}
@@ -292,7 +327,11 @@ class GltfBuilder:
         names = list(node.primitives[0].morph_targets) if node.primitives else []
         if prims:
             entry["mesh"] = self.mesh(node.name, prims, names or None)
-        if any(node.translation):
+        if node.skeleton is not None and prims:
+            # A skinned mesh is placed by its joints: its own node stays at the root
+            # with no transform, as the glTF spec asks.
+            entry["skin"] = self.skin(node)
+        elif any(node.translation):
             e, n, u = node.translation
             entry["translation"] = [float(e), float(u), float(-n)]
         extras = _clean(node.metadata)
@@ -314,6 +353,31 @@ class GltfBuilder:
             entry.setdefault("extras", {})["MSFT_screencoverage"] = coverage
             self.extensions_used.add("MSFT_lod")
         return index
+
+    def skin(self, node: Node) -> int:
+        """Joint nodes for ``node``'s skeleton (its root placed at the node's translation)
+        and the skin that binds them; returns the skin's index."""
+        sk = node.skeleton
+        rest = np.asarray(sk.rest, dtype=np.float64) + np.asarray(node.translation, dtype=np.float64)
+        world = enu_to_gltf(rest).astype(np.float64)
+        indices: list[int] = []
+        for i, name in enumerate(sk.names):
+            parent = sk.parents[i]
+            offset = world[i] - (world[parent] if parent >= 0 else 0.0)
+            # glTF names avoid ":", which three.js strips from node names.
+            joint: dict[str, Any] = {"name": f"{node.name}_{name}"}
+            if np.any(offset):
+                joint["translation"] = [float(x) for x in offset]
+            indices.append(self.node(joint, root=parent < 0))
+            self.joint_nodes[f"{node.name}:{name}"] = indices[-1]
+            if parent >= 0:
+                self.doc["nodes"][indices[parent]].setdefault("children", []).append(indices[-1])
+        ibm = np.tile(np.eye(4, dtype=np.float32), (len(sk.names), 1, 1))
+        ibm[:, 3, :3] = -world  # column-major: the translation is the last column
+        skins = self.doc.setdefault("skins", [])
+        skins.append({"name": node.name, "joints": indices, "skeleton": indices[0],
+                      "inverseBindMatrices": self.accessor("ibm", ibm.reshape(-1, 16), "MAT4")})
+        return len(skins) - 1
 
     def sun(self, scene: Scene) -> None:
         direction = -enu_to_gltf(scene.sun.direction_to_sun()[None, :].astype(np.float64))[0].astype(np.float64)
@@ -349,6 +413,9 @@ class GltfBuilder:
                     values = enu_to_gltf(values.reshape(-1, 3).astype(np.float64))
                     if path == "scale":
                         values = np.abs(values)
+                elif path == "rotation":  # the axis turns as a vector does
+                    q = values.reshape(-1, 4)
+                    values = np.column_stack([q[:, 0], q[:, 2], -q[:, 1], q[:, 3]]).astype(np.float32)
                 kind = {"weights": "SCALAR", "translation": "VEC3", "scale": "VEC3", "rotation": "VEC4"}[path]
                 shape = {"SCALAR": -1, "VEC3": (-1, 3), "VEC4": (-1, 4)}[kind]
                 samplers.append({"input": self.accessor("other", times, "SCALAR", minmax=True),
@@ -382,7 +449,12 @@ class GltfBuilder:
             offset += data.nbytes + (-data.nbytes) % _ALIGN
             group.arrays = []
         for acc in self.doc["accessors"]:
-            acc["bufferView"] = remap[acc["bufferView"]]
+            if "bufferView" in acc:
+                acc["bufferView"] = remap[acc["bufferView"]]
+            sparse = acc.get("sparse")
+            if sparse:
+                for part in (sparse["indices"], sparse["values"]):
+                    part["bufferView"] = remap[part["bufferView"]]
         shift = len(views)
         for data, _ in self._loose:
             views.append({"buffer": 0, "byteOffset": offset, "byteLength": len(data)})

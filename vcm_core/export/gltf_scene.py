@@ -43,6 +43,7 @@ def build(scene: Scene, layout: str = "nodes", tile_size_m: float = 250.0) -> Gl
     b.sun(scene)
     for cam in scene.cameras:
         b.camera(cam)
+    node_index.update(b.joint_nodes)
     b.animations(scene, node_index)
     b.doc["scenes"][0]["name"] = scene.name
     b.doc["scenes"][0]["extras"] = scene_extras(scene)

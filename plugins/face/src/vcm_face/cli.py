@@ -1,0 +1,125 @@
+"""``vcm face``: animate a message into a GLB (and a sheet or GIF), draw the contact sheet, fetch assets."""
+
+from __future__ import annotations
+
+import argparse
+import os
+import sys
+from pathlib import Path
+
+from vcm_core.atomic import temp_path_for
+from vcm_core.cli_command import Command
+from vcm_core.errors import InputError, VcmError
+from vcm_face.controls import EMOTIONS
+
+
+def _configure(p: argparse.ArgumentParser) -> None:
+    sub = p.add_subparsers(dest="action", required=True, metavar="ACTION")
+    a = sub.add_parser("animate", help="a message (or several) as a talking-head GLB")
+    a.add_argument("--text", action="append", required=True,
+                   help="the message; repeat for a conversation (one clip per message, the mood carries over)")
+    a.add_argument("-o", "--output", type=Path, required=True, help="the GLB to write")
+    a.add_argument("--sheet", type=Path, help="also write the contact sheet PNG of this head")
+    a.add_argument("--video", type=Path, help="also write an animated GIF of the messages")
+    a.add_argument("--emotion", choices=EMOTIONS, help="use this emotion instead of the Emotion Analyser")
+    a.add_argument("--intensity", type=int, default=2, choices=(0, 1, 2, 3), help="with --emotion (default 2)")
+    a.add_argument("--seed", type=int, default=None, help="a per-user head: proportions and colours from a seed")
+    a.add_argument("--head", type=Path, help="drive this head mesh (OBJ, GLB, ...) with the default rig")
+    a.add_argument("--up", choices=("y", "z"), default="y", help="the --head file's up axis (default y)")
+    a.add_argument("--wpm", type=float, default=165.0, help="speaking rate in words per minute (default 165)")
+    a.add_argument("--fps", type=float, default=30.0, help="animation sample rate (default 30)")
+    s = sub.add_parser("sheet", help="the contact sheet: six expressions at 3, 6, 10 and the 16 visemes")
+    s.add_argument("-o", "--output", type=Path, required=True)
+    s.add_argument("--seed", type=int, default=None, help="a per-user head from a seed")
+    f = sub.add_parser("fetch-assets", help="download the CC0 head and the CMU dictionary (done by set-up)")
+    f.add_argument("--dest", type=Path, default=None, help="where (default: $VCM_FACE_ASSETS or the user cache)")
+
+
+def _head(seed: int | None, mesh: Path | None = None, up: str = "y"):
+    from vcm_face.head import default_head
+
+    head = default_head()
+    if mesh is not None:
+        from vcm_face.transfer import load_head_mesh, transfer_rig
+
+        vertices, faces = load_head_mesh(mesh, up)
+        head = transfer_rig(head, vertices, faces, name=mesh.stem)
+    if seed is not None:
+        from vcm_face.variation import Look, vary
+
+        head = vary(head, Look.from_seed(seed))
+    return head
+
+
+def _stage(outputs: list[tuple[Path, object]]) -> None:
+    """Write every output to a temporary name, then rename them all: all or nothing."""
+    staged = []
+    try:
+        for path, write in outputs:
+            tmp = temp_path_for(path)
+            staged.append((tmp, path))
+            write(tmp)
+        for tmp, path in staged:
+            os.replace(tmp, path)
+    finally:
+        for tmp, _ in staged:
+            if tmp.exists():
+                tmp.unlink()
+
+
+def _run(args: argparse.Namespace) -> int:
+    try:
+        if args.action == "fetch-assets":
+            from vcm_face.assets import asset_dir, fetch_assets
+
+            dest = args.dest or asset_dir()
+            written = fetch_assets(dest)
+            print(f"{dest}: {len(written)} files (MakeHuman head and Face Units, CC0; CMU dictionary, BSD-style)")
+            return 0
+        if args.action == "sheet":
+            from vcm_face.render import write_png
+            from vcm_face.talk import sheet_image
+
+            image = sheet_image(_head(args.seed))
+            _stage([(args.output, lambda tmp: write_png(tmp, image))])
+            print(f"{args.output}: {image.shape[1]}x{image.shape[0]} contact sheet")
+            return 0
+        return _animate(args)
+    except (VcmError, LookupError, ValueError) as exc:
+        print(f"vcm face: error: {exc}", file=sys.stderr)
+        return 2
+
+
+def _animate(args: argparse.Namespace) -> int:
+    from vcm_core.export.gltf_scene import build
+    from vcm_face.talk import perform, talking_scene
+
+    for text in args.text:
+        if len(text) > 20_000:
+            raise InputError(f"a message of {len(text)} characters is too long to speak (at most 20,000)")
+    head = _head(args.seed, args.head, args.up)
+    messages = perform(head, args.text, emotion=args.emotion, intensity=args.intensity, wpm=args.wpm,
+                       fps=args.fps, seed=args.seed or 0)
+    scene = talking_scene(head, messages)
+    builder = build(scene)
+    outputs = [(args.output, lambda tmp: tmp.write_bytes(builder.glb()))]
+    if args.sheet:
+        from vcm_face.render import write_png
+        from vcm_face.talk import sheet_image
+
+        image = sheet_image(head)
+        outputs.append((args.sheet, lambda tmp: write_png(tmp, image)))
+    if args.video:
+        from vcm_face.render import write_gif
+        from vcm_face.talk import video_frames
+
+        outputs.append((args.video, lambda tmp: write_gif(tmp, video_frames(head, messages), 15.0)))
+    _stage(outputs)
+    for m in messages:
+        print(f"{m.performance.duration:5.2f} s  {m.analysis.get('emotion') or 'neutral':8} "
+              f"{m.analysis.get('intensity') or 0}  {m.text}")
+    print(f"{args.output}: {len(messages)} clip(s)" + "".join(f", {p}" for p in (args.sheet, args.video) if p))
+    return 0
+
+
+COMMAND = Command("face", "talking heads: animate a message into a GLB, draw the contact sheet", _configure, _run)

@@ -1,0 +1,89 @@
+"""The recipe step ``face.heads``: talking heads standing in the scene."""
+
+from __future__ import annotations
+
+from typing import ClassVar
+
+import numpy as np
+
+from vcm_core.components import SceneGenerator
+from vcm_core.context import StepContext
+from vcm_core.params import Param, Schema
+from vcm_core.scene import Scene
+from vcm_face.controls import EMOTIONS
+
+HEAD = Schema(
+    name=Param("str", help="the node's name (unique in the scene)"),
+    position=Param("list", [0.0, 0.0], "[east, north] of the head in metres from the scene origin",
+                   item=Param("float")),
+    ground_m=Param("float", 0.0, "height of the ground under the speaker", unit="m", min=-500, max=9000),
+    eye_height_m=Param("float", 1.6, "eye height above the ground", unit="m", min=0.3, max=3.0),
+    facing_deg=Param("float", 180.0, "direction the face looks, clockwise from north", unit="deg", min=0, max=360),
+    seed=Param("int", None, "a per-user head: proportions and colours from this seed (default head if null)",
+               nullable=True),
+    text=Param("str", None, "a message the head says: one animation clip", nullable=True),
+    emotion=Param("choice", None, "the message's emotion instead of the Emotion Analyser's",
+                  choices=EMOTIONS, nullable=True),
+    intensity=Param("int", 2, "with emotion: its intensity", min=0, max=3),
+)
+
+
+class Heads(SceneGenerator):
+    """Talking heads: the rigged default head (or per-user variants) with their messages as clips."""
+
+    name = "face.heads"
+    params: ClassVar[Schema] = Schema(
+        heads=Param("list", help="the heads to place", item=Param("mapping", fields=HEAD)),
+        wpm=Param("float", 165.0, "speaking rate", unit="words/min", min=60, max=400),
+        fps=Param("float", 30.0, "animation sample rate", unit="Hz", min=5, max=120),
+        origin=Param("list", None, "[lat, lon] of the scene origin when the scene has no location",
+                     item=Param("float")),
+    )
+
+    def generate(self, scene: Scene, ctx: StepContext) -> None:
+        from vcm_core.errors import InputError
+        from vcm_face.head import default_head
+        from vcm_face.scene_parts import add_materials, clip, head_node
+        from vcm_face.talk import perform
+        from vcm_face.variation import Look, vary
+
+        if scene.frame is None:
+            if self.options["origin"] is None:
+                raise InputError(f"{self.name}: heads need scene.location or the origin option")
+            from vcm_core.geo import GeoFrame, GeoPoint
+
+            lat, lon = self.options["origin"][:2]
+            scene.frame = GeoFrame(GeoPoint(lat=lat, lon=lon))
+        base = default_head()
+        taken = {n.name for n in scene.nodes}
+        with ctx.progress(len(self.options["heads"])) as progress:
+            for k, spec in enumerate(self.options["heads"]):
+                if spec["name"] in taken:
+                    raise InputError(f"{self.name}: heads[{k}].name {spec['name']!r} is already in the scene")
+                taken.add(spec["name"])
+                head = base if spec["seed"] is None else vary(base, Look.from_seed(spec["seed"]))
+                head = _turned(head, spec["facing_deg"])
+                variant = 0 if spec["seed"] is None else 1 + k
+                materials = add_materials(scene, head, variant)
+                e, n = spec["position"][:2]
+                lift = spec["ground_m"] + spec["eye_height_m"] - float(head.landmarks["eye_l"][2])
+                meta = {"seed": spec["seed"], "text": spec["text"]}
+                scene.add(head_node(head, spec["name"], materials, (float(e), float(n), lift), meta))
+                ctx.count("heads")
+                if spec["text"]:
+                    message = perform(head, [spec["text"]], emotion=spec["emotion"], intensity=spec["intensity"],
+                                      wpm=self.options["wpm"], fps=self.options["fps"], seed=spec["seed"] or 0)[0]
+                    scene.animations.append(clip(spec["name"], message.frames, f"{spec['name']}:message"))
+                    ctx.count("clips")
+                progress.advance()
+
+
+def _turned(head, facing_deg: float):
+    """The head rotated about the vertical so that it looks toward ``facing_deg``."""
+    if abs(facing_deg - 180.0) < 1e-9:
+        return head
+    from vcm_face.transfer import warp_head
+
+    a = np.radians(180.0 - facing_deg)  # the default looks south (180 degrees)
+    rot = np.array([[np.cos(a), -np.sin(a), 0.0], [np.sin(a), np.cos(a), 0.0], [0.0, 0.0, 1.0]])
+    return warp_head(head, lambda p: np.asarray(p, dtype=np.float64) @ rot.T)

@@ -1,0 +1,112 @@
+"""The face's controls on a 0-10 scale: six expressions, sixteen visemes and extra movements.
+
+Expressions are EMFACS prototypes (Friesen and Ekman's emotional FACS) built from
+action units, so they blend: "happy 6 + surprise 4" is the sum of their units'
+blendshapes, clipped. Visemes are the fifteen of Oculus/Meta's lip-sync set plus
+``WW``, the rounded, protruded lips of /w/ ("way", "quick"): Oculus folds /w/ into
+``U``, but English /w/ is one of its commonest consonants and is visibly tighter
+and more forward than the vowel /u/, so it gets its own shape.
+"""
+
+from __future__ import annotations
+
+from vcm_face.arkit import ARKIT_NAMES, blend_action_units
+
+EMOTIONS = ("happy", "sad", "anger", "fear", "disgust", "surprise")
+
+#: expression -> {action unit: intensity at control 10}
+EXPRESSION_UNITS: dict[str, dict[int, float]] = {
+    # EMFACS units first; the additions in the second half of each line (lips parting
+    # in a broad smile, the chin raised in sorrow, a snarl in anger) are common
+    # companions that make the prototypes readable on a small screen.
+    "happy": {6: 1.0, 12: 1.0, 25: 0.7, 26: 0.25},
+    "sad": {1: 1.0, 4: 0.8, 15: 1.0, 17: 0.8, 43: 0.25, 64: 0.3},
+    "surprise": {1: 1.0, 2: 1.0, 5: 1.0, 26: 1.0},
+    "fear": {1: 1.0, 2: 0.7, 4: 0.6, 5: 1.0, 7: 0.4, 20: 1.0, 26: 0.6},
+    "anger": {4: 1.0, 5: 0.5, 7: 1.0, 23: 1.0, 9: 0.4, 10: 0.5, 17: 0.5},
+    "disgust": {9: 1.0, 15: 0.7, 16: 0.6, 10: 0.7},
+}
+
+VISEMES = ("sil", "PP", "FF", "TH", "DD", "kk", "CH", "SS", "nn", "RR", "aa", "E", "I", "O", "U", "WW")
+
+
+def _lr(stem: str, w: float) -> dict[str, float]:
+    return {f"{stem}Left": w, f"{stem}Right": w}
+
+
+#: viseme -> ARKit weights (lip, jaw and tongue shape at full articulation)
+VISEME_SHAPES: dict[str, dict[str, float]] = {
+    "sil": {},
+    "PP": {"mouthClose": 0.3, **_lr("mouthPress", 0.5), "mouthRollLower": 0.15, "jawOpen": 0.06},
+    "FF": {"mouthRollLower": 0.6, **_lr("mouthUpperUp", 0.25), "jawOpen": 0.1},
+    "TH": {"jawOpen": 0.18, "tongueOut": 0.45, **_lr("mouthLowerDown", 0.2)},
+    "DD": {"jawOpen": 0.2, **_lr("mouthLowerDown", 0.2), **_lr("mouthStretch", 0.1)},
+    "kk": {"jawOpen": 0.28, **_lr("mouthStretch", 0.15)},
+    "CH": {"mouthFunnel": 0.5, "mouthPucker": 0.25, "jawOpen": 0.15, **_lr("mouthUpperUp", 0.2)},
+    "SS": {"jawOpen": 0.07, **_lr("mouthStretch", 0.4), **_lr("mouthSmile", 0.2)},
+    "nn": {"jawOpen": 0.16, **_lr("mouthLowerDown", 0.1), **_lr("mouthStretch", 0.1)},
+    "RR": {"mouthFunnel": 0.35, "mouthPucker": 0.3, "jawOpen": 0.15},
+    "aa": {"jawOpen": 0.65, **_lr("mouthLowerDown", 0.25), **_lr("mouthStretch", 0.1)},
+    "E": {"jawOpen": 0.38, **_lr("mouthStretch", 0.35), **_lr("mouthSmile", 0.15), **_lr("mouthUpperUp", 0.1)},
+    "I": {"jawOpen": 0.2, **_lr("mouthSmile", 0.4), **_lr("mouthStretch", 0.3)},
+    "O": {"jawOpen": 0.42, "mouthFunnel": 0.65, "mouthPucker": 0.2},
+    "U": {"jawOpen": 0.15, "mouthPucker": 0.75, "mouthFunnel": 0.35},
+    "WW": {"jawOpen": 0.04, "mouthPucker": 1.0, "mouthFunnel": 0.15, "mouthRollUpper": 0.1},
+}
+
+VISEME_TARGETS = tuple(f"viseme_{v}" for v in VISEMES)
+#: every morph target a head carries, in file order
+TARGET_NAMES = ARKIT_NAMES + VISEME_TARGETS
+
+#: extra movements that are blendshapes (head motion, breathing and gaze are joints)
+EXTRA_SHAPES: dict[str, dict[str, float]] = {
+    "blink": {"eyeBlinkLeft": 1.0, "eyeBlinkRight": 1.0},
+    "brow_raise": {"browInnerUp": 0.8, "browOuterUpLeft": 1.0, "browOuterUpRight": 1.0},
+}
+
+
+def expression_weights(levels: dict[str, float]) -> dict[str, float]:
+    """ARKit weights (0-1) for expression controls on the 0-10 scale."""
+    units: dict[int, float] = {}
+    for emotion, level in levels.items():
+        if emotion not in EXPRESSION_UNITS:
+            raise KeyError(f"unknown expression {emotion!r}; known: {', '.join(EMOTIONS)}")
+        scale = min(10.0, max(0.0, float(level))) / 10.0
+        for au, w in EXPRESSION_UNITS[emotion].items():
+            units[au] = units.get(au, 0.0) + w * scale
+    return blend_action_units(units)
+
+
+def control_weights(controls: dict[str, float]) -> dict[str, float]:
+    """Morph-target weights (0-1, ARKit and ``viseme_*`` names) for any controls (0-10).
+
+    Controls are the expressions, ``viseme_<name>`` (or the bare viseme name), the
+    :data:`EXTRA_SHAPES` and, for fine work, any ARKit blendshape name directly.
+    """
+    levels = {k: v for k, v in controls.items() if k in EXPRESSION_UNITS}
+    out = expression_weights(levels)
+    for name, value in controls.items():
+        if name in EXPRESSION_UNITS:
+            continue
+        w = min(10.0, max(0.0, float(value))) / 10.0
+        if name in EXTRA_SHAPES:
+            for shape, s in EXTRA_SHAPES[name].items():
+                out[shape] = min(1.0, out.get(shape, 0.0) + w * s)
+        elif name in VISEMES or name in VISEME_TARGETS:
+            key = name if name.startswith("viseme_") else f"viseme_{name}"
+            out[key] = min(1.0, out.get(key, 0.0) + w)
+        elif name in ARKIT_NAMES:
+            out[name] = min(1.0, out.get(name, 0.0) + w)
+        else:
+            raise KeyError(f"unknown control {name!r}")
+    return out
+
+
+def viseme_delta(targets: dict[str, object], viseme: str):
+    """A viseme's morph target: the weighted sum of its ARKit shapes' offsets."""
+    shape = VISEME_SHAPES[viseme]
+    first = targets[ARKIT_NAMES[0]]
+    out = first * 0  # same shape and dtype
+    for name, w in shape.items():
+        out = out + w * targets[name]
+    return out

@@ -1,0 +1,295 @@
+"""The default head: the MakeHuman base mesh cropped to head and neck, with its facial rig.
+
+Coordinates are the scene's ENU metres with the head looking south (-n), so that in
+glTF (x, y, z) = (east, up, -north) it looks down +z as viewers expect. The origin
+is the centre of the neck cut. The source mesh is in decimetres with y up and the
+face along +z; the rig file's positions are Blender's (x, y back, z up) in metres,
+which are already ENU with the face along -y.
+"""
+
+from __future__ import annotations
+
+import json
+from dataclasses import dataclass, field, replace
+from functools import lru_cache
+from pathlib import Path
+
+import numpy as np
+
+from vcm_core.errors import InputError
+from vcm_face.arkit import ARKIT_NAMES
+from vcm_face.assets import ensure_assets
+from vcm_face.obj import read_obj
+
+NECK_CUT_M = 0.585  # height of the crop plane in the source body (below the jaw, above the shoulders)
+ROOT_JOINT = "neck01"
+MAX_INFLUENCES = 4
+PARTS = ("skin", "mouth", "hair", "eye_white", "iris", "pupil", "teeth", "tongue")
+_HELPERS = {"helper-upper-teeth": "teeth", "helper-lower-teeth": "teeth", "helper-tongue": "tongue"}
+_EYES = {"eye.L": "helper-l-eye", "eye.R": "helper-r-eye"}
+IRIS_DEG, PUPIL_DEG = 33.0, 14.0  # angular radii seen from the eyeball's centre
+
+
+@dataclass
+class Rig:
+    """Joints with their parents (index, -1 for the root) and rest positions (ENU metres)."""
+
+    names: list[str]
+    parents: list[int]
+    rest: np.ndarray
+
+    def index(self, name: str) -> int:
+        return self.names.index(name)
+
+    def children(self, i: int) -> list[int]:
+        return [k for k, p in enumerate(self.parents) if p == i]
+
+
+@dataclass
+class HeadModel:
+    """A head's geometry, blendshapes, rig and skin weights.
+
+    ``parts`` maps a part name (see :data:`PARTS`) to triangles into ``vertices``;
+    ``targets`` maps each ARKit blendshape name to per-vertex offsets; every vertex
+    has up to four joint influences (``skin_joints``/``skin_weights``, rows sum to 1).
+    """
+
+    vertices: np.ndarray
+    parts: dict[str, np.ndarray]
+    targets: dict[str, np.ndarray]
+    rig: Rig
+    skin_joints: np.ndarray
+    skin_weights: np.ndarray
+    landmarks: dict[str, np.ndarray] = field(default_factory=dict)
+    skin_rgb: tuple[float, float, float] = (0.80, 0.60, 0.50)
+    iris_rgb: tuple[float, float, float] = (0.30, 0.20, 0.12)
+    hair_rgb: tuple[float, float, float] = (0.18, 0.12, 0.08)
+    name: str = "head"
+
+    def posed(self, weights: dict[str, float]) -> np.ndarray:
+        """Vertices with the blendshapes ``weights`` (0-1 each) applied."""
+        out = self.vertices.copy()
+        for name, w in weights.items():
+            if w:
+                out += w * self.targets[name]
+        return out
+
+    def copy(self, **changes) -> HeadModel:
+        return replace(self, **changes)
+
+
+def default_head() -> HeadModel:
+    """The default head, built once per process from the fetched CC0 assets."""
+    return _default_head(str(ensure_assets()))
+
+
+@lru_cache(maxsize=2)
+def _default_head(root: str) -> HeadModel:
+    return build_head(Path(root) / "head")
+
+
+def build_head(src: Path) -> HeadModel:
+    """Crop the base mesh in ``src`` to the head and attach its targets, rig and weights."""
+    vertices, groups = read_obj(src / "base.obj")
+    enu = np.column_stack([vertices[:, 0], -vertices[:, 2], vertices[:, 1]]) * 0.1
+    body = groups.get("body")
+    if body is None:
+        raise InputError(f"{src / 'base.obj'}: no 'body' group")
+    # Faces reaching above the cut are kept and their lower corners moved onto it,
+    # which gives the neck a clean edge instead of a zigzag.
+    skin = _largest_piece(body[np.any(enu[body][:, :, 2] > NECK_CUT_M, axis=1)])
+    low = np.unique(skin[enu[skin][:, :, 2] < NECK_CUT_M])
+    enu[low, 2] = NECK_CUT_M
+    keep_faces = {"skin": skin}
+    for group, part in _HELPERS.items():
+        if group in groups:
+            keep_faces[part] = np.concatenate([keep_faces.get(part, np.zeros((0, 3), np.int64)), groups[group]])
+    used = np.unique(np.concatenate(list(keep_faces.values())))
+    remap = np.full(len(enu), -1, dtype=np.int64)
+    remap[used] = np.arange(len(used))
+    rig, bone_set = _read_rig(src / "rig.default.json")
+    origin = np.array([0.0, rig.rest[0, 1], NECK_CUT_M])
+    verts = enu[used] - origin
+    rig.rest -= origin
+    parts = {name: remap[f] for name, f in keep_faces.items()}
+    targets = _read_targets(src / "targets", remap, len(used))
+    joints, weights = _read_weights(src / "weights.default.json", rig, bone_set, used, remap)
+    head = HeadModel(verts, parts, targets, rig, joints, weights)
+    _split_mouth(head)
+    _split_scalp(head)
+    for joint, group in _EYES.items():
+        _add_eyeball(head, enu[np.unique(groups[group])] - origin, rig.index(joint))
+    head.landmarks = landmarks_of(head)
+    return head
+
+
+def _largest_piece(faces: np.ndarray) -> np.ndarray:
+    """The faces of the largest edge-connected piece (drops slivers the crop cuts off)."""
+    import trimesh
+
+    pieces = trimesh.graph.connected_components(trimesh.graph.face_adjacency(faces), nodes=np.arange(len(faces)))
+    return faces[np.sort(max(pieces, key=len))]
+
+
+def _split_mouth(head: HeadModel) -> None:
+    """Move the skin lining the mouth cavity (behind the lips) to its own darker part."""
+    rig = head.rig
+    lips = rig.rest[rig.index("oris01")]
+    jaw = rig.rest[rig.index("jaw")]
+    skin = head.parts["skin"]
+    c = head.vertices[skin].mean(axis=1)
+    inside = ((np.abs(c[:, 0]) < 0.028) & (c[:, 1] > lips[1] + 0.007) & (c[:, 1] < jaw[1] + 0.01)
+              & (c[:, 2] > lips[2] - 0.02) & (c[:, 2] < lips[2] + 0.015))
+    head.parts["mouth"] = skin[inside]
+    head.parts["skin"] = skin[~inside]
+
+
+def _split_scalp(head: HeadModel) -> None:
+    """Short hair: the scalp's skin becomes the ``hair`` part, with a hairline above the brows."""
+    rig = head.rig
+    eye = rig.rest[rig.index("eye.L")]
+    skin = head.parts["skin"]
+    c = head.vertices[skin].mean(axis=1)
+    top = c[:, 2] > eye[2] + 0.055
+    forehead = (c[:, 1] < eye[1] + 0.045) & (c[:, 2] < eye[2] + 0.085)
+    back = (c[:, 1] > eye[1] + 0.115) & (c[:, 2] > eye[2] - 0.045)
+    temples = (np.abs(c[:, 0]) > 0.07) & (c[:, 2] > eye[2] + 0.015) & (c[:, 1] > eye[1] + 0.04)
+    scalp = (top & ~forehead) | back | temples
+    head.parts["hair"] = skin[scalp]
+    head.parts["skin"] = skin[~scalp]
+
+
+def _read_rig(path: Path) -> tuple[Rig, set[str]]:
+    try:
+        bones = json.loads(path.read_text())
+    except (OSError, ValueError) as exc:
+        raise InputError(f"{path}: not a readable rig: {exc}") from None
+    kids: dict[str, list[str]] = {}
+    for name in sorted(bones):
+        kids.setdefault(bones[name].get("parent") or "", []).append(name)
+    order: list[str] = []
+    chain = []
+    b = "head"
+    while b != ROOT_JOINT:
+        b = bones[b]["parent"]
+        chain.append(b)
+    order += reversed(chain)
+
+    def walk(name: str) -> None:
+        order.append(name)
+        for child in kids.get(name, []):
+            walk(child)
+
+    walk("head")
+    parents = [-1] + [order.index(bones[n]["parent"]) for n in order[1:]]
+    rest = np.array([bones[n]["head"]["default_position"] for n in order], dtype=np.float64)
+    return Rig(order, parents, rest), set(order)
+
+
+def _read_targets(folder: Path, remap: np.ndarray, n: int) -> dict[str, np.ndarray]:
+    targets = {}
+    for name in ARKIT_NAMES:
+        path = folder / f"{name}.target"
+        if not path.exists():
+            raise InputError(f"{path}: missing blendshape")
+        rows = np.loadtxt(path, dtype=np.float64, comments="#", ndmin=2)
+        delta = np.zeros((n, 3), dtype=np.float32)
+        idx = remap[rows[:, 0].astype(np.int64)]
+        ok = idx >= 0
+        d = rows[ok, 1:4] * 0.1
+        delta[idx[ok]] = np.column_stack([d[:, 0], -d[:, 2], d[:, 1]])
+        targets[name] = delta
+    return targets
+
+
+def _read_weights(path: Path, rig: Rig, bone_set: set[str], used: np.ndarray,
+                  remap: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    try:
+        table = json.loads(path.read_text())["weights"]
+    except (OSError, ValueError, KeyError) as exc:
+        raise InputError(f"{path}: not a readable weight table: {exc}") from None
+    dense = np.zeros((len(used), len(rig.names)), dtype=np.float64)
+    for bone, pairs in table.items():
+        if not pairs:
+            continue
+        arr = np.asarray(pairs, dtype=np.float64)
+        idx = remap[arr[:, 0].astype(np.int64)]
+        ok = idx >= 0
+        # Weights of bones below the neck (shoulders, spine) go to the root joint.
+        column = rig.index(bone) if bone in bone_set else 0
+        np.add.at(dense[:, column], idx[ok], arr[ok, 1])
+    return top_influences(dense)
+
+
+def top_influences(dense: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The four largest weights per row of a (vertices, joints) matrix, normalised."""
+    dense = np.asarray(dense, dtype=np.float64)
+    k = min(MAX_INFLUENCES, dense.shape[1])
+    order = np.argsort(-dense, axis=1, kind="stable")[:, :k]
+    w = np.take_along_axis(dense, order, axis=1)
+    total = w.sum(axis=1, keepdims=True)
+    empty = total[:, 0] <= 0
+    w[empty] = 0.0
+    w[empty, 0] = 1.0
+    order[empty] = 0
+    w /= w.sum(axis=1, keepdims=True)
+    joints = np.zeros((len(dense), MAX_INFLUENCES), dtype=np.uint8)
+    weights = np.zeros((len(dense), MAX_INFLUENCES), dtype=np.float32)
+    joints[:, :k] = order
+    weights[:, :k] = w
+    joints[weights == 0] = 0
+    return joints, weights
+
+
+def _add_eyeball(head: HeadModel, helper: np.ndarray, joint: int) -> None:
+    """Replace the proxy eye by a smooth ball with iris and pupil, rigid on its eye joint."""
+    import trimesh
+
+    centre = head.rig.rest[joint]
+    radius = float(np.median(np.linalg.norm(helper - centre, axis=1)))
+    ball = trimesh.creation.icosphere(subdivisions=3, radius=radius)
+    v = np.asarray(ball.vertices) + centre
+    f = np.asarray(ball.faces, dtype=np.int64)
+    forward = np.array([0.0, -1.0, 0.0])
+    angle = np.degrees(np.arccos(np.clip((v[f].mean(axis=1) - centre) @ forward / radius, -1, 1)))
+    base = len(head.vertices)
+    n = len(v)
+    head.vertices = np.concatenate([head.vertices, v])
+    for part, sel in (("eye_white", angle >= IRIS_DEG), ("iris", (angle < IRIS_DEG) & (angle >= PUPIL_DEG)),
+                      ("pupil", angle < PUPIL_DEG)):
+        head.parts[part] = np.concatenate([head.parts.get(part, np.zeros((0, 3), np.int64)), f[sel] + base])
+    for name in head.targets:
+        head.targets[name] = np.concatenate([head.targets[name], np.zeros((n, 3), np.float32)])
+    joints = np.zeros((n, MAX_INFLUENCES), dtype=np.uint8)
+    joints[:, 0] = joint
+    weights = np.zeros((n, MAX_INFLUENCES), dtype=np.float32)
+    weights[:, 0] = 1.0
+    head.skin_joints = np.concatenate([head.skin_joints, joints])
+    head.skin_weights = np.concatenate([head.skin_weights, weights])
+
+
+#: landmark -> joint whose rest position marks it, for rig transfer and checks
+LANDMARK_JOINTS = {"eye_l": "eye.L", "eye_r": "eye.R", "jaw": "jaw", "head": "head", "neck": ROOT_JOINT}
+
+
+def landmarks_of(head: HeadModel) -> dict[str, np.ndarray]:
+    """Named points of the head: joint landmarks plus surface extremes of the skin."""
+    out = {name: head.rig.rest[head.rig.index(j)].copy() for name, j in LANDMARK_JOINTS.items()}
+    skin = head.vertices[np.unique(head.parts["skin"])]
+    mid = np.abs(skin[:, 0]) < 0.01
+    front = skin[mid]
+    out["nose_tip"] = front[np.argmin(front[:, 1])]
+    out["crown"] = skin[np.argmax(skin[:, 2])]
+    out["chin"] = _chin(front, out["nose_tip"])
+    eye_z = out["eye_l"][2]
+    band = skin[np.abs(skin[:, 2] - eye_z) < 0.01]
+    out["back"] = band[np.argmax(band[:, 1])]
+    out["ear_l"] = band[np.argmax(band[:, 0])]
+    out["ear_r"] = band[np.argmin(band[:, 0])]
+    return out
+
+
+def _chin(front: np.ndarray, nose: np.ndarray) -> np.ndarray:
+    """The most forward midline point well below the nose (the chin's point)."""
+    below = front[(front[:, 2] < nose[2] - 0.06) & (front[:, 2] > nose[2] - 0.12)]
+    return below[np.argmin(below[:, 1])] if len(below) else nose - np.array([0.0, -0.03, 0.09])

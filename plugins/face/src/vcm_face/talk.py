@@ -1,0 +1,124 @@
+"""Messages to a talking head: analysis, keyframes, the GLB scene, the contact sheet and the GIF."""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from vcm_core.scene import Camera, Scene
+from vcm_face.controls import EMOTIONS, VISEMES, control_weights
+from vcm_face.head import HeadModel
+from vcm_face.keyframer import Performance, explicit_analysis, keyframe
+from vcm_face.pose import pose
+from vcm_face.sampling import Frames, sample, viseme_targets
+from vcm_face.scene_parts import add_materials, clip, head_node
+
+SHEET_LEVELS = (3, 6, 10)
+EYE_HEIGHT_M = 1.6
+
+
+def analyser(name: str | None = "emotion.rules"):
+    """The text analyser component ``name`` from the installed plugins, or None if absent."""
+    if not name:
+        return None
+    from vcm_core.registry import Registry
+
+    info = Registry().components.get(name)
+    if info is None:
+        return None
+    return info.cls()
+
+
+@dataclass
+class Message:
+    text: str
+    analysis: dict[str, Any]
+    performance: Performance
+    frames: Frames
+
+
+def perform(head: HeadModel, texts: list[str], *, emotion: str | None = None, intensity: int = 2,
+            analyser_name: str | None = "emotion.rules", speaker: str = "user", wpm: float = 165.0,
+            fps: float = 30.0, seed: int = 0) -> list[Message]:
+    """Keyframes for each message; the analyser's mood carries from one message to the next.
+
+    An explicit ``emotion`` (with ``intensity`` 0-3) replaces the analyser.
+    """
+    component = None if emotion else analyser(analyser_name)
+    if analyser_name and component is None and not emotion:
+        raise LookupError(f"text analyser {analyser_name!r} is not installed (pip install vcm-emotion), "
+                          "or give an explicit emotion")
+    out = []
+    for text in texts:
+        analysis = explicit_analysis(text, emotion, intensity) if emotion else component.analyse(text, speaker)
+        perf = keyframe(text, analysis, wpm=wpm, seed=seed)
+        out.append(Message(text, analysis, perf, sample(perf, head, fps)))
+    return out
+
+
+def talking_scene(head: HeadModel, messages: list[Message], name: str = "talk") -> Scene:
+    """A scene with the skinned head at eye height, one clip per message, and a camera on the face."""
+    scene = Scene(name=name)
+    materials = add_materials(scene, head)
+    lift = EYE_HEIGHT_M - head.landmarks["eye_l"][2]
+    scene.add(head_node(head, "head", materials, translation=(0.0, 0.0, lift), metadata={"messages": len(messages)}))
+    for i, m in enumerate(messages, 1):
+        anim = clip("head", m.frames, f"message_{i}")
+        scene.animations.append(anim)
+    eye = head.landmarks["eye_l"] * np.array([0, 1, 1]) + np.array([0.0, 0.0, lift])
+    scene.cameras.append(Camera("face", position=(0.0, float(eye[1]) - 0.9, float(eye[2])),
+                                target=(0.0, float(eye[1]), float(eye[2]) - 0.03), yfov_deg=22.0, aspect=1.0))
+    scene.extras["messages"] = [{"text": m.text, "emotion": m.analysis.get("emotion"),
+                                 "intensity": m.analysis.get("intensity"), "duration_s": m.performance.duration}
+                                for m in messages]
+    return scene
+
+
+def sheet_image(head: HeadModel, progress: Callable[[int], None] | None = None) -> np.ndarray:
+    """The contact sheet: the six expressions at intensities 3, 6 and 10, then the 16 visemes."""
+    from vcm_face.render import HeadRenderer, contact_sheet, label
+
+    tiles = []
+    r = HeadRenderer(head, size=(320, 380))
+    try:
+        for level in SHEET_LEVELS:
+            for e in EMOTIONS:
+                tiles.append(label(r.frame(pose(head, control_weights({e: level}))), f"{e} {level}"))
+                if progress:
+                    progress(len(tiles))
+    finally:
+        r.close()
+    upper = contact_sheet(tiles, len(EMOTIONS))
+    visemes = viseme_targets(head)
+    r = HeadRenderer(head, size=(240, 240), focus="mouth")
+    tiles = []
+    try:
+        for v in VISEMES:
+            tiles.append(label(r.frame(pose(head, {f"viseme_{v}": 1.0}, targets=visemes)), v))
+            if progress:
+                progress(len(EMOTIONS) * len(SHEET_LEVELS) + len(tiles))
+    finally:
+        r.close()
+    lower = contact_sheet(tiles, 8)
+    return np.concatenate([upper, lower], axis=0)
+
+
+def video_frames(head: HeadModel, messages: list[Message], fps: float = 15.0):
+    """Rendered frames of the messages one after another, each with its text as a caption."""
+    from vcm_face.render import HeadRenderer, caption
+
+    visemes = viseme_targets(head)
+    r = HeadRenderer(head, size=(400, 460))
+    try:
+        for m in messages:
+            frames = sample(m.performance, head, fps)
+            for i in range(len(frames.times)):
+                t = frames.times[i]
+                said = " ".join(w for w, start, _, _ in m.performance.words if start <= t)
+                image = r.frame(pose(head, frames.weights_at(i), frames.rotations_at(i), targets=visemes))
+                yield caption(image, said, m.analysis.get("emotion"))
+    finally:
+        r.close()

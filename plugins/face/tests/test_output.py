@@ -1,0 +1,130 @@
+"""What users get: the GLB (Khronos validator, three.js), the contact sheet, the GIF, the CLI."""
+
+from __future__ import annotations
+
+import hashlib
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+from PIL import Image
+
+from vcm_core.testing import CommandContract
+from vcm_core.testing.gltf import assert_valid_gltf, load_in_three, read_glb
+from vcm_face.arkit import ARKIT_NAMES
+from vcm_face.controls import TARGET_NAMES, VISEME_TARGETS
+
+
+class TestFaceCommand(CommandContract):
+    command = "face"
+
+
+def vcm(*args, cwd=None):
+    return subprocess.run([sys.executable, "-m", "vcm_core.cli", "face", *args], capture_output=True, text=True,
+                          timeout=600, check=False, cwd=cwd)
+
+
+@pytest.fixture(scope="module")
+def talk(tmp_path_factory):
+    out = tmp_path_factory.mktemp("talk")
+    done = vcm("animate", "--text", "I am so happy to see you!", "--text", "But I'm scared of the dark.",
+               "-o", str(out / "talk.glb"), "--video", str(out / "talk.gif"))
+    assert done.returncode == 0, done.stderr
+    return out, done.stdout
+
+
+def test_glb_passes_the_khronos_validator(talk):
+    out, _ = talk
+    report = assert_valid_gltf(out / "talk.glb")[0]
+    assert report["warnings"] == 0
+
+
+def test_glb_names_its_targets_and_has_one_clip_per_message(talk):
+    out, stdout = talk
+    doc, _ = read_glb((out / "talk.glb").read_bytes())
+    mesh = doc["meshes"][0]
+    assert mesh["extras"]["targetNames"] == list(TARGET_NAMES)
+    assert "jawOpen" in TARGET_NAMES and "viseme_sil" in TARGET_NAMES and "viseme_PP" in TARGET_NAMES
+    assert [a["name"] for a in doc["animations"]] == ["message_1", "message_2"]
+    assert len(doc["skins"]) == 1 and len(doc["skins"][0]["joints"]) == 63
+    assert "happy" in stdout and "fear" in stdout
+
+
+def test_glb_loads_in_three_js_with_morph_targets_skin_and_clips(talk):
+    out, _ = talk
+    report = load_in_three(out / "talk.glb")[0]
+    assert report["ok"], report.get("error")
+    meshes = report["meshes"]
+    assert meshes and all(m["skinned"] and m["bones"] == 63 for m in meshes)
+    assert meshes[0]["morphTargets"] == list(ARKIT_NAMES) + list(VISEME_TARGETS)
+    assert "head_jaw" in meshes[0]["boneNames"]
+    clips = report["clips"]
+    assert [c["name"] for c in clips] == ["message_1", "message_2"]
+    for c in clips:
+        assert c["duration"] > 1.0 and c["tracks"] > 0 and c["bound"] == c["tracks"]
+        assert any(t.endswith(".morphTargetInfluences") for t in c["trackNames"])
+        assert any(t.endswith(".quaternion") for t in c["trackNames"])
+
+
+def test_gif_shows_the_lips_moving(talk):
+    out, _ = talk
+    gif = Image.open(out / "talk.gif")
+    assert gif.n_frames > 60  # two messages of about 3 s each at 15 frames a second
+    frames = []
+    for i in range(0, gif.n_frames, 5):
+        gif.seek(i)
+        frames.append(np.asarray(gif.convert("RGB"), dtype=np.int16))
+    h = frames[0].shape[0]
+    mouth = [f[int(h * 0.55):int(h * 0.8)] for f in frames]
+    changes = [np.abs(a - b).mean() for a, b in zip(mouth, mouth[1:])]
+    assert sum(c > 0.5 for c in changes) > len(changes) // 3
+
+
+def test_same_message_same_bytes(tmp_path):
+    for name in ("a.glb", "b.glb"):
+        done = vcm("animate", "--text", "Hello there, how are you?", "--emotion", "happy", "-o", str(tmp_path / name))
+        assert done.returncode == 0, done.stderr
+    digest = [hashlib.sha256((tmp_path / n).read_bytes()).hexdigest() for n in ("a.glb", "b.glb")]
+    assert digest[0] == digest[1]
+
+
+def test_contact_sheet(tmp_path):
+    done = vcm("sheet", "-o", str(tmp_path / "sheet.png"), "--seed", "4")
+    assert done.returncode == 0, done.stderr
+    image = np.asarray(Image.open(tmp_path / "sheet.png").convert("RGB"), dtype=np.int16)
+    assert image.shape == (3 * 380 + 2 * 240, 1920, 3)
+    tiles = [image[r * 380:(r + 1) * 380, c * 320:(c + 1) * 320] for r in range(3) for c in range(6)]
+    tiles += [image[1140 + r * 240:1140 + (r + 1) * 240, c * 240:(c + 1) * 240] for r in range(2) for c in range(8)]
+    for i in range(len(tiles)):
+        for j in range(i + 1, len(tiles)):
+            if tiles[i].shape == tiles[j].shape:
+                assert np.abs(tiles[i] - tiles[j]).mean() > 0.05, (i, j)
+
+
+def test_errors_leave_no_partial_outputs(tmp_path):
+    bad = tmp_path / "broken.obj"
+    bad.write_text("v 1 2\nf 1 2 3\n")
+    done = vcm("animate", "--text", "Hi", "--head", str(bad), "-o", str(tmp_path / "x.glb"),
+               "--video", str(tmp_path / "x.gif"))
+    assert done.returncode == 2 and "broken.obj" in done.stderr
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["broken.obj"]
+    done = vcm("animate", "--text", "   ", "-o", str(tmp_path / "x.glb"))
+    assert done.returncode == 2 and "nothing to say" in done.stderr
+    assert not (tmp_path / "x.glb").exists()
+
+
+def test_animate_a_user_head_mesh(tmp_path):
+    import trimesh
+
+    from vcm_face.head import default_head
+
+    head = default_head()
+    skin = np.unique(head.parts["skin"])
+    v = head.vertices[skin] * [1.1, 1.0, 0.95]
+    trimesh.Trimesh(np.column_stack([v[:, 0], v[:, 2], -v[:, 1]]), np.searchsorted(skin, head.parts["skin"]),
+                    process=False).export(tmp_path / "user.glb")
+    done = vcm("animate", "--text", "Nice to meet you.", "--head", str(tmp_path / "user.glb"), "--emotion", "happy",
+               "-o", str(tmp_path / "user_talk.glb"))
+    assert done.returncode == 0, done.stderr
+    assert_valid_gltf(tmp_path / "user_talk.glb")

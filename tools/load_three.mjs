@@ -1,0 +1,43 @@
+// Load glTF/GLB files with three.js's GLTFLoader, as a browser player would, and
+// print what it built: meshes with their morph targets, skins, and animation clips.
+// Usage: node tools/load_three.mjs FILE...
+import { readFile } from "node:fs/promises";
+import { GLTFLoader } from "three/examples/jsm/loaders/GLTFLoader.js";
+import { AnimationMixer } from "three";
+
+let failed = false;
+for (const file of process.argv.slice(2)) {
+  const bytes = await readFile(file);
+  const data = bytes.buffer.slice(bytes.byteOffset, bytes.byteOffset + bytes.byteLength);
+  try {
+    const gltf = await new Promise((resolve, reject) => new GLTFLoader().parse(data, "", resolve, reject));
+    const meshes = [];
+    gltf.scene.traverse((o) => {
+      if (!o.isMesh) return;
+      meshes.push({
+        name: o.name,
+        skinned: Boolean(o.isSkinnedMesh),
+        bones: o.isSkinnedMesh ? o.skeleton.bones.length : 0,
+        boneNames: o.isSkinnedMesh ? o.skeleton.bones.map((b) => b.name) : [],
+        vertices: o.geometry.attributes.position.count,
+        morphTargets: o.morphTargetDictionary ? Object.keys(o.morphTargetDictionary) : [],
+      });
+    });
+    // Play each clip to its middle, to prove its tracks bind to the loaded objects.
+    const mixer = new AnimationMixer(gltf.scene);
+    const clips = gltf.animations.map((clip) => {
+      const action = mixer.clipAction(clip);
+      action.play();
+      mixer.setTime(clip.duration / 2);
+      const bound = action._propertyBindings.filter((b) => b && b.binding && b.binding.node).length;
+      action.stop();
+      return { name: clip.name, duration: clip.duration, tracks: clip.tracks.length, bound,
+               trackNames: clip.tracks.map((t) => t.name) };
+    });
+    console.log(JSON.stringify({ file, ok: true, meshes, clips }));
+  } catch (err) {
+    failed = true;
+    console.log(JSON.stringify({ file, ok: false, error: String(err && err.message ? err.message : err) }));
+  }
+}
+process.exit(failed ? 1 : 0);

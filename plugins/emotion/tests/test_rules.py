@@ -159,3 +159,13 @@ def test_an_echo_question_is_surprise(a):
     s, r = first(a, "Really?!")
     assert r["emotion"] == "surprise" and s["rules"] == ["surprise-question"]
     assert first(Analyser(), "Is that so?")[1]["emotion"] == "surprise"
+
+
+def test_an_expanded_ambiguous_word_alone_makes_no_negative_emotion_in_chat(a):
+    # "rusty" reached the lexicon through WordNet as sad, but a rusty speaker is rarely sad.
+    sentence, result = first(a, "I am rusty.")
+    assert result["emotion"] is None and "ambiguous-alone" in sentence["words"][0]["rules"]
+    assert first(a, "I am miserable.")[1]["emotion"] == "sad"  # a seed word keeps its say
+    assert first(a, "I am rusty and miserable.")[1]["emotion"] == "sad"
+    posts = Analyser(settings=Settings(perspective="any"))
+    assert posts.analyse("I am rusty.")["emotion"] == "sad"  # posts and articles read every word

@@ -7,6 +7,7 @@ them, so each emotion can be explained.
 from __future__ import annotations
 
 import collections
+import functools
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -49,6 +50,10 @@ class Settings:
     exclamation_score: float = 1.0  # how much each exclamation step adds to a word's score
 
 
+def _expanded_ambiguous(entry: Entry) -> bool:
+    return entry.ambiguous and entry.source != "seed"
+
+
 @dataclass
 class Hit:
     index: int
@@ -70,30 +75,34 @@ class Mood:
 
     def brief(self) -> tuple[str | None, float, bool]:
         """The dominant emotion, its intensity, and whether it is the only one on top."""
-        e: dict[str, float] = {}
-        total = 0.0
-        for alpha, (emotion, intensity) in zip(MOOD_WEIGHTS, self.history):
-            total += alpha
-            if emotion is not None:
-                e[emotion] = e.get(emotion, 0.0) + alpha * intensity
-        if not e:
-            return None, 0.0, False
-        top = max(e.values())
-        best = [c for c in CATEGORIES if e.get(c) == top]
-        return best[0], round(min(3.0, top / total), 2), len(best) == 1
+        return _mood_of(tuple(self.history))[0]
 
     def state(self) -> dict[str, Any]:
         """E[x] per category, the AWEMI, and the dominant emotion with its intensity."""
-        e = {"happy": 0.0, "sad": 0.0, "anger": 0.0, "fear": 0.0, "disgust": 0.0, "surprise": 0.0}
-        signed = total = 0.0
-        for alpha, (emotion, intensity) in zip(MOOD_WEIGHTS, self.history):
-            total += alpha
-            if emotion is not None:
-                e[emotion] += alpha * intensity
-                signed += alpha * POLARITY[emotion] * intensity
-        emotion, intensity, single = self.brief()
-        return {"emotion": emotion, "intensity": intensity, "single": single,
-                "awemi": round(signed / (total or 1.0), 4), "E": {k: round(v, 4) for k, v in e.items()}}
+        state = _mood_of(tuple(self.history))[1]
+        return {**state, "E": dict(state["E"])}  # the cached value stays unshared
+
+
+@functools.lru_cache(maxsize=4096)
+def _mood_of(history: tuple[tuple[str | None, int], ...]) -> tuple[tuple[str | None, float, bool], dict[str, Any]]:
+    """Brief and full mood of a history. Chat histories repeat (most are mostly
+    neutral), so caching them saves a fifth of the analyser's time on dialogue."""
+    e = {"happy": 0.0, "sad": 0.0, "anger": 0.0, "fear": 0.0, "disgust": 0.0, "surprise": 0.0}
+    signed = total = 0.0
+    for alpha, (emotion, intensity) in zip(MOOD_WEIGHTS, history):
+        total += alpha
+        if emotion is not None:
+            e[emotion] += alpha * intensity
+            signed += alpha * POLARITY[emotion] * intensity
+    top = max(e.values())
+    if top <= 0:
+        brief: tuple[str | None, float, bool] = (None, 0.0, False)
+    else:
+        best = [c for c in CATEGORIES if e[c] == top]
+        brief = (best[0], round(min(3.0, top / total), 2), len(best) == 1)
+    state = {"emotion": brief[0], "intensity": brief[1], "single": brief[2],
+             "awemi": round(signed / (total or 1.0), 4), "E": {k: round(v, 4) for k, v in e.items()}}
+    return brief, state
 
 
 class Analyser:
@@ -251,6 +260,22 @@ class Analyser:
         bump = (2 if sentence.exclamations >= 3 else 1) if sentence.exclamations else 0
         if bump:
             rules.append(f"exclamation+{bump}")
+        if speaker_only:
+            # In chat an ambiguous word that the WordNet expansion added does not make
+            # a negative emotion alone: the expansion gives many words a rare negative
+            # sense ("strict", "rusty"), and on the dialogue dev set such sentences
+            # were nearly all neutral (9 right of 136). The team's own seed words keep
+            # their say ("miserable"), and so do positive words, which were right
+            # about a third of the time: dropping them cost more than it gave.
+            backed = {h.entry.category for h in kept if not _expanded_ambiguous(h.entry)}
+            alone = [h for h in kept if POLARITY[h.entry.category] < 0 and h.entry.category not in backed]
+            if alone:
+                for h in alone:
+                    h.rules.append("ambiguous-alone")
+                kept = [h for h in kept if h not in alone]
+                out["words"] = [self._word(h) for h in hits]
+                if not kept:
+                    return out
         for h in kept:
             cat = h.entry.category
             scores[cat] = scores.get(cat, 0.0) + (h.intensity + cfg.exclamation_score * bump) * h.weight

@@ -165,3 +165,51 @@ def test_saltbox_and_half_hipped_volumes():
     # Each half-hip cuts a pyramid off the gabled prism: base (W/2) wide at the gable's top, run W/4, height H/2.
     cut = 2 * (1 / 3) * (0.5 * 3.0 * 1.5) * 3.0 * 0.5 / 1.0
     assert half.volume < full_gable and half.volume == pytest.approx(full_gable - cut, rel=0.02)
+
+
+def _ridge_direction(built):
+    """Unit (east, north) direction of the top edge of the roof (its ridge)."""
+    roof = next(p for p in built.primitives if p.material == ROOF)
+    v = roof.vertices
+    top = v[np.abs(v[:, 2] - v[:, 2].max()) < 1e-6][:, :2]
+    d = top.max(axis=0) - top.min(axis=0)
+    return d / np.linalg.norm(d)
+
+
+@pytest.mark.parametrize("shape", ["gabled", "round", "gambrel", "saltbox", "half_hipped"])
+def test_orientation_across_turns_the_ridge(shape):
+    from vcm_building_creator.solid import Orientation
+
+    along = build(RECT, 0.0, 6.0, shape, 3.0)
+    across = build(RECT, 0.0, 6.0, shape, 3.0, orientation=Orientation(across=True))
+    assert abs(_ridge_direction(along)[0]) > 0.99  # RECT is long east-west: the ridge too
+    assert abs(_ridge_direction(across)[1]) > 0.99
+    mesh = solid(across)
+    assert mesh.is_watertight and mesh.is_winding_consistent
+    top = max(float(p.vertices[:, 2].max()) for p in across.primitives)
+    assert top == pytest.approx(9.0, abs=0.01)
+    if shape == "gabled":  # a triangular prism across a 10 x 6 rectangle: 10 * 3 / 2 * 6
+        assert mesh.volume == pytest.approx(10 * 6 * 6 + 10 * 3 / 2 * 6, rel=1e-6)
+
+
+@pytest.mark.parametrize(("direction", "low"), [(0.0, "north"), (90.0, "east"), (180.0, "south"), (270.0, "west")])
+def test_roof_direction_points_a_shed_roof_downhill(direction, low):
+    from vcm_building_creator.solid import Orientation
+
+    built = build(RECT, 0.0, 6.0, "shed", 3.0, orientation=Orientation(direction_deg=direction))
+    roof = next(p for p in built.primitives if p.material == ROOF).vertices
+    lowest = roof[roof[:, 2] < roof[:, 2].min() + 1e-6][:, :2].mean(axis=0)
+    centre = RECT.mean(axis=0)
+    axis = {"north": (0, 1), "east": (1, 0), "south": (0, -1), "west": (-1, 0)}[low]
+    assert float(np.dot(lowest - centre, axis)) > 0
+    assert solid(built).is_watertight
+
+
+def test_roof_direction_and_orientation_tags_parse():
+    from vcm_building_creator.tags import roof_across, roof_direction
+
+    assert roof_direction({"roof:direction": "SW"}) == 225.0
+    assert roof_direction({"roof:direction": "370"}) == 10.0
+    assert roof_direction({"roof:direction": "uphill"}) is None
+    assert roof_direction({"roof:direction": "nan"}) is None
+    assert roof_across({"roof:orientation": "Across"}) and not roof_across({"roof:orientation": "along"})

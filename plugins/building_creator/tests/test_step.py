@@ -6,6 +6,7 @@ import io
 from pathlib import Path
 
 import numpy as np
+import pytest
 
 from vcm_core.recipe import load_recipe
 from vcm_core.registry import Registry
@@ -72,3 +73,26 @@ def test_osm_roof_tags_decide_the_shape(tmp_path):
     for n in scene.nodes:
         top = max(float(p.vertices[:, 2].max()) for p in n.primitives)
         assert top == np.float32(n.metadata["height_m"]) or abs(top - n.metadata["height_m"]) < 0.01
+
+
+def test_drawn_footprints_take_roof_direction_and_orientation():
+    from vcm_core.components import run_step
+    from vcm_core.context import StepContext
+    from vcm_core.scene import Scene
+
+    step_cls = Registry().components["building_creator.roofs"].cls
+    rect = [[0, 0], [10, 0], [10, 6], [0, 6]]
+    step = step_cls(origin=[60.17, 24.94], footprints=[
+        {"name": "across", "points": rect, "height_m": 9, "roof_shape": "gabled", "roof_orientation": "across"},
+        {"name": "shed_east", "points": rect, "height_m": 9, "roof_shape": "shed", "roof_direction_deg": 90}])
+    scene = Scene()
+    ctx = StepContext(label="t", base_dir=Path("."), tty=False)
+    run_step(step, scene, ctx)
+    across, shed = scene.nodes
+    assert across.metadata["attributes"]["roof:orientation"] == "across"
+    roof = next(p for p in across.primitives if p.material == 2).vertices
+    ridge = roof[np.abs(roof[:, 2] - roof[:, 2].max()) < 1e-6]
+    assert np.ptp(ridge[:, 1]) > 5.9 and np.ptp(ridge[:, 0]) < 1e-6  # the ridge runs north-south
+    roof = next(p for p in shed.primitives if p.material == 2).vertices
+    assert roof[np.argmin(roof[:, 2]), 0] == pytest.approx(10.0)  # lowest on the east side
+    assert ctx.counts["roof.direction"] == 1 and ctx.counts["roof.orientation_across"] == 1

@@ -9,8 +9,8 @@ from typing import ClassVar
 import numpy as np
 
 from vcm_building_creator.shapes import EXTRA_SHAPES, SHAPES
-from vcm_building_creator.solid import FLOOR, INSET, ROOF, SLAB, Insets, build
-from vcm_building_creator.tags import roof_from_attributes, roof_height
+from vcm_building_creator.solid import FLOOR, INSET, ROOF, SLAB, Insets, Orientation, build
+from vcm_building_creator.tags import roof_across, roof_direction, roof_from_attributes, roof_height
 from vcm_building_creator.texturing import apply_textures
 from vcm_core.components import SceneGenerator
 from vcm_core.context import StepContext
@@ -40,6 +40,10 @@ FOOTPRINT = Schema(
                      choices=SHAPES + EXTRA_SHAPES, nullable=True),
     roof_height_m=Param("float", None, "roof height (default: the step's)", unit="m", min=0, max=300),
     levels=Param("int", None, "storeys below the roof", min=1, max=200),
+    roof_direction_deg=Param("float", None, "the way a shed roof faces, clockwise from north (OSM roof:direction)",
+                             unit="deg", min=0, max=360),
+    roof_orientation=Param("choice", None, "across turns a rectangle's ridge to its short side "
+                           "(OSM roof:orientation)", choices=("along", "across"), nullable=True),
 )
 
 
@@ -105,7 +109,7 @@ class Roofs(SceneGenerator):
                 node = Node(spec["name"], kind="building", footprint=[[np.asarray(spec["points"], float)]],
                             metadata={"id": spec["name"], "source": "recipe", "height_m": spec["height_m"],
                                       "min_height_m": spec["min_height_m"],
-                                      "attributes": {k: v for k, v in spec.items() if k != "points"}})
+                                      "attributes": _drawn_attributes(spec)})
                 if spec["levels"]:
                     node.metadata["levels"] = spec["levels"]
                 self._rebuild(node, counts, spec["roof_shape"], spec["roof_height_m"])
@@ -139,13 +143,18 @@ class Roofs(SceneGenerator):
             storeys = [(eave - base) * (i + 1) / n for i in range(n - 1)]
         else:
             storeys = list(np.arange(opt["storey_height_m"], eave - base, opt["storey_height_m"]))
+        orientation = Orientation(roof_direction(attrs), roof_across(attrs))
+        if orientation.direction_deg is not None:
+            counts["roof.direction"] += 1
+        if orientation.across:
+            counts["roof.orientation_across"] += 1
         parts, shapes, reasons = [], [], []
         for polygon in node.footprint or []:
             if len(polygon) > 1:
                 counts["roof.courtyards"] += 1
             built = build(polygon[0], base, eave, asked, rh, storeys,
                           Insets(cornice_m=opt["cornice_m"], plinth_m=opt["plinth_m"], terrace_m=opt["terrace_m"]),
-                          holes=polygon[1:])
+                          holes=polygon[1:], orientation=orientation)
             parts.append(built)
             shapes.append(built.shape)
             if built.reason:
@@ -159,6 +168,16 @@ class Roofs(SceneGenerator):
                     eave_height_m=round(eave, 4))
         if reasons:
             meta["roof_fallback"] = "; ".join(sorted(set(reasons)))
+
+
+def _drawn_attributes(spec: dict) -> dict:
+    """A drawn footprint's options as the attributes a GIS source would give (OSM tag names)."""
+    out = {k: v for k, v in spec.items() if k not in ("points", "roof_direction_deg", "roof_orientation")}
+    if spec.get("roof_direction_deg") is not None:
+        out["roof:direction"] = spec["roof_direction_deg"]
+    if spec.get("roof_orientation"):
+        out["roof:orientation"] = spec["roof_orientation"]
+    return out
 
 
 def _materials(scene: Scene, used: set[int]) -> None:

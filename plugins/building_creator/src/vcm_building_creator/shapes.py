@@ -120,14 +120,20 @@ def hipped(outline: np.ndarray, eave: float, height: float, holes=()) -> Roof:
     return Roof(tris, _flat_tops(rings[0], eave, rings[1:]), eave + height)
 
 
-def gabled(outline: np.ndarray, eave: float, height: float, holes=()) -> Roof:
+def gabled(outline: np.ndarray, eave: float, height: float, holes=(), across: bool = False) -> Roof:
     """Hipped, with each hip-end triangle turned into a vertical gable above its edge.
 
     A hip end is an edge whose skeleton face is a triangle; its apex moves out onto
     the edge's line at the same height, so the neighbouring faces reach the gable.
     On a rectangle this is the classic gabled roof, on L, T and U footprints the
-    cross-gabled one.
+    cross-gabled one. ``across`` (OSM ``roof:orientation=across``) turns the ridge of
+    a rectangle's roof to run along its short side.
     """
+    if across and len(outline) == 4 and not holes:
+        try:
+            return _vault(outline, eave, height, holes, "gabled", [(0.0, 0.0), (0.5, 1.0), (1.0, 0.0)], True)
+        except ShapeError:
+            pass  # not a rectangle: the skeleton decides the ridge
     rings, faces, slope = _skeleton(outline, eave, height, holes)
     edges = edges_of(rings)
 
@@ -237,8 +243,9 @@ def _upward(tris: list[np.ndarray]) -> list[np.ndarray]:
     return out
 
 
-def _rectangle(outline: np.ndarray, holes, shape: str):
-    """Corners a, b, c, d with a-b a short side (counter-clockwise), for rectangle-only shapes."""
+def _rectangle(outline: np.ndarray, holes, shape: str, across: bool = False):
+    """Corners a, b, c, d with a-b a short side (a long one when ``across``), counter-clockwise,
+    for rectangle-only shapes: their ridge runs from a-b to c-d."""
     _no_holes(holes, shape)
     if len(outline) != 4:
         raise ShapeError(f"{shape} roofs need a rectangular footprint")
@@ -247,13 +254,15 @@ def _rectangle(outline: np.ndarray, holes, shape: str):
         if abs(float(np.dot(sides[i], sides[(i + 1) % 4]))) > 1e-6 * np.linalg.norm(sides[i]) ** 2:
             raise ShapeError(f"{shape} roofs need a rectangular footprint")
     k = 0 if np.linalg.norm(sides[0]) <= np.linalg.norm(sides[1]) else 1
+    if across:
+        k = 1 - k
     return k, [outline[(k + i) % 4] for i in range(4)]
 
 
-def _vault(outline, eave, height, holes, shape, profile) -> Roof:
+def _vault(outline, eave, height, holes, shape, profile, across: bool = False) -> Roof:
     """A roof whose cross-section ``profile`` (share across the short side, share of the
-    height) runs the length of a rectangle, with gable walls at both ends."""
-    k, (a, b, c, d) = _rectangle(outline, holes, shape)
+    height) runs the length of a rectangle (its width when ``across``), with gable walls at both ends."""
+    k, (a, b, c, d) = _rectangle(outline, holes, shape, across)
     arc_ab = [np.array([*(a + (b - a) * s), eave + height * z]) for s, z in profile]
     arc_dc = [np.array([*(d + (c - d) * s), eave + height * z]) for s, z in profile]
     tris = []
@@ -266,26 +275,29 @@ def _vault(outline, eave, height, holes, shape, profile) -> Roof:
     return Roof(_upward(tris), tops, eave + height * max(z for _, z in profile))
 
 
-def round_roof(outline: np.ndarray, eave: float, height: float, holes=(), segments: int = 10) -> Roof:
+def round_roof(outline: np.ndarray, eave: float, height: float, holes=(), segments: int = 10,
+               across: bool = False) -> Roof:
     """A barrel vault along the longer side of a rectangular footprint (OSM roof:shape=round)."""
     angles = np.linspace(0.0, np.pi, segments + 1)
-    return _vault(outline, eave, height, holes, "round", list(zip((1 - np.cos(angles)) / 2, np.sin(angles))))
+    return _vault(outline, eave, height, holes, "round", list(zip((1 - np.cos(angles)) / 2, np.sin(angles))),
+                  across)
 
 
-def gambrel(outline: np.ndarray, eave: float, height: float, holes=()) -> Roof:
+def gambrel(outline: np.ndarray, eave: float, height: float, holes=(), across: bool = False) -> Roof:
     """Two slopes a side, the lower steep: a barn roof along the longer side of a rectangle."""
     return _vault(outline, eave, height, holes, "gambrel",
-                  [(0.0, 0.0), (0.18, 0.68), (0.5, 1.0), (0.82, 0.68), (1.0, 0.0)])
+                  [(0.0, 0.0), (0.18, 0.68), (0.5, 1.0), (0.82, 0.68), (1.0, 0.0)], across)
 
 
-def saltbox(outline: np.ndarray, eave: float, height: float, holes=()) -> Roof:
+def saltbox(outline: np.ndarray, eave: float, height: float, holes=(), across: bool = False) -> Roof:
     """A gabled roof whose ridge stands off-centre: one slope short and steep, one long."""
-    return _vault(outline, eave, height, holes, "saltbox", [(0.0, 0.0), (0.35, 1.0), (1.0, 0.0)])
+    return _vault(outline, eave, height, holes, "saltbox", [(0.0, 0.0), (0.35, 1.0), (1.0, 0.0)], across)
 
 
-def half_hipped(outline: np.ndarray, eave: float, height: float, holes=(), gable_share: float = 0.5) -> Roof:
+def half_hipped(outline: np.ndarray, eave: float, height: float, holes=(), gable_share: float = 0.5,
+                across: bool = False) -> Roof:
     """A gabled roof whose gables stop at ``gable_share`` of the height, with small hips above."""
-    k, (a, b, c, d) = _rectangle(outline, holes, "half-hipped")
+    k, (a, b, c, d) = _rectangle(outline, holes, "half-hipped", across)
     width, length = float(np.linalg.norm(b - a)), float(np.linalg.norm(c - b))
     ey, ex = (b - a) / width, (c - b) / length
     run = (width / 2) * (1 - gable_share)  # the hips keep the long slopes' pitch
@@ -391,6 +403,8 @@ BUILDERS = {"flat": flat, "gabled": gabled, "cross_gabled": cross_gabled, "hippe
             "cross_hipped": cross_hipped, "pyramidal": pyramidal, "mansard": mansard, "shed": shed,
             "dome": dome, "onion": onion, "round": round_roof, "gambrel": gambrel, "saltbox": saltbox,
             "half_hipped": half_hipped}
+#: Shapes whose ridge can be turned across a rectangle (OSM roof:orientation=across).
+ACROSS = frozenset({"gabled", "round", "gambrel", "saltbox", "half_hipped"})
 #: What to try when a shape cannot be built on a footprint.
 FALLBACK = {"dome": "pyramidal", "onion": "dome", "round": "gabled", "gambrel": "gabled", "saltbox": "gabled",
             "half_hipped": "hipped",

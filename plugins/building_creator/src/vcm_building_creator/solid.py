@@ -6,7 +6,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from vcm_building_creator.shapes import BUILDERS, FALLBACK, Roof, ShapeError, _earcut
+from vcm_building_creator.shapes import ACROSS, BUILDERS, FALLBACK, Roof, ShapeError, _earcut
 from vcm_building_creator.texturing import metre_uvs
 from vcm_core.geometry.skeleton import edges_of
 from vcm_core.scene import Primitive
@@ -71,16 +71,31 @@ class Built:
     ridge_z: float
 
 
+@dataclass(frozen=True)
+class Orientation:
+    """Where a roof looks: ``direction_deg`` (OSM roof:direction, the way a shed roof
+    faces, clockwise from north) and ``across`` (roof:orientation=across)."""
+
+    direction_deg: float | None = None
+    across: bool = False
+
+
 def roof_for(shape: str, outline: np.ndarray, eave: float, height: float,
-             holes=()) -> tuple[Roof, str, str | None]:
+             holes=(), orientation: Orientation | None = None) -> tuple[Roof, str, str | None]:
     """Build ``shape``, falling back to simpler shapes when it cannot be built here."""
     reason = None
     current = shape
+    orientation = orientation or Orientation()
     while True:
         try:
             if height <= 1e-6 and current != "flat":
                 raise ShapeError("no roof height")
-            return BUILDERS[current](outline, eave, height, holes), current, reason
+            extra: dict = {}
+            if current == "shed" and orientation.direction_deg is not None:
+                extra["direction_deg"] = orientation.direction_deg
+            if orientation.across and current in ACROSS:
+                extra["across"] = True
+            return BUILDERS[current](outline, eave, height, holes, **extra), current, reason
         except ShapeError as exc:
             reason = reason or f"{current}: {exc}"
             current = FALLBACK.get(current, "flat")
@@ -107,7 +122,8 @@ def _wall(a: np.ndarray, b: np.ndarray, z0: float, z1: float) -> list[np.ndarray
 
 
 def build(outline: np.ndarray, base: float, eave: float, shape: str, roof_height: float,
-          floor_heights: list[float] | None = None, insets: Insets | None = None, holes=()) -> Built:
+          floor_heights: list[float] | None = None, insets: Insets | None = None, holes=(),
+          orientation: Orientation | None = None) -> Built:
     """The solid for one outline (counter-clockwise, no holes).
 
     ``floor_heights`` are the heights above ``base`` where storeys end (the last
@@ -126,13 +142,13 @@ def build(outline: np.ndarray, base: float, eave: float, shape: str, roof_height
             lower = build(outline, base, cuts[-2], "flat", 0.0, [c - base for c in cuts[1:-2]],
                           Insets(insets.cornice_m, insets.cornice_height_m, insets.plinth_m, insets.plinth_height_m))
             upper = build(inner, cuts[-2], eave, shape, roof_height, None,
-                          Insets(insets.cornice_m, insets.cornice_height_m))
+                          Insets(insets.cornice_m, insets.cornice_height_m), orientation=orientation)
             top = len(cuts) - 2
             for p in upper.primitives:  # the set-back storey keeps its own storey material
                 if p.material == FLOOR:
                     p.material = FLOOR + top
             return Built(lower.primitives + upper.primitives, upper.shape, upper.reason, upper.ridge_z)
-    roof, built_shape, reason = roof_for(shape, outline, eave, roof_height, holes)
+    roof, built_shape, reason = roof_for(shape, outline, eave, roof_height, holes, orientation)
     if built_shape == "flat" and shape != "flat" and roof_height > 0:
         # Fell back all the way: a flat top at the building's full height, not at the eaves.
         flat_top = build(outline, base, eave + roof_height, "flat", 0.0, floor_heights, insets, holes)

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from typing import Any
 
 from vcm_gis.heights import parse_length
@@ -27,6 +28,30 @@ def roof_from_attributes(attrs: dict[str, Any], default_shape: str) -> tuple[str
         shape, exact = OSM_SHAPES[value]
         return shape, None if exact else f"roof.approximated.{value}->{shape}"
     return default_shape, "roof.unknown_shape"
+
+
+_COMPASS = {name: i * 22.5 for i, name in enumerate(
+    ("N", "NNE", "NE", "ENE", "E", "ESE", "SE", "SSE", "S", "SSW", "SW", "WSW", "W", "WNW", "NW", "NNW"))}
+
+
+def roof_direction(attrs: dict[str, Any]) -> float | None:
+    """roof:direction in degrees clockwise from north (a number or a compass point), or None."""
+    raw = attrs.get("roof:direction")
+    if raw in (None, ""):
+        return None
+    text = str(raw).strip().upper()
+    if text in _COMPASS:
+        return _COMPASS[text]
+    try:
+        value = float(text)
+    except ValueError:
+        return None
+    return value % 360.0 if math.isfinite(value) else None
+
+
+def roof_across(attrs: dict[str, Any]) -> bool:
+    """Whether roof:orientation turns the ridge across the building."""
+    return str(attrs.get("roof:orientation") or "").strip().lower() == "across"
 
 
 def roof_height(attrs: dict[str, Any], storey_m: float, default_m: float) -> float:

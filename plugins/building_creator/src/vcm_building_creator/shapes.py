@@ -107,6 +107,12 @@ def _skeleton(outline: np.ndarray, eave: float, height: float, holes=()):
 
 def _face_triangles(ring_xy: np.ndarray, ring_z: np.ndarray) -> list[np.ndarray]:
     pts = _lift(ring_xy, ring_z)
+    if len(ring_xy) == 3:  # most hip ends: no triangulation needed, only the winding
+        (ax, ay), (bx, by), (cx, cy) = ring_xy.tolist()
+        cross = (bx - ax) * (cy - ay) - (by - ay) * (cx - ax)
+        if abs(cross) <= 1e-14:
+            return []
+        return [pts if cross > 0 else pts[[0, 2, 1]]]
     return [pts[t] for t in _earcut(ring_xy)]
 
 

@@ -7,8 +7,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from vcm_building_creator.shapes import ACROSS, BUILDERS, FALLBACK, Roof, ShapeError, _earcut
-from vcm_building_creator.texturing import metre_uvs
-from vcm_core.geometry.skeleton import edges_of
+from vcm_building_creator.texturing import metre_uvs, wall_uvs
 from vcm_core.scene import Primitive
 
 #: Material IDs: the ground slab, the roof, and storey ``i`` (0 = ground floor) at FLOOR + i.
@@ -103,17 +102,34 @@ def roof_for(shape: str, outline: np.ndarray, eave: float, height: float,
                 return BUILDERS["flat"](outline, eave, 0.0, holes), "flat", reason
 
 
-def _flat_primitive(tris: list[np.ndarray], material: int) -> Primitive:
+def _flat_primitive(tris, material: int) -> Primitive:
+    """Triangles (a list of (3, 3) arrays or one (n, 3, 3) array) as a flat-shaded primitive;
+    degenerate ones are dropped."""
     arr = np.asarray(tris, dtype=np.float64).reshape(-1, 3, 3)
     e1, e2 = arr[:, 1] - arr[:, 0], arr[:, 2] - arr[:, 0]
-    normal = np.column_stack([e1[:, 1] * e2[:, 2] - e1[:, 2] * e2[:, 1],
-                              e1[:, 2] * e2[:, 0] - e1[:, 0] * e2[:, 2],
-                              e1[:, 0] * e2[:, 1] - e1[:, 1] * e2[:, 0]])
-    length = np.linalg.norm(normal, axis=1)
+    normal = np.empty((len(arr), 3))
+    normal[:, 0] = e1[:, 1] * e2[:, 2] - e1[:, 2] * e2[:, 1]
+    normal[:, 1] = e1[:, 2] * e2[:, 0] - e1[:, 0] * e2[:, 2]
+    normal[:, 2] = e1[:, 0] * e2[:, 1] - e1[:, 1] * e2[:, 0]
+    length = np.sqrt(np.einsum("ij,ij->i", normal, normal))
     keep = length > 1e-12
-    arr, normal = arr[keep], normal[keep] / length[keep][:, None]
-    return Primitive(arr.reshape(-1, 3), np.arange(len(arr) * 3).reshape(-1, 3), material,
-                     normals=np.repeat(normal, 3, axis=0).astype(np.float32))
+    if not keep.all():
+        arr, normal, length = arr[keep], normal[keep], length[keep]
+    normal /= length[:, None]
+    return Primitive(arr.reshape(-1, 3), np.arange(len(arr) * 3, dtype=np.uint32).reshape(-1, 3), material,
+                     normals=np.repeat(normal.astype(np.float32), 3, axis=0), check=False)
+
+
+def _walls(a: np.ndarray, b: np.ndarray, z0: float, z1: float) -> np.ndarray:
+    """(2 * edges, 3, 3) triangles of the walls from edge starts ``a`` to ends ``b``, z0 to z1."""
+    out = np.empty((len(a), 2, 3, 3))
+    out[:, 0, 0, :2], out[:, 0, 0, 2] = a, z0
+    out[:, 0, 1, :2], out[:, 0, 1, 2] = b, z0
+    out[:, 0, 2, :2], out[:, 0, 2, 2] = b, z1
+    out[:, 1, 0] = out[:, 0, 0]
+    out[:, 1, 1] = out[:, 0, 2]
+    out[:, 1, 2, :2], out[:, 1, 2, 2] = a, z1
+    return out.reshape(-1, 3, 3)
 
 
 def _wall(a: np.ndarray, b: np.ndarray, z0: float, z1: float) -> list[np.ndarray]:
@@ -153,30 +169,33 @@ def build(outline: np.ndarray, base: float, eave: float, shape: str, roof_height
         # Fell back all the way: a flat top at the building's full height, not at the eaves.
         flat_top = build(outline, base, eave + roof_height, "flat", 0.0, floor_heights, insets, holes)
         return Built(flat_top.primitives, "flat", reason, flat_top.ridge_z)
-    walls: dict[int, list[np.ndarray]] = {}
-    for i, (a, b) in enumerate(edges_of([outline, *holes])):
-        for k, (z0, z1) in enumerate(zip(cuts[:-1], cuts[1:])):
-            walls.setdefault(FLOOR + k, []).extend(_wall(a, b, z0, z1))
-        top = roof.tops[i]
+    rings = [outline, *holes]
+    starts = np.concatenate(rings)
+    ends_xy = np.concatenate([np.roll(r, -1, axis=0) for r in rings])
+    storeys = list(zip(cuts[:-1], cuts[1:]))
+    walls: dict[int, list[np.ndarray]] = {FLOOR + k: [_walls(starts, ends_xy, z0, z1)] for k, (z0, z1) in
+                                          enumerate(storeys)}
+    gable_tris = []
+    for i, top in enumerate(roof.tops):
         if len(top) > 2 or abs(top[0][2] - eave) > 1e-9 or abs(top[-1][2] - eave) > 1e-9:
-            # A gable or a sloped wall top above the eaves: a fan over the eave line.
-            A, B = np.array([*a, eave]), np.array([*b, eave])
-            # The wall above the eave line, as a fan: it is convex for gables and sheds.
-            upper = [A, B, *reversed(top)]
-            for j in range(1, len(upper) - 1):
-                tri = np.array([upper[0], upper[j], upper[j + 1]])
-                walls.setdefault(FLOOR + len(cuts) - 2, []).append(tri)
+            # A gable or a sloped wall top above the eaves: a fan over the eave line
+            # (convex for gables and sheds).
+            upper = [np.array([*starts[i], eave]), np.array([*ends_xy[i], eave]), *reversed(top)]
+            gable_tris += [np.array([upper[0], upper[j], upper[j + 1]]) for j in range(1, len(upper) - 1)]
+    if gable_tris:
+        walls[FLOOR + len(storeys) - 1].append(np.asarray(gable_tris, dtype=np.float64))
     floor_xy = np.vstack([outline, *holes]) if holes else outline
     ends = list(np.cumsum([len(outline)] + [len(h) for h in holes]))
-    slab = [np.column_stack([floor_xy[t[::-1]], np.full(3, base)]) for t in _earcut(floor_xy, ends)]
+    tri = _earcut(floor_xy, ends)[:, ::-1]
+    slab = np.concatenate([floor_xy[tri], np.full((len(tri), 3, 1), base)], axis=2)
     prims = [_flat_primitive(slab, SLAB)]
-    for m, tris in sorted(walls.items()):
-        prim = _flat_primitive(tris, m)
+    for m, parts in sorted(walls.items()):
+        prim = _flat_primitive(np.concatenate(parts) if len(parts) > 1 else parts[0], m)
         k = m - FLOOR
         z0, z1 = cuts[k], cuts[k + 1]
         # A facade image tiles once per storey: v runs 0..1 up each storey (on into a
         # gable above the eaves), u the same metres along the wall.
-        prim.uvs = metre_uvs(prim, z1 - z0, base_z=z0)
+        prim.uvs = wall_uvs(prim, z1 - z0, base_z=z0)
         prims.append(prim)
     extras: list[np.ndarray] = []
     # Bands reach 1 mm into the wall, so they are shells of their own rather than
@@ -198,5 +217,5 @@ def build(outline: np.ndarray, base: float, eave: float, shape: str, roof_height
     roof_prim = _flat_primitive(roof.triangles, ROOF)
     roof_prim.uvs = metre_uvs(roof_prim, ROOF_TILE_M)
     prims.append(roof_prim)
-    prims[0].uvs = metre_uvs(prims[0], ROOF_TILE_M)
+    prims[0].uvs = (prims[0].vertices[:, :2] * np.array([1.0, -1.0]) / ROOF_TILE_M).astype(np.float32)
     return Built([p for p in prims if p.triangle_count], built_shape, reason, roof.ridge_z)

@@ -45,6 +45,21 @@ def metre_uvs(prim: Primitive, storey_m: float, base_z: float = 0.0) -> np.ndarr
     return uv
 
 
+def wall_uvs(prim: Primitive, storey_m: float, base_z: float = 0.0) -> np.ndarray:
+    """:func:`metre_uvs` for a primitive of vertical walls only (the common case, in fewer steps)."""
+    v = prim.vertices
+    n = prim.normals
+    if n is None or np.abs(n[:, 2]).max(initial=0.0) > 0.2:
+        return metre_uvs(prim, storey_m, base_z)
+    nx, ny = n[:, 0].astype(np.float64), n[:, 1].astype(np.float64)
+    length = np.hypot(nx, ny)
+    length[length == 0] = 1.0
+    uv = np.empty((len(v), 2), dtype=np.float32)
+    uv[:, 0] = (v[:, 1] * nx - v[:, 0] * ny) / (length * storey_m)
+    uv[:, 1] = (v[:, 2] - base_z) / storey_m
+    return uv
+
+
 def load_png(path: Path) -> bytes:
     """The image at ``path`` as PNG bytes (converted when it is another format)."""
     from PIL import Image, UnidentifiedImageError

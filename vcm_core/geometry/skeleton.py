@@ -360,52 +360,67 @@ def _next_event_scalar(lavs, pts, normals, now):
             vx, vy = float(v.velocity[0]), float(v.velocity[1])
             rows.append((float(v.origin[0]) - vx * v.t0, float(v.origin[1]) - vy * v.t0, vx, vy, v.left, v.right))
         state.append(rows)
+    # Per wavefront edge (from vertex k to k + 1): its normal, the offset of its line at
+    # t = 0, and both end vertices, so the split search below touches only floats.
+    tables = []
+    for rows in state:
+        m = len(rows)
+        table = []
+        for k in range(m):
+            xx, xy, xvx, xvy, _, e = rows[k]
+            yx, yy, yvx, yvy, _, _ = rows[(k + 1) % m]
+            nex, ney = nrm[e]
+            px, py = P[e]
+            table.append((nex, ney, px * nex + py * ney, xx, xy, xvx, xvy, yx, yy, yvx, yvy))
+        tables.append(table)
     best = None
+    best_t = float("inf")
+    low = now - 1e-9
     for li, rows in enumerate(state):
         m = len(rows)
+        table = tables[li]
         for i in range(m):
-            ax, ay, avx, avy, _, e = rows[i]
-            bx, by, bvx, bvy, _, _ = rows[(i + 1) % m]
-            dx, dy = nrm[e][1], -nrm[e][0]  # the edge's direction
+            nex, ney, _, ax, ay, avx, avy, bx, by, bvx, bvy = table[i]
+            dx, dy = ney, -nex  # the edge's direction
             cx, cy = bx - ax, by - ay
             wx, wy = bvx - avx, bvy - avy
-            wd = wx * dx + wy * dy
             if (cx + wx * now) * dx + (cy + wy * now) * dy <= 1e-9:
                 # Already of no length (several events at one instant): collapse it now.
-                if best is None or now < best[0] - 1e-12:
-                    best = (now, "edge", li, i, None, None)
+                if best is None or now < best_t - 1e-12:
+                    best, best_t = (now, "edge", li, i, None, None), now
                 continue
+            wd = wx * dx + wy * dy
             if wd < -EPS:
                 t = -(cx * dx + cy * dy) / wd
-                if t >= now - 1e-9 and (best is None or t < best[0] - 1e-12):
-                    best = (max(t, now), "edge", li, i, None, None)
+                if t >= now - 1e-9 and (best is None or t < best_t - 1e-12):
+                    best_t = max(t, now)
+                    best = (best_t, "edge", li, i, None, None)
+        # Then this wavefront's splits (in this order, ties go as the vectorised search sends them).
         for i in range(m):
             rx, ry, rvx, rvy, rl, rr = rows[i]
             na, nb = nrm[rl], nrm[rr]
             if na[0] * nb[1] - na[1] * nb[0] >= -EPS:
                 continue  # not a reflex vertex
-            for lj, target in enumerate(state):
+            for lj, target in enumerate(tables):
                 mt = len(target)
+                own = lj == li
                 for k in range(mt):
-                    if (lj == li) and (k == i or (k + 1) % mt == i):
+                    if own and (k == i or (k + 1) % mt == i):
                         continue
-                    xx, xy, xvx, xvy, _, e = target[k]
-                    yx, yy, yvx, yvy, _, _ = target[(k + 1) % mt]
-                    nex, ney = nrm[e]
+                    nex, ney, pd, xx, xy, xvx, xvy, yx, yy, yvx, yvy = target[k]
                     denom = 1.0 - (rvx * nex + rvy * ney)
                     if denom <= EPS:
                         continue
-                    px, py = P[e]
-                    t = ((rx - px) * nex + (ry - py) * ney) / denom
-                    if t < now - 1e-9 or (best is not None and t >= best[0] - 1e-12):
+                    t = (rx * nex + ry * ney - pd) / denom
+                    if t < low or (best is not None and t >= best_t - 1e-12):
                         continue
                     hx, hy = rx + rvx * t, ry + rvy * t
-                    dx, dy = ney, -nex
                     ax_, ay_ = xx + xvx * t, xy + xvy * t
-                    length = (yx + yvx * t - ax_) * dx + (yy + yvy * t - ay_) * dy
-                    along = (hx - ax_) * dx + (hy - ay_) * dy
+                    length = (yx + yvx * t - ax_) * ney - (yy + yvy * t - ay_) * nex
+                    along = (hx - ax_) * ney - (hy - ay_) * nex
                     if -1e-9 <= along <= length + 1e-9 and length > 1e-9:
-                        best = (max(t, now), "split" if lj == li else "merge", li, i, k, lj)
+                        best_t = max(t, now)
+                        best = (best_t, "split" if own else "merge", li, i, k, lj)
     return best
 
 

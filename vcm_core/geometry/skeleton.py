@@ -125,12 +125,13 @@ def straight_skeleton(points: np.ndarray, holes=()) -> tuple[list[np.ndarray], l
     n = len(pts)
     arcs: list[Arc] = []
     now = 0.0
+    rows = _RowCache()
     # A straight skeleton has O(n) events; more means degenerate input going round in circles.
     for _ in range(12 * n + 50):
-        lavs = [lav for lav in lavs if _finish_small(lav, now, arcs)]
+        lavs = [lav for lav in lavs if _finish_small(lav, now, arcs, rows(lav))]
         if not lavs:
             break
-        event = _next_event(lavs, pts, normals, now)
+        event = _next_event(lavs, pts, normals, now, rows)
         if event is None:
             raise SkeletonError("no next event: the polygon may self-intersect")
         t, kind, li, i, j, lj = event
@@ -198,53 +199,75 @@ def straight_skeleton(points: np.ndarray, holes=()) -> tuple[list[np.ndarray], l
     return rings, arcs
 
 
-def _arc(arcs: list[Arc], v: _Vertex, point: np.ndarray, t: float) -> None:
-    if np.linalg.norm(point - v.origin) > 1e-9 or t - v.t0 > 1e-9:
-        arcs.append(Arc((float(v.origin[0]), float(v.origin[1])), v.t0, (float(point[0]), float(point[1])), t,
-                        v.left, v.right))
+class _RowCache:
+    """Each wavefront's vertices as plain floats ``(x0, y0, vx, vy, left, right)``, with
+    (x0, y0) the position at t = 0 on the vertex's current path.
+
+    Wavefront lists are never changed in place (events build new ones), so a list's
+    rows stay valid while it lives; the list is kept referenced so its id is not reused.
+    """
+
+    def __init__(self) -> None:
+        self._rows: dict[int, tuple[list, list]] = {}
+
+    def __call__(self, lav: list[_Vertex]) -> list[tuple]:
+        found = self._rows.get(id(lav))
+        if found is not None and found[0] is lav:
+            return found[1]
+        out = []
+        for v in lav:
+            vx, vy = float(v.velocity[0]), float(v.velocity[1])
+            out.append((float(v.origin[0]) - vx * v.t0, float(v.origin[1]) - vy * v.t0, vx, vy, v.left, v.right))
+        self._rows[id(lav)] = (lav, out)
+        return out
 
 
-def _finish_small(lav: list[_Vertex], now: float, arcs: list[Arc]) -> bool:
+def _arc(arcs: list[Arc], v: _Vertex, point, t: float) -> None:
+    ox, oy = float(v.origin[0]), float(v.origin[1])
+    px, py = float(point[0]), float(point[1])
+    if math.hypot(px - ox, py - oy) > 1e-9 or t - v.t0 > 1e-9:
+        arcs.append(Arc((ox, oy), v.t0, (px, py), t, v.left, v.right))
+
+
+def _finish_small(lav: list[_Vertex], now: float, arcs: list[Arc], rows: list[tuple] | None = None) -> bool:
     """Close a wavefront that has no area left (two vertices, or all on one line).
 
     Returns whether the wavefront still moves. A flat wavefront is a ridge: each
     stretch of it lies between the face of an edge seen from one side and the face
-    of an edge seen from the other.
+    of an edge seen from the other. Plain floats throughout: it runs after every event.
     """
-    if len(lav) < 2:
+    m = len(lav)
+    if m < 2:
         return False
-    if len(lav) >= 3:
-        # Cheap test first, in plain floats: a wavefront that still encloses area moves on.
-        xy = [(float(v.origin[0] + v.velocity[0] * (now - v.t0)), float(v.origin[1] + v.velocity[1] * (now - v.t0)))
-              for v in lav]
-        m = len(xy)
-        area = 0.5 * sum(xy[i][0] * xy[(i + 1) % m][1] - xy[i][1] * xy[(i + 1) % m][0] for i in range(m))
-        xs, ys = [q[0] for q in xy], [q[1] for q in xy]
+    if rows is None:
+        rows = _RowCache()(lav)
+    pos = [(x0 + vx * now, y0 + vy * now) for x0, y0, vx, vy, _, _ in rows]
+    if m >= 3:
+        # Cheap test first: a wavefront that still encloses area moves on.
+        area = 0.5 * sum(pos[i][0] * pos[(i + 1) % m][1] - pos[i][1] * pos[(i + 1) % m][0] for i in range(m))
+        xs, ys = [q[0] for q in pos], [q[1] for q in pos]
         extent = max(max(xs) - min(xs), max(ys) - min(ys))
         if abs(area) > 1e-7 * max(extent, 1.0):
             return True
-    pos = [v.at(now) for v in lav]
-    if len(lav) >= 3:
-        p = np.array(pos)
-        gaps = np.linalg.norm(p[:, None, :] - p[None, :, :], axis=2)
-        i, j = np.unravel_index(int(np.argmax(gaps)), gaps.shape)
-        span = p[i] - p[j]
-        length = float(np.linalg.norm(span))
-        u = span / length if length > 1e-12 else np.array([1.0, 0.0])
-        off = np.abs((p[:, 0] - p[0, 0]) * u[1] - (p[:, 1] - p[0, 1]) * u[0]).max()
-        if off > 1e-7:
-            return True
+        far, i, j = -1.0, 0, 0
+        for a in range(m):
+            for b in range(m):
+                d = math.hypot(pos[a][0] - pos[b][0], pos[a][1] - pos[b][1])
+                if d > far:
+                    far, i, j = d, a, b
+        sx, sy = pos[i][0] - pos[j][0], pos[i][1] - pos[j][1]
     else:
-        span = pos[1] - pos[0]
-        length = float(np.linalg.norm(span))
-        u = span / length if length > 1e-12 else np.array([1.0, 0.0])
-    for v in lav:  # vertices created at ``now`` are already where they stop
+        sx, sy = pos[1][0] - pos[0][0], pos[1][1] - pos[0][1]
+    length = math.hypot(sx, sy)
+    ux, uy = (sx / length, sy / length) if length > 1e-12 else (1.0, 0.0)
+    bx, by = pos[0]
+    if m >= 3 and max(abs((x - bx) * uy - (y - by) * ux) for x, y in pos) > 1e-7:
+        return True
+    for v, p in zip(lav, pos):  # vertices created at ``now`` are already where they stop
         if now - v.t0 > 1e-12:
-            _arc(arcs, v, v.at(now), now)
-    base = pos[0]
-    coord = [float(np.dot(p - base, u)) for p in pos]
+            _arc(arcs, v, p, now)
+    coord = [(x - bx) * ux + (y - by) * uy for x, y in pos]
     forward, backward = [], []
-    m = len(lav)
     for i in range(m):
         a, b, e = coord[i], coord[(i + 1) % m], lav[i].right
         if b > a + 1e-9:
@@ -258,8 +281,7 @@ def _finish_small(lav: list[_Vertex], now: float, arcs: list[Arc]) -> bool:
         f = next((e for a, b, e in forward if a - 1e-9 <= mid <= b + 1e-9), None)
         g = next((e for a, b, e in backward if a - 1e-9 <= mid <= b + 1e-9), None)
         if f is not None and g is not None:
-            p0, p1 = exact[c0], exact[c1]
-            arcs.append(Arc((float(p0[0]), float(p0[1])), now, (float(p1[0]), float(p1[1])), now, f, g))
+            arcs.append(Arc(exact[c0], now, exact[c1], now, f, g))
     return False
 
 
@@ -269,10 +291,10 @@ def _finish_small(lav: list[_Vertex], now: float, arcs: list[Arc]) -> bool:
 VECTOR_FROM = 80
 
 
-def _next_event(lavs, pts, normals, now):
+def _next_event(lavs, pts, normals, now, rows=None):
     if sum(len(lav) for lav in lavs) > VECTOR_FROM:
         return _next_event_vectorised(lavs, pts, normals, now)
-    return _next_event_scalar(lavs, pts, normals, now)
+    return _next_event_scalar(lavs, pts, normals, now, rows)
 
 
 def _next_event_vectorised(lavs, pts, normals, now):
@@ -347,19 +369,13 @@ def _next_event_vectorised(lavs, pts, normals, now):
     return (t_best, kind, li, i, j, lj)
 
 
-def _next_event_scalar(lavs, pts, normals, now):
+def _next_event_scalar(lavs, pts, normals, now, rows=None):
     """The earliest event, in plain Python floats: for the few vertices of a building
     footprint this is several times faster than numpy calls on 2-vectors."""
     nrm = normals.tolist() if isinstance(normals, np.ndarray) else normals
     P = pts.tolist() if isinstance(pts, np.ndarray) else pts
-    # Per vertex: its position at t = 0 on its current path, and its velocity.
-    state = []
-    for lav in lavs:
-        rows = []
-        for v in lav:
-            vx, vy = float(v.velocity[0]), float(v.velocity[1])
-            rows.append((float(v.origin[0]) - vx * v.t0, float(v.origin[1]) - vy * v.t0, vx, vy, v.left, v.right))
-        state.append(rows)
+    rows = rows or _RowCache()
+    state = [rows(lav) for lav in lavs]
     # Per wavefront edge (from vertex k to k + 1): its normal, the offset of its line at
     # t = 0, and both end vertices, so the split search below touches only floats.
     tables = []

@@ -106,13 +106,18 @@ def _skeleton(outline: np.ndarray, eave: float, height: float, holes=()):
 
 
 def _face_triangles(ring_xy: np.ndarray, ring_z: np.ndarray) -> list[np.ndarray]:
+    """Triangles (counter-clockwise from above) of one roof face."""
     pts = _lift(ring_xy, ring_z)
-    if len(ring_xy) == 3:  # most hip ends: no triangulation needed, only the winding
-        (ax, ay), (bx, by), (cx, cy) = ring_xy.tolist()
-        cross = (bx - ax) * (cy - ay) - (by - ay) * (cx - ax)
-        if abs(cross) <= 1e-14:
-            return []
-        return [pts if cross > 0 else pts[[0, 2, 1]]]
+    xy = ring_xy.tolist()
+    n = len(xy)
+    # Most skeleton faces are convex (hip ends, the slopes of rectangles and L shapes):
+    # a fan does for them what earcut does, several times faster.
+    crosses = [(xy[(i + 1) % n][0] - xy[i][0]) * (xy[(i + 2) % n][1] - xy[i][1])
+               - (xy[(i + 1) % n][1] - xy[i][1]) * (xy[(i + 2) % n][0] - xy[i][0]) for i in range(n)]
+    if min(crosses) >= -1e-12 and max(crosses) > 1e-14:
+        return [pts[[0, k, k + 1]] for k in range(1, n - 1)
+                if (xy[k][0] - xy[0][0]) * (xy[k + 1][1] - xy[0][1])
+                - (xy[k][1] - xy[0][1]) * (xy[k + 1][0] - xy[0][0]) > 1e-14]
     return [pts[t] for t in _earcut(ring_xy)]
 
 

@@ -28,6 +28,9 @@ def _configure(p: argparse.ArgumentParser) -> None:
     a.add_argument("--up", choices=("y", "z"), default="y", help="the --head file's up axis (default y)")
     a.add_argument("--wpm", type=float, default=165.0, help="speaking rate in words per minute (default 165)")
     a.add_argument("--fps", type=float, default=30.0, help="animation sample rate (default 30)")
+    a.add_argument("--phonemes", choices=("cmudict", "espeak"), default="cmudict",
+                   help="cmudict: the CMU dictionary and a duration model (default); espeak: espeak-ng's "
+                        "phonemes and timings (needs espeak-ng installed)")
     s = sub.add_parser("sheet", help="the contact sheet: six expressions at 3, 6, 10 and the 16 visemes")
     s.add_argument("-o", "--output", type=Path, required=True)
     s.add_argument("--seed", type=int, default=None, help="a per-user head from a seed")
@@ -99,7 +102,7 @@ def _animate(args: argparse.Namespace) -> int:
             raise InputError(f"a message of {len(text)} characters is too long to speak (at most 20,000)")
     head = _head(args.seed, args.head, args.up)
     messages = perform(head, args.text, emotion=args.emotion, intensity=args.intensity, wpm=args.wpm,
-                       fps=args.fps, seed=args.seed or 0)
+                       fps=args.fps, seed=args.seed or 0, phonemizer=args.phonemes)
     scene = talking_scene(head, messages)
     builder = build(scene)
     outputs = [(args.output, lambda tmp: tmp.write_bytes(builder.glb()))]

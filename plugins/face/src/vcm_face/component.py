@@ -36,6 +36,8 @@ class Heads(SceneGenerator):
         heads=Param("list", help="the heads to place", item=Param("mapping", fields=HEAD)),
         wpm=Param("float", 165.0, "speaking rate", unit="words/min", min=60, max=400),
         fps=Param("float", 30.0, "animation sample rate", unit="Hz", min=5, max=120),
+        phonemes=Param("choice", "cmudict", "cmudict: the CMU dictionary and a duration model; espeak: "
+                       "espeak-ng's phonemes and timings (needs espeak-ng)", choices=("cmudict", "espeak")),
         origin=Param("list", None, "[lat, lon] of the scene origin when the scene has no location",
                      item=Param("float")),
     )
@@ -72,7 +74,8 @@ class Heads(SceneGenerator):
                 ctx.count("heads")
                 if spec["text"]:
                     message = perform(head, [spec["text"]], emotion=spec["emotion"], intensity=spec["intensity"],
-                                      wpm=self.options["wpm"], fps=self.options["fps"], seed=spec["seed"] or 0)[0]
+                                      wpm=self.options["wpm"], fps=self.options["fps"], seed=spec["seed"] or 0,
+                                      phonemizer=self.options["phonemes"])[0]
                     scene.animations.append(clip(spec["name"], message.frames, f"{spec['name']}:message"))
                     ctx.count("clips")
                 progress.advance()

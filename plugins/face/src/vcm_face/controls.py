@@ -27,6 +27,11 @@ EXPRESSION_UNITS: dict[str, dict[int, float]] = {
     "disgust": {9: 1.0, 15: 0.7, 16: 0.6, 10: 0.7},
 }
 
+#: Expression levels map to action-unit intensity as (level / 10) ** EXPRESSION_GAMMA:
+#: FACS intensities are not linear in what a viewer sees, and a linear map left level 3
+#: hard to tell from neutral on the contact sheet.
+EXPRESSION_GAMMA = 0.75
+
 VISEMES = ("sil", "PP", "FF", "TH", "DD", "kk", "CH", "SS", "nn", "RR", "aa", "E", "I", "O", "U", "WW")
 
 
@@ -71,7 +76,7 @@ def expression_weights(levels: dict[str, float]) -> dict[str, float]:
     for emotion, level in levels.items():
         if emotion not in EXPRESSION_UNITS:
             raise KeyError(f"unknown expression {emotion!r}; known: {', '.join(EMOTIONS)}")
-        scale = min(10.0, max(0.0, float(level))) / 10.0
+        scale = (min(10.0, max(0.0, float(level))) / 10.0) ** EXPRESSION_GAMMA
         for au, w in EXPRESSION_UNITS[emotion].items():
             units[au] = units.get(au, 0.0) + w * scale
     return blend_action_units(units)

@@ -96,45 +96,33 @@ def explicit_analysis(text: str, emotion: str | None, intensity: int) -> dict[st
                            "mood": mood}]}
 
 
+PHONEMIZERS = ("cmudict", "espeak")
+
+
 def keyframe(text: str, analysis: dict[str, Any] | None = None, *, wpm: float = 165.0, seed: int = 0,
-             listener: tuple[float, float, float] = (0.0, -1.0, 0.16)) -> Performance:
-    """The performance for ``text``: ``analysis`` from the Emotion Analyser, or neutral when None."""
+             listener: tuple[float, float, float] = (0.0, -1.0, 0.16), phonemizer: str = "cmudict") -> Performance:
+    """The performance for ``text``: ``analysis`` from the Emotion Analyser, or neutral when None.
+
+    ``phonemizer`` is ``cmudict`` (the CMU dictionary and letter-to-sound rules, with
+    durations from the duration model) or ``espeak`` (espeak-ng's own phonemes and
+    timings; it must be installed).
+    """
     if not text.strip():
         raise ValueError("nothing to say: the message is empty")
     if wpm <= 0:
         raise ValueError("wpm must be positive")
+    if phonemizer not in PHONEMIZERS:
+        raise ValueError(f"unknown phonemizer {phonemizer!r}; known: {', '.join(PHONEMIZERS)}")
     analysis = analysis or explicit_analysis(text, None, 0)
     rng = random.Random(int.from_bytes(hashlib.sha256(f"{seed}\0{text}".encode()).digest()[:8], "big"))
-    rate = REFERENCE_WPM / wpm
     sentences = _sentences(text, analysis)
-    words, phones, visemes = [], [], []
-    t = LEAD_IN_S
-    spans = []
-    for s in sentences:
-        if s["intensity"] >= 3:
-            s["gasp_at"] = max(0.0, t - 0.3)
-        s_start = t
-        for word, _, b in words_of(text[s["start"]:s["end"]]):
-            ph, known = phonemes(word)
-            w_start = t
-            for p in ph:
-                d = base_duration(p) * rate
-                vis = visemes_of(p)
-                phones.append(Phone(p, t, t + d, len(words)))
-                part = d / len(vis)
-                for k, v in enumerate(vis):
-                    stress = p[-1] if p[-1].isdigit() else ""
-                    weight = 1.0 if stress in ("1", "") else 0.75
-                    visemes.append(VisemeKey(v, t + k * part, t + (k + 1) * part, weight, p))
-                t += d
-            words.append((word, w_start, t, known))
-            tail = text[s["start"] + b:s["start"] + b + 2]
-            if tail[:1] in (",", ";", ":"):
-                t += COMMA_PAUSE_S * rate
-        spans.append((s_start, t))
-        t += SENTENCE_PAUSE_S
+    speak = _espeak_speech if phonemizer == "espeak" else _dictionary_speech
+    words, phones, visemes, spans = speak(text, sentences, wpm)
     if not phones:
         raise ValueError("nothing to say: the message has no pronounceable words")
+    for s, (start, _) in zip(sentences, spans):
+        if s["intensity"] >= 3:
+            s["gasp_at"] = max(0.0, start - 0.3)
     speech = (phones[0].start, phones[-1].end)
     duration = speech[1] + TAIL_S
     expressions = _expression_keys(sentences, spans, duration)
@@ -143,6 +131,64 @@ def keyframe(text: str, analysis: dict[str, Any] | None = None, *, wpm: float = 
         expressions=expressions, blinks=_blinks(rng, expressions, duration),
         head=_head_motion(rng, speech, sentences, spans), breaths=_breaths(sentences, spans),
         gaze=_gaze(rng, speech, duration, listener), speech=speech, sentences=sentences, listener=listener)
+
+
+def _dictionary_speech(text: str, sentences, wpm: float):
+    """Words, phones, viseme keys and sentence spans from the CMU dictionary and the duration model."""
+    rate = REFERENCE_WPM / wpm
+    words, phones, visemes, spans = [], [], [], []
+    t = LEAD_IN_S
+    for s in sentences:
+        s_start = t
+        for word, _, b in words_of(text[s["start"]:s["end"]]):
+            ph, known = phonemes(word)
+            w_start = t
+            for p in ph:
+                d = base_duration(p) * rate
+                weight = 0.75 if p[-1] in "02" else 1.0  # unstressed and secondary-stress vowels open less
+                _add_phone(phones, visemes, p, visemes_of(p), t, t + d, len(words), weight)
+                t += d
+            words.append((word, w_start, t, known))
+            tail = text[s["start"] + b:s["start"] + b + 2]
+            if tail[:1] in (",", ";", ":"):
+                t += COMMA_PAUSE_S * rate
+        spans.append((s_start, t))
+        t += SENTENCE_PAUSE_S
+    return words, phones, visemes, spans
+
+
+def _espeak_speech(text: str, sentences, wpm: float):
+    """The same from espeak-ng's phonemes and their times (its own pauses included)."""
+    from vcm_face import espeak
+
+    timed, word_marks = espeak.timings(text, wpm)
+    words = []
+    for k, (a, b, start) in enumerate(word_marks):
+        end = word_marks[k + 1][2] if k + 1 < len(word_marks) else (timed[-1].end if timed else start)
+        words.append((text[a:b], LEAD_IN_S + start, LEAD_IN_S + end, True))
+    phones, visemes = [], []
+    for p in timed:
+        word = max((k for k, (a, _, _) in enumerate(word_marks) if a <= p.char), default=0)
+        # espeak's events carry no stress marks: vowels get the weight between a stressed
+        # and an unstressed one of the dictionary path, consonants their full shape.
+        vowel = any(c in p.phoneme for c in "@3IUiuaeoOAEV0")
+        _add_phone(phones, visemes, p.phoneme, espeak.visemes_of(p.phoneme), LEAD_IN_S + p.start, LEAD_IN_S + p.end,
+                   word, 0.85 if vowel else 1.0)
+    spans = []
+    for s in sentences:
+        inside = [(LEAD_IN_S + p.start, LEAD_IN_S + p.end) for p in timed if s["start"] <= p.char < s["end"]]
+        if inside:
+            spans.append((inside[0][0], inside[-1][1]))
+        else:
+            spans.append(spans[-1] if spans else (LEAD_IN_S, LEAD_IN_S))
+    return words, phones, visemes, spans
+
+
+def _add_phone(phones, visemes, phoneme, vis, start, end, word, weight) -> None:
+    phones.append(Phone(phoneme, start, end, word))
+    part = (end - start) / len(vis)
+    for k, v in enumerate(vis):
+        visemes.append(VisemeKey(v, start + k * part, start + (k + 1) * part, weight, phoneme))
 
 
 def _sentences(text: str, analysis: dict[str, Any]) -> list[dict[str, Any]]:

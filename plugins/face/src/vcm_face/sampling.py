@@ -12,7 +12,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from vcm_face.arkit import ACTION_UNITS, ARKIT_NAMES
-from vcm_face.controls import EMOTIONS, EXPRESSION_UNITS, TARGET_NAMES, VISEME_SHAPES, VISEMES
+from vcm_face.controls import EMOTIONS, EXPRESSION_GAMMA, EXPRESSION_UNITS, TARGET_NAMES, VISEME_SHAPES, VISEMES
 from vcm_face.head import HeadModel
 from vcm_face.keyframer import Performance
 from vcm_face.pose import quat_mul, yaw_pitch_roll
@@ -65,7 +65,7 @@ def sample(perf: Performance, head: HeadModel, fps: float = 30.0) -> Frames:
     t = np.arange(n) / fps
     weights = np.zeros((n, len(TARGET_NAMES)))
     levels = np.column_stack([np.interp(t, perf.expressions[e].times, perf.expressions[e].values) for e in EMOTIONS])
-    weights[:, :len(ARKIT_NAMES)] = levels / 10.0 @ _EXPRESSIONS
+    weights[:, :len(ARKIT_NAMES)] = (np.clip(levels, 0.0, 10.0) / 10.0) ** EXPRESSION_GAMMA @ _EXPRESSIONS
     for key in perf.visemes:
         if key.viseme == "sil":
             continue

@@ -42,7 +42,7 @@ class Message:
 
 def perform(head: HeadModel, texts: list[str], *, emotion: str | None = None, intensity: int = 2,
             analyser_name: str | None = "emotion.rules", speaker: str = "user", wpm: float = 165.0,
-            fps: float = 30.0, seed: int = 0) -> list[Message]:
+            fps: float = 30.0, seed: int = 0, phonemizer: str = "cmudict") -> list[Message]:
     """Keyframes for each message; the analyser's mood carries from one message to the next.
 
     An explicit ``emotion`` (with ``intensity`` 0-3) replaces the analyser.
@@ -54,7 +54,7 @@ def perform(head: HeadModel, texts: list[str], *, emotion: str | None = None, in
     out = []
     for text in texts:
         analysis = explicit_analysis(text, emotion, intensity) if emotion else component.analyse(text, speaker)
-        perf = keyframe(text, analysis, wpm=wpm, seed=seed)
+        perf = keyframe(text, analysis, wpm=wpm, seed=seed, phonemizer=phonemizer)
         out.append(Message(text, analysis, perf, sample(perf, head, fps)))
     return out
 

@@ -51,3 +51,23 @@ def test_heads_stand_where_and_face_where_they_are_told():
     assert (e, n) == (5.0, 2.0)
     eye = node.skeleton.rest[node.skeleton.names.index("eye.L")]
     assert u + eye[2] == 1.5
+
+
+def test_explicit_look_options_override_the_seed():
+    from vcm_core.components import run_step
+    from vcm_core.context import StepContext
+    from vcm_core.scene import Scene
+    from vcm_face.component import Heads
+    from vcm_face.variation import SKIN_TONES
+
+    scene = Scene()
+    step = Heads(origin=[60.17, 24.94], heads=[
+        {"name": "plain"}, {"name": "deep", "seed": 3, "skin_tone": 5, "width": 1.2}])
+    run_step(step, scene, StepContext(label="t", base_dir=Path("."), tty=False))
+    plain, deep = scene.nodes
+    skin_of = {n.name: next(p for p in n.primitives if p.material % 10 == 0) for n in scene.nodes}
+    colour = scene.materials[skin_of["deep"].material].color
+    lin = [c / 12.92 if c <= 0.04045 else ((c + 0.055) / 1.055) ** 2.4 for c in SKIN_TONES[5]]
+    assert np.allclose(colour[:3], lin)
+    width = {n: float(np.ptp(p.vertices[:, 0])) for n, p in skin_of.items()}
+    assert width["deep"] / width["plain"] > 1.1

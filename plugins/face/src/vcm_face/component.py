@@ -21,6 +21,10 @@ HEAD = Schema(
     facing_deg=Param("float", 180.0, "direction the face looks, clockwise from north", unit="deg", min=0, max=360),
     seed=Param("int", None, "a per-user head: proportions and colours from this seed (default head if null)",
                nullable=True),
+    skin_tone=Param("int", None, "skin tone from 0 (light) to 5 (deep), over the seed's", min=0, max=5),
+    width=Param("float", None, "head width relative to the default head, over the seed's", min=0.5, max=2.0),
+    height=Param("float", None, "head height relative to the default head, over the seed's", min=0.5, max=2.0),
+    jaw_width=Param("float", None, "jaw width relative to the default head, over the seed's", min=0.5, max=2.0),
     text=Param("str", None, "a message the head says: one animation clip", nullable=True),
     emotion=Param("choice", None, "the message's emotion instead of the Emotion Analyser's",
                   choices=EMOTIONS, nullable=True),
@@ -47,7 +51,6 @@ class Heads(SceneGenerator):
         from vcm_face.head import default_head
         from vcm_face.scene_parts import add_materials, clip, head_node
         from vcm_face.talk import perform
-        from vcm_face.variation import Look, vary
 
         if scene.frame is None:
             if self.options["origin"] is None:
@@ -63,9 +66,9 @@ class Heads(SceneGenerator):
                 if spec["name"] in taken:
                     raise InputError(f"{self.name}: heads[{k}].name {spec['name']!r} is already in the scene")
                 taken.add(spec["name"])
-                head = base if spec["seed"] is None else vary(base, Look.from_seed(spec["seed"]))
+                head = _looked(base, spec)
+                variant = 0 if head is base else 1 + k  # its own materials for its own colours
                 head = _turned(head, spec["facing_deg"])
-                variant = 0 if spec["seed"] is None else 1 + k
                 materials = add_materials(scene, head, variant)
                 e, n = spec["position"][:2]
                 lift = spec["ground_m"] + spec["eye_height_m"] - float(head.landmarks["eye_l"][2])
@@ -79,6 +82,21 @@ class Heads(SceneGenerator):
                     scene.animations.append(clip(spec["name"], message.frames, f"{spec['name']}:message"))
                     ctx.count("clips")
                 progress.advance()
+
+
+def _looked(base, spec: dict):
+    """The default head, or the variant the seed and the explicit look options ask for."""
+    from dataclasses import replace
+
+    from vcm_face.variation import SKIN_TONES, Look, vary
+
+    given = {k: spec[k] for k in ("width", "height", "jaw_width") if spec.get(k) is not None}
+    if spec["seed"] is None and not given and spec.get("skin_tone") is None:
+        return base
+    look = replace(Look.from_seed(spec["seed"]) if spec["seed"] is not None else Look(), **given)
+    if spec.get("skin_tone") is not None:
+        look = replace(look, skin_rgb=SKIN_TONES[spec["skin_tone"]])
+    return vary(base, look)
 
 
 def _turned(head, facing_deg: float):

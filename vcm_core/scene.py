@@ -81,7 +81,8 @@ class Primitive:
 def merge_by_material(prims: list[Primitive]) -> list[Primitive]:
     """One primitive per material (in material order), concatenating the given ones.
 
-    Normals and UVs are kept when every merged primitive has them.
+    Normals and UVs are kept when every merged primitive has them. A material with
+    one primitive keeps that primitive (and the arrays it shares with others).
     """
     by: dict[int, list[Primitive]] = {}
     for p in prims:
@@ -89,6 +90,9 @@ def merge_by_material(prims: list[Primitive]) -> list[Primitive]:
     out = []
     for material in sorted(by):
         group = by[material]
+        if len(group) == 1:  # kept as it is: its arrays may be shared with other primitives
+            out.append(group[0])
+            continue
         base = np.cumsum([0] + [len(p.vertices) for p in group[:-1]])
         normals = np.concatenate([p.normals for p in group]) if all(p.normals is not None for p in group) else None
         uvs = np.concatenate([p.uvs for p in group]) if all(p.uvs is not None for p in group) else None

@@ -173,8 +173,6 @@ def build(outline: np.ndarray, base: float, eave: float, shape: str, roof_height
     starts = np.concatenate(rings)
     ends_xy = np.concatenate([np.roll(r, -1, axis=0) for r in rings])
     storeys = list(zip(cuts[:-1], cuts[1:]))
-    walls: dict[int, list[np.ndarray]] = {FLOOR + k: [_walls(starts, ends_xy, z0, z1)] for k, (z0, z1) in
-                                          enumerate(storeys)}
     gable_tris = []
     for i, top in enumerate(roof.tops):
         if len(top) > 2 or abs(top[0][2] - eave) > 1e-9 or abs(top[-1][2] - eave) > 1e-9:
@@ -182,20 +180,33 @@ def build(outline: np.ndarray, base: float, eave: float, shape: str, roof_height
             # (convex for gables and sheds).
             upper = [np.array([*starts[i], eave]), np.array([*ends_xy[i], eave]), *reversed(top)]
             gable_tris += [np.array([upper[0], upper[j], upper[j + 1]]) for j in range(1, len(upper) - 1)]
-    if gable_tris:
-        walls[FLOOR + len(storeys) - 1].append(np.asarray(gable_tris, dtype=np.float64))
     floor_xy = np.vstack([outline, *holes]) if holes else outline
     ends = list(np.cumsum([len(outline)] + [len(h) for h in holes]))
     tri = _earcut(floor_xy, ends)[:, ::-1]
     slab = np.concatenate([floor_xy[tri], np.full((len(tri), 3, 1), base)], axis=2)
     prims = [_flat_primitive(slab, SLAB)]
-    for m, parts in sorted(walls.items()):
-        prim = _flat_primitive(np.concatenate(parts) if len(parts) > 1 else parts[0], m)
-        k = m - FLOOR
-        z0, z1 = cuts[k], cuts[k + 1]
-        # A facade image tiles once per storey: v runs 0..1 up each storey (on into a
-        # gable above the eaves), u the same metres along the wall.
-        prim.uvs = wall_uvs(prim, z1 - z0, base_z=z0)
+    # Every storey's walls are the same triangles at another height: build them once at
+    # unit height and reuse the faces, normals and (for equal storey heights) UVs, which
+    # the glTF writer then stores once for all storeys.
+    unit = _flat_primitive(_walls(starts, ends_xy, 0.0, 1.0), FLOOR)
+    uvs_by_height: dict[float, np.ndarray] = {}
+    for k, (z0, z1) in enumerate(storeys):
+        v = unit.vertices.copy()
+        v[:, 2] = z0 + v[:, 2] * (z1 - z0)
+        height = round(z1 - z0, 9)
+        if height not in uvs_by_height:
+            # A facade image tiles once per storey: v runs 0..1 up each storey (on into a
+            # gable above the eaves), u the same metres along the wall.
+            uvs_by_height[height] = wall_uvs(Primitive(v, unit.faces, FLOOR, normals=unit.normals, check=False),
+                                             z1 - z0, base_z=z0)
+        prim = Primitive(v, unit.faces, FLOOR + k, normals=unit.normals, uvs=uvs_by_height[height], check=False)
+        if gable_tris and k == len(storeys) - 1:
+            gables = _flat_primitive(np.asarray(gable_tris, dtype=np.float64), FLOOR + k)
+            gables.uvs = wall_uvs(gables, z1 - z0, base_z=z0)
+            prim = Primitive(np.concatenate([prim.vertices, gables.vertices]),
+                             np.concatenate([prim.faces, gables.faces + np.uint32(len(prim.vertices))]), FLOOR + k,
+                             normals=np.concatenate([prim.normals, gables.normals]),
+                             uvs=np.concatenate([prim.uvs, gables.uvs]), check=False)
         prims.append(prim)
     extras: list[np.ndarray] = []
     # Bands reach 1 mm into the wall, so they are shells of their own rather than

@@ -147,6 +147,8 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--count", type=int, default=2_000)
     parser.add_argument("--city", type=int, default=0, help="buildings in the whole-city run (0: skip)")
+    parser.add_argument("--peer-count", type=int, default=2_000,
+                        help="footprints for the skeleton comparison (CGAL takes about 14 ms each)")
     args = parser.parse_args()
     polys = footprints(args.count)
     total = 0.0
@@ -162,7 +164,7 @@ def main() -> None:
     mixed = len(polys) * len(SHAPES) / total
     print(f"all shapes: {mixed:,.0f} roofs/s; 100,000 buildings would take {100_000 / mixed:.0f} s "
           f"on one core; peak RSS {resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024:.0f} MB")
-    skeleton_vs_cgal(polys)
+    skeleton_vs_cgal(polys[: args.peer_count])
     if args.city:
         city_run(args.city)
 

@@ -106,10 +106,15 @@ class _Group:
                 return np.concatenate([a.reshape(-1) for a in self.arrays]).view(np.uint8)
             return np.concatenate([a.reshape(-1).view(np.uint8) for a in self.arrays])
         rows = np.array([len(a) for a in self.arrays], dtype=np.int64)
-        enu = np.concatenate(self.arrays, dtype=np.float32, casting="same_kind")
-        out = np.empty_like(enu)
-        out[:, 0], out[:, 1], out[:, 2] = enu[:, 0], enu[:, 2], -enu[:, 1]
-        del enu
+        out = np.concatenate(self.arrays, dtype=np.float32, casting="same_kind")
+        self.arrays = []  # the source arrays may be the last references to a city's geometry
+        # (e, n, u) -> (e, u, -n) in place, in slices: a city's positions are gigabytes, and a
+        # second full copy would double the writer's peak memory.
+        for a in range(0, len(out), 1 << 20):
+            block = out[a:a + (1 << 20)]
+            north = block[:, 1].copy()
+            block[:, 1] = block[:, 2]
+            block[:, 2] = -north
         if self.minmax:
             starts = np.concatenate([[0], np.cumsum(rows)[:-1]])
             which = np.array([i for _, i in self.minmax], dtype=np.int64)

@@ -128,3 +128,19 @@ def test_animate_a_user_head_mesh(tmp_path):
                "-o", str(tmp_path / "user_talk.glb"))
     assert done.returncode == 0, done.stderr
     assert_valid_gltf(tmp_path / "user_talk.glb")
+
+
+def test_animate_takes_the_analysers_json(tmp_path):
+    pytest.importorskip("vcm_emotion")
+    analysed = subprocess.run([sys.executable, "-m", "vcm_core.cli", "emotion", "analyse", "--jsonl"],
+                              input="I am so happy!\nI am terrified of spiders.\n", capture_output=True, text=True,
+                              timeout=120, check=True).stdout
+    (tmp_path / "a.jsonl").write_text(analysed)
+    done = vcm("animate", "--analysis", str(tmp_path / "a.jsonl"), "-o", str(tmp_path / "a.glb"))
+    assert done.returncode == 0, done.stderr
+    assert "happy" in done.stdout and "fear" in done.stdout
+    doc, _ = read_glb((tmp_path / "a.glb").read_bytes())
+    assert [a["name"] for a in doc["animations"]] == ["message_1", "message_2"]
+    (tmp_path / "bad.jsonl").write_text('{"text": "hi", "sentences": []}\n{oops\n')
+    done = vcm("animate", "--analysis", str(tmp_path / "bad.jsonl"), "-o", str(tmp_path / "b.glb"))
+    assert done.returncode == 2 and "bad.jsonl:2" in done.stderr and not (tmp_path / "b.glb").exists()

@@ -16,8 +16,12 @@ from vcm_face.controls import EMOTIONS
 def _configure(p: argparse.ArgumentParser) -> None:
     sub = p.add_subparsers(dest="action", required=True, metavar="ACTION")
     a = sub.add_parser("animate", help="a message (or several) as a talking-head GLB")
-    a.add_argument("--text", action="append", required=True,
+    a.add_argument("--text", action="append",
                    help="the message; repeat for a conversation (one clip per message, the mood carries over)")
+    a.add_argument("--analysis", type=Path,
+                   help="the Emotion Analyser's results to use: a JSON object, or JSON lines, as "
+                        "'vcm emotion analyse --json/--jsonl' prints them ('-' for stdin); their 'text' is "
+                        "the message unless --text is given")
     a.add_argument("-o", "--output", type=Path, required=True, help="the GLB to write")
     a.add_argument("--sheet", type=Path, help="also write the contact sheet PNG of this head")
     a.add_argument("--video", type=Path, help="also write an animated GIF of the messages")
@@ -97,12 +101,16 @@ def _animate(args: argparse.Namespace) -> int:
     from vcm_core.export.gltf_scene import build
     from vcm_face.talk import perform, talking_scene
 
-    for text in args.text:
+    analyses = _read_analyses(args.analysis) if args.analysis else None
+    texts = args.text or ([a["text"] for a in analyses] if analyses else None)
+    if not texts:
+        raise InputError("give the message with --text, or analyses with --analysis")
+    for text in texts:
         if len(text) > 20_000:
             raise InputError(f"a message of {len(text)} characters is too long to speak (at most 20,000)")
     head = _head(args.seed, args.head, args.up)
-    messages = perform(head, args.text, emotion=args.emotion, intensity=args.intensity, wpm=args.wpm,
-                       fps=args.fps, seed=args.seed or 0, phonemizer=args.phonemes)
+    messages = perform(head, texts, emotion=args.emotion, intensity=args.intensity, wpm=args.wpm,
+                       fps=args.fps, seed=args.seed or 0, phonemizer=args.phonemes, analyses=analyses)
     scene = talking_scene(head, messages)
     builder = build(scene)
     outputs = [(args.output, lambda tmp: tmp.write_bytes(builder.glb()))]
@@ -123,6 +131,37 @@ def _animate(args: argparse.Namespace) -> int:
               f"{m.analysis.get('intensity') or 0}  {m.text}")
     print(f"{args.output}: {len(messages)} clip(s)" + "".join(f", {p}" for p in (args.sheet, args.video) if p))
     return 0
+
+
+def _read_analyses(path: Path) -> list[dict]:
+    """Analyser results from a JSON document or JSON lines; errors name the file and line."""
+    import json
+
+    name = "<stdin>" if str(path) == "-" else str(path)
+    try:
+        text = sys.stdin.read() if str(path) == "-" else path.read_text(encoding="utf-8")
+    except OSError as exc:
+        raise InputError(f"{name}: cannot read: {exc.strerror}") from None
+    try:
+        found = [json.loads(text)]
+    except ValueError:
+        found = []
+        for lineno, line in enumerate(text.splitlines(), 1):
+            if not line.strip():
+                continue
+            try:
+                found.append(json.loads(line))
+            except ValueError as exc:
+                raise InputError(f"{name}:{lineno}: not JSON: {exc.msg}") from None
+    found = [x for item in found for x in (item if isinstance(item, list) else [item])]
+    for k, item in enumerate(found, 1):
+        if not isinstance(item, dict) or not isinstance(item.get("text"), str) or \
+                not isinstance(item.get("sentences"), list):
+            raise InputError(f"{name}: analysis {k} is not an Emotion Analyser result "
+                             "(an object with 'text' and 'sentences')")
+    if not found:
+        raise InputError(f"{name}: no analyses")
+    return found
 
 
 COMMAND = Command("face", "talking heads: animate a message into a GLB, draw the contact sheet", _configure, _run)

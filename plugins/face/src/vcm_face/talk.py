@@ -42,18 +42,28 @@ class Message:
 
 def perform(head: HeadModel, texts: list[str], *, emotion: str | None = None, intensity: int = 2,
             analyser_name: str | None = "emotion.rules", speaker: str = "user", wpm: float = 165.0,
-            fps: float = 30.0, seed: int = 0, phonemizer: str = "cmudict") -> list[Message]:
+            fps: float = 30.0, seed: int = 0, phonemizer: str = "cmudict",
+            analyses: list[dict[str, Any]] | None = None) -> list[Message]:
     """Keyframes for each message; the analyser's mood carries from one message to the next.
 
-    An explicit ``emotion`` (with ``intensity`` 0-3) replaces the analyser.
+    ``analyses`` gives the Emotion Analyser's results for the texts (as ``vcm emotion
+    analyse --json`` prints them); an explicit ``emotion`` (with ``intensity`` 0-3)
+    replaces the analyser; otherwise it runs here.
     """
-    component = None if emotion else analyser(analyser_name)
-    if analyser_name and component is None and not emotion:
+    if analyses is not None and len(analyses) != len(texts):
+        raise ValueError(f"{len(analyses)} analyses for {len(texts)} messages")
+    component = None if (emotion or analyses is not None) else analyser(analyser_name)
+    if analyser_name and component is None and not emotion and analyses is None:
         raise LookupError(f"text analyser {analyser_name!r} is not installed (pip install vcm-emotion), "
                           "or give an explicit emotion")
     out = []
-    for text in texts:
-        analysis = explicit_analysis(text, emotion, intensity) if emotion else component.analyse(text, speaker)
+    for k, text in enumerate(texts):
+        if analyses is not None:
+            analysis = analyses[k]
+        elif emotion:
+            analysis = explicit_analysis(text, emotion, intensity)
+        else:
+            analysis = component.analyse(text, speaker)
         perf = keyframe(text, analysis, wpm=wpm, seed=seed, phonemizer=phonemizer)
         out.append(Message(text, analysis, perf, sample(perf, head, fps)))
     return out

@@ -140,9 +140,11 @@ def gabled(outline: np.ndarray, eave: float, height: float, holes=(), across: bo
     cross-gabled one. ``across`` (OSM ``roof:orientation=across``) turns the ridge of
     a rectangle's roof to run along its short side.
     """
-    if across and len(outline) == 4 and not holes:
+    if len(outline) == 4 and not holes:
+        # A rectangle's gabled roof in closed form (the skeleton would give the same
+        # ridge along the long side, at several times the cost); across turns it.
         try:
-            return _vault(outline, eave, height, holes, "gabled", [(0.0, 0.0), (0.5, 1.0), (1.0, 0.0)], True)
+            return _vault(outline, eave, height, holes, "gabled", [(0.0, 0.0), (0.5, 1.0), (1.0, 0.0)], across)
         except ShapeError:
             pass  # not a rectangle: the skeleton decides the ridge
     rings, faces, slope = _skeleton(outline, eave, height, holes)

@@ -140,8 +140,39 @@ def _split_mouth(head: HeadModel) -> None:
     c = head.vertices[skin].mean(axis=1)
     inside = ((np.abs(c[:, 0]) < 0.028) & (c[:, 1] > lips[1] + 0.007) & (c[:, 1] < jaw[1] + 0.01)
               & (c[:, 2] > lips[2] - 0.02) & (c[:, 2] < lips[2] + 0.015))
+    # The box also catches the outside of the chin below the lower lip: a face is only
+    # lining if it cannot see out, forward or sideways, past the rest of the skin.
+    idx = np.flatnonzero(inside)
+    tris = head.vertices[skin]
+    # Only skin in front of the candidates and at their height can block their view.
+    lo, hi = c[idx].min(axis=0), c[idx].max(axis=0)
+    near = (np.all(np.abs(tris[:, :, 0]) < 0.07, axis=1) & np.any(tris[:, :, 1] < hi[1], axis=1)
+            & np.any(tris[:, :, 2] > lo[2] - 0.06, axis=1) & np.any(tris[:, :, 2] < hi[2] + 0.01, axis=1))
+    escapes = np.zeros(len(idx), dtype=bool)
+    for d in ((0.0, -1.0, 0.0), (0.0, -0.8, -0.6), (0.6, -0.8, 0.0), (-0.6, -0.8, 0.0)):
+        escapes |= ~_hits_any(c[idx], np.array(d), tris[near])
+    inside[idx[escapes]] = False
     head.parts["mouth"] = skin[inside]
     head.parts["skin"] = skin[~inside]
+
+
+def _hits_any(origins: np.ndarray, direction: np.ndarray, tris: np.ndarray) -> np.ndarray:
+    """Whether a ray from each origin along ``direction`` hits any of ``tris`` (Moller-Trumbore),
+    ignoring hits closer than 0.1 mm (the face the ray starts on)."""
+    a, e1, e2 = tris[:, 0], tris[:, 1] - tris[:, 0], tris[:, 2] - tris[:, 0]
+    p = np.cross(direction, e2)
+    det = np.einsum("ij,ij->i", e1, p)
+    ok = np.abs(det) > 1e-12
+    a, e1, e2, p, inv = a[ok], e1[ok], e2[ok], p[ok], 1.0 / det[ok]
+    out = np.zeros(len(origins), dtype=bool)
+    for k in range(0, len(origins), 64):  # 64 rays against every triangle at once
+        s = origins[k:k + 64, None, :] - a[None]
+        u = np.einsum("rij,ij->ri", s, p) * inv
+        q = np.cross(s, e1[None])
+        v = (q @ direction) * inv
+        t = np.einsum("ij,rij->ri", e2, q) * inv
+        out[k:k + 64] = np.any((u >= 0) & (v >= 0) & (u + v <= 1) & (t > 1e-4), axis=1)
+    return out
 
 
 def _split_scalp(head: HeadModel) -> None:

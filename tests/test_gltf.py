@@ -120,3 +120,15 @@ def test_merged_layout_feature_ids_index_the_property_table():
     # Each feature's vertices are where that node's were.
     pos = accessor_array(doc, binary, prim["attributes"]["POSITION"])
     assert pos[fids == 1][:, 0].min() > 10  # box1 stands 20 m east
+
+
+def test_big_documents_are_written_in_pieces_with_the_same_bytes(monkeypatch):
+    import vcm_core.export.gltf as gltf
+
+    whole = build(morph_scene()).glb()
+    monkeypatch.setattr(gltf, "_ACCESSOR_BATCH", 2)  # every scene is "big" now
+    monkeypatch.setattr(gltf, "_ENU_CHUNK_ROWS", 50)  # and positions come in many chunks
+    batched = build(morph_scene()).glb()
+    assert batched == whole
+    doc, _ = read_glb(batched)
+    assert len(doc["accessors"]) >= 8

@@ -23,6 +23,9 @@ ARRAY_BUFFER, ELEMENT_ARRAY_BUFFER = 34962, 34963
 FLOAT, UNSIGNED_BYTE, UNSIGNED_SHORT, UNSIGNED_INT = 5126, 5121, 5123, 5125
 _ALIGN = 8  # EXT_structural_metadata wants 8-byte aligned property buffers
 _SHARE_BYTES = 256  # arrays up to this size are looked up by content for an identical accessor
+_ACCESSOR_BATCH = 50_000  # accessors serialised at a time in big documents
+_ENU_CHUNK_ROWS = 1 << 20  # positions converted to glTF axes at a time
+_PLACEHOLDER = "\u0000vcm-accessors\u0000"  # stands in for the accessor array while the rest is serialised
 
 
 def enu_to_gltf(v: np.ndarray) -> np.ndarray:
@@ -96,43 +99,70 @@ class _Group:
             self.size += pad
         return offset
 
-    def finish(self) -> np.ndarray:
-        """The group's bytes as one uint8 array (min/max filled in for ENU accessors)."""
-        if not self.enu:
-            if not self.arrays:
-                return np.zeros(0, dtype=np.uint8)
-            dtypes = {a.dtype for a in self.arrays}
-            if len(dtypes) == 1:
-                return np.concatenate([a.reshape(-1) for a in self.arrays]).view(np.uint8)
-            return np.concatenate([a.reshape(-1).view(np.uint8) for a in self.arrays])
-        rows = np.array([len(a) for a in self.arrays], dtype=np.int64)
-        out = np.concatenate(self.arrays, dtype=np.float32, casting="same_kind")
-        self.arrays = []  # the source arrays may be the last references to a city's geometry
-        # (e, n, u) -> (e, u, -n) in place, in slices: a city's positions are gigabytes, and a
-        # second full copy would double the writer's peak memory.
-        for a in range(0, len(out), 1 << 20):
-            block = out[a:a + (1 << 20)]
-            north = block[:, 1].copy()
-            block[:, 1] = block[:, 2]
-            block[:, 2] = -north
-        if self.minmax:
-            starts = np.concatenate([[0], np.cumsum(rows)[:-1]])
-            which = np.array([i for _, i in self.minmax], dtype=np.int64)
-            seg = starts[which]
+    def _enu_chunks(self):
+        """``(first, end, rows)``: the arrays ``first:end`` as float32 rows in glTF axes, a
+        million rows at a time, so a city's positions are never joined in memory at once."""
+        arrays, i, n = self.arrays, 0, len(self.arrays)
+        rows_per_chunk = _ENU_CHUNK_ROWS
+        while i < n:
+            j, rows = i, 0
+            while j < n and (j == i or rows + len(arrays[j]) <= rows_per_chunk):
+                rows += len(arrays[j])
+                j += 1
+            out = np.concatenate(arrays[i:j], dtype=np.float32, casting="same_kind")
+            north = out[:, 1].copy()  # (e, n, u) -> (e, u, -n) in place
+            out[:, 1] = out[:, 2]
+            out[:, 2] = -north
+            yield i, j, out
+            i = j
+
+    def fill_minmax(self) -> None:
+        """Fill in min/max of the ENU accessors that asked for them (a pass over the data)."""
+        if not (self.enu and self.minmax):
+            return
+        want: dict[int, list[dict[str, Any]]] = {}
+        for acc, i in self.minmax:
+            want.setdefault(i, []).append(acc)
+        for first, end, out in self._enu_chunks():
+            idx = [k for k in range(first, end) if k in want]
+            if not idx:
+                continue
+            lens = np.array([len(a) for a in self.arrays[first:end]], dtype=np.int64)
+            starts = np.concatenate([[0], np.cumsum(lens)[:-1]])
+            sel = np.array(idx, dtype=np.int64) - first
+            seg, length = starts[sel], lens[sel]
             # reduceat over each requested array's own row range: give it the ranges
             # [start, end) interleaved, and keep every other result.
-            bounds = np.column_stack([seg, seg + rows[which]]).ravel()
+            bounds = np.column_stack([seg, seg + length]).ravel()
             keep = bounds[1::2] < len(out)
             bounds = np.minimum(bounds, len(out) - 1)
             lo = np.minimum.reduceat(out, bounds, axis=0)[::2].tolist()
             hi = np.maximum.reduceat(out, bounds, axis=0)[::2].tolist()
-            for k, (acc, i) in enumerate(self.minmax):
+            for k, i in enumerate(idx):
                 if keep[k]:
-                    acc["min"], acc["max"] = lo[k], hi[k]
-                else:  # the last array of the group: reduceat's range runs to the end
-                    a, b = starts[i], starts[i] + rows[i]
-                    acc["min"], acc["max"] = out[a:b].min(axis=0).tolist(), out[a:b].max(axis=0).tolist()
-        return out.reshape(-1).view(np.uint8)
+                    mn, mx = lo[k], hi[k]
+                else:  # the chunk's last array: reduceat's range runs to the end
+                    a, b = seg[k], seg[k] + length[k]
+                    mn, mx = out[a:b].min(axis=0).tolist(), out[a:b].max(axis=0).tolist()
+                for acc in want[i]:
+                    acc["min"], acc["max"] = mn, mx
+
+    def chunks(self):
+        """The group's bytes, in order, as uint8 arrays of bounded size."""
+        if self.enu:
+            for _, _, out in self._enu_chunks():
+                yield out.reshape(-1).view(np.uint8)
+            return
+        batch: list[np.ndarray] = []
+        size = 0
+        for a in self.arrays:
+            batch.append(a.reshape(-1).view(np.uint8))
+            size += a.nbytes
+            if size >= 1 << 24:
+                yield np.concatenate(batch)
+                batch, size = [], 0
+        if batch:
+            yield np.concatenate(batch)
 
 
 class GltfBuilder:
@@ -433,26 +463,26 @@ class GltfBuilder:
                     {"name": anim.name, "samplers": samplers, "channels": channels})
 
     # -- finishing -------------------------------------------------------------
-    def _binary(self) -> list[np.ndarray | bytes]:
-        """Lay out the buffer: returns its pieces (each padded to 8 bytes) in order."""
-        pieces: list[np.ndarray | bytes] = []
+    def _binary(self) -> list[_Group | bytes]:
+        """Lay out the buffer: returns its pieces in order, groups (written chunk by chunk
+        by :meth:`_write_pieces`) and bytes, each padded to 8 bytes."""
+        pieces: list[_Group | bytes] = []
         views: list[dict[str, Any]] = []
         remap: dict[int, int] = {}
         offset = 0
         for name, group in self.groups.items():
             if not group.size:
                 continue  # an empty view would be an unused object to validators
-            data = group.finish()
-            view: dict[str, Any] = {"buffer": 0, "byteOffset": offset, "byteLength": int(data.nbytes)}
+            group.fill_minmax()
+            view: dict[str, Any] = {"buffer": 0, "byteOffset": offset, "byteLength": int(group.size)}
             if group.target is not None:
                 view["target"] = group.target
             if group.stride is not None:
                 view["byteStride"] = group.stride
             remap[self._group_ids[name]] = len(views)
             views.append(view)
-            pieces += [data, b"\0" * ((-data.nbytes) % _ALIGN)]
-            offset += data.nbytes + (-data.nbytes) % _ALIGN
-            group.arrays = []
+            pieces += [group, b"\0" * ((-group.size) % _ALIGN)]
+            offset += group.size + (-group.size) % _ALIGN
         for acc in self.doc["accessors"]:
             if "bufferView" in acc:
                 acc["bufferView"] = remap[acc["bufferView"]]
@@ -473,6 +503,15 @@ class GltfBuilder:
         else:
             del self.doc["buffers"], self.doc["bufferViews"]
         return pieces
+
+    @staticmethod
+    def _write_pieces(pieces: list[_Group | bytes], out: BinaryIO) -> None:
+        for piece in pieces:
+            if isinstance(piece, _Group):
+                for chunk in piece.chunks():
+                    out.write(memoryview(chunk))
+            else:
+                out.write(piece)
 
     def _loose_refs(self):
         for image in self.doc.get("images", []):
@@ -498,17 +537,43 @@ class GltfBuilder:
         """Write the GLB to ``out`` piece by piece (a city's buffer is never joined in memory)."""
         pieces = self._binary()
         doc = self._finish_json()
-        text = _dumps(doc)
-        text += b" " * ((-len(text)) % 4)
-        bin_length = sum(p.nbytes if isinstance(p, np.ndarray) else len(p) for p in pieces)
-        total = 12 + 8 + len(text) + (8 + bin_length if bin_length else 0)
+        parts = self._json_parts(doc)
+        size = sum(len(p) for p in parts)
+        parts.append(b" " * ((-size) % 4))
+        size += len(parts[-1])
+        bin_length = sum(p.size if isinstance(p, _Group) else len(p) for p in pieces)
+        total = 12 + 8 + size + (8 + bin_length if bin_length else 0)
         out.write(struct.pack("<4sII", b"glTF", 2, total))
-        out.write(struct.pack("<I4s", len(text), b"JSON"))
-        out.write(text)
+        out.write(struct.pack("<I4s", size, b"JSON"))
+        for part in parts:
+            out.write(part)
         if bin_length:
             out.write(struct.pack("<I4s", bin_length, b"BIN\0"))
-            for piece in pieces:
-                out.write(memoryview(piece) if isinstance(piece, np.ndarray) else piece)
+            self._write_pieces(pieces, out)
+
+    def _json_parts(self, doc: dict[str, Any]) -> list[bytes]:
+        """The JSON document as byte strings to write one after another.
+
+        A city has millions of accessors; serialising them a batch at a time, and
+        dropping each batch's dicts as it goes, keeps them from being held twice (as
+        dicts and as text). The bytes are those ``_dumps(doc)`` would give.
+        """
+        accessors = doc.get("accessors")
+        if not accessors or len(accessors) < 4 * _ACCESSOR_BATCH:
+            return [_dumps(doc)]
+        for group in self.groups.values():
+            group.minmax = []  # filled in: the accessor dicts may go
+        batches = []
+        for a in range(0, len(accessors), _ACCESSOR_BATCH):
+            batches.append(_dumps(accessors[a:a + _ACCESSOR_BATCH])[1:-1])
+            accessors[a:a + _ACCESSOR_BATCH] = [None] * len(accessors[a:a + _ACCESSOR_BATCH])
+        doc["accessors"] = _PLACEHOLDER
+        head, tail = _dumps(doc).split(_dumps(_PLACEHOLDER), 1)
+        del doc["accessors"]
+        body = [b"["]
+        for k, batch in enumerate(batches):
+            body += [b",", batch] if k else [batch]
+        return [head, *body, b"]", tail]
 
     def glb(self) -> bytes:
         buffer = io.BytesIO()
@@ -519,7 +584,9 @@ class GltfBuilder:
         pieces = self._binary()
         doc = self._finish_json()
         if "buffers" in doc:
-            binary = b"".join(bytes(memoryview(p)) if isinstance(p, np.ndarray) else p for p in pieces)
+            joined = io.BytesIO()
+            self._write_pieces(pieces, joined)
+            binary = joined.getvalue()
             doc["buffers"][0]["uri"] = "data:application/octet-stream;base64," + base64.b64encode(binary).decode()
         return orjson.dumps(doc, option=orjson.OPT_INDENT_2) + b"\n"
 

@@ -7,6 +7,7 @@ recipe and inputs give byte-identical files.
 
 from __future__ import annotations
 
+import array as _array
 import base64
 import io
 import math
@@ -83,7 +84,12 @@ class _Group:
         self.target, self.stride, self.enu = target, stride, enu
         self.arrays: list[np.ndarray] = []
         self.size = 0
-        self.minmax: list[tuple[dict[str, Any], int]] = []  # (accessor, index into arrays)
+        # Accessors that want min/max: the array each reads (ascending) and its index in
+        # the document, as plain int arrays (a city has millions).
+        self.minmax_array = _array.array("q")
+        self.minmax_doc = _array.array("q")
+        self.bounds = np.zeros((0, 6), dtype=np.float32)
+        self._given = 0
 
     def add(self, array: np.ndarray) -> int:
         offset = self.size
@@ -117,35 +123,47 @@ class _Group:
             i = j
 
     def fill_minmax(self) -> None:
-        """Fill in min/max of the ENU accessors that asked for them (a pass over the data)."""
-        if not (self.enu and self.minmax):
+        """Compute min/max of the ENU accessors that asked for them (a pass over the data).
+
+        They are kept in one float32 array; :meth:`give_minmax` writes them into the
+        accessor dicts, batch by batch, just before those are serialised (a city has
+        millions, and lists of Python floats in every dict would cost gigabytes).
+        """
+        wanted = np.frombuffer(self.minmax_array, dtype=np.int64) if len(self.minmax_array) else np.zeros(0, np.int64)
+        self.bounds = np.zeros((len(wanted), 6), dtype=np.float32)
+        self._given = 0
+        if not (self.enu and len(wanted)):
             return
-        want: dict[int, list[dict[str, Any]]] = {}
-        for acc, i in self.minmax:
-            want.setdefault(i, []).append(acc)
         for first, end, out in self._enu_chunks():
-            idx = [k for k in range(first, end) if k in want]
-            if not idx:
+            k0, k1 = np.searchsorted(wanted, [first, end])
+            if k0 == k1:
                 continue
             lens = np.array([len(a) for a in self.arrays[first:end]], dtype=np.int64)
             starts = np.concatenate([[0], np.cumsum(lens)[:-1]])
-            sel = np.array(idx, dtype=np.int64) - first
+            sel = wanted[k0:k1] - first
             seg, length = starts[sel], lens[sel]
             # reduceat over each requested array's own row range: give it the ranges
             # [start, end) interleaved, and keep every other result.
             bounds = np.column_stack([seg, seg + length]).ravel()
             keep = bounds[1::2] < len(out)
             bounds = np.minimum(bounds, len(out) - 1)
-            lo = np.minimum.reduceat(out, bounds, axis=0)[::2].tolist()
-            hi = np.maximum.reduceat(out, bounds, axis=0)[::2].tolist()
-            for k, i in enumerate(idx):
-                if keep[k]:
-                    mn, mx = lo[k], hi[k]
-                else:  # the chunk's last array: reduceat's range runs to the end
-                    a, b = seg[k], seg[k] + length[k]
-                    mn, mx = out[a:b].min(axis=0).tolist(), out[a:b].max(axis=0).tolist()
-                for acc in want[i]:
-                    acc["min"], acc["max"] = mn, mx
+            lo = np.minimum.reduceat(out, bounds, axis=0)[::2]
+            hi = np.maximum.reduceat(out, bounds, axis=0)[::2]
+            for k in np.flatnonzero(~keep):  # the chunk's last array: reduceat's range runs to the end
+                a, b = seg[k], seg[k] + length[k]
+                lo[k], hi[k] = out[a:b].min(axis=0), out[a:b].max(axis=0)
+            self.bounds[k0:k1, :3], self.bounds[k0:k1, 3:] = lo, hi
+
+    def give_minmax(self, accessors: list[dict[str, Any]], upto: int | None = None) -> None:
+        """Write computed min/max into the accessor dicts, up to document index ``upto``."""
+        if not self.enu:
+            return
+        k, docs, n = self._given, self.minmax_doc, len(self.minmax_doc)
+        while k < n and (upto is None or docs[k] < upto):
+            acc = accessors[docs[k]]
+            acc["min"], acc["max"] = self.bounds[k, :3].tolist(), self.bounds[k, 3:].tolist()
+            k += 1
+        self._given = k
 
     def chunks(self):
         """The group's bytes, in order, as uint8 arrays of bounded size."""
@@ -207,7 +225,8 @@ class GltfBuilder:
                                "componentType": component, "count": int(len(array)), "type": type_}
         if minmax:
             if g.enu:
-                g.minmax.append((acc, len(g.arrays) - 1 - (1 if g.arrays[-1].dtype == np.uint8 else 0)))
+                g.minmax_array.append(len(g.arrays) - 1 - (1 if g.arrays[-1].dtype == np.uint8 else 0))
+                g.minmax_doc.append(len(self.doc["accessors"]))
             else:
                 flat = array.reshape(len(array), -1)
                 acc["min"] = [float(x) for x in flat.min(axis=0)]
@@ -286,7 +305,8 @@ class GltfBuilder:
         n = len(prim.vertices)
         offset = vec3.add(prim.vertices)
         position = {"bufferView": view, "byteOffset": offset, "componentType": FLOAT, "count": n, "type": "VEC3"}
-        vec3.minmax.append((position, len(vec3.arrays) - 1))
+        vec3.minmax_array.append(len(vec3.arrays) - 1)
+        vec3.minmax_doc.append(len(accessors))
         accessors.append(position)
         attrs = {"POSITION": len(accessors) - 1}
         if prim.normals is not None:
@@ -560,11 +580,13 @@ class GltfBuilder:
         """
         accessors = doc.get("accessors")
         if not accessors or len(accessors) < 4 * _ACCESSOR_BATCH:
+            for group in self.groups.values():
+                group.give_minmax(accessors or [])
             return [_dumps(doc)]
-        for group in self.groups.values():
-            group.minmax = []  # filled in: the accessor dicts may go
         batches = []
         for a in range(0, len(accessors), _ACCESSOR_BATCH):
+            for group in self.groups.values():
+                group.give_minmax(accessors, a + _ACCESSOR_BATCH)
             batches.append(_dumps(accessors[a:a + _ACCESSOR_BATCH])[1:-1])
             accessors[a:a + _ACCESSOR_BATCH] = [None] * len(accessors[a:a + _ACCESSOR_BATCH])
         doc["accessors"] = _PLACEHOLDER
@@ -583,6 +605,8 @@ class GltfBuilder:
     def gltf(self) -> bytes:
         pieces = self._binary()
         doc = self._finish_json()
+        for group in self.groups.values():
+            group.give_minmax(doc.get("accessors", []))
         if "buffers" in doc:
             joined = io.BytesIO()
             self._write_pieces(pieces, joined)

@@ -63,8 +63,9 @@ CITY_TAGS = ((None, 0.55), ("gabled", 0.12), ("hipped", 0.1), ("flat", 0.08), ("
 
 
 def _ccw(p: np.ndarray) -> np.ndarray:
-    area = 0.5 * float(np.dot(p[:, 0], np.roll(p[:, 1], -1)) - np.dot(p[:, 1], np.roll(p[:, 0], -1)))
-    return p if area > 0 else p[::-1]
+    from vcm_gis.rings import signed_area
+
+    return p if signed_area(p) > 0 else p[::-1]
 
 
 def skeleton_vs_cgal(polys: list[np.ndarray]) -> None:

@@ -106,12 +106,3 @@ def control_weights(controls: dict[str, float]) -> dict[str, float]:
             raise KeyError(f"unknown control {name!r}")
     return out
 
-
-def viseme_delta(targets: dict[str, object], viseme: str):
-    """A viseme's morph target: the weighted sum of its ARKit shapes' offsets."""
-    shape = VISEME_SHAPES[viseme]
-    first = targets[ARKIT_NAMES[0]]
-    out = first * 0  # same shape and dtype
-    for name, w in shape.items():
-        out = out + w * targets[name]
-    return out

@@ -66,14 +66,6 @@ class HeadModel:
     hair_rgb: tuple[float, float, float] = (0.18, 0.12, 0.08)
     name: str = "head"
 
-    def posed(self, weights: dict[str, float]) -> np.ndarray:
-        """Vertices with the blendshapes ``weights`` (0-1 each) applied."""
-        out = self.vertices.copy()
-        for name, w in weights.items():
-            if w:
-                out += w * self.targets[name]
-        return out
-
     def copy(self, **changes) -> HeadModel:
         return replace(self, **changes)
 

@@ -18,6 +18,8 @@ import random
 from dataclasses import dataclass, field
 from typing import Any
 
+import numpy as np
+
 from vcm_face.controls import EMOTIONS
 from vcm_face.phonemes import phonemes, words_of
 from vcm_face.visemes import REFERENCE_WPM, base_duration, visemes_of
@@ -240,14 +242,7 @@ def _expression_keys(sentences, spans, duration) -> dict[str, Keys]:
 
 
 def level_at(keys: Keys, t: float) -> float:
-    times, values = keys.times, keys.values
-    if t <= times[0]:
-        return values[0]
-    for k in range(1, len(times)):
-        if t <= times[k]:
-            a = (t - times[k - 1]) / (times[k] - times[k - 1])
-            return values[k - 1] + a * (values[k] - values[k - 1])
-    return values[-1]
+    return float(np.interp(t, keys.times, keys.values))
 
 
 def blink_state(expressions: dict[str, Keys], t: float) -> str:

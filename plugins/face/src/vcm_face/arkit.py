@@ -54,11 +54,3 @@ ACTION_UNITS: dict[int, dict[str, float]] = {
     64: _both("eyeLookDown"),                                  # eyes turn down
 }
 
-
-def blend_action_units(units: dict[int, float]) -> dict[str, float]:
-    """ARKit weights for action units at intensities 0-1, summed and clipped to 0-1."""
-    out: dict[str, float] = {}
-    for au, level in units.items():
-        for shape, w in ACTION_UNITS[au].items():
-            out[shape] = out.get(shape, 0.0) + w * level
-    return {k: min(1.0, max(0.0, v)) for k, v in out.items() if v > 0}

@@ -10,7 +10,9 @@ and more forward than the vowel /u/, so it gets its own shape.
 
 from __future__ import annotations
 
-from vcm_face.arkit import ARKIT_NAMES, blend_action_units
+import numpy as np
+
+from vcm_face.arkit import ACTION_UNITS, ARKIT_NAMES
 
 EMOTIONS = ("happy", "sad", "anger", "fear", "disgust", "surprise")
 
@@ -70,16 +72,33 @@ EXTRA_SHAPES: dict[str, dict[str, float]] = {
 }
 
 
+def _expression_matrix() -> np.ndarray:
+    """(6 expressions, 52 ARKit) weights of each expression at level 10, before clipping."""
+    m = np.zeros((len(EMOTIONS), len(ARKIT_NAMES)))
+    column = {n: i for i, n in enumerate(ARKIT_NAMES)}
+    for e, units in EXPRESSION_UNITS.items():
+        for au, level in units.items():
+            for shape, w in ACTION_UNITS[au].items():
+                m[EMOTIONS.index(e), column[shape]] += w * level
+    return m
+
+
+EXPRESSION_MATRIX = _expression_matrix()
+
+
+def expression_arkit(levels: np.ndarray) -> np.ndarray:
+    """ARKit weights, not yet clipped to 0-1, for expression levels (0-10, in :data:`EMOTIONS`
+    order along the last axis): the action units of every expression, summed."""
+    return (np.clip(levels, 0.0, 10.0) / 10.0) ** EXPRESSION_GAMMA @ EXPRESSION_MATRIX
+
+
 def expression_weights(levels: dict[str, float]) -> dict[str, float]:
     """ARKit weights (0-1) for expression controls on the 0-10 scale."""
-    units: dict[int, float] = {}
-    for emotion, level in levels.items():
+    for emotion in levels:
         if emotion not in EXPRESSION_UNITS:
             raise KeyError(f"unknown expression {emotion!r}; known: {', '.join(EMOTIONS)}")
-        scale = (min(10.0, max(0.0, float(level))) / 10.0) ** EXPRESSION_GAMMA
-        for au, w in EXPRESSION_UNITS[emotion].items():
-            units[au] = units.get(au, 0.0) + w * scale
-    return blend_action_units(units)
+    w = np.clip(expression_arkit(np.array([float(levels.get(e, 0.0)) for e in EMOTIONS])), 0.0, 1.0)
+    return {ARKIT_NAMES[i]: float(w[i]) for i in np.flatnonzero(w > 0)}
 
 
 def control_weights(controls: dict[str, float]) -> dict[str, float]:

@@ -11,8 +11,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from vcm_face.arkit import ACTION_UNITS, ARKIT_NAMES
-from vcm_face.controls import EMOTIONS, EXPRESSION_GAMMA, EXPRESSION_UNITS, TARGET_NAMES, VISEME_SHAPES, VISEMES
+from vcm_face.arkit import ARKIT_NAMES
+from vcm_face.controls import EMOTIONS, TARGET_NAMES, VISEME_SHAPES, VISEMES, expression_arkit
 from vcm_face.head import HeadModel
 from vcm_face.keyframer import Performance
 from vcm_face.pose import quat_mul, yaw_pitch_roll
@@ -41,20 +41,6 @@ class Frames:
         return {j: q[i] for j, q in self.rotations.items()}
 
 
-def _expression_matrix() -> np.ndarray:
-    """(6 expressions, 52 ARKit) weights of each expression at level 10, before clipping."""
-    m = np.zeros((len(EMOTIONS), len(ARKIT_NAMES)))
-    arkit = {n: i for i, n in enumerate(ARKIT_NAMES)}
-    for e, units in EXPRESSION_UNITS.items():
-        for au, level in units.items():
-            for shape, w in ACTION_UNITS[au].items():
-                m[EMOTIONS.index(e), arkit[shape]] += w * level
-    return m
-
-
-_EXPRESSIONS = _expression_matrix()
-
-
 def _envelope(t: np.ndarray, points: list[tuple[float, float]]) -> np.ndarray:
     xs, ys = zip(*points)
     return np.interp(t, xs, ys, left=ys[0], right=ys[-1])
@@ -65,7 +51,7 @@ def sample(perf: Performance, head: HeadModel, fps: float = 30.0) -> Frames:
     t = np.arange(n) / fps
     weights = np.zeros((n, len(TARGET_NAMES)))
     levels = np.column_stack([np.interp(t, perf.expressions[e].times, perf.expressions[e].values) for e in EMOTIONS])
-    weights[:, :len(ARKIT_NAMES)] = (np.clip(levels, 0.0, 10.0) / 10.0) ** EXPRESSION_GAMMA @ _EXPRESSIONS
+    weights[:, :len(ARKIT_NAMES)] = expression_arkit(levels)
     for key in perf.visemes:
         if key.viseme == "sil":
             continue

@@ -125,7 +125,7 @@ def straight_skeleton(points: np.ndarray, holes=()) -> tuple[list[np.ndarray], l
     n = len(pts)
     arcs: list[Arc] = []
     now = 0.0
-    rows = _RowCache()
+    rows = _RowCache(pts, normals)
     # A straight skeleton has O(n) events; more means degenerate input going round in circles.
     for _ in range(12 * n + 50):
         lavs = [lav for lav in lavs if _finish_small(lav, now, arcs, rows(lav))]
@@ -205,10 +205,14 @@ class _RowCache:
 
     Wavefront lists are never changed in place (events build new ones), so a list's
     rows stay valid while it lives; the list is kept referenced so its id is not reused.
+    It also holds the polygon's points and edge normals as plain lists, made once per
+    skeleton rather than at every event.
     """
 
-    def __init__(self) -> None:
+    def __init__(self, pts: np.ndarray | None = None, normals: np.ndarray | None = None) -> None:
         self._rows: dict[int, tuple[list, list]] = {}
+        self.pts = pts.tolist() if pts is not None else None
+        self.normals = normals.tolist() if normals is not None else None
 
     def __call__(self, lav: list[_Vertex]) -> list[tuple]:
         found = self._rows.get(id(lav))
@@ -372,9 +376,8 @@ def _next_event_vectorised(lavs, pts, normals, now):
 def _next_event_scalar(lavs, pts, normals, now, rows=None):
     """The earliest event, in plain Python floats: for the few vertices of a building
     footprint this is several times faster than numpy calls on 2-vectors."""
-    nrm = normals.tolist() if isinstance(normals, np.ndarray) else normals
-    P = pts.tolist() if isinstance(pts, np.ndarray) else pts
-    rows = rows or _RowCache()
+    rows = rows if rows is not None and rows.normals is not None else _RowCache(pts, normals)
+    nrm, P = rows.normals, rows.pts
     state = [rows(lav) for lav in lavs]
     # Per wavefront edge (from vertex k to k + 1): its normal, the offset of its line at
     # t = 0, and both end vertices, so the split search below touches only floats.

@@ -17,7 +17,6 @@ from __future__ import annotations
 
 import argparse
 import collections
-import subprocess
 import sys
 import tempfile
 import zipfile
@@ -153,10 +152,9 @@ def inflections(word: str, pos: str, wn: WordNet) -> list[tuple[str, str, int]]:
 
 def vader_lexicon(path: Path | None) -> dict[str, tuple[float, float]]:
     if path is None:
-        tmp = tempfile.mkdtemp()
-        subprocess.run([sys.executable, "-m", "pip", "download", "--no-deps", "--quiet", "-d", tmp,
-                        "vaderSentiment==3.3.2"], check=True)
-        wheel = next(Path(tmp).glob("vaderSentiment-*.whl"))
+        from vcm_core.wheels import download
+
+        wheel = download("vaderSentiment==3.3.2", Path(tempfile.mkdtemp()))
         with zipfile.ZipFile(wheel) as zf:
             text = zf.read("vaderSentiment/vader_lexicon.txt").decode("utf-8")
     else:

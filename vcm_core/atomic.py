@@ -5,7 +5,7 @@ from __future__ import annotations
 import contextlib
 import os
 import tempfile
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from pathlib import Path
 
 
@@ -36,3 +36,27 @@ def atomic_write(path: Path) -> Iterator[Path]:
 def write_bytes_atomic(path: Path, data: bytes) -> None:
     with atomic_write(path) as tmp:
         tmp.write_bytes(data)
+
+
+@contextlib.contextmanager
+def staged_outputs() -> Iterator[Callable[[Path], Path]]:
+    """Yield ``stage(path)``, which returns a temporary path to write ``path``'s content to.
+
+    When the block ends without an error every staged file replaces its path; after an
+    error none does and the temporary files are removed: all outputs or none.
+    """
+    staged: list[tuple[Path, Path]] = []
+
+    def stage(path: Path) -> Path:
+        tmp = temp_path_for(path)
+        staged.append((tmp, path))
+        return tmp
+
+    try:
+        yield stage
+        for tmp, path in staged:
+            os.replace(tmp, path)
+    finally:
+        for tmp, _ in staged:
+            with contextlib.suppress(FileNotFoundError):
+                tmp.unlink()

@@ -4,13 +4,13 @@ from __future__ import annotations
 
 import contextlib
 import gc
-import os
 import sys
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TextIO
 
+from vcm_core.atomic import staged_outputs
 from vcm_core.components import run_step
 from vcm_core.context import StepContext
 from vcm_core.errors import LocationError, StepError, VcmError
@@ -135,15 +135,12 @@ def _run(recipe: Recipe, registry: Registry, *, stream: TextIO | None, tty: bool
     if not scene.cameras:
         scene.cameras.append(frame_camera(scene))
     report.stats = scene.stats()
-    staged: list[tuple[Path, Path]] = []
-    try:
+    with staged_outputs() as stage:
         for out in recipe.outputs:
             ctx = StepContext(label=f"output {out.format}", base_dir=recipe.base_dir, recipe=recipe,
                               stream=stream, tty=tty)
             t0 = time.perf_counter()
-            out.path.parent.mkdir(parents=True, exist_ok=True)
-            tmp = out.path.with_name(f".{out.path.name}.{os.getpid()}.part")
-            staged.append((tmp, out.path))
+            tmp = stage(out.path)
             try:
                 out.exporter.configured(out.options).write(scene, tmp, ctx)
             except VcmError:
@@ -153,12 +150,6 @@ def _run(recipe: Recipe, registry: Registry, *, stream: TextIO | None, tty: bool
                                 f"{type(exc).__name__}: {exc}") from exc
             report.entries.append((f"{out.format} -> {out.path.name}", time.perf_counter() - t0,
                                    dict(ctx.counts), ctx.warnings))
-        for tmp, final in staged:
-            os.replace(tmp, final)
-            report.outputs.append(final)
-    finally:
-        for tmp, _ in staged:
-            with contextlib.suppress(FileNotFoundError):
-                tmp.unlink()
+    report.outputs.extend(out.path for out in recipe.outputs)
     report.total_s = time.perf_counter() - started
     return scene, report

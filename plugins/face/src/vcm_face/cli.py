@@ -3,11 +3,10 @@
 from __future__ import annotations
 
 import argparse
-import os
 import sys
 from pathlib import Path
 
-from vcm_core.atomic import temp_path_for
+from vcm_core.atomic import staged_outputs
 from vcm_core.cli_command import Command
 from vcm_core.errors import InputError, VcmError
 from vcm_face.controls import EMOTIONS
@@ -60,18 +59,9 @@ def _head(seed: int | None, mesh: Path | None = None, up: str = "y"):
 
 def _stage(outputs: list[tuple[Path, object]]) -> None:
     """Write every output to a temporary name, then rename them all: all or nothing."""
-    staged = []
-    try:
+    with staged_outputs() as stage:
         for path, write in outputs:
-            tmp = temp_path_for(path)
-            staged.append((tmp, path))
-            write(tmp)
-        for tmp, path in staged:
-            os.replace(tmp, path)
-    finally:
-        for tmp, _ in staged:
-            if tmp.exists():
-                tmp.unlink()
+            write(stage(path))
 
 
 def _run(args: argparse.Namespace) -> int:

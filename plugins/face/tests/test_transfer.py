@@ -9,8 +9,9 @@ import trimesh
 from vcm_core.errors import InputError
 from vcm_face.controls import control_weights
 from vcm_face.head import default_head
+from vcm_face.landmarks import find_landmarks
 from vcm_face.pose import pose
-from vcm_face.transfer import find_landmarks, load_head_mesh, transfer_rig
+from vcm_face.transfer import load_head_mesh, transfer_rig
 from vcm_face.variation import Look, vary
 
 SCALE = np.array([1.15, 0.9, 1.25]) * 1.3  # wider, shallower, longer, and bigger overall
@@ -23,8 +24,9 @@ def head():
 
 def _other_head(head, tmp_path):
     """A second head: other proportions and scale, another topology, written as a y-up OBJ."""
-    skin = np.unique(head.parts["skin"])
-    faces = np.searchsorted(skin, head.parts["skin"])
+    outer = np.concatenate([head.parts["skin"], head.parts["hair"], head.parts["mouth"]])
+    skin = np.unique(outer)
+    faces = np.searchsorted(skin, outer)
     v, f = trimesh.remesh.subdivide(head.vertices[skin], faces)
     v = v * SCALE
     v[:, 1] += 0.01 * np.sin(v[:, 2] * 20)  # a non-affine bulge

@@ -296,23 +296,9 @@ LANDMARK_JOINTS = {"eye_l": "eye.L", "eye_r": "eye.R", "jaw": "jaw", "head": "he
 
 
 def landmarks_of(head: HeadModel) -> dict[str, np.ndarray]:
-    """Named points of the head: joint landmarks plus surface extremes of the skin."""
+    """Named points of the head: joint landmarks plus those of its outer surface."""
+    from vcm_face.landmarks import find_landmarks, outer_indices
+
     out = {name: head.rig.rest[head.rig.index(j)].copy() for name, j in LANDMARK_JOINTS.items()}
-    skin = head.vertices[np.unique(head.parts["skin"])]
-    mid = np.abs(skin[:, 0]) < 0.01
-    front = skin[mid]
-    out["nose_tip"] = front[np.argmin(front[:, 1])]
-    out["crown"] = skin[np.argmax(skin[:, 2])]
-    out["chin"] = _chin(front, out["nose_tip"])
-    eye_z = out["eye_l"][2]
-    band = skin[np.abs(skin[:, 2] - eye_z) < 0.01]
-    out["back"] = band[np.argmax(band[:, 1])]
-    out["ear_l"] = band[np.argmax(band[:, 0])]
-    out["ear_r"] = band[np.argmin(band[:, 0])]
+    out.update(find_landmarks(head.vertices[outer_indices(head)]))
     return out
-
-
-def _chin(front: np.ndarray, nose: np.ndarray) -> np.ndarray:
-    """The most forward midline point well below the nose (the chin's point)."""
-    below = front[(front[:, 2] < nose[2] - 0.06) & (front[:, 2] > nose[2] - 0.12)]
-    return below[np.argmin(below[:, 1])] if len(below) else nose - np.array([0.0, -0.03, 0.09])

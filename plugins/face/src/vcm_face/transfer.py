@@ -1,7 +1,7 @@
 """Moving the rig, skin weights and blendshapes from the default head onto another head.
 
 Landmarks on both heads (given, or found from the geometry of an upright head
-looking along -n, see :func:`find_landmarks`) fit a thin-plate-spline warp
+looking along -n, see :func:`vcm_face.landmarks.find_landmarks`) fit a thin-plate-spline warp
 with an affine part (scipy's ``RBFInterpolator``), which carries the default head
 onto the other: joints are warped, blendshape offsets are warped as displaced
 points (``W(v + d) - W(v)``), and each vertex of the other head takes its skin
@@ -16,6 +16,7 @@ import numpy as np
 
 from vcm_core.errors import InputError
 from vcm_face.head import MAX_INFLUENCES, HeadModel, Rig, top_influences
+from vcm_face.landmarks import find_landmarks, outer_indices
 
 SURFACE_LANDMARKS = ("nose_tip", "crown", "chin", "back", "ear_l", "ear_r", "neck_front", "neck_back")
 NEIGHBOURS = 4
@@ -36,39 +37,6 @@ def fit_warp(src: np.ndarray, dst: np.ndarray):
         return points + rbf(points) if len(points) else points.copy()
 
     return warp
-
-
-def find_landmarks(vertices: np.ndarray) -> dict[str, np.ndarray]:
-    """Surface landmarks of an upright head facing -n (ENU), found from its geometry alone.
-
-    The crown is the highest point; the nose tip the most forward point of the
-    midline band; the chin the most forward midline point well below the nose; the
-    back of the head and the ears are the extremes of a band at the nose's height;
-    the neck's front and back are the extremes of the lowest band.
-    """
-    v = np.asarray(vertices, dtype=np.float64)
-    lo, hi = v.min(axis=0), v.max(axis=0)
-    size = hi - lo
-    mid_x = (lo[0] + hi[0]) / 2.0
-    midline = v[np.abs(v[:, 0] - mid_x) < 0.06 * size[0]]
-    upper = midline[midline[:, 2] > lo[2] + 0.3 * size[2]]
-    if not len(upper):
-        raise InputError("cannot find landmarks: the head has no midline (is it upright and centred?)")
-    nose = upper[np.argmin(upper[:, 1])]
-    crown = v[np.argmax(v[:, 2])]
-    span = crown[2] - nose[2]
-    below = midline[(midline[:, 2] < nose[2] - 0.35 * span) & (midline[:, 2] > nose[2] - 0.9 * span)]
-    chin = below[np.argmin(below[:, 1])] if len(below) else nose - np.array([0.0, 0.0, 0.6 * span])
-    band = v[np.abs(v[:, 2] - (nose[2] + 0.25 * span)) < 0.04 * size[2]]
-    back = band[np.argmax(band[:, 1])]
-    ear_l = band[np.argmax(band[:, 0])]
-    ear_r = band[np.argmin(band[:, 0])]
-    bottom = v[v[:, 2] < lo[2] + 0.06 * size[2]]
-    bottom_mid = bottom[np.abs(bottom[:, 0] - mid_x) < 0.15 * size[0]]
-    if not len(bottom_mid):
-        bottom_mid = bottom
-    return {"nose_tip": nose, "crown": crown, "chin": chin, "back": back, "ear_l": ear_l, "ear_r": ear_r,
-            "neck_front": bottom_mid[np.argmin(bottom_mid[:, 1])], "neck_back": bottom_mid[np.argmax(bottom_mid[:, 1])]}
 
 
 def warp_head(head: HeadModel, warp, name: str | None = None) -> HeadModel:
@@ -103,8 +71,7 @@ def transfer_rig(head: HeadModel, vertices: np.ndarray, faces: np.ndarray,
         raise InputError("the head mesh needs at least 8 vertices")
     if not np.isfinite(vertices).all():
         raise InputError("the head mesh has non-finite vertex coordinates")
-    src_skin = head.vertices[np.unique(head.parts["skin"])]
-    src = find_landmarks(src_skin)
+    src = find_landmarks(head.vertices[outer_indices(head)])
     dst = find_landmarks(vertices)
     dst.update({k: np.asarray(p, dtype=np.float64) for k, p in (landmarks or {}).items()})
     unknown = sorted(set(dst) - set(SURFACE_LANDMARKS))
@@ -119,7 +86,7 @@ def transfer_rig(head: HeadModel, vertices: np.ndarray, faces: np.ndarray,
 def _resample(warped: HeadModel, vertices: np.ndarray, faces: np.ndarray, keep_inner: bool) -> HeadModel:
     from scipy.spatial import cKDTree
 
-    skin_idx = np.unique(warped.parts["skin"])
+    skin_idx = outer_indices(warped)
     tree = cKDTree(warped.vertices[skin_idx])
     dist, near = tree.query(vertices, k=NEIGHBOURS)
     w = 1.0 / np.maximum(dist, 1e-9) ** 2

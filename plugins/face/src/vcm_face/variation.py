@@ -13,7 +13,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from vcm_face.head import HeadModel
-from vcm_face.transfer import find_landmarks, fit_warp, warp_head
+from vcm_face.landmarks import find_landmarks, outer_indices
+from vcm_face.transfer import fit_warp, warp_head
 
 SKIN_TONES = ((0.96, 0.80, 0.69), (0.91, 0.72, 0.60), (0.82, 0.61, 0.48), (0.68, 0.48, 0.35),
               (0.50, 0.34, 0.24), (0.34, 0.23, 0.16))
@@ -56,7 +57,7 @@ def vary(head: HeadModel, look: Look, name: str | None = None) -> HeadModel:
             raise ValueError(f"proportions must lie in 0.5-2.0, got {value}")
     out = head
     if any(x != 1.0 for x in (look.width, look.height, look.depth, look.jaw_width, look.nose)):
-        skin = head.vertices[np.unique(head.parts["skin"])]
+        skin = head.vertices[outer_indices(head)]
         src = find_landmarks(skin)
         centre = (skin.min(axis=0) + skin.max(axis=0)) / 2.0
         centre[2] = skin.min(axis=0)[2]

@@ -87,7 +87,7 @@ def test_lexicon_has_categories_intensities_and_ambiguity():
     lex = Lexicon.base()
     assert len(lex) >= 21_000  # the paper's size
     assert len(lex.words) > 20_000 and len(lex.phrases) > 100 and len(lex.emoticons) > 40
-    assert {e.category for e in lex.words.values()} == set(CATEGORIES)
-    assert {e.intensity for e in lex.words.values()} == {1, 2, 3}
+    assert {e.category for e in lex.words.values() if e.source != "phrase"} == set(CATEGORIES)
+    assert {e.intensity for e in lex.words.values() if e.source != "phrase"} == {1, 2, 3}
     assert any(e.ambiguous for e in lex.words.values()) and not all(e.ambiguous for e in lex.words.values())
     assert lex.words["furious"].category == "anger" and lex.words["terrified"].intensity == 3

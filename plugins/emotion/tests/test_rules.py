@@ -133,11 +133,56 @@ def test_phrases_carry_what_their_words_do_not(a):
 
 
 def test_affixes_for_words_not_in_the_lexicon(a):
-    entry, how = a.lexicon.lookup("gladnesses")
-    assert entry is None or entry.category == "happy"
-    entry, how = a.lexicon.lookup("unsurprised")
-    if entry is not None:
-        assert entry.category in ("", "surprise")
+    lex = a.lexicon
+    for word, category in (("horrifiedly", "fear"), ("rageful", "anger")):
+        assert word not in lex.words
+        entry, how = lex.lookup(word)
+        assert how == "affix" and entry.category == category and entry.ambiguous
+    # A suffix attaches only to the parts of speech it takes: "kinds" is not "kind"
+    # (adjective, happy) made plural, nor "likely" the verb "like" made an adverb.
+    assert lex.words["kind"].pos == "a" and lex.lookup("kinds")[0] is None
+    assert lex.words["like"].pos == "v" and lex.lookup("likely")[0] is None
+    # A negating prefix gives no emotion, and not the opposite one.
+    assert "unangry" not in lex.words and lex.lookup("unangry")[0].category == ""
+
+
+def test_spaced_contractions_of_tokenised_corpora_still_negate(a):
+    # DailyDialog and other tokenised corpora write "don ’ t" and "I ’ m".
+    s, r = first(a, "I don ’ t like the office .")
+    assert r["emotion"] is None and s["words"][0]["rules"] == ["negated"]
+    assert first(Analyser(), "I ’ m so happy !")[1]["emotion"] == "happy"
+
+
+def test_phrases_match_across_a_comma_unless_the_rest_is_an_idiom(a):
+    s, r = first(a, "Oh, my God!")
+    assert r["emotion"] == "surprise" and s["words"][0]["word"] == "oh my god"
+    assert first(Analyser(), "Oh, no problem.")[1]["emotion"] is None  # "no problem" is its own idiom
+    assert first(Analyser(), "Oh, no wonder you are healthy.")[1]["emotion"] is None
+
+
+def test_wordnet_multiword_lemmas_weigh_as_their_entries(a):
+    # "focus on" came in six WordNet steps from a happy seed: weak evidence, not a team idiom.
+    entry = a.lexicon.phrases[("focus", "on")]
+    assert entry.ambiguous and entry.depth > a.settings.trusted_depth
+    s, r = first(a, "We focus on the schedule.")
+    assert r["emotion"] is None and "below-threshold" in s["rules"]
+
+
+def test_a_negative_topic_noun_is_not_the_speakers_emotion_in_chat(a):
+    s, r = first(a, "Smoking is the leading cause of lung cancer.")
+    assert r["emotion"] is None and "topic-noun" in s["words"][0]["rules"]
+    assert first(Analyser(), "My fear is growing.")[1]["emotion"] == "fear"  # first person in the clause
+    assert first(Analyser(), "Thanks for your help.")[1]["emotion"] == "happy"  # positive nouns still count
+    posts = Analyser(settings=Settings(perspective="any"))
+    assert posts.analyse("Smoking is the leading cause of lung cancer.")["emotion"] == "fear"
+
+
+def test_reproach_and_disbelief_idioms(a):
+    assert first(a, "Shame on you!")[1]["emotion"] == "anger"
+    assert first(Analyser(), "It really gets on my nerves.")[1]["emotion"] == "anger"
+    assert first(Analyser(), "You must be kidding.")[1]["emotion"] == "surprise"
+    assert first(Analyser(), "Could you help me with my bags?")[1]["emotion"] is None  # a request, not fear
+    assert first(Analyser(), "Sorry to bother you.")[1]["emotion"] is None  # a formula, not sadness
 
 
 def test_every_result_explains_itself(a):

@@ -34,7 +34,7 @@ OTHER_PERSON = SECOND_PERSON | THIRD_PERSON
 MOOD_WEIGHTS = (1.0, 0.5, 0.4, 0.3, 0.2, 0.1)
 MAX_TEXT_CHARS = 20_000_000  # a 100,000-word article is about 600,000 characters
 _UNSEEN = object()
-ECHO_WORDS = frozenset({"is", "that", "are", "you", "it", "this"})  # "Is that so?", "Are you sure?"
+ECHO_WORDS = frozenset({"is", "that", "are", "you", "it", "this", ","})  # "Is that so?", "Are you sure?"
 
 
 @dataclass
@@ -103,6 +103,35 @@ def _mood_of(history: tuple[tuple[str | None, int], ...]) -> tuple[tuple[str | N
     state = {"emotion": brief[0], "intensity": brief[1], "single": brief[2],
              "awemi": round(signed / (total or 1.0), 4), "E": {k: round(v, 4) for k, v in e.items()}}
     return brief, state
+
+
+def _phrase_at(phrases: dict, starts: dict, tokens: list[str], i: int, sizes: tuple[int, ...],
+               skip: bool = True) -> tuple[Entry, int] | None:
+    """The longest phrase starting at token ``i`` and the index after it. Commas inside
+    are passed over, since people write "Oh, my God" as often as "oh my god"."""
+    n = len(tokens)
+    for size in sizes:
+        entry = phrases.get(tuple(tokens[i:i + size])) if i + size <= n else None
+        if entry is not None:
+            return entry, i + size
+    if not skip or "," not in tokens[i + 1:i + sizes[0] + 3]:
+        return None
+    words, ends = [], []
+    for j in range(i, min(n, i + 2 * sizes[0])):
+        if tokens[j] != ",":
+            words.append(tokens[j])
+            ends.append(j + 1)
+    for size in sizes:
+        entry = phrases.get(tuple(words[:size])) if size <= len(words) else None
+        if entry is not None:
+            end = ends[size - 1]
+            # "Oh, no problem": the words after the comma make their own idiom.
+            after = tokens.index(",", i) + 1
+            own = starts.get(tokens[after]) if after < n else None
+            if own and _phrase_at(phrases, starts, tokens, after, own, skip=False) is not None:
+                return None
+            return entry, end
+    return None
 
 
 class Analyser:
@@ -179,14 +208,14 @@ class Analyser:
                        words=[{"word": e.word, "category": e.category, "intensity": e.intensity, "rules": []}
                               for e in symbols])
             return out
-        if sentence.question and 0 < len(tokens) <= 4 and any(t in SURPRISE_CUES for t in tokens) \
+        if sentence.question and 0 < len(tokens) <= 5 and any(t in SURPRISE_CUES for t in tokens) \
                 and all(t in SURPRISE_CUES or t in ECHO_WORDS for t in tokens):
             # "Really?", "What?!", "Is that so?": a question that only echoes is surprise.
             rules.append("surprise-question")
             out.update(emotion="surprise", intensity=1 + min(sentence.exclamations, 2),
                        emotions={"surprise": 1 + min(sentence.exclamations, 2)})
             return out
-        hits = self._hits(tokens) if self._may_hit(tokens) else []
+        hits = self._hits(tokens)
         if sentence.question and cfg.perspective == "any":
             # In posts and articles a question voices curiosity or confusion (GoEmotions
             # files both under surprise): surprise at the lowest intensity, unless the
@@ -203,6 +232,7 @@ class Analyser:
             return out
         # One pass over the tokens collects what every rule needs, per clause.
         clause, clause_of, negators = 0, [], []
+        clause_size: dict[int, int] = {}
         first: set[int] = set()
         other_at: dict[int, int] = {}
         tense_at: dict[int, int] = {}
@@ -211,6 +241,7 @@ class Analyser:
             if t in CLAUSE_BREAKS:
                 clause += 1
             clause_of.append(clause)
+            clause_size[clause] = clause_size.get(clause, 0) + 1
             if t in FIRST_PERSON:
                 first.add(clause)
             elif t in OTHER_PERSON:
@@ -235,6 +266,9 @@ class Analyser:
                     continue
                 if tense_at.get(c, i) < i:
                     h.rules.append("not-present-tense")
+                    continue
+                if h.entry.pos == "n" and POLARITY[h.entry.category] < 0 and c not in first and clause_size[c] > 2:
+                    h.rules.append("topic-noun")
                     continue
             level = h.intensity
             boost = self._intensifiers(tokens, i)
@@ -300,45 +334,48 @@ class Analyser:
         return out
 
     def _hits(self, tokens: list[str]) -> list[Hit]:
-        lex, cfg = self.lexicon, self.settings
+        """The emotional words and phrases of a sentence, left to right, longest phrase first.
+
+        Set operations find the candidates first (most chat holds none), so the loop
+        only stops at tokens that can start a phrase or carry an emotion."""
+        lex = self.lexicon
+        starts = lex.phrase_starts
+        emotional = self._emotional
+        fresh: dict[str, tuple[Entry, str | None]] = {}  # emotional words the full cache could not keep
+        if not self._seen.issuperset(tokens):
+            for t in set(tokens).difference(self._seen):
+                found = self._classify(t)
+                if found is not None and t not in emotional:
+                    fresh[t] = found
+        if emotional.isdisjoint(tokens) and lex.phrase_start_set.isdisjoint(tokens) and not fresh:
+            return []
         hits: list[Hit] = []
-        starts, entry_of = lex.phrase_starts, self._entry_of
+        pairs, entry_of = lex.phrase_pairs, self._entry_of
         i, n = 0, len(tokens)
         while i < n:
             word = tokens[i]
             sizes = starts.get(word)
-            if sizes:
-                for size in sizes:
-                    entry = lex.phrases.get(tuple(tokens[i:i + size])) if i + size <= n else None
-                    if entry is not None:
-                        if entry.category:  # an idiom without emotion just hides its words
-                            hits.append(Hit(i, i + size, entry, entry.intensity, 1.0, ["phrase"]))
-                        i += size
-                        break
-                else:
-                    sizes = None
-                if sizes:
+            if sizes and i + 1 < n and ((word, tokens[i + 1]) in pairs or tokens[i + 1] == ","):
+                span = _phrase_at(lex.phrases, starts, tokens, i, sizes)
+                if span is not None:
+                    entry, end = span
+                    if entry.category:  # an idiom without emotion just hides its words
+                        hits.append(Hit(i, end, entry, entry.intensity, self._weight(entry), ["phrase"]))
+                    i = end
                     continue
-            found = entry_of.get(word, _UNSEEN)
-            if found is _UNSEEN:
-                found = self._classify(word)
-            if found is not None:
-                entry, how = found
-                # Ambiguous words count less, and neighbours far from a seed less still.
-                weight = 1.0
-                if entry.ambiguous:
-                    weight = cfg.ambiguous_weight if entry.depth <= cfg.trusted_depth else cfg.distant_weight
-                hits.append(Hit(i, i + 1, entry, entry.intensity, weight, [how] if how else []))
+            if word in emotional or word in fresh:
+                entry, how = entry_of.get(word) or fresh[word]
+                hits.append(Hit(i, i + 1, entry, entry.intensity, self._weight(entry), [how] if how else []))
             i += 1
         return hits
 
-    def _may_hit(self, tokens: list[str]) -> bool:
-        """Whether any token can be emotional, tested with set operations (most chat is not)."""
-        emotional, seen = self._emotional, self._seen
-        if not emotional.isdisjoint(tokens) or not self.lexicon.phrase_start_set.isdisjoint(tokens):
-            return True
-        new = [t for t in tokens if t not in seen]
-        return any(self._classify(t) is not None for t in new)
+    def _weight(self, entry: Entry) -> float:
+        """Ambiguous words (and WordNet's multi-word lemmas) count less, and neighbours
+        far from a seed less still; the team's phrases count in full."""
+        if not entry.ambiguous:
+            return 1.0
+        cfg = self.settings
+        return cfg.ambiguous_weight if entry.depth <= cfg.trusted_depth else cfg.distant_weight
 
     def _classify(self, word: str):
         """(entry, how) for an emotional word, None otherwise; remembered per word."""

@@ -22,9 +22,12 @@ from vcm_emotion.text import words as words_of
 CATEGORIES = ("happy", "sad", "anger", "fear", "disgust", "surprise")
 POLARITY = {"happy": 1, "surprise": 1, "sad": -1, "anger": -1, "fear": -1, "disgust": -1}
 _PREFIX_NEGATING = ("un", "dis", "non", "in", "im")
-_SUFFIXES = (("ily", "y"), ("ly", ""), ("ness", ""), ("iness", "y"), ("est", ""), ("iest", "y"), ("er", ""),
-             ("ful", ""), ("fully", ""), ("ing", ""), ("ing", "e"), ("ed", ""), ("ed", "e"), ("s", ""),
-             ("es", ""), ("ies", "y"))
+# (suffix, replacement, the parts of speech of bases it attaches to): "kinds" is not
+# "kind" (adjective) made plural, nor "likely" "like" (verb) made an adverb.
+_SUFFIXES = (("ily", "y", "a"), ("ly", "", "a"), ("ness", "", "a"), ("iness", "y", "a"), ("est", "", "a"),
+             ("iest", "y", "a"), ("er", "", "av"), ("ful", "", "n"), ("fully", "", "n"), ("ing", "", "vn"),
+             ("ing", "e", "vn"), ("ed", "", "vn"), ("ed", "e", "vn"), ("s", "", "nv"), ("es", "", "nv"),
+             ("ies", "y", "nv"))
 
 
 @dataclass(frozen=True)
@@ -62,6 +65,9 @@ class Lexicon:
             starts.setdefault(key[0], set()).add(len(key))
         self.phrase_starts = {w: tuple(sorted(sizes, reverse=True)) for w, sizes in starts.items()}
         self.phrase_start_set = frozenset(self.phrase_starts)
+        # The first two words of every phrase: "i" starts phrases, "i need" none, and
+        # one set look-up says so before any slice is made.
+        self.phrase_pairs = frozenset(key[:2] for key in phrases)
         self.emoticon_set = frozenset(emoticons)
         self.acronym_set = frozenset(acronyms)
         self._affix: dict[str, Entry | None] = {}
@@ -83,10 +89,10 @@ class Lexicon:
             return found, ("affix" if found else None)
         found = None
         if len(word) > 4:
-            for suffix, repl in _SUFFIXES:
+            for suffix, repl, pos in _SUFFIXES:
                 if word.endswith(suffix) and len(word) - len(suffix) >= 3:
                     base = self.words.get(word[: -len(suffix)] + repl)
-                    if base is not None:
+                    if base is not None and (not base.pos or base.pos in pos):
                         bump = 1 if suffix in ("est", "iest") else 0
                         found = Entry(word, base.category, min(3, base.intensity + bump), True, base.pos, "suffix")
                         break
@@ -174,7 +180,12 @@ def _base() -> Lexicon:
     phrases = {}
     for phrase, category, intensity in _rows("phrases.tsv"):
         category = "" if category == "none" else category  # an idiom that hides its words
-        phrases[tuple(words_of(phrase))] = Entry(phrase, category, int(intensity), False, "phrase", "phrase")
+        key = tuple(words_of(phrase))
+        entry = Entry(phrase, category, int(intensity), False, "phrase", "phrase")
+        if len(key) == 1:
+            words[key[0]] = entry  # "goodbye": a one-word idiom is a word
+        else:
+            phrases[key] = entry
     for word in list(words):
         if " " in word:  # WordNet's multi-word lemmas are phrases
             e = words.pop(word)

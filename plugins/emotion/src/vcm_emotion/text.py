@@ -106,6 +106,9 @@ _EMOTICON_CHARS = frozenset(":;=^<>_")  # every symbolic emoticon in the table h
 _UPPER_RUN = re.compile(r"[A-Z]{3}")
 _CHAT_CONTRACTIONS = frozenset(w for w in CONTRACTIONS if "'" not in w)
 _TAILS = {"re": "are", "ve": "have", "ll": "will", "d": "would", "m": "am"}
+# Tokenised corpora (DailyDialog among them) write "don ’ t" and "I ’ m": put the
+# apostrophe back against a contraction tail so negation and person still read.
+_SPACED_TAIL = re.compile(r"(?<=[a-zA-Z]) ['’] (?=(?:[tsmdTSMD]|[rR][eE]|[vV][eE]|[lL][lL])\b)")
 
 
 def _expand(raw: list[str], out: list[str]) -> None:
@@ -137,6 +140,8 @@ def tokenize(sentence: Sentence, emoticons: frozenset[str]) -> None:
     regular-expression pass. The others go chunk by chunk.
     """
     text = sentence.text
+    if " ’ " in text or " ' " in text:
+        text = _SPACED_TAIL.sub("'", text)
     tokens = sentence.tokens
     if not (_EMOTICON_CHARS.intersection(text) or _UPPER_RUN.search(text)
 ):

@@ -6,6 +6,7 @@ them, so each emotion can be explained.
 
 from __future__ import annotations
 
+import bisect
 import collections
 import functools
 from dataclasses import dataclass, field
@@ -29,6 +30,22 @@ from vcm_emotion.words import (
 )
 
 OTHER_PERSON = SECOND_PERSON | THIRD_PERSON
+_BREAK, _FIRST, _OTHER, _TENSE, _NEGATOR, _CONDITIONAL = 1, 2, 4, 8, 16, 32
+
+
+def _flags() -> dict[str, int]:
+    """Each function word's classes as bits, so the rule pass makes one look-up per token."""
+    flags: dict[str, int] = {}
+    for words, bit in ((CLAUSE_BREAKS, _BREAK), (FIRST_PERSON, _FIRST), (OTHER_PERSON, _OTHER),
+                       (PAST | FUTURE, _TENSE), (NEGATORS, _NEGATOR), (CONDITIONALS, _CONDITIONAL)):
+        for w in words:
+            flags[w] = flags.get(w, 0) | bit
+    return flags
+
+
+_FLAGS = _flags()
+#: Words that may stand just before an emotion word in an intensifier run.
+_BEFORE_WORD = INTENSIFIERS | DIMINISHERS | frozenset({"a", "the", "feel", "feeling", "am", "is", "are", "be", "of"})
 
 #: The paper's mood weights, current sentence first, then up to five before it.
 MOOD_WEIGHTS = (1.0, 0.5, 0.4, 0.3, 0.2, 0.1)
@@ -67,19 +84,23 @@ class Hit:
 class Mood:
     """A speaker's recent sentences and the mood they add up to (formulas 3 and 5)."""
 
+    __slots__ = ("history", "_mood")
+
     def __init__(self) -> None:
-        self.history: collections.deque[tuple[str | None, int]] = collections.deque(maxlen=len(MOOD_WEIGHTS))
+        self.history: tuple[tuple[str | None, int], ...] = ()  # latest first, at most six
+        self._mood = _mood_of(())
 
     def push(self, emotion: str | None, intensity: int) -> None:
-        self.history.appendleft((emotion, intensity))
+        self.history = ((emotion, intensity), *self.history[: len(MOOD_WEIGHTS) - 1])
+        self._mood = _mood_of(self.history)
 
     def brief(self) -> tuple[str | None, float, bool]:
         """The dominant emotion, its intensity, and whether it is the only one on top."""
-        return _mood_of(tuple(self.history))[0]
+        return self._mood[0]
 
     def state(self) -> dict[str, Any]:
         """E[x] per category, the AWEMI, and the dominant emotion with its intensity."""
-        state = _mood_of(tuple(self.history))[1]
+        state = self._mood[1]
         return {**state, "E": dict(state["E"])}  # the cached value stays unshared
 
 
@@ -134,6 +155,10 @@ def _phrase_at(phrases: dict, starts: dict, tokens: list[str], i: int, sizes: tu
     return None
 
 
+def _strength(result: dict[str, Any]) -> tuple[int, int]:
+    return result["intensity"], result["start"]
+
+
 class Analyser:
     """Emotion markup for messages; keeps a mood per speaker."""
 
@@ -144,6 +169,7 @@ class Analyser:
         self._entry_of: dict[str, tuple[Entry, str | None] | None] = {}
         self._seen: set[str] = set()  # words classified so far
         self._emotional: set[str] = set()  # those of them that carry an emotion
+        self._lead: set[str] = set(self.lexicon.phrase_start_set)  # words the hit search stops at
 
     def reset(self, speaker: str | None = None) -> None:
         if speaker is None:
@@ -161,17 +187,17 @@ class Analyser:
         for sentence in split_sentences(text, self.lexicon.emoticon_set):
             result = self._sentence(sentence, mood)
             mood.push(result["emotion"], result["intensity"])
-            emotion, intensity, _ = mood.brief()
+            emotion, intensity, _ = mood._mood[0]
             result["mood"] = {"emotion": emotion, "intensity": intensity}
             results.append(result)
-        strongest = max(results, key=lambda r: (r["intensity"], r["start"]), default=None)
-        state = mood.state()
+        strongest = max(results, key=_strength, default=None)
+        state = mood._mood[1]
         return {"text": text, "speaker": speaker,
                 "emotion": strongest["emotion"] if strongest and strongest["emotion"] else None,
                 "intensity": strongest["intensity"] if strongest else 0,
                 "sentences": results,
                 "mood": {"emotion": state["emotion"], "intensity": state["intensity"], "awemi": state["awemi"],
-                         "E": state["E"]}}
+                         "E": dict(state["E"])}}
 
     def analyse_document(self, text: str) -> dict[str, Any]:
         """Per-sentence results of a whole article and its distribution of emotions."""
@@ -230,34 +256,41 @@ class Analyser:
             rules.append("question")
             out["words"] = [self._word(h) for h in hits]
             return out
-        # One pass over the tokens collects what every rule needs, per clause.
-        clause, clause_of, negators = 0, [], []
-        clause_size: dict[int, int] = {}
+        # One pass over the function words collects what every rule needs, per clause
+        # (a clause starts at each break word; clause c runs from breaks[c - 1] to breaks[c]).
+        breaks: list[int] = []
+        negators: list[int] = []
         first: set[int] = set()
         other_at: dict[int, int] = {}
         tense_at: dict[int, int] = {}
         conditional = False
+        flag_of = _FLAGS.get
         for j, t in enumerate(tokens):
-            if t in CLAUSE_BREAKS:
-                clause += 1
-            clause_of.append(clause)
-            clause_size[clause] = clause_size.get(clause, 0) + 1
-            if t in FIRST_PERSON:
-                first.add(clause)
-            elif t in OTHER_PERSON:
-                other_at.setdefault(clause, j)
-            if t in PAST or t in FUTURE:
-                tense_at.setdefault(clause, j)
-            if t in NEGATORS:
+            f = flag_of(t)
+            if f is None:
+                continue
+            if f & _BREAK:
+                breaks.append(j)
+            c = len(breaks)
+            if f & _FIRST:
+                first.add(c)
+            elif f & _OTHER and c not in other_at:
+                other_at[c] = j
+            if f & _TENSE and c not in tense_at:
+                tense_at[c] = j
+            if f & _NEGATOR:
                 negators.append(j)
-            elif t in CONDITIONALS:
+            elif f & _CONDITIONAL:
                 conditional = True
         speaker_only = cfg.perspective == "speaker"
         window = cfg.negation_window
+        shouted = sentence.shouted
         kept: list[Hit] = []
         for h in hits:
-            i, c = h.index, clause_of[h.index]
-            if any(i - window <= j < i and clause_of[j] == c for j in negators):
+            i = h.index
+            c = bisect.bisect_right(breaks, i) if breaks else 0
+            clause_start = breaks[c - 1] if c else 0
+            if negators and any(max(i - window, clause_start) <= j < i for j in negators):
                 h.rules.append("negated")
                 continue
             if speaker_only:
@@ -267,17 +300,19 @@ class Analyser:
                 if tense_at.get(c, i) < i:
                     h.rules.append("not-present-tense")
                     continue
-                if h.entry.pos == "n" and POLARITY[h.entry.category] < 0 and c not in first and clause_size[c] > 2:
+                if h.entry.pos == "n" and c not in first and POLARITY[h.entry.category] < 0 \
+                        and (breaks[c] if c < len(breaks) else len(tokens)) - clause_start > 2:
                     h.rules.append("topic-noun")
                     continue
             level = h.intensity
-            boost = self._intensifiers(tokens, i)
-            if boost > 0:
-                h.rules.append(f"intensifier+{boost}")
-            elif boost < 0:
-                h.rules.append("diminisher-1")
-            level += boost
-            if i in sentence.shouted:
+            if i and tokens[i - 1] in _BEFORE_WORD:
+                boost = self._intensifiers(tokens, i)
+                if boost > 0:
+                    h.rules.append(f"intensifier+{boost}")
+                elif boost < 0:
+                    h.rules.append("diminisher-1")
+                level += boost
+            if shouted and i in shouted:
                 level += 1
                 h.rules.append("capitals+1")
             if conditional:
@@ -285,8 +320,8 @@ class Analyser:
                 h.rules.append("condition-1")
             h.intensity = max(1, min(3, level))
             kept.append(h)
-        words = [self._word(h) for h in hits]
-        out["words"] = words
+        # The word dicts share each hit's rules list, so rules added below still show.
+        out["words"] = [self._word(h) for h in hits]
         if not kept:
             return out
         scores: dict[str, float] = {}
@@ -307,7 +342,6 @@ class Analyser:
                 for h in alone:
                     h.rules.append("ambiguous-alone")
                 kept = [h for h in kept if h not in alone]
-                out["words"] = [self._word(h) for h in hits]
                 if not kept:
                     return out
         for h in kept:
@@ -347,26 +381,30 @@ class Analyser:
                 found = self._classify(t)
                 if found is not None and t not in emotional:
                     fresh[t] = found
-        if emotional.isdisjoint(tokens) and lex.phrase_start_set.isdisjoint(tokens) and not fresh:
+        lead = self._lead.intersection(tokens)
+        if fresh:
+            lead.update(fresh)
+        if not lead:
             return []
         hits: list[Hit] = []
         pairs, entry_of = lex.phrase_pairs, self._entry_of
-        i, n = 0, len(tokens)
-        while i < n:
+        n = len(tokens)
+        done = 0  # tokens before this index belong to a phrase already found
+        for i in [i for i, t in enumerate(tokens) if t in lead]:
+            if i < done:
+                continue
             word = tokens[i]
             sizes = starts.get(word)
             if sizes and i + 1 < n and ((word, tokens[i + 1]) in pairs or tokens[i + 1] == ","):
                 span = _phrase_at(lex.phrases, starts, tokens, i, sizes)
                 if span is not None:
-                    entry, end = span
+                    entry, done = span
                     if entry.category:  # an idiom without emotion just hides its words
-                        hits.append(Hit(i, end, entry, entry.intensity, self._weight(entry), ["phrase"]))
-                    i = end
+                        hits.append(Hit(i, done, entry, entry.intensity, self._weight(entry), ["phrase"]))
                     continue
             if word in emotional or word in fresh:
                 entry, how = entry_of.get(word) or fresh[word]
                 hits.append(Hit(i, i + 1, entry, entry.intensity, self._weight(entry), [how] if how else []))
-            i += 1
         return hits
 
     def _weight(self, entry: Entry) -> float:
@@ -389,6 +427,7 @@ class Analyser:
             self._seen.add(word)
             if found is not None:
                 self._emotional.add(word)
+                self._lead.add(word)
         return found
 
     @staticmethod

@@ -10,7 +10,6 @@ character classes, so no input can make them backtrack.
 from __future__ import annotations
 
 import re
-from dataclasses import dataclass, field
 
 from vcm_emotion.words import ABBREVIATIONS, CONTRACTIONS, TITLES
 
@@ -20,18 +19,25 @@ _OPENERS = "\"'([{«“‘"
 MAX_TOKEN_CHARS = 64  # longer "words" (base64, floods) are skipped: nobody types an emotion like that
 
 
-@dataclass
 class Sentence:
     """A sentence span with its tokens and what ended it."""
 
-    start: int
-    end: int
-    text: str
-    exclamations: int = 0
-    question: bool = False
-    tokens: list[str] = field(default_factory=list)
-    emoticons: list[str] = field(default_factory=list)
-    shouted: set[int] = field(default_factory=set)  # token indices written in capitals
+    # Slots and plain assignments: a chat message makes one or two of these, and a
+    # dataclass with default factories cost a tenth of the analyser's time.
+    __slots__ = ("start", "end", "text", "exclamations", "question", "tokens", "emoticons", "shouted")
+
+    def __init__(self, start: int, end: int, text: str, exclamations: int = 0, question: bool = False) -> None:
+        self.start, self.end, self.text = start, end, text
+        self.exclamations, self.question = exclamations, question
+        self.tokens: list[str] = []
+        self.emoticons: list[str] = []
+        self.shouted: set[int] = _NO_INDICES  # token indices written in capitals; replaced when any are
+
+    def __repr__(self) -> str:
+        return f"Sentence({self.start}, {self.end}, {self.text!r})"
+
+
+_NO_INDICES: set[int] = frozenset()  # type: ignore[assignment]
 
 
 def _is_url_or_email(chunk: str) -> bool:
@@ -104,14 +110,18 @@ def split_sentences(text: str, emoticons: frozenset[str] = frozenset()) -> list[
 _TOKEN = re.compile(r"[a-z0-9]+(?:['’][a-z]+)?|[,;:—-]")
 _EMOTICON_CHARS = frozenset(":;=^<>_")  # every symbolic emoticon in the table has one of these
 _UPPER_RUN = re.compile(r"[A-Z]{3}")
-_CHAT_CONTRACTIONS = frozenset(w for w in CONTRACTIONS if "'" not in w)
+_CONTRACTED = frozenset(CONTRACTIONS)
 _TAILS = {"re": "are", "ve": "have", "ll": "will", "d": "would", "m": "am"}
 # Tokenised corpora (DailyDialog among them) write "don ’ t" and "I ’ m": put the
 # apostrophe back against a contraction tail so negation and person still read.
 _SPACED_TAIL = re.compile(r"(?<=[a-zA-Z]) ['’] (?=(?:[tsmdTSMD]|[rR][eE]|[vV][eE]|[lL][lL])\b)")
 
 
-def _expand(raw: list[str], out: list[str]) -> None:
+def _expand(raw: list[str], out: list[str], text: str) -> None:
+    if "'" not in text and "’" not in text and _CONTRACTED.isdisjoint(raw) \
+            and (len(text) <= MAX_TOKEN_CHARS or max(map(len, raw), default=0) <= MAX_TOKEN_CHARS):
+        out.extend(raw)  # most sentences: nothing to expand or skip
+        return
     for word in raw:
         if len(word) > MAX_TOKEN_CHARS:
             continue
@@ -145,9 +155,11 @@ def tokenize(sentence: Sentence, emoticons: frozenset[str]) -> None:
     tokens = sentence.tokens
     if not (_EMOTICON_CHARS.intersection(text) or _UPPER_RUN.search(text)
 ):
-        _expand(_TOKEN.findall(text.lower()), tokens)
+        low = text.lower()
+        _expand(_TOKEN.findall(low), tokens, low)
         return
-    emos, shouted = sentence.emoticons, sentence.shouted
+    emos, shouted = sentence.emoticons, set()
+    sentence.shouted = shouted
     for chunk in text.split():
         if chunk in emoticons:
             emos.append(chunk)
@@ -166,7 +178,8 @@ def tokenize(sentence: Sentence, emoticons: frozenset[str]) -> None:
             continue
         if chunk.isupper() and sum(c.isalpha() for c in chunk) >= 3:
             shouted.add(len(tokens))
-        _expand(_TOKEN.findall(chunk.lower()), tokens)
+        low = chunk.lower()
+        _expand(_TOKEN.findall(low), tokens, low)
 
 
 

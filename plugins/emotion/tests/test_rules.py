@@ -214,3 +214,12 @@ def test_an_expanded_ambiguous_word_alone_makes_no_negative_emotion_in_chat(a):
     assert first(a, "I am rusty and miserable.")[1]["emotion"] == "sad"
     posts = Analyser(settings=Settings(perspective="any"))
     assert posts.analyse("I am rusty.")["emotion"] == "sad"  # posts and articles read every word
+
+
+def test_polite_formulas_and_affirmations_are_not_emotions(a):
+    assert first(a, "I was wondering if you could call me back.")[1]["emotion"] is None
+    assert first(Analyser(), "Indeed, the report is ready.")[1]["emotion"] is None
+    assert first(Analyser(), "There is no way to know.")[1]["emotion"] is None
+    assert first(Analyser(), "No way!")[1]["emotion"] == "surprise"
+    assert first(Analyser(), "Are you sure?")[1]["emotion"] is None  # a check, not an echo of surprise
+    assert first(Analyser(), "Ugh, I hate this.")[1]["emotion"] in ("anger", "disgust")

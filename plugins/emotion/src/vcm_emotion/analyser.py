@@ -9,7 +9,7 @@ from __future__ import annotations
 import bisect
 import collections
 import functools
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from typing import Any
 
 from vcm_emotion.lexicon import CATEGORIES, POLARITY, Entry, Lexicon
@@ -71,14 +71,14 @@ def _expanded_ambiguous(entry: Entry) -> bool:
     return entry.ambiguous and entry.source != "seed"
 
 
-@dataclass
 class Hit:
-    index: int
-    end: int
-    entry: Entry
-    intensity: int
-    weight: float
-    rules: list[str] = field(default_factory=list)
+    """An emotional word or phrase found in a sentence, and the rules applied to it."""
+
+    __slots__ = ("index", "end", "entry", "intensity", "weight", "rules")
+
+    def __init__(self, index: int, end: int, entry: Entry, intensity: int, weight: float, rules: list[str]) -> None:
+        self.index, self.end, self.entry, self.intensity, self.weight, self.rules = \
+            index, end, entry, intensity, weight, rules
 
 
 class Mood:

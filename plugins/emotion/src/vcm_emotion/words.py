@@ -48,4 +48,4 @@ ABBREVIATIONS = frozenset({"etc", "e.g", "i.e", "a.m", "p.m", "u.s", "u.k", "e.u
 
 #: Words that make a short question an expression of surprise ("Really?", "What?!").
 SURPRISE_CUES = frozenset({"really", "what", "seriously", "oh", "wow", "whoa", "huh", "so", "kidding",
-                           "sure", "truly", "indeed", "no", "way", "god", "gosh", "believe"})
+                           "truly", "indeed", "no", "way", "god", "gosh", "believe"})

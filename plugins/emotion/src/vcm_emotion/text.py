@@ -108,8 +108,9 @@ def split_sentences(text: str, emoticons: frozenset[str] = frozenset()) -> list[
 
 
 _TOKEN = re.compile(r"[a-z0-9]+(?:['’][a-z]+)?|[,;:—-]")
-_EMOTICON_CHARS = frozenset(":;=^<>_")  # every symbolic emoticon in the table has one of these
-_UPPER_RUN = re.compile(r"[A-Z]{3}")
+# Every symbolic emoticon in the table has one of these characters; three capitals in
+# a row may be shouting. Sentences with neither take the one-pass path.
+_SLOW_PATH = re.compile(r"[:;=^<>_]|[A-Z]{3}")
 _CONTRACTED = frozenset(CONTRACTIONS)
 _TAILS = {"re": "are", "ve": "have", "ll": "will", "d": "would", "m": "am"}
 # Tokenised corpora (DailyDialog among them) write "don ’ t" and "I ’ m": put the
@@ -153,8 +154,7 @@ def tokenize(sentence: Sentence, emoticons: frozenset[str]) -> None:
     if " ’ " in text or " ' " in text:
         text = _SPACED_TAIL.sub("'", text)
     tokens = sentence.tokens
-    if not (_EMOTICON_CHARS.intersection(text) or _UPPER_RUN.search(text)
-):
+    if not _SLOW_PATH.search(text):
         low = text.lower()
         _expand(_TOKEN.findall(low), tokens, low)
         return

@@ -126,9 +126,50 @@ def test_big_documents_are_written_in_pieces_with_the_same_bytes(monkeypatch):
     import vcm_core.export.gltf as gltf
 
     whole = build(morph_scene()).glb()
-    monkeypatch.setattr(gltf, "_ACCESSOR_BATCH", 2)  # every scene is "big" now
+    monkeypatch.setattr(gltf, "_JSON_BATCH", 2)  # every scene is "big" now
     monkeypatch.setattr(gltf, "_ENU_CHUNK_ROWS", 50)  # and positions come in many chunks
     batched = build(morph_scene()).glb()
     assert batched == whole
     doc, _ = read_glb(batched)
     assert len(doc["accessors"]) >= 8
+
+
+def city_scene(n: int = 30):
+    scene = sample_scene()
+    box = scene.nodes[1].primitives[0]
+    for i in range(n):  # nodes and meshes enough to be written a batch at a time
+        scene.add(Node(f"house{i}", [Primitive(box.vertices + (i * 15.0, 30.0, 0.0), box.faces, 1)],
+                       metadata={"storeys": i % 4, "name": f"house {i}"}))
+    return scene
+
+
+def test_long_node_and_mesh_lists_are_streamed_with_the_same_bytes(monkeypatch, tmp_path):
+    import io
+
+    import vcm_core.export.gltf as gltf
+
+    whole = build(city_scene()).glb()
+    monkeypatch.setattr(gltf, "_JSON_BATCH", 3)
+    builder = build(city_scene())
+    builder._binary()  # lays out the buffer and computes the bounds, as write_glb does first
+    parts = list(builder._json_parts(builder._finish_json()))
+    assert len(parts) > 3 * 3  # nodes, meshes and accessors each came in several batches
+    assert build(city_scene()).glb() == whole  # a seekable stream: the header is patched afterwards
+
+    class Pipe(io.RawIOBase):  # a stream that cannot seek: the JSON is joined first
+        def __init__(self):
+            self.data = bytearray()
+
+        def writable(self):
+            return True
+
+        def write(self, b):
+            self.data += bytes(b)
+            return len(b)
+
+    pipe = Pipe()
+    build(city_scene()).write_glb(pipe)
+    assert bytes(pipe.data) == whole
+    path = tmp_path / "city.glb"
+    path.write_bytes(whole)
+    assert_valid_gltf(path)

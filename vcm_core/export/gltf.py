@@ -24,9 +24,9 @@ ARRAY_BUFFER, ELEMENT_ARRAY_BUFFER = 34962, 34963
 FLOAT, UNSIGNED_BYTE, UNSIGNED_SHORT, UNSIGNED_INT = 5126, 5121, 5123, 5125
 _ALIGN = 8  # EXT_structural_metadata wants 8-byte aligned property buffers
 _SHARE_BYTES = 256  # arrays up to this size are looked up by content for an identical accessor
-_ACCESSOR_BATCH = 50_000  # accessors serialised at a time in big documents
+_JSON_BATCH = 20_000  # items of a long list (accessors, meshes, nodes) serialised at a time
 _ENU_CHUNK_ROWS = 1 << 20  # positions converted to glTF axes at a time
-_PLACEHOLDER = "\u0000vcm-accessors\u0000"  # stands in for the accessor array while the rest is serialised
+_STREAMED = ("nodes", "meshes", "accessors")  # the document's lists that a city makes long
 
 
 def enu_to_gltf(v: np.ndarray) -> np.ndarray:
@@ -89,7 +89,6 @@ class _Group:
         self.minmax_array = _array.array("q")
         self.minmax_doc = _array.array("q")
         self.bounds = np.zeros((0, 6), dtype=np.float32)
-        self._given = 0
 
     def add(self, array: np.ndarray) -> int:
         offset = self.size
@@ -125,13 +124,12 @@ class _Group:
     def fill_minmax(self) -> None:
         """Compute min/max of the ENU accessors that asked for them (a pass over the data).
 
-        They are kept in one float32 array; :meth:`give_minmax` writes them into the
-        accessor dicts, batch by batch, just before those are serialised (a city has
-        millions, and lists of Python floats in every dict would cost gigabytes).
+        They are kept in one float32 array; :meth:`_Accessors.dicts` puts them into the
+        accessor dicts, batch by batch, as those are serialised (a city has millions, and
+        lists of Python floats in every dict would cost gigabytes).
         """
         wanted = np.frombuffer(self.minmax_array, dtype=np.int64) if len(self.minmax_array) else np.zeros(0, np.int64)
         self.bounds = np.zeros((len(wanted), 6), dtype=np.float32)
-        self._given = 0
         if not (self.enu and len(wanted)):
             return
         for first, end, out in self._enu_chunks():
@@ -154,17 +152,6 @@ class _Group:
                 lo[k], hi[k] = out[a:b].min(axis=0), out[a:b].max(axis=0)
             self.bounds[k0:k1, :3], self.bounds[k0:k1, 3:] = lo, hi
 
-    def give_minmax(self, accessors: list[dict[str, Any]], upto: int | None = None) -> None:
-        """Write computed min/max into the accessor dicts, up to document index ``upto``."""
-        if not self.enu:
-            return
-        k, docs, n = self._given, self.minmax_doc, len(self.minmax_doc)
-        while k < n and (upto is None or docs[k] < upto):
-            acc = accessors[docs[k]]
-            acc["min"], acc["max"] = self.bounds[k, :3].tolist(), self.bounds[k, 3:].tolist()
-            k += 1
-        self._given = k
-
     def chunks(self):
         """The group's bytes, in order, as uint8 arrays of bounded size."""
         if self.enu:
@@ -183,6 +170,99 @@ class _Group:
             yield np.concatenate(batch)
 
 
+_TYPES = ("SCALAR", "VEC2", "VEC3", "VEC4", "MAT2", "MAT3", "MAT4")
+_TYPE_CODE = {t: i for i, t in enumerate(_TYPES)}
+
+
+class _Accessors:
+    """The document's accessors, in order.
+
+    A city has millions, nearly all plain rows (bufferView, byteOffset, componentType,
+    count, type); those are five numbers each in one int array, and become dicts only a
+    batch at a time while the JSON is written (a dict each cost about 170 bytes more).
+    The rest (sparse, explicit min/max) are dicts. ENU positions get their min/max from
+    their group's bounds as they are written out.
+    """
+
+    def __init__(self) -> None:
+        self.rows = _array.array("q")  # five per accessor; view -1 marks a dict in ``special``
+        self.special: dict[int, dict[str, Any]] = {}
+        self.remap: dict[int, int] | None = None  # group id -> bufferView index, set when laid out
+
+    def __len__(self) -> int:
+        return len(self.rows) // 5
+
+    def add(self, view: int, offset: int, component: int, count: int, type_: str) -> int:
+        self.rows.extend((view, offset, component, count, _TYPE_CODE[type_]))
+        return len(self.rows) // 5 - 1
+
+    def add_dict(self, acc: dict[str, Any]) -> int:
+        index = len(self)
+        self.rows.extend((-1, 0, 0, 0, 0))
+        self.special[index] = acc
+        return index
+
+    def remap_views(self, remap: dict[int, int]) -> None:
+        """Point rows and dicts at the laid-out bufferViews."""
+        self.remap = remap
+        for acc in self.special.values():
+            if "bufferView" in acc:
+                acc["bufferView"] = remap[acc["bufferView"]]
+            sparse = acc.get("sparse")
+            if sparse:
+                for part in (sparse["indices"], sparse["values"]):
+                    part["bufferView"] = remap[part["bufferView"]]
+
+    def dicts(self, start: int, end: int, bounds: list[list]) -> list[dict[str, Any]]:
+        """Accessors ``start:end`` as dicts, with min/max from ``bounds``: per ENU group a
+        list ``[doc indices, bounds rows, next position]`` that this call advances."""
+        rows, special, remap = self.rows, self.special, self.remap
+        out: list[dict[str, Any]] = []
+        for i in range(start, end):
+            view = rows[5 * i]
+            if view < 0:
+                out.append(special[i])
+                continue
+            out.append({"bufferView": remap[view] if remap is not None else view, "byteOffset": rows[5 * i + 1],
+                        "componentType": rows[5 * i + 2], "count": rows[5 * i + 3], "type": _TYPES[rows[5 * i + 4]]})
+        for source in bounds:
+            docs, box, k = source
+            while k < len(docs) and docs[k] < end:
+                acc = out[docs[k] - start]
+                acc["min"], acc["max"] = box[k, :3].tolist(), box[k, 3:].tolist()
+                k += 1
+            source[2] = k
+        return out
+
+
+class _Prim:
+    """A plain primitive's JSON (position, normal, UVs, indices, material), kept as five
+    numbers until it is written: a city has over a million of them."""
+
+    __slots__ = ("position", "normal", "texcoord", "indices", "material")
+
+    def __init__(self, position: int, normal: int, texcoord: int, indices: int, material: int) -> None:
+        self.position, self.normal, self.texcoord, self.indices, self.material = \
+            position, normal, texcoord, indices, material
+
+    def json(self) -> dict[str, Any]:
+        attrs = {"POSITION": self.position}
+        if self.normal >= 0:
+            attrs["NORMAL"] = self.normal
+        if self.texcoord >= 0:
+            attrs["TEXCOORD_0"] = self.texcoord
+        out: dict[str, Any] = {"attributes": attrs, "indices": self.indices}
+        if self.material >= 0:
+            out["material"] = self.material
+        return out
+
+
+def _default(value: Any) -> Any:
+    if type(value) is _Prim:
+        return value.json()
+    raise TypeError(f"{type(value).__name__} is not JSON serialisable")
+
+
 class GltfBuilder:
     """Accumulates glTF JSON and binary data; :meth:`glb` or :meth:`gltf` finishes."""
 
@@ -190,7 +270,7 @@ class GltfBuilder:
         self.doc: dict[str, Any] = {
             "asset": {"version": "2.0", "generator": f"vcm {__version__}"},
             "scene": 0, "scenes": [{"nodes": []}], "nodes": [], "meshes": [],
-            "materials": [], "accessors": [], "bufferViews": [], "buffers": [],
+            "materials": [], "accessors": _Accessors(), "bufferViews": [], "buffers": [],
         }
         self.groups: dict[str, _Group] = {
             "vec3": _Group(ARRAY_BUFFER, 12, enu=True), "vec2": _Group(ARRAY_BUFFER, 8),
@@ -204,7 +284,10 @@ class GltfBuilder:
         self.material_index: dict[int, int] = {}
         self.textured: set[int] = set()
         self._accessor_cache: dict[tuple, int] = {}
-        self._accessor_by_id: dict[tuple[int, Any], tuple[np.ndarray, int]] = {}
+        # Accessors by array identity, one table per variant; the arrays are kept
+        # referenced (in _kept) so no id can be reused by another array.
+        self._accessor_by_id: dict[Any, dict[int, int]] = {}
+        self._kept: list[np.ndarray] = []
         #: "<node>:<joint>" -> glTF node index, for animations of skeletons
         self.joint_nodes: dict[str, int] = {}
 
@@ -221,24 +304,21 @@ class GltfBuilder:
             component = {np.dtype(np.float32): FLOAT, np.dtype(np.uint8): UNSIGNED_BYTE,
                          np.dtype(np.uint16): UNSIGNED_SHORT, np.dtype(np.uint32): UNSIGNED_INT}[array.dtype]
         offset = g.add(array)
-        acc: dict[str, Any] = {"bufferView": self._group_ids[group], "byteOffset": offset,
-                               "componentType": component, "count": int(len(array)), "type": type_}
+        accessors: _Accessors = self.doc["accessors"]
+        if minmax and not g.enu:
+            flat = array.reshape(len(array), -1)
+            return accessors.add_dict({"bufferView": self._group_ids[group], "byteOffset": offset,
+                                       "componentType": component, "count": int(len(array)), "type": type_,
+                                       "min": [float(x) for x in flat.min(axis=0)],
+                                       "max": [float(x) for x in flat.max(axis=0)]})
         if minmax:
-            if g.enu:
-                g.minmax_array.append(len(g.arrays) - 1 - (1 if g.arrays[-1].dtype == np.uint8 else 0))
-                g.minmax_doc.append(len(self.doc["accessors"]))
-            else:
-                flat = array.reshape(len(array), -1)
-                acc["min"] = [float(x) for x in flat.min(axis=0)]
-                acc["max"] = [float(x) for x in flat.max(axis=0)]
-        self.doc["accessors"].append(acc)
-        return len(self.doc["accessors"]) - 1
+            g.minmax_array.append(len(g.arrays) - 1 - (1 if g.arrays[-1].dtype == np.uint8 else 0))
+            g.minmax_doc.append(len(accessors))
+        return accessors.add(self._group_ids[group], offset, component, len(array), type_)
 
     def _vec3_accessor(self, array: np.ndarray) -> int:
         offset = self.groups["vec3"].add(array)
-        self.doc["accessors"].append({"bufferView": self._group_ids["vec3"], "byteOffset": offset,
-                                      "componentType": FLOAT, "count": len(array), "type": "VEC3"})
-        return len(self.doc["accessors"]) - 1
+        return self.doc["accessors"].add(self._group_ids["vec3"], offset, FLOAT, len(array), "VEC3")
 
     def _shared(self, array: np.ndarray, make, variant: Any = None) -> int:
         """The accessor for ``array``: reused when the same array object (or, for tiny
@@ -247,9 +327,12 @@ class GltfBuilder:
         Generators that reuse one array for many meshes (extruded walls of the same
         vertex count share their indices, caps their normals) get one accessor for all.
         """
-        by_id = self._accessor_by_id.get((id(array), variant))
-        if by_id is not None and by_id[0] is array:
-            return by_id[1]
+        by_id = self._accessor_by_id.get(variant)
+        if by_id is None:
+            by_id = self._accessor_by_id[variant] = {}
+        found = by_id.get(id(array))
+        if found is not None:
+            return found
         if array.nbytes <= _SHARE_BYTES:
             key = (array.dtype.str, array.shape, array.tobytes(), variant)
             found = self._accessor_cache.get(key)
@@ -257,8 +340,8 @@ class GltfBuilder:
                 found = self._accessor_cache[key] = make()
         else:
             found = make()
-        # Keep the array referenced, so its id cannot be reused by another one.
-        self._accessor_by_id[(id(array), variant)] = (array, found)
+        self._kept.append(array)
+        by_id[id(array)] = found
         return found
 
     def loose_view(self, data: bytes) -> int:
@@ -298,37 +381,41 @@ class GltfBuilder:
             self.material_index[mid] = len(self.doc["materials"])
             self.doc["materials"].append(entry)
 
-    def primitive(self, prim: Primitive, extra_attributes: dict[str, int] | None = None) -> dict[str, Any]:
+    def primitive(self, prim: Primitive, extra_attributes: dict[str, int] | None = None) -> dict[str, Any] | _Prim:
+        """The primitive's JSON: a compact :class:`_Prim` when it is plain (no skin, morph
+        targets or extra attributes), else a dict."""
         # POSITION and NORMAL inline: a city writes hundreds of thousands of them.
         vec3, accessors = self.groups["vec3"], self.doc["accessors"]
-        view = self._group_ids["vec3"]
         n = len(prim.vertices)
         offset = vec3.add(prim.vertices)
-        position = {"bufferView": view, "byteOffset": offset, "componentType": FLOAT, "count": n, "type": "VEC3"}
         vec3.minmax_array.append(len(vec3.arrays) - 1)
         vec3.minmax_doc.append(len(accessors))
-        accessors.append(position)
-        attrs = {"POSITION": len(accessors) - 1}
+        position = accessors.add(self._group_ids["vec3"], offset, FLOAT, n, "VEC3")
+        normal = texcoord = -1
         if prim.normals is not None:
-            attrs["NORMAL"] = self._shared(prim.normals, lambda: self._vec3_accessor(prim.normals))
+            normal = self._shared(prim.normals, lambda: self._vec3_accessor(prim.normals))
         faces = prim.faces
         if prim.uvs is not None and prim.material in self.textured:
             # UVs only where a texture reads them: elsewhere they are dead weight
             # (and "unused object" notes from validators).
-            attrs["TEXCOORD_0"] = self.accessor("vec2", prim.uvs.astype(np.float32), "VEC2")
+            texcoord = self.accessor("vec2", prim.uvs.astype(np.float32), "VEC2")
+        skin: dict[str, int] = {}
         if prim.joints is not None and prim.weights is not None:
             weights = np.asarray(prim.weights, dtype=np.float32)
             # glTF wants unused influences to name joint 0.
             joints = np.where(weights > 0, prim.joints, 0)
             joints = joints.astype(np.uint8) if int(joints.max(initial=0)) < 256 else joints.astype(np.uint16)
-            attrs["JOINTS_0"] = self.accessor("joints4" if joints.dtype == np.uint8 else "joints8", joints, "VEC4")
-            attrs["WEIGHTS_0"] = self.accessor("vec4", weights, "VEC4")
-        attrs.update(extra_attributes or {})
+            skin["JOINTS_0"] = self.accessor("joints4" if joints.dtype == np.uint8 else "joints8", joints, "VEC4")
+            skin["WEIGHTS_0"] = self.accessor("vec4", weights, "VEC4")
         index_type = np.uint16 if n < 65536 else np.uint32
-        out: dict[str, Any] = {"attributes": attrs, "indices": self._shared(
-            faces, lambda: self.accessor("index", faces.astype(index_type).ravel(), "SCALAR"), index_type)}
-        if prim.material in self.material_index:
-            out["material"] = self.material_index[prim.material]
+        indices = self._shared(faces, lambda: self.accessor("index", faces.astype(index_type).ravel(), "SCALAR"),
+                               index_type)
+        plain = _Prim(position, normal, texcoord, indices, self.material_index.get(prim.material, -1))
+        if not (skin or extra_attributes or prim.morph_targets):
+            return plain
+        out = plain.json()
+        out["attributes"].update(skin)
+        out["attributes"].update(extra_attributes or {})
         if prim.morph_targets:
             out["targets"] = [{"POSITION": self._morph_accessor(np.asarray(delta))}
                               for delta in prim.morph_targets.values()]
@@ -358,8 +445,7 @@ class GltfBuilder:
                              "indices": {"bufferView": view, "byteOffset": index_offset,
                                          "componentType": UNSIGNED_SHORT if index_type is np.uint16 else UNSIGNED_INT},
                              "values": {"bufferView": view, "byteOffset": value_offset}}
-        self.doc["accessors"].append(acc)
-        return len(self.doc["accessors"]) - 1
+        return self.doc["accessors"].add_dict(acc)
 
     def mesh(self, name: str, primitives: list[dict[str, Any]], target_names: list[str] | None = None) -> int:
         mesh: dict[str, Any] = {"name": name, "primitives": primitives}
@@ -503,13 +589,7 @@ class GltfBuilder:
             views.append(view)
             pieces += [group, b"\0" * ((-group.size) % _ALIGN)]
             offset += group.size + (-group.size) % _ALIGN
-        for acc in self.doc["accessors"]:
-            if "bufferView" in acc:
-                acc["bufferView"] = remap[acc["bufferView"]]
-            sparse = acc.get("sparse")
-            if sparse:
-                for part in (sparse["indices"], sparse["values"]):
-                    part["bufferView"] = remap[part["bufferView"]]
+        self.doc["accessors"].remap_views(remap)
         shift = len(views)
         for data, _ in self._loose:
             views.append({"buffer": 0, "byteOffset": offset, "byteLength": len(data)})
@@ -554,48 +634,79 @@ class GltfBuilder:
         return doc
 
     def write_glb(self, out: BinaryIO) -> None:
-        """Write the GLB to ``out`` piece by piece (a city's buffer is never joined in memory)."""
+        """Write the GLB to ``out`` piece by piece: a city's buffer is never joined in
+        memory, nor (when ``out`` can seek, as files can) its JSON, whose length the
+        header then gets afterwards."""
         pieces = self._binary()
         doc = self._finish_json()
-        parts = self._json_parts(doc)
-        size = sum(len(p) for p in parts)
-        parts.append(b" " * ((-size) % 4))
-        size += len(parts[-1])
         bin_length = sum(p.size if isinstance(p, _Group) else len(p) for p in pieces)
-        total = 12 + 8 + size + (8 + bin_length if bin_length else 0)
-        out.write(struct.pack("<4sII", b"glTF", 2, total))
-        out.write(struct.pack("<I4s", size, b"JSON"))
+        parts = self._json_parts(doc)
+        seekable = out.seekable() if hasattr(out, "seekable") else False
+        start = out.tell() if seekable else 0
+        if not seekable:
+            parts = list(parts)  # the header comes first and holds the JSON's length
+        size = sum(len(p) for p in parts) if not seekable else 0
+        out.write(self._glb_header(size, bin_length))
         for part in parts:
             out.write(part)
+            if seekable:
+                size += len(part)
+        pad = (-size) % 4
+        out.write(b" " * pad)
+        size += pad
         if bin_length:
             out.write(struct.pack("<I4s", bin_length, b"BIN\0"))
             self._write_pieces(pieces, out)
+        if seekable:
+            end = out.tell()
+            out.seek(start)
+            out.write(self._glb_header(size, bin_length))
+            out.seek(end)
 
-    def _json_parts(self, doc: dict[str, Any]) -> list[bytes]:
-        """The JSON document as byte strings to write one after another.
+    @staticmethod
+    def _glb_header(json_size: int, bin_length: int) -> bytes:
+        """The file header and the JSON chunk's header (lengths include the JSON's padding)."""
+        json_size += (-json_size) % 4
+        total = 12 + 8 + json_size + (8 + bin_length if bin_length else 0)
+        return struct.pack("<4sII", b"glTF", 2, total) + struct.pack("<I4s", json_size, b"JSON")
 
-        A city has millions of accessors; serialising them a batch at a time, and
-        dropping each batch's dicts as it goes, keeps them from being held twice (as
-        dicts and as text). The bytes are those ``_dumps(doc)`` would give.
+    def _json_parts(self, doc: dict[str, Any]):
+        """The JSON document as byte strings to write one after another: the bytes
+        ``_dumps(doc)`` would give.
+
+        A city's long lists (millions of accessors, a mesh and a node per building) are
+        serialised a batch at a time, so their text is never held whole; accessors
+        become dicts only for their batch.
         """
         accessors = doc.get("accessors")
-        if not accessors or len(accessors) < 4 * _ACCESSOR_BATCH:
-            for group in self.groups.values():
-                group.give_minmax(accessors or [])
-            return [_dumps(doc)]
-        batches = []
-        for a in range(0, len(accessors), _ACCESSOR_BATCH):
-            for group in self.groups.values():
-                group.give_minmax(accessors, a + _ACCESSOR_BATCH)
-            batches.append(_dumps(accessors[a:a + _ACCESSOR_BATCH])[1:-1])
-            accessors[a:a + _ACCESSOR_BATCH] = [None] * len(accessors[a:a + _ACCESSOR_BATCH])
-        doc["accessors"] = _PLACEHOLDER
-        head, tail = _dumps(doc).split(_dumps(_PLACEHOLDER), 1)
-        del doc["accessors"]
-        body = [b"["]
-        for k, batch in enumerate(batches):
-            body += [b",", batch] if k else [batch]
-        return [head, *body, b"]", tail]
+        bounds = self._bounds()
+        long = [k for k in _STREAMED if k in doc and len(doc[k]) > 2 * _JSON_BATCH]
+        if accessors is not None and "accessors" not in long:
+            doc["accessors"] = accessors.dicts(0, len(accessors), bounds)
+        if not long:
+            yield _dumps(doc)
+            return
+        lists = {k: doc[k] for k in long}
+        for k in long:
+            doc[k] = f"\u0000vcm-{k}\u0000"  # stands in for the list while the rest is serialised
+        text = _dumps(doc)
+        marks = sorted((text.index(_dumps(doc[k])), k) for k in long)
+        at = 0
+        for pos, key in marks:
+            yield text[at:pos]
+            at = pos + len(_dumps(doc[key]))
+            items, n = lists[key], len(lists[key])
+            for a in range(0, n, _JSON_BATCH):
+                b = min(n, a + _JSON_BATCH)
+                batch = items.dicts(a, b, bounds) if key == "accessors" else items[a:b]
+                yield (b"[" if a == 0 else b",") + _dumps(batch)[1:-1] + (b"]" if b == n else b"")
+        yield text[at:]
+        for k in long:
+            doc[k] = lists[k] if k != "accessors" else []
+
+    def _bounds(self) -> list[list]:
+        """Per ENU group, where its accessors' computed min/max go (see :meth:`_Accessors.dicts`)."""
+        return [[g.minmax_doc, g.bounds, 0] for g in self.groups.values() if g.enu]
 
     def glb(self) -> bytes:
         buffer = io.BytesIO()
@@ -605,14 +716,14 @@ class GltfBuilder:
     def gltf(self) -> bytes:
         pieces = self._binary()
         doc = self._finish_json()
-        for group in self.groups.values():
-            group.give_minmax(doc.get("accessors", []))
+        if doc.get("accessors"):
+            doc["accessors"] = doc["accessors"].dicts(0, len(doc["accessors"]), self._bounds())
         if "buffers" in doc:
             joined = io.BytesIO()
             self._write_pieces(pieces, joined)
             binary = joined.getvalue()
             doc["buffers"][0]["uri"] = "data:application/octet-stream;base64," + base64.b64encode(binary).decode()
-        return orjson.dumps(doc, option=orjson.OPT_INDENT_2) + b"\n"
+        return orjson.dumps(doc, option=orjson.OPT_INDENT_2, default=_default) + b"\n"
 
 
 def _dumps(doc: dict[str, Any]) -> bytes:
@@ -620,7 +731,7 @@ def _dumps(doc: dict[str, Any]) -> bytes:
     faster than the standard library (measured: 0.13 s against 1.8 s for 400,000
     accessors), with the same shortest round-trip floats. Metadata has been through
     :func:`_clean`, so no NaN or infinity can reach it."""
-    return orjson.dumps(doc)
+    return orjson.dumps(doc, default=_default)
 
 
 def _quat_from_to(a: np.ndarray, b: np.ndarray) -> list[float]:

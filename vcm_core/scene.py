@@ -28,7 +28,8 @@ class Material:
     texture_png: bytes | None = None  # base-colour image, embedded by exporters
 
 
-@dataclass
+# Slotted: a city holds over a million primitives, and a __dict__ each cost ~300 bytes.
+@dataclass(slots=True)
 class Primitive:
     """A triangle mesh with one material.
 

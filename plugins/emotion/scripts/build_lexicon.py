@@ -5,7 +5,9 @@
 Inputs: the team's seed words (lexicon_sources/seeds.tsv), expanded through
 WordNet 3.0 (Debian's ``wordnet-base``, Princeton's permissive licence): the
 lemmas of each seed's first senses, adjectives' "similar to" neighbours and
-derivationally related forms; then regular and irregular inflections. VADER's
+derivationally related forms; then regular and irregular inflections, less the
+team's stoplist (lexicon_sources/stoplist.tsv: words with no emotion in everyday
+use, whatever WordNet relates them to). VADER's
 MIT-licensed lexicon (``vader_lexicon.txt`` from the ``vaderSentiment`` wheel,
 fetched with ``pip download`` when no path is given) sets the intensity of derived
 words and vetoes words whose valence contradicts their category. Output:
@@ -232,8 +234,13 @@ def build(wordnet_root: Path, vader_path: Path | None) -> list[tuple[str, str, s
                 if derived_pos and (form, fpos) not in wn.index and form not in vader:
                     continue  # -ly and -ness only where WordNet or VADER knows the word
                 add(form, fpos, cat, intensity + bump, f"inflection:{depth}" if depth else "inflection")
+    # Words whose everyday sense has no emotion, whatever WordNet relates them to
+    # ("spent" money, not spent = exhausted); the team lists them with the reason.
+    stop = {r[0] for r in read_tsv(HERE / "lexicon_sources" / "stoplist.tsv")}
     rows = []
     for word, cats in found.items():
+        if word in stop and all(c[3] != "seed" for c in cats.values()):
+            continue
         cat, (rank, intensity, pos, how) = min(cats.items(), key=lambda kv: (kv[1][0], -kv[1][1], kv[0]))
         senses = wn.senses.get(word.replace(" ", "_"), 0)
         if how != "seed" and senses >= MAX_SENSES:

@@ -223,3 +223,26 @@ def test_polite_formulas_and_affirmations_are_not_emotions(a):
     assert first(Analyser(), "No way!")[1]["emotion"] == "surprise"
     assert first(Analyser(), "Are you sure?")[1]["emotion"] is None  # a check, not an echo of surprise
     assert first(Analyser(), "Ugh, I hate this.")[1]["emotion"] in ("anger", "disgust")
+
+
+def test_a_negative_word_about_a_thing_is_an_evaluation_in_chat(a):
+    s, r = first(a, "It's terrible.")
+    assert r["emotion"] is None and "about-a-thing" in s["words"][0]["rules"]
+    assert first(Analyser(), "I feel terrible.")[1]["emotion"] == "sad"  # the speaker's own
+    assert first(Analyser(), "That's great!")[1]["emotion"] == "happy"  # positive ones stay
+    posts = Analyser(settings=Settings(perspective="any"))
+    assert posts.analyse("It's terrible.")["emotion"] == "sad"
+
+
+def test_idioms_of_disbelief_keep_their_surprise_in_a_question(a):
+    s, r = first(a, "Are you serious?")
+    assert r["emotion"] == "surprise" and s["rules"] == ["disbelief-question"]
+    assert first(Analyser(), "Are you kidding me?!")[1]["intensity"] == 3
+    assert first(Analyser(), "Are you surprised?")[1]["emotion"] is None  # asks, does not voice
+
+
+def test_polite_uses_of_strong_words(a):
+    assert first(a, "I hate to bother you, but the lift is broken.")[1]["emotion"] is None
+    assert first(Analyser(), "Come on in.")[1]["emotion"] is None
+    assert first(Analyser(), "I can't stand up!")[1]["emotion"] is None
+    assert first(Analyser(), "I hate broccoli.")[1]["emotion"] == "anger"

@@ -26,18 +26,20 @@ from vcm_emotion.words import (
     PAST,
     SECOND_PERSON,
     SURPRISE_CUES,
+    THINGS,
     THIRD_PERSON,
 )
 
 OTHER_PERSON = SECOND_PERSON | THIRD_PERSON
-_BREAK, _FIRST, _OTHER, _TENSE, _NEGATOR, _CONDITIONAL = 1, 2, 4, 8, 16, 32
+_BREAK, _FIRST, _OTHER, _TENSE, _NEGATOR, _CONDITIONAL, _THING = 1, 2, 4, 8, 16, 32, 64
 
 
 def _flags() -> dict[str, int]:
     """Each function word's classes as bits, so the rule pass makes one look-up per token."""
     flags: dict[str, int] = {}
     for words, bit in ((CLAUSE_BREAKS, _BREAK), (FIRST_PERSON, _FIRST), (OTHER_PERSON, _OTHER),
-                       (PAST | FUTURE, _TENSE), (NEGATORS, _NEGATOR), (CONDITIONALS, _CONDITIONAL)):
+                       (PAST | FUTURE, _TENSE), (NEGATORS, _NEGATOR), (CONDITIONALS, _CONDITIONAL),
+                       (THINGS, _THING)):
         for w in words:
             flags[w] = flags.get(w, 0) | bit
     return flags
@@ -253,8 +255,16 @@ class Analyser:
         elif not hits:
             return out  # only sentences with an emotional word are analysed further
         elif sentence.question:
-            rules.append("question")
             out["words"] = [self._word(h) for h in hits]
+            disbelief = [h for h in hits if h.entry.category == "surprise" and h.entry.source == "phrase"]
+            if disbelief:
+                # "Are you serious?", "For real?": idioms of disbelief are questions by
+                # their nature, and voice the speaker's surprise.
+                level = min(3, max(h.intensity for h in disbelief) + (1 if sentence.exclamations else 0))
+                rules.append("disbelief-question")
+                out.update(emotion="surprise", intensity=level, emotions={"surprise": level})
+                return out
+            rules.append("question")
             return out
         # One pass over the function words collects what every rule needs, per clause
         # (a clause starts at each break word; clause c runs from breaks[c - 1] to breaks[c]).
@@ -263,6 +273,7 @@ class Analyser:
         first: set[int] = set()
         other_at: dict[int, int] = {}
         tense_at: dict[int, int] = {}
+        thing_at: dict[int, int] = {}
         conditional = False
         flag_of = _FLAGS.get
         for j, t in enumerate(tokens):
@@ -278,6 +289,8 @@ class Analyser:
                 other_at[c] = j
             if f & _TENSE and c not in tense_at:
                 tense_at[c] = j
+            if f & _THING and c not in thing_at:
+                thing_at[c] = j
             if f & _NEGATOR:
                 negators.append(j)
             elif f & _CONDITIONAL:
@@ -296,6 +309,13 @@ class Analyser:
             if speaker_only:
                 if c not in first and other_at.get(c, i) < i:
                     h.rules.append("not-first-person")
+                    continue
+                if c not in first and thing_at.get(c, i) < i and POLARITY[h.entry.category] < 0:
+                    # "It's terrible", "that is so sad": an evaluation of a thing, not the
+                    # speaker's own feeling. Positive ones stay ("that's great" reads as
+                    # the speaker's joy to dialogue annotators); on the dialogue dev set
+                    # 21 of the 23 sentences this rule changed were labelled neutral.
+                    h.rules.append("about-a-thing")
                     continue
                 if tense_at.get(c, i) < i:
                     h.rules.append("not-present-tense")

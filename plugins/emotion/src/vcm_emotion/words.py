@@ -6,6 +6,8 @@ FIRST_PERSON = frozenset({"i", "me", "my", "mine", "myself", "we", "us", "our", 
 SECOND_PERSON = frozenset({"you", "your", "yours", "yourself", "yourselves", "u", "ur", "ya"})
 THIRD_PERSON = frozenset({"he", "him", "his", "himself", "she", "her", "hers", "herself", "they", "them",
                           "their", "theirs", "themselves"})
+#: Subjects that are things, not people: their clauses evaluate the thing.
+THINGS = frozenset({"it", "that", "this", "there", "these", "those"})
 #: Auxiliaries by tense; only present-tense emotions count for chat.
 PAST = frozenset({"was", "were", "had", "did", "been", "used"})
 FUTURE = frozenset({"will", "shall", "gonna"})

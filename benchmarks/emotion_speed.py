@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import statistics
 import subprocess
 import sys
 import time
@@ -38,6 +39,7 @@ def main() -> None:
     default_data = Path(__file__).resolve().parents[2] / "shared" / "data" / "emotion"
     parser.add_argument("--data", type=Path, default=default_data)
     parser.add_argument("--peers", default=None, help="python of an environment with vaderSentiment")
+    parser.add_argument("--rounds", type=int, default=5, help="turns each side takes")
     args = parser.parse_args()
     from vcm_emotion.analyser import Analyser
 
@@ -46,22 +48,38 @@ def main() -> None:
         texts += read_set(path)[0]
     dialogue = read_set(args.data / "dailydialog_validation.tsv")[0]
 
-    a = Analyser()
-    for t in texts[:500]:
-        a.analyse(t)
-    t0 = time.perf_counter()
-    for t in texts:
-        a.analyse(t)
-    ours = len(texts) / (time.perf_counter() - t0)
-    vader = None
+    def ours_once() -> tuple[Analyser, float]:
+        analyser = Analyser()  # fresh: words are classified as they are first seen, as in a real run
+        for t in texts[:500]:
+            analyser.analyse(t)
+        t0 = time.perf_counter()
+        for t in texts:
+            analyser.analyse(t)
+        return analyser, len(texts) / (time.perf_counter() - t0)
+
+    # This machine's speed drifts by a third between runs, so the two take turns, and
+    # the ratio is the median of each round's own ratio.
+    rounds = []
+    for _ in range(args.rounds):
+        a, ours = ours_once()
+        vader = None
+        if args.peers:
+            done = subprocess.run([args.peers, "-c", VADER_CODE], input=json.dumps(texts), capture_output=True,
+                                  text=True, check=True)
+            vader = float(done.stdout.strip())
+        rounds.append((ours, vader))
+    print(f"messages: {len(texts):,} from the four dev sets, {args.rounds} rounds taking turns")
+    for k, (ours, vader) in enumerate(rounds, start=1):
+        line = f"round {k}: vcm-emotion {ours:>8,.0f} messages/s"
+        if vader:
+            line += f", VADER {vader:>8,.0f} messages/s, ratio {ours / vader:.2f}x"
+        print(line)
+    ours_med = statistics.median(r[0] for r in rounds)
+    print(f"vcm-emotion  {ours_med:>10,.0f} messages/s (median)")
     if args.peers:
-        done = subprocess.run([args.peers, "-c", VADER_CODE], input=json.dumps(texts), capture_output=True,
-                              text=True, check=True)
-        vader = float(done.stdout.strip())
-    print(f"messages: {len(texts):,} from the four dev sets")
-    print(f"vcm-emotion  {ours:>10,.0f} messages/s")
-    if vader:
-        print(f"VADER        {vader:>10,.0f} messages/s   ratio {ours / vader:.2f}x")
+        vader_med = statistics.median(r[1] for r in rounds)
+        ratio = statistics.median(r[0] / r[1] for r in rounds)
+        print(f"VADER        {vader_med:>10,.0f} messages/s (median)   ratio {ratio:.2f}x (median of rounds)")
 
     latencies = []
     for t in dialogue:

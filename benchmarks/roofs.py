@@ -158,7 +158,8 @@ def main() -> None:
         t0 = time.perf_counter()
         fallbacks = 0
         for p in polys:
-            fallbacks += build(p, 0.0, 9.0, shape, 3.0, [3.0, 6.0]).shape != shape
+            # Without UVs, as the step builds an untextured city.
+            fallbacks += build(p, 0.0, 9.0, shape, 3.0, [3.0, 6.0], uvs=False).shape != shape
         dt = time.perf_counter() - t0
         total += dt
         print(f"{shape:<14} {len(polys) / dt:>9,.0f} {fallbacks:>10}")

@@ -154,7 +154,10 @@ class Roofs(SceneGenerator):
                 counts["roof.courtyards"] += 1
             built = build(polygon[0], base, eave, asked, rh, storeys,
                           Insets(cornice_m=opt["cornice_m"], plinth_m=opt["plinth_m"], terrace_m=opt["terrace_m"]),
-                          holes=polygon[1:], orientation=orientation)
+                          holes=polygon[1:], orientation=orientation,
+                          # UVs only for a textured run: the glTF writer leaves them out
+                          # for plain colours, and a city's would cost ~250 MB and 8% of the time.
+                          uvs=bool(opt["textures"]))
             parts.append(built)
             shapes.append(built.shape)
             if built.reason:

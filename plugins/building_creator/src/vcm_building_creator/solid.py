@@ -139,13 +139,14 @@ def _wall(a: np.ndarray, b: np.ndarray, z0: float, z1: float) -> list[np.ndarray
 
 def build(outline: np.ndarray, base: float, eave: float, shape: str, roof_height: float,
           floor_heights: list[float] | None = None, insets: Insets | None = None, holes=(),
-          orientation: Orientation | None = None) -> Built:
+          orientation: Orientation | None = None, uvs: bool = True) -> Built:
     """The solid for one outline (counter-clockwise, no holes).
 
     ``floor_heights`` are the heights above ``base`` where storeys end (the last
     one at the eaves); each storey's walls get their own material ID. ``insets``
     add cornice bands, a plinth and a set-back top storey; each is its own closed
-    shell beside the main one.
+    shell beside the main one. ``uvs`` gives every part metre-based texture
+    coordinates (facades tile per storey, roofs along their slope).
     """
     outline = np.asarray(outline, dtype=np.float64)
     holes = [np.asarray(h, dtype=np.float64) for h in holes]
@@ -156,9 +157,10 @@ def build(outline: np.ndarray, base: float, eave: float, shape: str, roof_height
         inner = _offset(outline, -insets.terrace_m)
         if inner is not None:
             lower = build(outline, base, cuts[-2], "flat", 0.0, [c - base for c in cuts[1:-2]],
-                          Insets(insets.cornice_m, insets.cornice_height_m, insets.plinth_m, insets.plinth_height_m))
+                          Insets(insets.cornice_m, insets.cornice_height_m, insets.plinth_m, insets.plinth_height_m),
+                          uvs=uvs)
             upper = build(inner, cuts[-2], eave, shape, roof_height, None,
-                          Insets(insets.cornice_m, insets.cornice_height_m), orientation=orientation)
+                          Insets(insets.cornice_m, insets.cornice_height_m), orientation=orientation, uvs=uvs)
             top = len(cuts) - 2
             for p in upper.primitives:  # the set-back storey keeps its own storey material
                 if p.material == FLOOR:
@@ -167,7 +169,7 @@ def build(outline: np.ndarray, base: float, eave: float, shape: str, roof_height
     roof, built_shape, reason = roof_for(shape, outline, eave, roof_height, holes, orientation)
     if built_shape == "flat" and shape != "flat" and roof_height > 0:
         # Fell back all the way: a flat top at the building's full height, not at the eaves.
-        flat_top = build(outline, base, eave + roof_height, "flat", 0.0, floor_heights, insets, holes)
+        flat_top = build(outline, base, eave + roof_height, "flat", 0.0, floor_heights, insets, holes, uvs=uvs)
         return Built(flat_top.primitives, "flat", reason, flat_top.ridge_z)
     rings = [outline, *holes]
     starts = np.concatenate(rings)
@@ -194,19 +196,20 @@ def build(outline: np.ndarray, base: float, eave: float, shape: str, roof_height
         v = unit.vertices.copy()
         v[:, 2] = z0 + v[:, 2] * (z1 - z0)
         height = round(z1 - z0, 9)
-        if height not in uvs_by_height:
+        if uvs and height not in uvs_by_height:
             # A facade image tiles once per storey: v runs 0..1 up each storey (on into a
             # gable above the eaves), u the same metres along the wall.
             uvs_by_height[height] = wall_uvs(Primitive(v, unit.faces, FLOOR, normals=unit.normals, check=False),
                                              z1 - z0, base_z=z0)
-        prim = Primitive(v, unit.faces, FLOOR + k, normals=unit.normals, uvs=uvs_by_height[height], check=False)
+        prim = Primitive(v, unit.faces, FLOOR + k, normals=unit.normals, uvs=uvs_by_height.get(height), check=False)
         if gable_tris and k == len(storeys) - 1:
             gables = _flat_primitive(np.asarray(gable_tris, dtype=np.float64), FLOOR + k)
-            gables.uvs = wall_uvs(gables, z1 - z0, base_z=z0)
+            if uvs:
+                gables.uvs = wall_uvs(gables, z1 - z0, base_z=z0)
             prim = Primitive(np.concatenate([prim.vertices, gables.vertices]),
                              np.concatenate([prim.faces, gables.faces + np.uint32(len(prim.vertices))]), FLOOR + k,
                              normals=np.concatenate([prim.normals, gables.normals]),
-                             uvs=np.concatenate([prim.uvs, gables.uvs]), check=False)
+                             uvs=np.concatenate([prim.uvs, gables.uvs]) if uvs else None, check=False)
         prims.append(prim)
     extras: list[np.ndarray] = []
     # Bands reach 1 mm into the wall, so they are shells of their own rather than
@@ -223,10 +226,11 @@ def build(outline: np.ndarray, base: float, eave: float, shape: str, roof_height
             extras += _band(embedded, outer, base, base + min(insets.plinth_height_m, eave - base))
     if extras:
         band = _flat_primitive(extras, INSET)
-        band.uvs = metre_uvs(band, ROOF_TILE_M)
         prims.append(band)
     roof_prim = _flat_primitive(roof.triangles, ROOF)
-    roof_prim.uvs = metre_uvs(roof_prim, ROOF_TILE_M)
     prims.append(roof_prim)
-    prims[0].uvs = (prims[0].vertices[:, :2] * np.array([1.0, -1.0]) / ROOF_TILE_M).astype(np.float32)
+    if uvs:
+        for part in prims[-2:] if extras else prims[-1:]:
+            part.uvs = metre_uvs(part, ROOF_TILE_M)
+        prims[0].uvs = (prims[0].vertices[:, :2] * np.array([1.0, -1.0]) / ROOF_TILE_M).astype(np.float32)
     return Built([p for p in prims if p.triangle_count], built_shape, reason, roof.ridge_z)

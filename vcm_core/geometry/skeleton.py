@@ -451,36 +451,105 @@ def edges_of(rings: list[np.ndarray]) -> list[tuple[np.ndarray, np.ndarray]]:
 Face = list[tuple[tuple[float, float], float]]  # a ring of (point, time)
 
 
+#: Skeleton nodes closer than this are one node (metres, for footprints in metres).
+SNAP = 1e-3
+
+
+def _clusters(xy: np.ndarray, tol: float) -> list[int]:
+    """For each point, the index of the first point of its cluster: points closer than
+    ``tol`` (in x and in y) are one, transitively."""
+    # Arcs share their ends, so most points repeat exactly: one of each goes on.
+    first: dict[tuple[float, float], int] = {}
+    origin: list[int] = []
+    uid = []
+    for i, p in enumerate(xy.tolist()):
+        u = first.setdefault((p[0], p[1]), len(origin))
+        if u == len(origin):
+            origin.append(i)
+        uid.append(u)
+    pts = xy[origin]
+    n = len(pts)
+    if n > 2048:  # neighbours in a sweep over x, for footprints of thousands of corners
+        order = np.argsort(pts[:, 0], kind="stable")
+        found = []
+        for lag in range(1, n):
+            close = pts[order[lag:], 0] - pts[order[:-lag], 0] < tol
+            if not close.any():
+                break
+            i, j = order[:-lag][close], order[lag:][close]
+            ok = np.abs(pts[i, 1] - pts[j, 1]) < tol
+            found.append(np.column_stack([i[ok], j[ok]]))
+        pairs = np.concatenate(found).tolist() if found else []
+    elif n > 1:
+        near = (np.abs(pts[:, None, 0] - pts[None, :, 0]) < tol) & (np.abs(pts[:, None, 1] - pts[None, :, 1]) < tol)
+        pairs = np.argwhere(np.triu(near, 1)).tolist()
+    else:
+        pairs = []
+    roots = list(range(n))
+
+    def root(i: int) -> int:
+        while roots[i] != i:
+            roots[i] = roots[roots[i]]
+            i = roots[i]
+        return i
+
+    for i, j in pairs:
+        ri, rj = root(i), root(j)
+        if ri != rj:
+            roots[max(ri, rj)] = min(ri, rj)
+    return [origin[root(u)] for u in uid]
+
+
 def hipped_faces(points: np.ndarray, holes=()) -> tuple[list[np.ndarray], list[Face]]:
-    """The cleaned rings and, per edge, its roof face as a ring of (point, time)."""
+    """The cleaned rings and, per edge, its roof face as a ring of (point, time).
+
+    Nodes are matched by position. Near-simultaneous events may end arcs up to about
+    a millimetre apart where one node is meant, so positions closer than :data:`SNAP`
+    count as one node and take its first position and time (measured on Helsinki's
+    buildings: without it 16 of 410 roofs had a face missing a corner its neighbour
+    had, and did not close).
+    """
     rings, arcs = straight_skeleton(points, holes)
+    edges = edges_of(rings)
+    # Every node position: the rings' corners first (so they stay exactly as given),
+    # then each arc's start and end.
+    corners = np.concatenate(rings)
+    xy = np.concatenate([corners, np.array([p for arc in arcs for p in (arc.start, arc.end)],
+                                           dtype=np.float64).reshape(-1, 2)])
+    times = [0.0] * len(corners) + [t for arc in arcs for t in (arc.t_start, arc.t_end)]
+    rep = _clusters(xy, SNAP)
+    where = xy.tolist()
     faces = []
-
-    def key(p):
-        return (round(p[0] * 1e6), round(p[1] * 1e6))
-
-    # Each arc's end keys once: the face walk below looks them up many times.
-    by_edge: dict[int, list[tuple[Arc, tuple[int, int], tuple[int, int]]]] = {}
-    for arc in arcs:
-        item = (arc, key(arc.start), key(arc.end))
+    # Each arc's ends as node ids once: the face walk below looks them up many times.
+    base = len(corners)
+    by_edge: dict[int, list[tuple[int, int]]] = {}
+    for n, arc in enumerate(arcs):
+        item = (rep[base + 2 * n], rep[base + 2 * n + 1])
+        if item[0] == item[1]:
+            continue  # an arc shorter than SNAP joins a node to itself
         by_edge.setdefault(arc.left, []).append(item)
         if arc.right != arc.left:
             by_edge.setdefault(arc.right, []).append(item)
-    for k, (a, b) in enumerate(edges_of(rings)):
-        links: dict[tuple[int, int], list[tuple[tuple[float, float], float, tuple[int, int]]]] = {}
-        for arc, ks, ke in by_edge.get(k, []):
-            links.setdefault(ks, []).append((arc.end, arc.t_end, ke))
-            links.setdefault(ke, []).append((arc.start, arc.t_start, ks))
+    starts = np.cumsum([0] + [len(r) for r in rings]).tolist()
+    corner_of = []
+    for r, ring in enumerate(rings):
+        corner_of += [(starts[r] + i, starts[r] + (i + 1) % len(ring)) for i in range(len(ring))]
+    for k, (a, b) in enumerate(edges):
+        links: dict[int, list[int]] = {}
+        for ks, ke in by_edge.get(k, []):
+            links.setdefault(ks, []).append(ke)
+            links.setdefault(ke, []).append(ks)
+        ia, ib = rep[corner_of[k][0]], rep[corner_of[k][1]]
         ring = [((float(a[0]), float(a[1])), 0.0), ((float(b[0]), float(b[1])), 0.0)]
-        current = key(b)
-        seen = {key(a), current}
+        current = ib
+        seen = {ia, ib}
         for _ in range(len(arcs) + 2):
-            step = next((p for p in links.get(current, []) if p[2] not in seen), None)
+            step = next((q for q in links.get(current, []) if q not in seen), None)
             if step is None:
                 break
-            ring.append((step[0], step[1]))
-            seen.add(step[2])
-            current = step[2]
+            ring.append(((where[step][0], where[step][1]), times[step]))
+            seen.add(step)
+            current = step
         faces.append(ring)
     return rings, faces
 

@@ -8,6 +8,7 @@ import trimesh
 
 from vcm_building_creator.shapes import SHAPES
 from vcm_building_creator.solid import FLOOR, ROOF, SLAB, build
+from vcm_core.testing.meshes import is_closed
 
 RECT = np.array([[0, 0], [10, 0], [10, 6], [0, 6]], float)
 FOOTPRINTS = {
@@ -144,7 +145,50 @@ def test_round_roof_is_a_barrel_vault_over_the_long_side():
     assert mesh.volume == pytest.approx(60 * 6 + vault, rel=1e-6)
     assert built.ridge_z == pytest.approx(9.0)
     l_shape = build(FOOTPRINTS["L"], 0.0, 6.0, "round", 3.0)
-    assert l_shape.shape == "gabled" and "rectangular" in l_shape.reason
+    assert l_shape.shape == "round" and l_shape.reason is None  # vaulted over each wing
+
+
+@pytest.mark.parametrize("footprint", ["L", "T", "U"])
+@pytest.mark.parametrize("shape", ["gambrel", "round"])
+def test_profiled_roofs_on_l_t_u_footprints(shape, footprint):
+    built = build(FOOTPRINTS[footprint], 0.0, 6.0, shape, 3.0, [3.0])
+    mesh = solid(built)
+    assert built.shape == shape and mesh.is_watertight and mesh.is_winding_consistent
+    assert max(float(p.vertices[:, 2].max()) for p in built.primitives) == pytest.approx(9.0, abs=0.01)
+    roof = next(p for p in built.primitives if p.material == ROOF)
+    assert (roof.normals[:, 2] >= 0).all()
+    # Between the gabled roof (straight slopes) and the walls carried up to the ridge.
+    gabled = solid(build(FOOTPRINTS[footprint], 0.0, 6.0, "gabled", 3.0, [3.0])).volume
+    area = solid(build(FOOTPRINTS[footprint], 0.0, 6.0, "flat", 0.0)).volume / 6.0
+    assert gabled < mesh.volume < area * 9.0
+    if footprint == "L":  # equal wings: the profile's area over the straight slope's, exactly
+        share = {"gambrel": 0.66, "round": None}[shape]
+        if share is not None:
+            assert mesh.volume - area * 6.0 == pytest.approx((gabled - area * 6.0) * share / 0.5, rel=1e-6)
+
+
+@pytest.mark.parametrize("shape", ["gambrel", "round"])
+def test_profiled_roof_on_a_rectangle_matches_the_closed_form(shape, monkeypatch):
+    import vcm_building_creator.shapes as shapes
+
+    closed_form = solid(build(RECT, 0.0, 6.0, shape, 3.0)).volume
+    monkeypatch.setattr(shapes, "_rectangular", lambda outline, holes: False)  # take the skeleton's way
+    general = build(RECT, 0.0, 6.0, shape, 3.0)
+    mesh = solid(general)
+    assert general.shape == shape and mesh.is_watertight
+    assert mesh.volume == pytest.approx(closed_form, rel=1e-9)
+
+
+@pytest.mark.parametrize("shape", SHAPES + ("gambrel", "round", "half_hipped", "saltbox", "dome"))
+def test_footprints_off_the_grid_close_too(shape):
+    # A T turned and scaled off integer coordinates: its straight sides have collinear
+    # corners whose floor slivers must stay, and a rectangle's closed-form roofs must
+    # meet the walls at the very corners.
+    turn = np.radians(37.0)
+    rot = np.array([[np.cos(turn), -np.sin(turn)], [np.sin(turn), np.cos(turn)]])
+    for footprint in (FOOTPRINTS["T"] * 1.37 @ rot.T + (385012.3, 12.7), RECT * 0.83 @ rot.T):
+        built = build(footprint - footprint.mean(axis=0), 0.0, 9.0, shape, 3.0, [3.0, 6.0])
+        assert is_closed(built.primitives), (shape, built.shape)
 
 
 @pytest.mark.parametrize("shape", ["gambrel", "saltbox", "half_hipped", "round"])

@@ -14,6 +14,7 @@ from vcm_core.run import run_recipe
 from vcm_core.testing import GeneratorContract
 from vcm_core.testing.data import shared_file
 from vcm_core.testing.gltf import assert_valid_gltf
+from vcm_core.testing.meshes import is_closed
 
 ROOT = Path(__file__).resolve().parents[3]
 
@@ -73,6 +74,11 @@ def test_osm_roof_tags_decide_the_shape(tmp_path):
     for n in scene.nodes:
         top = max(float(p.vertices[:, 2].max()) for p in n.primitives)
         assert top == np.float32(n.metadata["height_m"]) or abs(top - n.metadata["height_m"]) < 0.01
+    # Every building closes as stored (float32), its corners joined only where they are
+    # the same bits: real footprints have collinear corners and near-simultaneous
+    # skeleton events, which once left 18 of these roofs open.
+    open_ones = [n.name for n in scene.nodes if n.kind == "building" and not is_closed(n.primitives)]
+    assert not open_ones
 
 
 def test_drawn_footprints_take_roof_direction_and_orientation():

@@ -38,9 +38,14 @@ def _earcut(xy: np.ndarray, ends: list[int] | None = None) -> np.ndarray:
     t = mapbox_earcut.triangulate_float64(xy - xy[0], ends_arr).reshape(-1, 3)
     a, b, c = xy[t[:, 0]], xy[t[:, 1]], xy[t[:, 2]]
     cross = (b[:, 0] - a[:, 0]) * (c[:, 1] - a[:, 1]) - (b[:, 1] - a[:, 1]) * (c[:, 0] - a[:, 0])
-    t = t[np.abs(cross) > 1e-14]
-    flip = cross[np.abs(cross) > 1e-14] < 0
-    t[flip] = t[flip][:, ::-1]
+    # Slivers over collinear outline corners (a T's straight side) have no area but
+    # join the corner in the middle to the rest: they stay, or the floor has a crack.
+    # Earcut winds all its triangles one way, so the total area says which.
+    if (np.abs(cross) <= 1e-12).any():
+        same = np.min([np.abs(p - q).max(axis=1) for p, q in ((a, b), (b, c), (a, c))], axis=0) < 1e-9
+        t, cross = t[~same], cross[~same]
+    if cross.sum() < 0:
+        t = t[:, ::-1]
     return t
 
 
@@ -94,11 +99,16 @@ def shed(outline: np.ndarray, eave: float, height: float, holes=(), direction_de
     return Roof([pts[t] for t in _earcut(xy, ends)], tops, float(z.max()))
 
 
-def _skeleton(outline: np.ndarray, eave: float, height: float, holes=()):
+def _faces(outline: np.ndarray, holes=()):
+    """The skeleton's rings and roof faces (ShapeError where there is no skeleton)."""
     try:
-        rings, faces = hipped_faces(outline, holes)
+        return hipped_faces(outline, holes)
     except SkeletonError as exc:
         raise ShapeError(f"no straight skeleton: {exc}") from None
+
+
+def _skeleton(outline: np.ndarray, eave: float, height: float, holes=()):
+    rings, faces = _faces(outline, holes)
     top = max(t for ring in faces for _, t in ring)
     if top <= 0:
         raise ShapeError("degenerate footprint")
@@ -147,7 +157,53 @@ def gabled(outline: np.ndarray, eave: float, height: float, holes=(), across: bo
             return _vault(outline, eave, height, holes, "gabled", [(0.0, 0.0), (0.5, 1.0), (1.0, 0.0)], across)
         except ShapeError:
             pass  # not a rectangle: the skeleton decides the ridge
-    rings, faces, slope = _skeleton(outline, eave, height, holes)
+    rings, polygons, gables, top = _gabled_faces(outline, holes)
+    slope = height / top
+    tris = []
+    for xy, t in polygons:
+        tris += _face_triangles(xy, eave + slope * t)
+    tops = _flat_tops(rings[0], eave, rings[1:])
+    for k, (foot, t) in gables.items():
+        tops[k] = [tops[k][0], np.array([*foot, eave + slope * t]), tops[k][1]]
+    return _closed(Roof(tris, tops, eave + height), "gabled")
+
+
+def _closed(roof: Roof, shape: str) -> Roof:
+    """``roof`` if its faces and wall tops close up (every edge met exactly twice), else
+    ShapeError. Moving hip apexes out to gables can leave a face short of a corner where
+    skeleton events coincide; the building then falls back (hipped roofs always close)."""
+    tris = np.asarray(roof.triangles, dtype=np.float64).reshape(-1, 3, 3)
+    tops = np.array([p for top in roof.tops for p in top], dtype=np.float64)
+    # Each wall top's segments: every point but a polyline's last starts one.
+    starts = np.ones(len(tops), dtype=bool)
+    starts[np.cumsum([len(top) for top in roof.tops]) - 1] = False
+    segments = [tris[:, [0, 1]], tris[:, [1, 2]], tris[:, [2, 0]],
+                np.stack([tops[starts], tops[np.roll(starts, 1)]], axis=1)]
+    raw = (np.concatenate(segments).reshape(-1, 3) + 0.0).tobytes()  # + 0.0: no -0.0
+    # Corners by their exact bits (ties, not a tolerance), then each edge as one number.
+    index: dict[bytes, int] = {}
+    ids = np.array([index.setdefault(raw[i:i + 24], len(index)) for i in range(0, len(raw), 24)],
+                   dtype=np.int64).reshape(-1, 2)
+    keys = np.minimum(ids[:, 0], ids[:, 1]) * len(index) + np.maximum(ids[:, 0], ids[:, 1])
+    counts = np.bincount(np.unique(keys, return_inverse=True)[1])
+    if not (counts == 2).all():
+        raise ShapeError(f"{shape}: the roof does not close over this footprint's skeleton")
+    return roof
+
+
+def _gabled_faces(outline: np.ndarray, holes=()):
+    """The faces of a gabled roof on any footprint, before heights are given.
+
+    Returns the skeleton's rings; each face as (xy, t) polygons, t being the
+    wavefront time (the distance from its edge) at each corner; the gables, edge
+    index -> (the apex's foot on the edge, its t); and the skeleton's highest t.
+    A hip end is an edge whose skeleton face is a triangle; its apex moves out onto
+    the edge's line at the same t, so the neighbouring faces reach the gable.
+    """
+    rings, faces = _faces(outline, holes)
+    top = max(t for ring in faces for _, t in ring)
+    if top <= 0:
+        raise ShapeError("degenerate footprint")
     edges = edges_of(rings)
 
     def key(p):
@@ -158,7 +214,7 @@ def gabled(outline: np.ndarray, eave: float, height: float, holes=(), across: bo
     for k in ends:
         apex_users.setdefault(key(faces[k][2][0]), []).append(k)
     moved: dict[tuple[int, int], np.ndarray] = {}
-    gables: dict[int, np.ndarray] = {}
+    gables: dict[int, tuple[np.ndarray, float]] = {}
     for apex, users in apex_users.items():
         if len(users) > 2:
             raise ShapeError("hip ends meet at one point (a pyramid): no ridge to gable")
@@ -170,17 +226,75 @@ def gabled(outline: np.ndarray, eave: float, height: float, holes=(), across: bo
         d = (b - a) / np.linalg.norm(b - a)
         foot = a + d * float(np.dot(p - a, d))
         moved[apex] = foot
-        gables[k] = np.array([*foot, eave + slope * faces[k][2][1]])
-    tris = []
+        gables[k] = (foot, float(faces[k][2][1]))
+    polygons = []
     for k, ring in enumerate(faces):
         if k in gables or len(ring) < 3:
             continue
         xy = np.array([moved.get(key(p), np.array(p)) for p, _ in ring])
-        tris += _face_triangles(xy, eave + slope * np.array([t for _, t in ring]))
+        polygons.append((xy, np.array([t for _, t in ring], dtype=np.float64)))
+    return rings, polygons, gables, top
+
+
+def _split_at(a: np.ndarray, ta: float, b: np.ndarray, tb: float, level: float) -> np.ndarray:
+    """The point where t = ``level`` on segment a-b (t linear along it). Computed from the
+    lower endpoint, so the two faces sharing the segment get the same bits."""
+    if (ta, a[0], a[1]) > (tb, b[0], b[1]):
+        a, ta, b, tb = b, tb, a, ta
+    return a + (b - a) * ((level - ta) / (tb - ta))
+
+
+def _profiled(outline: np.ndarray, eave: float, height: float, holes, profile, shape: str) -> Roof:
+    """A gabled roof on any footprint whose slopes follow ``profile``: (share of the way
+    in to the highest ridge, share of the height) pairs from (0, 0) to (1, 1).
+
+    The gabled roof's faces are cut into bands at the profile's breaks (lines parallel
+    to their eaves), each band a plane; gables follow the profile too. Wings narrower
+    than the widest stop lower on the profile, as their gabled ridges stop lower.
+    """
+    rings, polygons, gables, top = _gabled_faces(outline, holes)
+    shares = np.array([s for s, _ in profile], dtype=np.float64)
+    heights = np.array([z for _, z in profile], dtype=np.float64)
+    levels = [float(s) * top for s in shares[1:-1]]
+
+    def z_of(t: np.ndarray | float):
+        return eave + height * np.interp(np.asarray(t, dtype=np.float64) / top, shares, heights)
+
+    bounds = [0.0, *levels, top]
+    tris = []
+    for xy, t in polygons:
+        for tri in _face_triangles(xy, t):  # (x, y, t) triangles, counter-clockwise from above
+            corners = [(tri[i, :2], float(tri[i, 2])) for i in range(3)]
+            ts = [c[1] for c in corners]
+            for lo, hi in zip(bounds[:-1], bounds[1:]):
+                if hi < min(ts) or lo > max(ts):
+                    continue
+                # The triangle's part with lo <= t <= hi, walked along its edges. Each
+                # crossing is computed on the triangle's own edge, so the face beside it
+                # (and a gable's top) gets the very same point.
+                piece = []
+                for i in range(3):
+                    (p, tp), (q, tq) = corners[i], corners[(i + 1) % 3]
+                    if lo <= tp <= hi:
+                        piece.append((p, tp))
+                    crossings = sorted((lv for lv in (lo, hi) if min(tp, tq) < lv < max(tp, tq)),
+                                       reverse=tq < tp)
+                    piece += [(_split_at(p, tp, q, tq, lv), lv) for lv in crossings]
+                if len(piece) >= 3:
+                    pts = np.array([[*p, z_of(pt)] for p, pt in piece])
+                    tris += [pts[[0, k, k + 1]] for k in range(1, len(pts) - 1)]
     tops = _flat_tops(rings[0], eave, rings[1:])
-    for k, apex in gables.items():
-        tops[k] = [tops[k][0], apex, tops[k][1]]
-    return Roof(tris, tops, eave + height)
+    for k, (foot, t) in gables.items():
+        a, b = tops[k][0][:2], tops[k][1][:2]
+        inner = [lv for lv in levels if lv < t]
+        rise = [np.array([*_split_at(a, 0.0, foot, t, lv), z_of(lv)]) for lv in inner]
+        fall = [np.array([*_split_at(foot, t, b, 0.0, lv), z_of(lv)]) for lv in reversed(inner)]
+        tops[k] = [tops[k][0], *rise, np.array([*foot, z_of(t)]), *fall, tops[k][1]]
+    tris = [t for t in tris if abs((t[1, 0] - t[0, 0]) * (t[2, 1] - t[0, 1])
+                                   - (t[1, 1] - t[0, 1]) * (t[2, 0] - t[0, 0])) > 1e-14]
+    if not tris:
+        raise ShapeError(f"{shape}: no roof faces")
+    return _closed(Roof(tris, tops, eave + height), shape)
 
 
 def pyramidal(outline: np.ndarray, eave: float, height: float, holes=()) -> Roof:
@@ -276,8 +390,12 @@ def _vault(outline, eave, height, holes, shape, profile, across: bool = False) -
     """A roof whose cross-section ``profile`` (share across the short side, share of the
     height) runs the length of a rectangle (its width when ``across``), with gable walls at both ends."""
     k, (a, b, c, d) = _rectangle(outline, holes, shape, across)
-    arc_ab = [np.array([*(a + (b - a) * s), eave + height * z]) for s, z in profile]
-    arc_dc = [np.array([*(d + (c - d) * s), eave + height * z]) for s, z in profile]
+
+    def along(p, q, s):  # the corners themselves at the ends: p + (q - p) need not be q
+        return p if s == 0 else q if s == 1 else p + (q - p) * s
+
+    arc_ab = [np.array([*along(a, b, s), eave + height * z]) for s, z in profile]
+    arc_dc = [np.array([*along(d, c, s), eave + height * z]) for s, z in profile]
     tris = []
     for i in range(len(profile) - 1):
         p0, p1, q0, q1 = arc_ab[i], arc_ab[i + 1], arc_dc[i], arc_dc[i + 1]
@@ -288,18 +406,37 @@ def _vault(outline, eave, height, holes, shape, profile, across: bool = False) -
     return Roof(_upward(tris), tops, eave + height * max(z for _, z in profile))
 
 
+def _rectangular(outline: np.ndarray, holes) -> bool:
+    try:
+        _rectangle(outline, holes, "")
+    except ShapeError:
+        return False
+    return True
+
+
 def round_roof(outline: np.ndarray, eave: float, height: float, holes=(), segments: int = 10,
                across: bool = False) -> Roof:
-    """A barrel vault along the longer side of a rectangular footprint (OSM roof:shape=round)."""
+    """A barrel vault (OSM roof:shape=round): along the longer side of a rectangle, and on
+    other footprints over each wing of their gabled roof."""
     angles = np.linspace(0.0, np.pi, segments + 1)
-    return _vault(outline, eave, height, holes, "round", list(zip((1 - np.cos(angles)) / 2, np.sin(angles))),
-                  across)
+    if _rectangular(outline, holes):
+        return _vault(outline, eave, height, holes, "round", list(zip((1 - np.cos(angles)) / 2, np.sin(angles))),
+                      across)
+    half = angles[: segments // 2 + 1]
+    return _profiled(outline, eave, height, holes, list(zip(1 - np.cos(half), np.sin(half))), "round")
+
+
+#: The gambrel's cross-section: the lower slope takes 68% of the height in 36% of the run.
+_GAMBREL = [(0.0, 0.0), (0.36, 0.68), (1.0, 1.0)]
 
 
 def gambrel(outline: np.ndarray, eave: float, height: float, holes=(), across: bool = False) -> Roof:
-    """Two slopes a side, the lower steep: a barn roof along the longer side of a rectangle."""
-    return _vault(outline, eave, height, holes, "gambrel",
-                  [(0.0, 0.0), (0.18, 0.68), (0.5, 1.0), (0.82, 0.68), (1.0, 0.0)], across)
+    """Two slopes a side, the lower steep: a barn roof along the longer side of a rectangle,
+    and on other footprints over each wing of their gabled roof."""
+    if _rectangular(outline, holes):
+        half = [(s / 2, z) for s, z in _GAMBREL]
+        return _vault(outline, eave, height, holes, "gambrel", half + [(1 - s, z) for s, z in half[-2::-1]], across)
+    return _profiled(outline, eave, height, holes, _GAMBREL, "gambrel")
 
 
 def saltbox(outline: np.ndarray, eave: float, height: float, holes=(), across: bool = False) -> Roof:
@@ -321,7 +458,8 @@ def half_hipped(outline: np.ndarray, eave: float, height: float, holes=(), gable
         return np.array([*(a + ex * x + ey * y), eave + height * z])
 
     y1 = (width / 2) * gable_share
-    A, B, C, D = at(0, 0, 0), at(0, width, 0), at(length, width, 0), at(length, 0, 0)
+    # The corners as given, not rebuilt from the axes: the walls meet them exactly.
+    A, B, C, D = (np.array([*p, eave]) for p in (a, b, c, d))
     p1, p2 = at(0, y1, gable_share), at(0, width - y1, gable_share)
     q1, q2 = at(length, y1, gable_share), at(length, width - y1, gable_share)
     r1, r2 = at(run, width / 2, 1.0), at(length - run, width / 2, 1.0)

@@ -103,8 +103,11 @@ def roof_for(shape: str, outline: np.ndarray, eave: float, height: float,
 
 
 def _flat_primitive(tris, material: int) -> Primitive:
-    """Triangles (a list of (3, 3) arrays or one (n, 3, 3) array) as a flat-shaded primitive;
-    degenerate ones are dropped."""
+    """Triangles (a list of (3, 3) arrays or one (n, 3, 3) array) as a flat-shaded primitive.
+
+    Triangles with two corners in one place (to a nanometre) are dropped. Slivers of
+    no area over collinear corners stay, since they join the mesh up, with the
+    primitive's mean normal: they show nothing, and their neighbours' edges meet theirs."""
     arr = np.asarray(tris, dtype=np.float64).reshape(-1, 3, 3)
     e1, e2 = arr[:, 1] - arr[:, 0], arr[:, 2] - arr[:, 0]
     normal = np.empty((len(arr), 3))
@@ -112,9 +115,16 @@ def _flat_primitive(tris, material: int) -> Primitive:
     normal[:, 1] = e1[:, 2] * e2[:, 0] - e1[:, 0] * e2[:, 2]
     normal[:, 2] = e1[:, 0] * e2[:, 1] - e1[:, 1] * e2[:, 0]
     length = np.sqrt(np.einsum("ij,ij->i", normal, normal))
-    keep = length > 1e-12
-    if not keep.all():
-        arr, normal, length = arr[keep], normal[keep], length[keep]
+    flat = length <= 1e-12
+    if flat.any():
+        shortest = np.min([np.abs(arr[:, i] - arr[:, (i + 1) % 3]).max(axis=1) for i in range(3)], axis=0)
+        same = shortest < 1e-9  # two corners in one place (to rounding): nothing to join
+        if same.any():
+            arr, normal, length, flat = arr[~same], normal[~same], length[~same], flat[~same]
+        mean = normal.sum(axis=0)
+        size = float(np.linalg.norm(mean))
+        normal[flat] = mean / size if size > 1e-12 else (0.0, 0.0, 1.0)
+        length[flat] = 1.0
     normal /= length[:, None]
     return Primitive(arr.reshape(-1, 3), np.arange(len(arr) * 3, dtype=np.uint32).reshape(-1, 3), material,
                      normals=np.repeat(normal.astype(np.float32), 3, axis=0), check=False)

@@ -76,7 +76,7 @@ def test_osm_roof_tags_decide_the_shape(tmp_path):
         assert top == np.float32(n.metadata["height_m"]) or abs(top - n.metadata["height_m"]) < 0.01
     # Every building closes as stored (float32), its corners joined only where they are
     # the same bits: real footprints have collinear corners and near-simultaneous
-    # skeleton events, which once left 18 of these roofs open.
+    # skeleton events, which once left 16 of these roofs open.
     open_ones = [n.name for n in scene.nodes if n.kind == "building" and not is_closed(n.primitives)]
     assert not open_ones
 

@@ -50,6 +50,15 @@ def test_roof_gallery_recipe(tmp_path):
     assert_valid_gltf(tmp_path / "out" / "roof_gallery.glb")
 
 
+def test_s3db_roof_gallery_recipe(tmp_path):
+    scene, report = run(ROOT / "recipes" / "roof_gallery_s3db.yaml", out=tmp_path)
+    built = {n.name: n.metadata["roof_shape"] for n in scene.nodes}
+    assert all(built[name] == name.rsplit("_", 1)[0] for name in built)  # each its own form, no fallback
+    assert {"round_L", "gambrel_T", "round_U"} <= set(built)
+    assert all(is_closed(n.primitives) for n in scene.nodes)
+    assert_valid_gltf(tmp_path / "out" / "roof_gallery_s3db.glb")
+
+
 def test_osm_roof_tags_decide_the_shape(tmp_path):
     pbf = shared_file("osm/Helsinki.osm.pbf")
     scene, report = run(ROOT / "recipes" / "default.yaml", f"steps[0].with.source={pbf}",

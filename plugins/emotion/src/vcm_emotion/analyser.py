@@ -52,7 +52,6 @@ _BEFORE_WORD = INTENSIFIERS | DIMINISHERS | frozenset({"a", "the", "feel", "feel
 #: The paper's mood weights, current sentence first, then up to five before it.
 MOOD_WEIGHTS = (1.0, 0.5, 0.4, 0.3, 0.2, 0.1)
 MAX_TEXT_CHARS = 20_000_000  # a 100,000-word article is about 600,000 characters
-_UNSEEN = object()
 ECHO_WORDS = frozenset({"is", "that", "are", "you", "it", "this", ","})  # "Is that so?", "Are you sure?"
 
 

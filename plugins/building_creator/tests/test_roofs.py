@@ -52,6 +52,67 @@ def test_volumes_match_the_analytic_ones_on_a_rectangle(shape, roof_volume):
     assert mesh.volume == pytest.approx(60 * 6 + roof_volume, rel=1e-6)
 
 
+def _linf_integral(footprint: np.ndarray, skip: tuple[int, ...] = (), cell: float = 0.04) -> float:
+    """The integral over an axis-aligned footprint of the L-infinity distance to its nearest
+    edge (leaving out the edges in ``skip``), by the midpoint rule on a fine grid.
+
+    On rectilinear footprints the straight skeleton's wavefront is the L-infinity
+    offset, so this is a hipped roof's volume at slope 1; leaving out the gable ends
+    gives the gabled roof's, whose slopes run on to the gables."""
+    lo, hi = footprint.min(axis=0), footprint.max(axis=0)
+    x, y = np.meshgrid(np.arange(lo[0] + cell / 2, hi[0], cell), np.arange(lo[1] + cell / 2, hi[1], cell))
+    x, y = x.ravel(), y.ravel()
+    n = len(footprint)
+    inside = np.zeros(len(x), dtype=bool)
+    for i in range(n):  # crossings of the vertical edges to the right
+        a, b = footprint[i], footprint[(i + 1) % n]
+        if a[0] == b[0]:
+            inside ^= (x < a[0]) & (y >= min(a[1], b[1])) & (y < max(a[1], b[1]))
+    x, y = x[inside], y[inside]
+    nearest = np.full(len(x), np.inf)
+    for i in range(n):
+        if i in skip:
+            continue
+        (x0, y0), (x1, y1) = np.sort([footprint[i], footprint[(i + 1) % n]], axis=0)
+        dx = np.maximum(np.maximum(x0 - x, x - x1), 0.0)
+        dy = np.maximum(np.maximum(y0 - y, y - y1), 0.0)
+        nearest = np.minimum(nearest, np.maximum(dx, dy))
+    return float(nearest.sum()) * cell * cell
+
+
+#: The wing-end edges of the L, T and U footprints, where gabled roofs have their gables.
+GABLE_ENDS = {"L": (1, 4), "T": (1, 4, 7), "U": (2, 6)}
+
+
+@pytest.mark.parametrize("footprint", ["L", "T", "U"])
+@pytest.mark.parametrize("shape", SHAPES)
+def test_volumes_on_l_t_u_footprints(shape, footprint):
+    ring = FOOTPRINTS[footprint]
+    built = build(ring, 0.0, 6.0, shape, 3.0)
+    area = solid(build(ring, 0.0, 6.0, "flat", 0.0)).volume / 6.0
+    roof = solid(built).volume - area * 6.0
+    # Every wing is 6 m wide: the wavefront meets at t = 3, so a 3 m roof has slope 1.
+    hipped = _linf_integral(ring)
+    if built.shape == "flat":
+        expected = 0.0
+    elif built.shape in ("hipped", "cross_hipped", "pyramidal"):  # the last two become hipped here
+        assert built.shape == "hipped" or shape == built.shape
+        expected = hipped
+    elif built.shape in ("gabled", "cross_gabled"):
+        expected = _linf_integral(ring, GABLE_ENDS[footprint])
+    elif built.shape == "shed":  # one plane: the footprint's area times its height over the centroid
+        top = next(p for p in built.primitives if p.material == ROOF)
+        up = -top.normals[0, :2].astype(np.float64) / np.linalg.norm(top.normals[0, :2])
+        along = ring @ up
+        mass = solid(build(ring, 0.0, 1.0, "flat", 0.0)).center_mass[:2]
+        expected = area * 3.0 * (float(mass @ up) - along.min()) / (along.max() - along.min())
+    else:  # mansard: steeper than hipped below its break, flat-topped by the ridge
+        assert built.shape == "mansard"
+        assert hipped < roof < area * 3.0
+        return
+    assert roof == pytest.approx(expected, rel=2e-3, abs=1e-6), built.shape
+
+
 def test_gabled_rectangle_has_gables_on_its_short_ends():
     built = build(RECT, 0.0, 6.0, "gabled", 3.0)
     walls = np.concatenate([p.vertices for p in built.primitives if p.material >= FLOOR])

@@ -28,6 +28,11 @@ _SUFFIXES = (("ily", "y", "a"), ("ly", "", "a"), ("ness", "", "a"), ("iness", "y
              ("iest", "y", "a"), ("er", "", "av"), ("ful", "", "n"), ("fully", "", "n"), ("ing", "", "vn"),
              ("ing", "e", "vn"), ("ed", "", "vn"), ("ed", "e", "vn"), ("s", "", "nv"), ("es", "", "nv"),
              ("ies", "y", "nv"))
+#: The suffixes by their last letter, in the order above: a word is tried only against
+#: those it can end with (first sight of a word is most of a fresh analyser's cost).
+_SUFFIXES_BY_LAST: dict[str, tuple] = {}
+for _rule in _SUFFIXES:
+    _SUFFIXES_BY_LAST[_rule[0][-1]] = (*_SUFFIXES_BY_LAST.get(_rule[0][-1], ()), _rule)
 
 
 @dataclass(frozen=True)
@@ -89,7 +94,7 @@ class Lexicon:
             return found, ("affix" if found else None)
         found = None
         if len(word) > 4:
-            for suffix, repl, pos in _SUFFIXES:
+            for suffix, repl, pos in _SUFFIXES_BY_LAST.get(word[-1], ()):
                 if word.endswith(suffix) and len(word) - len(suffix) >= 3:
                     base = self.words.get(word[: -len(suffix)] + repl)
                     if base is not None and (not base.pos or base.pos in pos):

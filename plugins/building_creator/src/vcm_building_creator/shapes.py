@@ -171,7 +171,8 @@ def gabled(outline: np.ndarray, eave: float, height: float, holes=(), across: bo
 def _closed(roof: Roof, shape: str) -> Roof:
     """``roof`` if its faces and wall tops close up (every edge met exactly twice), else
     ShapeError. Moving hip apexes out to gables can leave a face short of a corner where
-    skeleton events coincide; the building then falls back (hipped roofs always close)."""
+    skeleton events coincide; the building then falls back to hipped, which closed on
+    every footprint tried (Helsinki's and the benchmark's)."""
     tris = np.asarray(roof.triangles, dtype=np.float64).reshape(-1, 3, 3)
     tops = np.array([p for top in roof.tops for p in top], dtype=np.float64)
     # Each wall top's segments: every point but a polyline's last starts one.

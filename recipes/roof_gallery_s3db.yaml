@@ -1,6 +1,6 @@
 # The other Simple 3D Buildings roof shapes: dome, onion, round, gambrel, saltbox and
 # half-hipped on rectangles (front row), and round and gambrel over the wings of L, T
-# and U footprints (back row), rendered into one picture for the README.
+# and U footprints and a half-hipped L (back row), rendered into one picture for the README.
 vcm: 1
 scene:
   name: roof-gallery-s3db
@@ -25,6 +25,7 @@ steps:
         - {name: gambrel_T, points: [[66, 32], [71, 32], [71, 24], [77, 24], [77, 32], [82, 32], [82, 38], [66, 38]], height_m: 10, levels: 2, roof_shape: gambrel}
         - {name: round_U, points: [[88, 24], [104, 24], [104, 38], [99, 38], [99, 30], [93, 30], [93, 38], [88, 38]], height_m: 10, levels: 2, roof_shape: round}
         - {name: gambrel_U, points: [[110, 24], [126, 24], [126, 38], [121, 38], [121, 30], [115, 30], [115, 38], [110, 38]], height_m: 10, levels: 2, roof_shape: gambrel}
+        - {name: half_hipped_L, points: [[132, 24], [146, 24], [146, 30], [138, 30], [138, 38], [132, 38]], height_m: 10, levels: 2, roof_shape: half_hipped}
 outputs:
   - {format: glb, path: out/roof_gallery_s3db.glb}
   - {format: png, path: out/roof_gallery_s3db.png, with: {width: 1800, height: 800, azimuth_deg: 150, elevation_deg: 26, fov_deg: 18}}

@@ -240,6 +240,30 @@ def test_profiled_roof_on_a_rectangle_matches_the_closed_form(shape, monkeypatch
     assert mesh.volume == pytest.approx(closed_form, rel=1e-9)
 
 
+@pytest.mark.parametrize("footprint", ["L", "T", "U"])
+def test_half_hipped_on_l_t_u_footprints(footprint):
+    ring = FOOTPRINTS[footprint]
+    built = build(ring, 0.0, 6.0, "half_hipped", 3.0, [3.0])
+    assert built.shape == "half_hipped" and is_closed(built.primitives)
+    assert max(float(p.vertices[:, 2].max()) for p in built.primitives) == pytest.approx(9.0, abs=0.01)
+    walls = np.concatenate([p.vertices for p in built.primitives if p.material >= FLOOR])
+    assert walls[:, 2].max() == pytest.approx(7.5)  # the gables stop at half the roof's height
+    # A half-hip cuts less off the gabled roof than a full hip does.
+    volume = solid(built).volume
+    assert solid(build(ring, 0.0, 6.0, "hipped", 3.0)).volume < volume
+    assert volume < solid(build(ring, 0.0, 6.0, "gabled", 3.0)).volume
+
+
+def test_half_hipped_from_the_skeleton_matches_the_closed_form_on_a_rectangle(monkeypatch):
+    import vcm_building_creator.shapes as shapes
+
+    closed_form = solid(build(RECT, 0.0, 6.0, "half_hipped", 3.0)).volume
+    monkeypatch.setattr(shapes, "_rectangular", lambda outline, holes: False)
+    general = build(RECT, 0.0, 6.0, "half_hipped", 3.0)
+    assert general.shape == "half_hipped" and is_closed(general.primitives)
+    assert solid(general).volume == pytest.approx(closed_form, rel=1e-9)
+
+
 @pytest.mark.parametrize("shape", SHAPES + ("gambrel", "round", "half_hipped", "saltbox", "dome"))
 def test_footprints_off_the_grid_close_too(shape):
     # A T turned and scaled off integer coordinates: its straight sides have collinear

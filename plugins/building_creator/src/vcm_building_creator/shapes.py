@@ -157,15 +157,20 @@ def gabled(outline: np.ndarray, eave: float, height: float, holes=(), across: bo
             return _vault(outline, eave, height, holes, "gabled", [(0.0, 0.0), (0.5, 1.0), (1.0, 0.0)], across)
         except ShapeError:
             pass  # not a rectangle: the skeleton decides the ridge
-    rings, polygons, gables, top = _gabled_faces(outline, holes)
+    return _skeleton_gabled(outline, eave, height, holes, 1.0, "gabled")
+
+
+def _skeleton_gabled(outline: np.ndarray, eave: float, height: float, holes, share: float, shape: str) -> Roof:
+    """The gabled (``share`` 1) or half-hipped roof of any footprint from its skeleton."""
+    rings, polygons, gables, top = _gabled_faces(outline, holes, share)
     slope = height / top
     tris = []
     for xy, t in polygons:
         tris += _face_triangles(xy, eave + slope * t)
     tops = _flat_tops(rings[0], eave, rings[1:])
-    for k, (foot, t) in gables.items():
-        tops[k] = [tops[k][0], np.array([*foot, eave + slope * t]), tops[k][1]]
-    return _closed(Roof(tris, tops, eave + height), "gabled")
+    for k, points in gables.items():
+        tops[k] = [tops[k][0], *(np.array([*xy, eave + slope * t]) for xy, t in points), tops[k][1]]
+    return _closed(Roof(tris, tops, eave + height), shape)
 
 
 def _closed(roof: Roof, shape: str) -> Roof:
@@ -192,14 +197,19 @@ def _closed(roof: Roof, shape: str) -> Roof:
     return roof
 
 
-def _gabled_faces(outline: np.ndarray, holes=()):
+def _gabled_faces(outline: np.ndarray, holes=(), share: float = 1.0):
     """The faces of a gabled roof on any footprint, before heights are given.
 
     Returns the skeleton's rings; each face as (xy, t) polygons, t being the
     wavefront time (the distance from its edge) at each corner; the gables, edge
-    index -> (the apex's foot on the edge, its t); and the skeleton's highest t.
-    A hip end is an edge whose skeleton face is a triangle; its apex moves out onto
-    the edge's line at the same t, so the neighbouring faces reach the gable.
+    index -> the points its wall's top passes between its corners, as (xy, t); and
+    the skeleton's highest t.
+
+    A hip end is an edge whose skeleton face is a triangle. Its apex moves toward the
+    edge by ``share`` of its distance, keeping its t, so the neighbouring faces reach
+    the wall: all the way (1, a gable), or part of the way (a half-hip: the wall rises
+    to ``share`` of the apex's height, and a small hip of the slopes' pitch runs on
+    from its top to the ridge).
     """
     rings, faces = _faces(outline, holes)
     top = max(t for ring in faces for _, t in ring)
@@ -211,11 +221,16 @@ def _gabled_faces(outline: np.ndarray, holes=()):
         return (round(p[0] * 1e6), round(p[1] * 1e6))
 
     ends = [k for k, ring in enumerate(faces) if len(ring) == 3]
+    # Each corner's two edges (within its own ring, holes included).
+    ending_at = {key(e[1]): j for j, e in enumerate(edges)}
+    starting_at = {key(e[0]): j for j, e in enumerate(edges)}
     apex_users: dict[tuple[int, int], list[int]] = {}
     for k in ends:
         apex_users.setdefault(key(faces[k][2][0]), []).append(k)
     moved: dict[tuple[int, int], np.ndarray] = {}
-    gables: dict[int, tuple[np.ndarray, float]] = {}
+    gables: dict[int, list[tuple[np.ndarray, float]]] = {}
+    hips: list[tuple[np.ndarray, np.ndarray]] = []
+    inserts: dict[tuple[tuple[int, int], tuple[int, int]], tuple[np.ndarray, float]] = {}
     for apex, users in apex_users.items():
         if len(users) > 2:
             raise ShapeError("hip ends meet at one point (a pyramid): no ridge to gable")
@@ -224,17 +239,44 @@ def _gabled_faces(outline: np.ndarray, holes=()):
         k = users[0]
         a, b = edges[k]
         p = np.array(faces[k][2][0])
+        t_apex = float(faces[k][2][1])
         d = (b - a) / np.linalg.norm(b - a)
         foot = a + d * float(np.dot(p - a, d))
-        moved[apex] = foot
-        gables[k] = (foot, float(faces[k][2][1]))
+        if share >= 1.0:
+            moved[apex] = foot
+            gables[k] = [(foot, t_apex)]
+            continue
+        moved[apex] = p + (foot - p) * share
+        # Where the wall's top meets the slopes either side: on the edge's line, at the
+        # height the slope reaches there (t = share of the apex's).
+        t_wall = share * t_apex
+        side = []
+        for neighbour, corner, inward in ((ending_at[key(a)], a, d), (starting_at[key(b)], b, -d)):
+            n = edges[neighbour][1] - edges[neighbour][0]
+            sine = abs(float(d[0] * n[1] - d[1] * n[0])) / float(np.linalg.norm(n))
+            if sine < 1e-9:
+                raise ShapeError("half-hip beside a straight corner")
+            side.append(corner + inward * (t_wall / sine))  # t_wall from the neighbour's edge
+        g_a, g_b = side
+        if float(np.dot(g_b - g_a, d)) <= 1e-9:
+            raise ShapeError("the end is too narrow for a half-hip")
+        gables[k] = [(g_a, t_wall), (g_b, t_wall)]
+        hips.append((np.array([g_a, g_b, moved[apex]]), np.array([t_wall, t_wall, t_apex])))
+        inserts[(key(a), apex)] = (g_a, t_wall)
+        inserts[(apex, key(b))] = (g_b, t_wall)
     polygons = []
     for k, ring in enumerate(faces):
         if k in gables or len(ring) < 3:
             continue
-        xy = np.array([moved.get(key(p), np.array(p)) for p, _ in ring])
-        polygons.append((xy, np.array([t for _, t in ring], dtype=np.float64)))
-    return rings, polygons, gables, top
+        corners = []
+        n = len(ring)
+        for i, (p, t) in enumerate(ring):
+            corners.append((moved.get(key(p), np.array(p)), t))
+            extra = inserts.get((key(p), key(ring[(i + 1) % n][0])))
+            if extra is not None:  # the wall's top point between a corner and a moved apex
+                corners.append(extra)
+        polygons.append((np.array([c for c, _ in corners]), np.array([t for _, t in corners], dtype=np.float64)))
+    return rings, polygons + hips, gables, top
 
 
 def _split_at(a: np.ndarray, ta: float, b: np.ndarray, tb: float, level: float) -> np.ndarray:
@@ -285,7 +327,7 @@ def _profiled(outline: np.ndarray, eave: float, height: float, holes, profile, s
                     pts = np.array([[*p, z_of(pt)] for p, pt in piece])
                     tris += [pts[[0, k, k + 1]] for k in range(1, len(pts) - 1)]
     tops = _flat_tops(rings[0], eave, rings[1:])
-    for k, (foot, t) in gables.items():
+    for k, ((foot, t),) in gables.items():
         a, b = tops[k][0][:2], tops[k][1][:2]
         inner = [lv for lv in levels if lv < t]
         rise = [np.array([*_split_at(a, 0.0, foot, t, lv), z_of(lv)]) for lv in inner]
@@ -447,7 +489,11 @@ def saltbox(outline: np.ndarray, eave: float, height: float, holes=(), across: b
 
 def half_hipped(outline: np.ndarray, eave: float, height: float, holes=(), gable_share: float = 0.5,
                 across: bool = False) -> Roof:
-    """A gabled roof whose gables stop at ``gable_share`` of the height, with small hips above."""
+    """A gabled roof whose gables stop at ``gable_share`` of the height, with small hips
+    above at the slopes' pitch: in closed form on a rectangle, and from the skeleton on
+    other footprints (each wing's end half-hipped)."""
+    if not _rectangular(outline, holes):
+        return _skeleton_gabled(outline, eave, height, holes, gable_share, "half-hipped")
     k, (a, b, c, d) = _rectangle(outline, holes, "half-hipped", across)
     width, length = float(np.linalg.norm(b - a)), float(np.linalg.norm(c - b))
     ey, ex = (b - a) / width, (c - b) / length

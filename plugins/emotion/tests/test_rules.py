@@ -246,3 +246,11 @@ def test_polite_uses_of_strong_words(a):
     assert first(Analyser(), "Come on in.")[1]["emotion"] is None
     assert first(Analyser(), "I can't stand up!")[1]["emotion"] is None
     assert first(Analyser(), "I hate broccoli.")[1]["emotion"] == "anger"
+
+
+def test_sympathy_idioms_are_the_speakers_sadness_whatever_the_subject(a):
+    for text in ("That's too bad.", "What a pity.", "It's a shame.", "That's bad news."):
+        s, r = first(Analyser(), text)
+        assert r["emotion"] == "sad", text
+        assert "about-a-thing" not in s["words"][0]["rules"]
+    assert first(a, "That's terrible.")[1]["emotion"] is None  # a plain word about a thing stays out

@@ -309,7 +309,8 @@ class Analyser:
                 if c not in first and other_at.get(c, i) < i:
                     h.rules.append("not-first-person")
                     continue
-                if c not in first and thing_at.get(c, i) < i and POLARITY[h.entry.category] < 0:
+                idiom = h.entry.source == "phrase"  # the team's idioms voice the speaker ("what a pity")
+                if not idiom and c not in first and thing_at.get(c, i) < i and POLARITY[h.entry.category] < 0:
                     # "It's terrible", "that is so sad": an evaluation of a thing, not the
                     # speaker's own feeling. Positive ones stay ("that's great" reads as
                     # the speaker's joy to dialogue annotators); on the dialogue dev set
@@ -319,7 +320,7 @@ class Analyser:
                 if tense_at.get(c, i) < i:
                     h.rules.append("not-present-tense")
                     continue
-                if h.entry.pos == "n" and c not in first and POLARITY[h.entry.category] < 0 \
+                if not idiom and h.entry.pos == "n" and c not in first and POLARITY[h.entry.category] < 0 \
                         and (breaks[c] if c < len(breaks) else len(tokens)) - clause_start > 2:
                     h.rules.append("topic-noun")
                     continue

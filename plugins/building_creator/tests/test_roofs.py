@@ -271,7 +271,9 @@ def test_footprints_off_the_grid_close_too(shape):
     # meet the walls at the very corners.
     turn = np.radians(37.0)
     rot = np.array([[np.cos(turn), -np.sin(turn)], [np.sin(turn), np.cos(turn)]])
-    for footprint in (FOOTPRINTS["T"] * 1.37 @ rot.T + (385012.3, 12.7), RECT * 0.83 @ rot.T):
+    spike = np.array([[0, 0], [10, 0], [10, 10], [5.0, 10], [5.0, 30], [4.9, 10], [0, 10]], float)
+    # (a thin spike: its skeleton face has a corner where the ring runs straight on)
+    for footprint in (FOOTPRINTS["T"] * 1.37 @ rot.T + (385012.3, 12.7), RECT * 0.83 @ rot.T, spike):
         built = build(footprint - footprint.mean(axis=0), 0.0, 9.0, shape, 3.0, [3.0, 6.0])
         assert is_closed(built.primitives), (shape, built.shape)
 

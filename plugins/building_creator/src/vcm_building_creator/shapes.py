@@ -125,9 +125,13 @@ def _face_triangles(ring_xy: np.ndarray, ring_z: np.ndarray) -> list[np.ndarray]
     crosses = [(xy[(i + 1) % n][0] - xy[i][0]) * (xy[(i + 2) % n][1] - xy[i][1])
                - (xy[(i + 1) % n][1] - xy[i][1]) * (xy[(i + 2) % n][0] - xy[i][0]) for i in range(n)]
     if min(crosses) >= -1e-12 and max(crosses) > 1e-14:
-        return [pts[[0, k, k + 1]] for k in range(1, n - 1)
-                if (xy[k][0] - xy[0][0]) * (xy[k + 1][1] - xy[0][1])
-                - (xy[k][1] - xy[0][1]) * (xy[k + 1][0] - xy[0][0]) > 1e-14]
+        # Fanned from a corner where the ring runs straight on (if there is one), no fan
+        # triangle lies along a side; fanned from beside it, one would, with no area,
+        # and the face would need it to close.
+        flat = [i for i in range(n) if abs(crosses[i]) <= 1e-14]
+        apex = (flat[0] + 1) % n if flat else 0
+        order = [(apex + k) % n for k in range(n)]
+        return [pts[[order[0], order[k], order[k + 1]]] for k in range(1, n - 1)]
     return [pts[t] for t in _earcut(ring_xy)]
 
 

@@ -52,6 +52,18 @@ def test_cli_jsonl_keeps_mood_unless_independent():
     assert independent[2]["mood"]["emotion"] is None
 
 
+def test_cli_jsonl_writes_unicode_and_survives_undecodable_bytes():
+    import os
+
+    lines = "Je suis très heureux 😀\nI am happy\n".encode() + b"\xff\xfe broken \xc3 and sad\nok\n"
+    done = subprocess.run([sys.executable, "-m", "vcm_core.cli", "emotion", "analyse", "--jsonl"], input=lines,
+                          capture_output=True, timeout=120, check=False, env={**os.environ, "LC_ALL": "C"})
+    assert done.returncode == 0, done.stderr
+    out = [json.loads(x) for x in done.stdout.decode("utf-8").splitlines()]
+    assert len(out) == 4 and out[0]["text"] == "Je suis très heureux 😀"
+    assert out[1]["emotion"] == "happy" and out[2]["emotion"] == "sad" and out[3]["emotion"] is None
+
+
 def test_stock_market_domain():
     plain = make_analyser(perspective="any")
     market = make_analyser(perspective="any", dictionary="stock_market")

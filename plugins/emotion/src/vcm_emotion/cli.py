@@ -40,14 +40,23 @@ def _human(result: dict) -> str:
 def _run(args: argparse.Namespace) -> int:
     analyser = make_analyser(args.perspective, dictionary=args.dictionary)
     if args.jsonl:
-        out = sys.stdout
+        import orjson
+
+        # orjson writes a result several times faster than json.dumps, which took about
+        # as long as the analysis itself; the lines stay compact UTF-8 JSON.
+        out = sys.stdout.buffer
         for line in sys.stdin:
             text = line.rstrip("\n")
             if len(text) > MAX_LINE_CHARS:
                 text = text[:MAX_LINE_CHARS]
             if args.independent:
                 analyser.reset()
-            out.write(json.dumps(analyser.analyse(text, args.speaker), ensure_ascii=False) + "\n")
+            result = analyser.analyse(text, args.speaker)
+            try:
+                out.write(orjson.dumps(result, option=orjson.OPT_APPEND_NEWLINE))
+            except orjson.JSONEncodeError:  # undecodable input bytes kept as lone surrogates
+                out.write((json.dumps(result) + "\n").encode("ascii"))
+        out.flush()
         return 0
     text = args.text if args.text is not None else sys.stdin.read()
     result = analyser.analyse_document(text) if args.document else analyser.analyse(text, args.speaker)

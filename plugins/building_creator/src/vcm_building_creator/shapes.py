@@ -100,18 +100,20 @@ def shed(outline: np.ndarray, eave: float, height: float, holes=(), direction_de
 
 
 def _faces(outline: np.ndarray, holes=()):
-    """The skeleton's rings and roof faces (ShapeError where there is no skeleton)."""
+    """The skeleton's rings, roof faces and highest t (ShapeError where there is no
+    skeleton, or it has no height)."""
     try:
-        return hipped_faces(outline, holes)
+        rings, faces = hipped_faces(outline, holes)
     except SkeletonError as exc:
         raise ShapeError(f"no straight skeleton: {exc}") from None
-
-
-def _skeleton(outline: np.ndarray, eave: float, height: float, holes=()):
-    rings, faces = _faces(outline, holes)
     top = max(t for ring in faces for _, t in ring)
     if top <= 0:
         raise ShapeError("degenerate footprint")
+    return rings, faces, top
+
+
+def _skeleton(outline: np.ndarray, eave: float, height: float, holes=()):
+    rings, faces, top = _faces(outline, holes)
     return rings, faces, height / top
 
 
@@ -154,13 +156,10 @@ def gabled(outline: np.ndarray, eave: float, height: float, holes=(), across: bo
     cross-gabled one. ``across`` (OSM ``roof:orientation=across``) turns the ridge of
     a rectangle's roof to run along its short side.
     """
-    if len(outline) == 4 and not holes:
+    if _rectangular(outline, holes):
         # A rectangle's gabled roof in closed form (the skeleton would give the same
         # ridge along the long side, at several times the cost); across turns it.
-        try:
-            return _vault(outline, eave, height, holes, "gabled", [(0.0, 0.0), (0.5, 1.0), (1.0, 0.0)], across)
-        except ShapeError:
-            pass  # not a rectangle: the skeleton decides the ridge
+        return _vault(outline, eave, height, holes, "gabled", [(0.0, 0.0), (0.5, 1.0), (1.0, 0.0)], across)
     return _skeleton_gabled(outline, eave, height, holes, 1.0, "gabled")
 
 
@@ -215,10 +214,7 @@ def _gabled_faces(outline: np.ndarray, holes=(), share: float = 1.0):
     to ``share`` of the apex's height, and a small hip of the slopes' pitch runs on
     from its top to the ridge).
     """
-    rings, faces = _faces(outline, holes)
-    top = max(t for ring in faces for _, t in ring)
-    if top <= 0:
-        raise ShapeError("degenerate footprint")
+    rings, faces, top = _faces(outline, holes)
     edges = edges_of(rings)
 
     def key(p):

@@ -8,7 +8,7 @@ import numpy as np
 
 from vcm_building_creator.shapes import ACROSS, BUILDERS, FALLBACK, Roof, ShapeError, _earcut
 from vcm_building_creator.texturing import metre_uvs, wall_uvs
-from vcm_core.scene import Primitive
+from vcm_core.scene import Primitive, merge_by_material
 
 #: Material IDs: the ground slab, the roof, and storey ``i`` (0 = ground floor) at FLOOR + i.
 SLAB, ROOF, INSET, FLOOR = 3, 2, 4, 10
@@ -216,10 +216,7 @@ def build(outline: np.ndarray, base: float, eave: float, shape: str, roof_height
             gables = _flat_primitive(np.asarray(gable_tris, dtype=np.float64), FLOOR + k)
             if uvs:
                 gables.uvs = wall_uvs(gables, z1 - z0, base_z=z0)
-            prim = Primitive(np.concatenate([prim.vertices, gables.vertices]),
-                             np.concatenate([prim.faces, gables.faces + np.uint32(len(prim.vertices))]), FLOOR + k,
-                             normals=np.concatenate([prim.normals, gables.normals]),
-                             uvs=np.concatenate([prim.uvs, gables.uvs]) if uvs else None, check=False)
+            (prim,) = merge_by_material([prim, gables])
         prims.append(prim)
     extras: list[np.ndarray] = []
     # Bands reach 1 mm into the wall, so they are shells of their own rather than

@@ -645,12 +645,11 @@ class GltfBuilder:
         start = out.tell() if seekable else 0
         if not seekable:
             parts = list(parts)  # the header comes first and holds the JSON's length
-        size = sum(len(p) for p in parts) if not seekable else 0
-        out.write(self._glb_header(size, bin_length))
+        out.write(self._glb_header(0 if seekable else sum(len(p) for p in parts), bin_length))
+        size = 0
         for part in parts:
             out.write(part)
-            if seekable:
-                size += len(part)
+            size += len(part)
         pad = (-size) % 4
         out.write(b" " * pad)
         size += pad

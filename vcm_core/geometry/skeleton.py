@@ -382,12 +382,12 @@ def _next_event_scalar(lavs, pts, normals, now, rows=None):
     # Per wavefront edge (from vertex k to k + 1): its normal, the offset of its line at
     # t = 0, and both end vertices, so the split search below touches only floats.
     tables = []
-    for rows in state:
-        m = len(rows)
+    for lav_rows in state:
+        m = len(lav_rows)
         table = []
         for k in range(m):
-            xx, xy, xvx, xvy, _, e = rows[k]
-            yx, yy, yvx, yvy, _, _ = rows[(k + 1) % m]
+            xx, xy, xvx, xvy, _, e = lav_rows[k]
+            yx, yy, yvx, yvy, _, _ = lav_rows[(k + 1) % m]
             nex, ney = nrm[e]
             px, py = P[e]
             table.append((nex, ney, px * nex + py * ney, xx, xy, xvx, xvy, yx, yy, yvx, yvy))
@@ -395,8 +395,8 @@ def _next_event_scalar(lavs, pts, normals, now, rows=None):
     best = None
     best_t = float("inf")
     low = now - 1e-9
-    for li, rows in enumerate(state):
-        m = len(rows)
+    for li, lav_rows in enumerate(state):
+        m = len(lav_rows)
         table = tables[li]
         for i in range(m):
             nex, ney, _, ax, ay, avx, avy, bx, by, bvx, bvy = table[i]
@@ -416,7 +416,7 @@ def _next_event_scalar(lavs, pts, normals, now, rows=None):
                     best = (best_t, "edge", li, i, None, None)
         # Then this wavefront's splits (in this order, ties go as the vectorised search sends them).
         for i in range(m):
-            rx, ry, rvx, rvy, rl, rr = rows[i]
+            rx, ry, rvx, rvy, rl, rr = lav_rows[i]
             na, nb = nrm[rl], nrm[rr]
             if na[0] * nb[1] - na[1] * nb[0] >= -EPS:
                 continue  # not a reflex vertex

@@ -10,7 +10,7 @@ import bisect
 import collections
 import functools
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, Final
 
 from vcm_emotion.lexicon import CATEGORIES, POLARITY, Entry, Lexicon
 from vcm_emotion.text import Sentence, split_sentences, tokenize
@@ -30,8 +30,17 @@ from vcm_emotion.words import (
     THIRD_PERSON,
 )
 
-OTHER_PERSON = SECOND_PERSON | THIRD_PERSON
-_BREAK, _FIRST, _OTHER, _TENSE, _NEGATOR, _CONDITIONAL, _THING = 1, 2, 4, 8, 16, 32, 64
+OTHER_PERSON: Final = SECOND_PERSON | THIRD_PERSON
+_BREAK: Final = 1
+_FIRST: Final = 2
+_OTHER: Final = 4
+_TENSE: Final = 8
+_NEGATOR: Final = 16
+_CONDITIONAL: Final = 32
+_THING: Final = 64
+# A word's bits in Analyser._kinds.
+_LEAD: Final = 1
+_ACRONYM: Final = 2
 
 
 def _flags() -> dict[str, int]:
@@ -45,14 +54,15 @@ def _flags() -> dict[str, int]:
     return flags
 
 
-_FLAGS = _flags()
+_FLAGS: Final = _flags()
 #: Words that may stand just before an emotion word in an intensifier run.
-_BEFORE_WORD = INTENSIFIERS | DIMINISHERS | frozenset({"a", "the", "feel", "feeling", "am", "is", "are", "be", "of"})
+_BEFORE_WORD: Final = INTENSIFIERS | DIMINISHERS | frozenset({"a", "the", "feel", "feeling", "am", "is", "are", "be",
+                                                            "of"})
 
 #: The paper's mood weights, current sentence first, then up to five before it.
-MOOD_WEIGHTS = (1.0, 0.5, 0.4, 0.3, 0.2, 0.1)
-MAX_TEXT_CHARS = 20_000_000  # a 100,000-word article is about 600,000 characters
-ECHO_WORDS = frozenset({"is", "that", "are", "you", "it", "this", ","})  # "Is that so?", "Are you sure?"
+MOOD_WEIGHTS: Final = (1.0, 0.5, 0.4, 0.3, 0.2, 0.1)
+MAX_TEXT_CHARS: Final = 20_000_000  # a 100,000-word article is about 600,000 characters
+ECHO_WORDS: Final = frozenset({"is", "that", "are", "you", "it", "this", ","})  # "Is that so?", "Are you sure?"
 
 
 @dataclass
@@ -168,9 +178,11 @@ class Analyser:
         self.settings = settings or Settings()
         self.moods: dict[str, Mood] = collections.defaultdict(Mood)
         self._entry_of: dict[str, tuple[Entry, str | None] | None] = {}
-        self._seen: set[str] = set()  # words classified so far
-        self._emotional: set[str] = set()  # those of them that carry an emotion
+        self._emotional: set[str] = set()  # words classified so far that carry an emotion
         self._lead: set[str] = set(self.lexicon.phrase_start_set)  # words the hit search stops at
+        #: Every word classified so far, with its _LEAD and _ACRONYM bits: one look-up
+        #: per token tells the sentence rules and the hit search all they ask of it.
+        self._kinds: dict[str, int] = {}
 
     def reset(self, speaker: str | None = None) -> None:
         if speaker is None:
@@ -205,7 +217,7 @@ class Analyser:
         self.reset("document")
         out = self.analyse(text, speaker="document")
         counts = collections.Counter(s["emotion"] or "neutral" for s in out["sentences"])
-        weight = collections.Counter()
+        weight: collections.Counter[str] = collections.Counter()
         for s in out["sentences"]:
             if s["emotion"]:
                 weight[s["emotion"]] += s["intensity"]
@@ -224,14 +236,15 @@ class Analyser:
         out = {"start": sentence.start, "end": sentence.end, "text": sentence.text, "emotion": None,
                "intensity": 0, "emotions": {}, "words": [], "rules": rules}
         symbols = [lex.emoticons[e] for e in sentence.emoticons]
-        if not lex.acronym_set.isdisjoint(tokens):
+        lead_at, fresh, acronym = self._scan(tokens)
+        if acronym:
             symbols += [lex.acronyms[t] for t in tokens if t in lex.acronyms]
         if symbols:
             # Emoticons and acronyms override the words ("I hate you :-)" is happy).
-            best = max(symbols, key=lambda e: e.intensity)
-            level = min(3, best.intensity + (1 if sentence.exclamations else 0))
+            strongest = max(symbols, key=lambda e: e.intensity)
+            level = min(3, strongest.intensity + (1 if sentence.exclamations else 0))
             rules.append("emoticon-override")
-            out.update(emotion=best.category, intensity=level, emotions={best.category: level},
+            out.update(emotion=strongest.category, intensity=level, emotions={strongest.category: level},
                        words=[{"word": e.word, "category": e.category, "intensity": e.intensity, "rules": []}
                               for e in symbols])
             return out
@@ -242,7 +255,7 @@ class Analyser:
             out.update(emotion="surprise", intensity=1 + min(sentence.exclamations, 2),
                        emotions={"surprise": 1 + min(sentence.exclamations, 2)})
             return out
-        hits = self._hits(tokens)
+        hits = self._hits(tokens, lead_at, fresh) if lead_at else []
         if sentence.question and cfg.perspective == "any":
             # In posts and articles a question voices curiosity or confusion (GoEmotions
             # files both under surprise): surprise at the lowest intensity, unless the
@@ -387,30 +400,46 @@ class Analyser:
                    emotions={c: levels[c] for c in sorted(scores, key=lambda c: -scores[c])})
         return out
 
-    def _hits(self, tokens: list[str]) -> list[Hit]:
-        """The emotional words and phrases of a sentence, left to right, longest phrase first.
+    def _scan(self, tokens: list[str]) -> tuple[list[int], dict[str, tuple[Entry, str | None]], bool]:
+        """Where the hit search must stop (tokens that can start a phrase or carry an
+        emotion), the emotional words the cache is too full to keep, and whether an
+        acronym is among the tokens. Words are classified when first seen."""
+        kinds = self._kinds
+        lead_at: list[int] = []
+        fresh: dict[str, tuple[Entry, str | None]] = {}
+        acronym = False
+        for i, t in enumerate(tokens):
+            k = kinds.get(t)
+            if k is None:
+                found = self._classify(t)
+                k = kinds.get(t)
+                if k is None:  # not kept: the cache is full
+                    k = self._kind(t, found)
+                    if found is not None:
+                        fresh[t] = found
+            if k:
+                if k & _LEAD:
+                    lead_at.append(i)
+                if k & _ACRONYM:
+                    acronym = True
+        return lead_at, fresh, acronym
 
-        Set operations find the candidates first (most chat holds none), so the loop
-        only stops at tokens that can start a phrase or carry an emotion."""
+    def _kind(self, word: str, found: tuple[Entry, str | None] | None) -> int:
+        return (_LEAD if found is not None or word in self._lead else 0) | \
+            (_ACRONYM if word in self.lexicon.acronym_set else 0)
+
+    def _hits(self, tokens: list[str], lead_at: list[int],
+              fresh: dict[str, tuple[Entry, str | None]]) -> list[Hit]:
+        """The emotional words and phrases of a sentence, left to right, longest phrase
+        first, from the tokens :meth:`_scan` found worth a stop (most chat has none)."""
         lex = self.lexicon
         starts = lex.phrase_starts
         emotional = self._emotional
-        fresh: dict[str, tuple[Entry, str | None]] = {}  # emotional words the full cache could not keep
-        if not self._seen.issuperset(tokens):
-            for t in set(tokens).difference(self._seen):
-                found = self._classify(t)
-                if found is not None and t not in emotional:
-                    fresh[t] = found
-        lead = self._lead.intersection(tokens)
-        if fresh:
-            lead.update(fresh)
-        if not lead:
-            return []
         hits: list[Hit] = []
         pairs, entry_of = lex.phrase_pairs, self._entry_of
         n = len(tokens)
         done = 0  # tokens before this index belong to a phrase already found
-        for i in [i for i, t in enumerate(tokens) if t in lead]:
+        for i in lead_at:
             if i < done:
                 continue
             word = tokens[i]
@@ -444,10 +473,10 @@ class Analyser:
                 found = (entry, how)
         if len(self._entry_of) < 200_000:
             self._entry_of[word] = found
-            self._seen.add(word)
             if found is not None:
                 self._emotional.add(word)
                 self._lead.add(word)
+            self._kinds[word] = self._kind(word, found)
         return found
 
     @staticmethod

@@ -13,21 +13,22 @@ from dataclasses import dataclass
 from functools import lru_cache
 from importlib import resources
 from pathlib import Path
+from typing import Final
 
 import yaml
 
 from vcm_core.errors import InputError
 from vcm_emotion.text import words as words_of
 
-CATEGORIES = ("happy", "sad", "anger", "fear", "disgust", "surprise")
-POLARITY = {"happy": 1, "surprise": 1, "sad": -1, "anger": -1, "fear": -1, "disgust": -1}
-_PREFIX_NEGATING = ("un", "dis", "non", "in", "im")
+CATEGORIES: Final = ("happy", "sad", "anger", "fear", "disgust", "surprise")
+POLARITY: Final = {"happy": 1, "surprise": 1, "sad": -1, "anger": -1, "fear": -1, "disgust": -1}
+_PREFIX_NEGATING: Final = ("un", "dis", "non", "in", "im")
 # (suffix, replacement, the parts of speech of bases it attaches to): "kinds" is not
 # "kind" (adjective) made plural, nor "likely" "like" (verb) made an adverb.
-_SUFFIXES = (("ily", "y", "a"), ("ly", "", "a"), ("ness", "", "a"), ("iness", "y", "a"), ("est", "", "a"),
-             ("iest", "y", "a"), ("er", "", "av"), ("ful", "", "n"), ("fully", "", "n"), ("ing", "", "vn"),
-             ("ing", "e", "vn"), ("ed", "", "vn"), ("ed", "e", "vn"), ("s", "", "nv"), ("es", "", "nv"),
-             ("ies", "y", "nv"))
+_SUFFIXES: Final = (("ily", "y", "a"), ("ly", "", "a"), ("ness", "", "a"), ("iness", "y", "a"), ("est", "", "a"),
+                    ("iest", "y", "a"), ("er", "", "av"), ("ful", "", "n"), ("fully", "", "n"), ("ing", "", "vn"),
+                    ("ing", "e", "vn"), ("ed", "", "vn"), ("ed", "e", "vn"), ("s", "", "nv"), ("es", "", "nv"),
+                    ("ies", "y", "nv"))
 #: The suffixes by their last letter, in the order above: a word is tried only against
 #: those it can end with (first sight of a word is most of a fresh analyser's cost).
 _SUFFIXES_BY_LAST: dict[str, tuple] = {}

@@ -10,13 +10,15 @@ character classes, so no input can make them backtrack.
 from __future__ import annotations
 
 import re
+from collections.abc import Set as AbstractSet
+from typing import Final
 
 from vcm_emotion.words import ABBREVIATIONS, CONTRACTIONS, TITLES
 
-_CHUNK = re.compile(r"\S+")
-_CLOSERS = "\"')]}»”’"
-_OPENERS = "\"'([{«“‘"
-MAX_TOKEN_CHARS = 64  # longer "words" (base64, floods) are skipped: nobody types an emotion like that
+_CHUNK: Final = re.compile(r"\S+")
+_CLOSERS: Final = "\"')]}»”’"
+_OPENERS: Final = "\"'([{«“‘"
+MAX_TOKEN_CHARS: Final = 64  # longer "words" (base64, floods) are skipped: nobody types an emotion like that
 
 
 class Sentence:
@@ -31,13 +33,13 @@ class Sentence:
         self.exclamations, self.question = exclamations, question
         self.tokens: list[str] = []
         self.emoticons: list[str] = []
-        self.shouted: set[int] = _NO_INDICES  # token indices written in capitals; replaced when any are
+        self.shouted: AbstractSet[int] = _NO_INDICES  # token indices written in capitals; replaced when any are
 
     def __repr__(self) -> str:
         return f"Sentence({self.start}, {self.end}, {self.text!r})"
 
 
-_NO_INDICES: set[int] = frozenset()  # type: ignore[assignment]
+_NO_INDICES: Final[frozenset[int]] = frozenset()
 
 
 def _is_url_or_email(chunk: str) -> bool:
@@ -65,8 +67,30 @@ def _ends_sentence(chunk: str, run: str, next_chunk: str | None, emoticons: froz
     return True
 
 
-_RUN = re.compile(r"[.!?]+")
-_SPACE = frozenset(" \t\n\r\f\v")
+def _runs(text: str) -> list[tuple[int, int]]:
+    """(start, end) of each run of ``.!?`` (``re.finditer("[.!?]+")``, by ``str.find``,
+    which is several times faster on chat lines)."""
+    spans: list[tuple[int, int]] = []
+    n = len(text)
+    dot, bang, ask = text.find("."), text.find("!"), text.find("?")
+    while True:
+        i = n
+        for k in (dot, bang, ask):
+            if 0 <= k < i:
+                i = k
+        if i == n:
+            return spans
+        j = i + 1
+        while j < n and text[j] in ".!?":
+            j += 1
+        spans.append((i, j))
+        if 0 <= dot < j:
+            dot = text.find(".", j)
+        if 0 <= bang < j:
+            bang = text.find("!", j)
+        if 0 <= ask < j:
+            ask = text.find("?", j)
+_SPACE: Final = frozenset(" \t\n\r\f\v")
 
 
 def split_sentences(text: str, emoticons: frozenset[str] = frozenset()) -> list[Sentence]:
@@ -81,21 +105,21 @@ def split_sentences(text: str, emoticons: frozenset[str] = frozenset()) -> list[
     if first is None:
         return sentences
     begin = first.start()
-    for m in _RUN.finditer(text):
-        end = m.end()
+    for run_start, run_end in _runs(text):
+        end = run_end
         while end < n and text[end] in _CLOSERS:
             end += 1
         if end < n and text[end] not in _SPACE and not text[end].isspace():
             continue
-        if m.start() < begin:
+        if run_start < begin:
             continue
-        cs = m.start()
+        cs = run_start
         while cs > begin and not text[cs - 1].isspace():
             cs -= 1
         chunk = text[cs:end]
         nxt_match = _CHUNK.search(text, end)
         nxt = nxt_match.group() if nxt_match else None
-        run = m.group()
+        run = text[run_start:run_end]
         if _ends_sentence(chunk, run, nxt, emoticons):
             sentences.append(Sentence(begin, end, text[begin:end], exclamations=run.count("!"), question="?" in run))
             if nxt_match is None:
@@ -107,15 +131,16 @@ def split_sentences(text: str, emoticons: frozenset[str] = frozenset()) -> list[
     return sentences
 
 
-_TOKEN = re.compile(r"[a-z0-9]+(?:['’][a-z]+)?|[,;:—-]")
+_TOKEN: Final = re.compile(r"[a-z0-9]+(?:['’][a-z]+)?|[,;:—-]")
 # Every symbolic emoticon in the table has one of these characters; three capitals in
-# a row may be shouting. Sentences with neither take the one-pass path.
-_SLOW_PATH = re.compile(r"[:;=^<>_]|[A-Z]{3}")
-_CONTRACTED = frozenset(CONTRACTIONS)
-_TAILS = {"re": "are", "ve": "have", "ll": "will", "d": "would", "m": "am"}
+# a row may be shouting. Sentences with neither take the fast path.
+_EMOTICON_CHARS: Final = ":;=^<>_"
+_CAPITALS: Final = re.compile(r"[A-Z]{3}")
+_CONTRACTED: Final = frozenset(CONTRACTIONS)
+_TAILS: Final = {"re": "are", "ve": "have", "ll": "will", "d": "would", "m": "am"}
 # Tokenised corpora (DailyDialog among them) write "don ’ t" and "I ’ m": put the
 # apostrophe back against a contraction tail so negation and person still read.
-_SPACED_TAIL = re.compile(r"(?<=[a-zA-Z]) ['’] (?=(?:[tsmdTSMD]|[rR][eE]|[vV][eE]|[lL][lL])\b)")
+_SPACED_TAIL: Final = re.compile(r"(?<=[a-zA-Z]) ['’] (?=(?:[tsmdTSMD]|[rR][eE]|[vV][eE]|[lL][lL])\b)")
 
 
 def _expand(raw: list[str], out: list[str], text: str) -> None:
@@ -143,24 +168,69 @@ def _expand(raw: list[str], out: list[str], text: str) -> None:
             out.append(word)
 
 
+def _symbolic(text: str) -> bool:
+    for c in _EMOTICON_CHARS:
+        if c in text:
+            return True
+    return False
+
+
+def _contracted(body: str) -> bool:
+    """Whether an ASCII chunk is one token of the form ``[a-z0-9]+'[a-z]+`` ("don't")."""
+    head, _, rest = body.partition("'")
+    return head.isalnum() and rest.isalpha()
+
+
+def _words(chunks: list[str]) -> list[str] | None:
+    """``_TOKEN.findall`` of the lower-case text these chunks were split from (no token
+    spans white space), without the regular expression for plain words: most chunks are
+    one, or one with a stop or comma after it. None where a chunk has three capitals in
+    a row (it may be shouting)."""
+    out: list[str] = []
+    for chunk in chunks:
+        if not chunk.islower():
+            # A run of three capitals puts two after the first character: capitalised
+            # words are told apart without a search.
+            if len(chunk) >= 3 and not chunk[1:].islower() and _CAPITALS.search(chunk) is not None:
+                return None
+            chunk = chunk.lower()
+        if chunk.isascii():
+            if chunk.isalnum():
+                out.append(chunk)
+                continue
+            body, last = chunk, chunk[-1]
+            if last in ".,!?" and len(chunk) > 1:
+                body = chunk[:-1]
+            if body.isalnum() or ("'" in body and _contracted(body)):
+                out.append(body)
+                if last == "," and body is not chunk:
+                    out.append(",")
+                continue
+        out.extend(_TOKEN.findall(chunk))
+    return out
+
+
 def tokenize(sentence: Sentence, emoticons: frozenset[str]) -> None:
     """Fill ``sentence.tokens`` (lower-case words, contractions expanded, commas kept),
     ``sentence.emoticons`` and ``sentence.shouted``.
 
-    Most sentences hold neither emoticon characters nor capitals runs; they take one
-    regular-expression pass. The others go chunk by chunk.
+    Most sentences hold neither emoticon characters nor capitals runs; they take the
+    fast path. The others go chunk by chunk, looking for emoticons and shouting.
     """
     text = sentence.text
     if " ’ " in text or " ' " in text:
         text = _SPACED_TAIL.sub("'", text)
     tokens = sentence.tokens
-    if not _SLOW_PATH.search(text):
-        low = text.lower()
-        _expand(_TOKEN.findall(low), tokens, low)
-        return
-    emos, shouted = sentence.emoticons, set()
+    chunks = text.split()
+    if not _symbolic(text):
+        raw = _words(chunks)
+        if raw is not None:
+            _expand(raw, tokens, text)
+            return
+    emos = sentence.emoticons
+    shouted: set[int] = set()
     sentence.shouted = shouted
-    for chunk in text.split():
+    for chunk in chunks:
         if chunk in emoticons:
             emos.append(chunk)
             continue

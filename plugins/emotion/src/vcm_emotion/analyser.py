@@ -38,7 +38,7 @@ _TENSE: Final = 8
 _NEGATOR: Final = 16
 _CONDITIONAL: Final = 32
 _THING: Final = 64
-# A word's bits in Analyser._kinds.
+# A word's bits in Analyser._known.
 _LEAD: Final = 1
 _ACRONYM: Final = 2
 
@@ -177,12 +177,10 @@ class Analyser:
         self.lexicon = lexicon or Lexicon.base()
         self.settings = settings or Settings()
         self.moods: dict[str, Mood] = collections.defaultdict(Mood)
-        self._entry_of: dict[str, tuple[Entry, str | None] | None] = {}
-        self._emotional: set[str] = set()  # words classified so far that carry an emotion
-        self._lead: set[str] = set(self.lexicon.phrase_start_set)  # words the hit search stops at
-        #: Every word classified so far, with its _LEAD and _ACRONYM bits: one look-up
-        #: per token tells the sentence rules and the hit search all they ask of it.
-        self._kinds: dict[str, int] = {}
+        #: Every word classified so far: its _LEAD and _ACRONYM bits, and its (entry, how)
+        #: if it carries an emotion. One look-up per token tells the sentence rules and
+        #: the hit search all they ask of it.
+        self._known: dict[str, tuple[int, tuple[Entry, str | None] | None]] = {}
 
     def reset(self, speaker: str | None = None) -> None:
         if speaker is None:
@@ -404,19 +402,17 @@ class Analyser:
         """Where the hit search must stop (tokens that can start a phrase or carry an
         emotion), the emotional words the cache is too full to keep, and whether an
         acronym is among the tokens. Words are classified when first seen."""
-        kinds = self._kinds
+        known = self._known
         lead_at: list[int] = []
         fresh: dict[str, tuple[Entry, str | None]] = {}
         acronym = False
         for i, t in enumerate(tokens):
-            k = kinds.get(t)
-            if k is None:
-                found = self._classify(t)
-                k = kinds.get(t)
-                if k is None:  # not kept: the cache is full
-                    k = self._kind(t, found)
-                    if found is not None:
-                        fresh[t] = found
+            info = known.get(t)
+            if info is None:
+                info = self._classify(t)
+                if info[1] is not None and t not in known:  # not kept: the cache is full
+                    fresh[t] = info[1]
+            k = info[0]
             if k:
                 if k & _LEAD:
                     lead_at.append(i)
@@ -424,19 +420,14 @@ class Analyser:
                     acronym = True
         return lead_at, fresh, acronym
 
-    def _kind(self, word: str, found: tuple[Entry, str | None] | None) -> int:
-        return (_LEAD if found is not None or word in self._lead else 0) | \
-            (_ACRONYM if word in self.lexicon.acronym_set else 0)
-
     def _hits(self, tokens: list[str], lead_at: list[int],
               fresh: dict[str, tuple[Entry, str | None]]) -> list[Hit]:
         """The emotional words and phrases of a sentence, left to right, longest phrase
         first, from the tokens :meth:`_scan` found worth a stop (most chat has none)."""
         lex = self.lexicon
         starts = lex.phrase_starts
-        emotional = self._emotional
         hits: list[Hit] = []
-        pairs, entry_of = lex.phrase_pairs, self._entry_of
+        pairs, known = lex.phrase_pairs, self._known
         n = len(tokens)
         done = 0  # tokens before this index belong to a phrase already found
         for i in lead_at:
@@ -451,8 +442,10 @@ class Analyser:
                     if entry.category:  # an idiom without emotion just hides its words
                         hits.append(Hit(i, done, entry, entry.intensity, self._weight(entry), ["phrase"]))
                     continue
-            if word in emotional or word in fresh:
-                entry, how = entry_of.get(word) or fresh[word]
+            info = known.get(word)
+            found = info[1] if info is not None else fresh.get(word)
+            if found is not None:
+                entry, how = found
                 hits.append(Hit(i, i + 1, entry, entry.intensity, self._weight(entry), [how] if how else []))
         return hits
 
@@ -464,20 +457,19 @@ class Analyser:
         cfg = self.settings
         return cfg.ambiguous_weight if entry.depth <= cfg.trusted_depth else cfg.distant_weight
 
-    def _classify(self, word: str):
-        """(entry, how) for an emotional word, None otherwise; remembered per word."""
+    def _classify(self, word: str) -> tuple[int, tuple[Entry, str | None] | None]:
+        """A word's bits and its (entry, how) if it is emotional; remembered per word."""
         found = None
+        lex = self.lexicon
         if len(word) > 1 and word not in NEGATORS and word not in INTENSIFIERS:
-            entry, how = self.lexicon.lookup(word)
+            entry, how = lex.lookup(word)
             if entry is not None and entry.category:
                 found = (entry, how)
-        if len(self._entry_of) < 200_000:
-            self._entry_of[word] = found
-            if found is not None:
-                self._emotional.add(word)
-                self._lead.add(word)
-            self._kinds[word] = self._kind(word, found)
-        return found
+        info = ((_LEAD if found is not None or word in lex.phrase_start_set else 0)
+                | (_ACRONYM if word in lex.acronym_set else 0), found)
+        if len(self._known) < 200_000:
+            self._known[word] = info
+        return info
 
     @staticmethod
     def _word(h: Hit) -> dict[str, Any]:

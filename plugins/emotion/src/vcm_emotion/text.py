@@ -90,6 +90,8 @@ def _runs(text: str) -> list[tuple[int, int]]:
             bang = text.find("!", j)
         if 0 <= ask < j:
             ask = text.find("?", j)
+
+
 _SPACE: Final = frozenset(" \t\n\r\f\v")
 
 

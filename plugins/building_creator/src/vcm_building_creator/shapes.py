@@ -32,6 +32,12 @@ class Roof:
     ridge_z: float = 0.0
 
 
+def _coincident(tris: np.ndarray) -> np.ndarray:
+    """For (n, 3, d) triangles, whether two of each one's corners are in one place (to a
+    nanometre, so rounding counts): such a triangle joins nothing up."""
+    return np.min([np.abs(tris[:, i] - tris[:, (i + 1) % 3]).max(axis=1) for i in range(3)], axis=0) < 1e-9
+
+
 def _earcut(xy: np.ndarray, ends: list[int] | None = None) -> np.ndarray:
     """Triangles (indices into ``xy``) counter-clockwise; ``ends`` closes rings (holes after the first)."""
     ends_arr = np.array(ends if ends else [len(xy)], dtype=np.uint32)
@@ -42,7 +48,7 @@ def _earcut(xy: np.ndarray, ends: list[int] | None = None) -> np.ndarray:
     # join the corner in the middle to the rest: they stay, or the floor has a crack.
     # Earcut winds all its triangles one way, so the total area says which.
     if (np.abs(cross) <= 1e-12).any():
-        same = np.min([np.abs(p - q).max(axis=1) for p, q in ((a, b), (b, c), (a, c))], axis=0) < 1e-9
+        same = _coincident(xy[t])
         t, cross = t[~same], cross[~same]
     if cross.sum() < 0:
         t = t[:, ::-1]
@@ -417,12 +423,9 @@ def _rectangle(outline: np.ndarray, holes, shape: str, across: bool = False):
     """Corners a, b, c, d with a-b a short side (a long one when ``across``), counter-clockwise,
     for rectangle-only shapes: their ridge runs from a-b to c-d."""
     _no_holes(holes, shape)
-    if len(outline) != 4:
+    if not _rectangular(outline, ()):
         raise ShapeError(f"{shape} roofs need a rectangular footprint")
     sides = [outline[(i + 1) % 4] - outline[i] for i in range(4)]
-    for i in range(4):
-        if abs(float(np.dot(sides[i], sides[(i + 1) % 4]))) > 1e-6 * np.linalg.norm(sides[i]) ** 2:
-            raise ShapeError(f"{shape} roofs need a rectangular footprint")
     k = 0 if np.linalg.norm(sides[0]) <= np.linalg.norm(sides[1]) else 1
     if across:
         k = 1 - k
@@ -450,11 +453,12 @@ def _vault(outline, eave, height, holes, shape, profile, across: bool = False) -
 
 
 def _rectangular(outline: np.ndarray, holes) -> bool:
-    try:
-        _rectangle(outline, holes, "")
-    except ShapeError:
+    """Whether the footprint is a rectangle without courtyards (closed-form roofs)."""
+    if len(holes) or len(outline) != 4:
         return False
-    return True
+    sides = [outline[(i + 1) % 4] - outline[i] for i in range(4)]
+    return all(abs(float(np.dot(sides[i], sides[(i + 1) % 4]))) <= 1e-6 * np.linalg.norm(sides[i]) ** 2
+               for i in range(4))
 
 
 def round_roof(outline: np.ndarray, eave: float, height: float, holes=(), segments: int = 10,

@@ -6,7 +6,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from vcm_building_creator.shapes import ACROSS, BUILDERS, FALLBACK, Roof, ShapeError, _earcut
+from vcm_building_creator.shapes import ACROSS, BUILDERS, FALLBACK, Roof, ShapeError, _coincident, _earcut
 from vcm_building_creator.texturing import metre_uvs, wall_uvs
 from vcm_core.scene import Primitive, merge_by_material
 
@@ -117,8 +117,7 @@ def _flat_primitive(tris, material: int) -> Primitive:
     length = np.sqrt(np.einsum("ij,ij->i", normal, normal))
     flat = length <= 1e-12
     if flat.any():
-        shortest = np.min([np.abs(arr[:, i] - arr[:, (i + 1) % 3]).max(axis=1) for i in range(3)], axis=0)
-        same = shortest < 1e-9  # two corners in one place (to rounding): nothing to join
+        same = _coincident(arr)
         if same.any():
             arr, normal, length, flat = arr[~same], normal[~same], length[~same], flat[~same]
         mean = normal.sum(axis=0)

@@ -24,13 +24,8 @@ def temp_path_for(path: Path) -> Path:
 @contextlib.contextmanager
 def atomic_write(path: Path) -> Iterator[Path]:
     """Yield a temporary path; on success it replaces ``path``, on error it is removed."""
-    tmp = temp_path_for(path)
-    try:
-        yield tmp
-        os.replace(tmp, path)
-    finally:
-        with contextlib.suppress(FileNotFoundError):
-            tmp.unlink()
+    with staged_outputs() as stage:
+        yield stage(path)
 
 
 def write_bytes_atomic(path: Path, data: bytes) -> None:

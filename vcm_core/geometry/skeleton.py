@@ -160,13 +160,13 @@ def straight_skeleton(points: np.ndarray, holes=()) -> tuple[list[np.ndarray], l
             point = (a.at(now) + b.at(now)) / 2.0
             _arc(arcs, a, point, now)
             _arc(arcs, b, point, now)
-            merged = _Vertex(point, now, np.zeros(2), a.left, b.right)
+            joined = _Vertex(point, now, np.zeros(2), a.left, b.right)
             if len(lav) > 3:
-                merged.velocity = _velocity(normals[merged.left], normals[merged.right])
+                joined.velocity = _velocity(normals[joined.left], normals[joined.right])
             if (i + 1) % len(lav) == 0:  # b is lav[0]
-                lav = [merged, *lav[1:i]]
+                lav = [joined, *lav[1:i]]
             else:
-                lav = [*lav[:i], merged, *lav[i + 2:]]
+                lav = [*lav[:i], joined, *lav[i + 2:]]
             lavs[li] = lav
         else:
             r = lav[i]
@@ -540,17 +540,17 @@ def hipped_faces(points: np.ndarray, holes=()) -> tuple[list[np.ndarray], list[F
             links.setdefault(ks, []).append(ke)
             links.setdefault(ke, []).append(ks)
         ia, ib = rep[corner_of[k][0]], rep[corner_of[k][1]]
-        ring = [((float(a[0]), float(a[1])), 0.0), ((float(b[0]), float(b[1])), 0.0)]
+        face = [((float(a[0]), float(a[1])), 0.0), ((float(b[0]), float(b[1])), 0.0)]
         current = ib
         seen = {ia, ib}
         for _ in range(len(arcs) + 2):
             step = next((q for q in links.get(current, []) if q not in seen), None)
             if step is None:
                 break
-            ring.append(((where[step][0], where[step][1]), times[step]))
+            face.append(((where[step][0], where[step][1]), times[step]))
             seen.add(step)
             current = step
-        faces.append(ring)
+        faces.append(face)
     return rings, faces
 
 

@@ -156,8 +156,7 @@ def vader_lexicon(path: Path | None) -> dict[str, tuple[float, float]]:
     if path is None:
         from vcm_core.wheels import download
 
-        wheel = download("vaderSentiment==3.3.2", Path(tempfile.mkdtemp()))
-        with zipfile.ZipFile(wheel) as zf:
+        with tempfile.TemporaryDirectory() as tmp, zipfile.ZipFile(download("vaderSentiment==3.3.2", Path(tmp))) as zf:
             text = zf.read("vaderSentiment/vader_lexicon.txt").decode("utf-8")
     else:
         text = path.read_text(encoding="utf-8")

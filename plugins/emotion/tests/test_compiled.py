@@ -8,6 +8,7 @@ import os
 import subprocess
 import sys
 import textwrap
+import time
 from pathlib import Path
 
 import pytest
@@ -60,8 +61,8 @@ def test_a_stale_build_runs_the_source(tmp_path: Path):
     shutil.copytree(src, copy, ignore=shutil.ignore_patterns("__pycache__"))
     for shared in src.parent.glob("*__mypyc*"):
         shutil.copy2(shared, tmp_path / shared.name)
-    (copy / "analyser.py").touch()
-    os.utime(copy / "analyser.py", (os.stat(copy / "analyser.py").st_atime, os.stat(copy / "analyser.py").st_mtime + 5))
+    later = time.time() + 5  # newer than the build even within its second
+    os.utime(copy / "analyser.py", (later, later))
     done = subprocess.run([sys.executable, "-W", "always", "-c",
                            "import vcm_emotion, vcm_emotion.analyser as a; print(vcm_emotion.compiled(), a.__file__)"],
                           capture_output=True, text=True, timeout=120, check=True,

@@ -8,7 +8,6 @@ from __future__ import annotations
 
 import bisect
 import collections
-import functools
 from dataclasses import dataclass
 from typing import Any, Final
 
@@ -92,33 +91,69 @@ class Hit:
             index, end, entry, intensity, weight, rules
 
 
+class _MoodState:
+    """One history of a speaker's last sentences, its mood, and the states that each
+    next sentence leads to (so a push looks up one (emotion, intensity) pair instead
+    of hashing the whole history)."""
+
+    __slots__ = ("history", "brief", "state", "after")
+
+    def __init__(self, history: tuple[tuple[str | None, int], ...]) -> None:
+        self.history = history
+        self.brief, self.state = _mood_of(history)
+        self.after: dict[tuple[str | None, int], _MoodState] = {}
+
+
+#: Mood states by history. Chat histories repeat (most are mostly neutral), so sharing
+#: them saves a fifth of the analyser's time on dialogue; a few thousand cover it.
+_STATES: dict[tuple[tuple[str | None, int], ...], _MoodState] = {}
+_MAX_STATES: Final = 4096
+
+
+def _state_of(history: tuple[tuple[str | None, int], ...]) -> _MoodState:
+    found = _STATES.get(history)
+    if found is None:
+        found = _MoodState(history)
+        if len(_STATES) < _MAX_STATES:
+            _STATES[history] = found
+    return found
+
+
 class Mood:
     """A speaker's recent sentences and the mood they add up to (formulas 3 and 5)."""
 
-    __slots__ = ("history", "_mood")
+    __slots__ = ("_state",)
 
     def __init__(self) -> None:
-        self.history: tuple[tuple[str | None, int], ...] = ()  # latest first, at most six
-        self._mood = _mood_of(())
+        self._state = _state_of(())
+
+    @property
+    def history(self) -> tuple[tuple[str | None, int], ...]:
+        """(emotion, intensity) of the last sentences, latest first, at most six."""
+        return self._state.history
 
     def push(self, emotion: str | None, intensity: int) -> None:
-        self.history = ((emotion, intensity), *self.history[: len(MOOD_WEIGHTS) - 1])
-        self._mood = _mood_of(self.history)
+        key = (emotion, intensity)
+        current = self._state
+        nxt = current.after.get(key)
+        if nxt is None:
+            nxt = _state_of((key, *current.history[: len(MOOD_WEIGHTS) - 1]))
+            if nxt.history in _STATES:  # kept states only, so the links stay bounded too
+                current.after[key] = nxt
+        self._state = nxt
 
     def brief(self) -> tuple[str | None, float, bool]:
         """The dominant emotion, its intensity, and whether it is the only one on top."""
-        return self._mood[0]
+        return self._state.brief
 
     def state(self) -> dict[str, Any]:
         """E[x] per category, the AWEMI, and the dominant emotion with its intensity."""
-        state = self._mood[1]
-        return {**state, "E": dict(state["E"])}  # the cached value stays unshared
+        state = self._state.state
+        return {**state, "E": dict(state["E"])}  # the shared value stays unshared
 
 
-@functools.lru_cache(maxsize=4096)
 def _mood_of(history: tuple[tuple[str | None, int], ...]) -> tuple[tuple[str | None, float, bool], dict[str, Any]]:
-    """Brief and full mood of a history. Chat histories repeat (most are mostly
-    neutral), so caching them saves a fifth of the analyser's time on dialogue."""
+    """Brief and full mood of a history."""
     e = {"happy": 0.0, "sad": 0.0, "anger": 0.0, "fear": 0.0, "disgust": 0.0, "surprise": 0.0}
     signed = total = 0.0
     for alpha, (emotion, intensity) in zip(MOOD_WEIGHTS, history):
@@ -198,11 +233,11 @@ class Analyser:
         for sentence in split_sentences(text, self.lexicon.emoticon_set):
             result = self._sentence(sentence, mood)
             mood.push(result["emotion"], result["intensity"])
-            emotion, intensity, _ = mood._mood[0]
+            emotion, intensity, _ = mood._state.brief
             result["mood"] = {"emotion": emotion, "intensity": intensity}
             results.append(result)
         strongest = max(results, key=_strength, default=None)
-        state = mood._mood[1]
+        state = mood._state.state
         return {"text": text, "speaker": speaker,
                 "emotion": strongest["emotion"] if strongest and strongest["emotion"] else None,
                 "intensity": strongest["intensity"] if strongest else 0,

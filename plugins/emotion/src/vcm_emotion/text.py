@@ -138,36 +138,32 @@ _TOKEN: Final = re.compile(r"[a-z0-9]+(?:['’][a-z]+)?|[,;:—-]")
 # a row may be shouting. Sentences with neither take the fast path.
 _EMOTICON_CHARS: Final = ":;=^<>_"
 _CAPITALS: Final = re.compile(r"[A-Z]{3}")
-_CONTRACTED: Final = frozenset(CONTRACTIONS)
 _TAILS: Final = {"re": "are", "ve": "have", "ll": "will", "d": "would", "m": "am"}
 # Tokenised corpora (DailyDialog among them) write "don ’ t" and "I ’ m": put the
 # apostrophe back against a contraction tail so negation and person still read.
 _SPACED_TAIL: Final = re.compile(r"(?<=[a-zA-Z]) ['’] (?=(?:[tsmdTSMD]|[rR][eE]|[vV][eE]|[lL][lL])\b)")
 
 
-def _expand(raw: list[str], out: list[str], text: str) -> None:
-    if "'" not in text and "’" not in text and _CONTRACTED.isdisjoint(raw) \
-            and (len(text) <= MAX_TOKEN_CHARS or max(map(len, raw), default=0) <= MAX_TOKEN_CHARS):
-        out.extend(raw)  # most sentences: nothing to expand or skip
+def _expand(word: str, out: list[str]) -> None:
+    """Append a token, with its contraction expanded ("don't" -> do, not); tokens too
+    long to be a word are left out."""
+    if len(word) > MAX_TOKEN_CHARS:
         return
-    for word in raw:
-        if len(word) > MAX_TOKEN_CHARS:
-            continue
-        if "'" in word or "’" in word:
-            word = word.replace("’", "'")
-            if word in CONTRACTIONS:
-                out.extend(CONTRACTIONS[word])
-            elif word.endswith("n't"):
-                out.extend((word[:-3], "not"))
-            else:
-                base, _, tail = word.partition("'")
-                out.append(base)
-                if tail in _TAILS:
-                    out.append(_TAILS[tail])
-        elif word in CONTRACTIONS:
+    if "'" in word or "’" in word:
+        word = word.replace("’", "'")
+        if word in CONTRACTIONS:
             out.extend(CONTRACTIONS[word])
+        elif word.endswith("n't"):
+            out.extend((word[:-3], "not"))
         else:
-            out.append(word)
+            base, _, tail = word.partition("'")
+            out.append(base)
+            if tail in _TAILS:
+                out.append(_TAILS[tail])
+    elif word in CONTRACTIONS:
+        out.extend(CONTRACTIONS[word])
+    else:
+        out.append(word)
 
 
 def _symbolic(text: str) -> bool:
@@ -184,10 +180,11 @@ def _contracted(body: str) -> bool:
 
 
 def _words(chunks: list[str]) -> list[str] | None:
-    """``_TOKEN.findall`` of the lower-case text these chunks were split from (no token
-    spans white space), without the regular expression for plain words: most chunks are
-    one, or one with a stop or comma after it. None where a chunk has three capitals in
-    a row (it may be shouting)."""
+    """The tokens of the lower-case text these chunks were split from, expanded
+    (:func:`_expand` of each of ``_TOKEN.findall``'s; no token spans white space),
+    without the regular expression for plain words: most chunks are one, or one with a
+    stop or comma after it. None where a chunk has three capitals in a row (it may be
+    shouting)."""
     out: list[str] = []
     for chunk in chunks:
         if not chunk.islower():
@@ -198,17 +195,21 @@ def _words(chunks: list[str]) -> list[str] | None:
             chunk = chunk.lower()
         if chunk.isascii():
             if chunk.isalnum():
-                out.append(chunk)
+                if len(chunk) <= MAX_TOKEN_CHARS and chunk not in CONTRACTIONS:
+                    out.append(chunk)
+                else:
+                    _expand(chunk, out)
                 continue
             body, last = chunk, chunk[-1]
             if last in ".,!?" and len(chunk) > 1:
                 body = chunk[:-1]
             if body.isalnum() or ("'" in body and _contracted(body)):
-                out.append(body)
+                _expand(body, out)
                 if last == "," and body is not chunk:
                     out.append(",")
                 continue
-        out.extend(_TOKEN.findall(chunk))
+        for word in _TOKEN.findall(chunk):
+            _expand(word, out)
     return out
 
 
@@ -225,9 +226,9 @@ def tokenize(sentence: Sentence, emoticons: frozenset[str]) -> None:
     tokens = sentence.tokens
     chunks = text.split()
     if not _symbolic(text):
-        raw = _words(chunks)
-        if raw is not None:
-            _expand(raw, tokens, text)
+        words = _words(chunks)
+        if words is not None:
+            sentence.tokens = words
             return
     emos = sentence.emoticons
     shouted: set[int] = set()
@@ -250,8 +251,8 @@ def tokenize(sentence: Sentence, emoticons: frozenset[str]) -> None:
             continue
         if chunk.isupper() and sum(c.isalpha() for c in chunk) >= 3:
             shouted.add(len(tokens))
-        low = chunk.lower()
-        _expand(_TOKEN.findall(low), tokens, low)
+        for word in _TOKEN.findall(chunk.lower()):
+            _expand(word, tokens)
 
 
 

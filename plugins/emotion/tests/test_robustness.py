@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import gc
 import random
 import time
 
@@ -30,15 +31,26 @@ def _seconds(text: str) -> float:
 
 
 def test_time_grows_linearly():
+    """Ten times the text takes well under the hundredfold time a quadratic step would.
+
+    The bound is loose (5x, where linear is 1x and quadratic 10x) because a CI machine's timing
+    is noisy; the heap left by earlier tests is frozen so that full garbage collections, whose
+    cost depends on everything the process holds, time only what the analyser allocates.
+    """
     rng = random.Random(7)
     pieces = ["I am so happy!!!", ":-) :-) :-)", "\x00\x07\u202e", "very " * 20 + "sad.", "a" * 300,
               "Mr. J. R. R. Smith e.g. www.x.com ...", "?!?!?!", "emoji 😀😀😀", "\t\n\r"]
     small = " ".join(rng.choice(pieces) for _ in range(2_000))
     large = small * 10
-    _seconds(small)  # warm-up
-    t_small = min(_seconds(small) for _ in range(3))
-    t_large = min(_seconds(large) for _ in range(2))
-    assert t_large < t_small * 10 * 2.5, (t_small, t_large)
+    gc.collect()
+    gc.freeze()
+    try:
+        _seconds(small)  # warm-up
+        t_small = min(_seconds(small) for _ in range(3))
+        t_large = min(_seconds(large) for _ in range(3))
+    finally:
+        gc.unfreeze()
+    assert t_large < t_small * 10 * 5, (t_small, t_large)
 
 
 def test_ten_megabyte_line_and_floods():

@@ -69,7 +69,7 @@ def _ccw(p: np.ndarray) -> np.ndarray:
 
 
 def skeleton_vs_cgal(polys: list[np.ndarray]) -> None:
-    from vcm_core.geometry.skeleton import SkeletonError, straight_skeleton
+    from vcm_building_creator.skeleton import SkeletonError, straight_skeleton
 
     rings = [_ccw(p) for p in polys]
     for r in rings[:200]:

@@ -12,6 +12,7 @@ fixtures without importing anything; subclass a contract suite to check a compon
             return {"count": 3}
 """
 
+from vcm_core.testing.compiled import CompiledContract
 from vcm_core.testing.contracts import (
     CommandContract,
     ComponentContract,
@@ -26,6 +27,7 @@ from vcm_core.testing.contracts import (
 
 __all__ = [
     "CommandContract",
+    "CompiledContract",
     "ComponentContract",
     "ExporterContract",
     "GeneratorContract",

@@ -14,7 +14,7 @@ from dataclasses import dataclass, field
 import mapbox_earcut
 import numpy as np
 
-from vcm_core.geometry.skeleton import SkeletonError, edges_of, hipped_faces
+from vcm_building_creator.skeleton import SkeletonError, edges_of, hipped_faces
 
 SHAPES = ("flat", "gabled", "cross_gabled", "hipped", "cross_hipped", "pyramidal", "mansard", "shed")
 #: Simple 3D Buildings shapes beyond the paper's eight that are built as their own forms.

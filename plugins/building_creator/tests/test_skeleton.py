@@ -7,7 +7,7 @@ import pytest
 import shapely
 import trimesh
 
-from vcm_core.geometry.skeleton import SkeletonError, edges_of, hipped_faces, hipped_roof
+from vcm_building_creator.skeleton import SkeletonError, edges_of, hipped_faces, hipped_roof
 
 SHAPES = {
     "rectangle": [[0, 0], [10, 0], [10, 6], [0, 6]],
@@ -141,7 +141,7 @@ def test_skeleton_with_random_holes():
 
 @pytest.fixture(params=["scalar", "vectorised"])
 def event_search(request, monkeypatch):
-    from vcm_core.geometry import skeleton
+    from vcm_building_creator import skeleton
 
     monkeypatch.setattr(skeleton, "VECTOR_FROM", 10_000 if request.param == "scalar" else 0)
     return request.param

@@ -1,0 +1,675 @@
+"""The straight skeleton of a simple polygon, and the hipped roof it defines.
+
+Each edge of the footprint moves inward at unit speed; the polygon's vertices
+slide along the angle bisectors. Two kinds of events change the wavefront: an edge
+shrinks to nothing (its two vertices meet), or a reflex vertex runs into an edge
+and splits the polygon in two. The traces of the vertices are the skeleton's arcs;
+every original edge sweeps one face, and a point's distance from its face's edge
+is the time the wavefront reached it, so a roof of pitch ``p`` has height
+``t * tan(p)`` there.
+
+Event-driven, after Felkel and Obdrzalek (1998), recomputing all candidate events
+after each one: O(n^3) for n vertices, a fraction of a millisecond for a building
+footprint. Plain floats and lists throughout, typed for mypyc, which compiles this
+module when the plugin is installed (numpy calls on 2-vectors cost more than the
+arithmetic they do).
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any, Final
+
+import numpy as np
+
+EPS: Final = 1e-9
+
+Point = tuple[float, float]
+Ring = list[Point]
+
+
+class SkeletonError(ValueError):
+    """The polygon is not simple enough (or too degenerate) for a straight skeleton."""
+
+
+class _Vertex:
+    """A wavefront vertex: where it set out (``ox``, ``oy`` at time ``t0``), its velocity,
+    and the original edges arriving at it (``left``) and leaving it (``right``)."""
+
+    __slots__ = ("ox", "oy", "t0", "vx", "vy", "left", "right")
+
+    def __init__(self, ox: float, oy: float, t0: float, left: int, right: int) -> None:
+        self.ox = ox
+        self.oy = oy
+        self.t0 = t0
+        self.vx = 0.0
+        self.vy = 0.0
+        self.left = left
+        self.right = right
+
+    def x_at(self, t: float) -> float:
+        return self.ox + self.vx * (t - self.t0)
+
+    def y_at(self, t: float) -> float:
+        return self.oy + self.vy * (t - self.t0)
+
+    def base_x(self) -> float:
+        """Where its current path was at t = 0."""
+        return self.ox - self.vx * self.t0
+
+    def base_y(self) -> float:
+        return self.oy - self.vy * self.t0
+
+
+class Arc:
+    """A skeleton arc from (start, t_start) to (end, t_end), between two edges' faces."""
+
+    __slots__ = ("start", "t_start", "end", "t_end", "left", "right")
+
+    def __init__(self, start: Point, t_start: float, end: Point, t_end: float, left: int, right: int) -> None:
+        self.start = start
+        self.t_start = t_start
+        self.end = end
+        self.t_end = t_end
+        self.left = left
+        self.right = right
+
+
+class _Polygon:
+    """The cleaned rings' corners and edge normals, edges numbered ring after ring."""
+
+    def __init__(self, rings: list[Ring]) -> None:
+        self.rings = rings
+        self.pts: list[Point] = [p for ring in rings for p in ring]
+        self.normals: list[Point] = []
+        for ring in rings:
+            m = len(ring)
+            for i in range(m):
+                ax, ay = ring[i]
+                bx, by = ring[(i + 1) % m]
+                dx, dy = bx - ax, by - ay
+                length = math.sqrt(dx * dx + dy * dy)
+                dx, dy = dx / length, dy / length
+                self.normals.append((-dy, dx))  # to the left: into the polygon's material
+
+    def steer(self, v: _Vertex) -> None:
+        """Give ``v`` the velocity that keeps both its edges moving inward at unit speed."""
+        nax, nay = self.normals[v.left]
+        nbx, nby = self.normals[v.right]
+        det = nax * nby - nay * nbx
+        if abs(det) < 1e-12:
+            if nax * nbx + nay * nby > 0:
+                v.vx, v.vy = nax, nay  # collinear edges: the vertex moves with them
+            else:
+                # Antiparallel edges whose wavefronts have met: the region between them has
+                # no width left, so the vertex stays where it is while the rest of its
+                # wavefront collapses onto it (a ridge's end).
+                v.vx, v.vy = 0.0, 0.0
+            return
+        # Solve v . na = 1, v . nb = 1.
+        v.vx, v.vy = (nby - nay) / det, (nax - nbx) / det
+
+
+def _clean(points: list[Point]) -> Ring:
+    """Counter-clockwise, without repeated or collinear vertices."""
+    pts = list(points)
+    if len(pts) > 1 and math.isclose(pts[0][0], pts[-1][0], rel_tol=1e-5, abs_tol=1e-8) and \
+            math.isclose(pts[0][1], pts[-1][1], rel_tol=1e-5, abs_tol=1e-8):
+        pts = pts[:-1]
+    n = len(pts)
+    area = 0.0
+    for i in range(n):
+        area += pts[i][0] * pts[(i + 1) % n][1] - pts[i][1] * pts[(i + 1) % n][0]
+    if area < 0:
+        pts = pts[::-1]
+    changed = True
+    while changed and len(pts) >= 3:
+        changed = False
+        keep: Ring = []
+        n = len(pts)
+        for i in range(n):
+            ax, ay = pts[i - 1]
+            bx, by = pts[i]
+            cx, cy = pts[(i + 1) % n]
+            ab = math.hypot(bx - ax, by - ay)
+            if ab < 1e-9:
+                changed = True
+                continue
+            cross = (bx - ax) * (cy - by) - (by - ay) * (cx - bx)
+            if abs(cross) < 1e-12 * max(1.0, ab * math.hypot(cx - bx, cy - by)) and \
+                    (bx - ax) * (cx - bx) + (by - ay) * (cy - by) > 0:
+                changed = True
+                continue
+            keep.append(pts[i])
+        pts = keep
+    if len(pts) < 3:
+        raise SkeletonError("fewer than three distinct vertices")
+    return pts
+
+
+def _points(points: Any) -> list[Point]:
+    return [(float(p[0]), float(p[1])) for p in np.asarray(points, dtype=np.float64).reshape(-1, 2).tolist()]
+
+
+def clean_rings(points: Any, holes: Any = ()) -> list[Ring]:
+    """The outline counter-clockwise first, then each hole clockwise, cleaned."""
+    return [_clean(_points(points))] + [_clean(_points(h))[::-1] for h in holes]
+
+
+def straight_skeleton(points: Any, holes: Any = ()) -> tuple[list[np.ndarray], list[Arc]]:
+    """The cleaned rings (outline counter-clockwise first, then holes clockwise) and the
+    skeleton arcs of a polygon. Edges are numbered ring after ring."""
+    rings = clean_rings(points, holes)
+    return [np.array(r, dtype=np.float64) for r in rings], skeleton_arcs(rings)
+
+
+def skeleton_arcs(rings: list[Ring]) -> list[Arc]:
+    """The skeleton arcs of cleaned rings (:func:`clean_rings`)."""
+    poly = _Polygon(rings)
+    lavs: list[list[_Vertex]] = []
+    a = 0
+    for ring in rings:
+        b = a + len(ring)
+        ring_lav: list[_Vertex] = []
+        for i in range(a, b):
+            prev = i - 1 if i > a else b - 1
+            x, y = poly.pts[i]
+            v = _Vertex(x, y, 0.0, prev, i)
+            poly.steer(v)
+            ring_lav.append(v)
+        lavs.append(ring_lav)
+        a = b
+    n = len(poly.pts)
+    arcs: list[Arc] = []
+    now = 0.0
+    # A straight skeleton has O(n) events; more means degenerate input going round in circles.
+    for _ in range(12 * n + 50):
+        lavs = [lav for lav in lavs if _finish_small(lav, now, arcs)]
+        if not lavs:
+            return arcs
+        event = _next_event(lavs, poly, now)
+        if event is None:
+            raise SkeletonError("no next event: the polygon may self-intersect")
+        t, kind, li, i, j, lj = event
+        now = max(now, t)
+        lav = lavs[li]
+        if kind == MERGE:
+            # A reflex vertex of one wavefront meets an edge of another (a hole's):
+            # the two become one.
+            other = lavs[lj]
+            r = lav[i]
+            hx, hy = r.x_at(now), r.y_at(now)
+            _arc(arcs, r, hx, hy, now)
+            e = other[j].right
+            n2 = _Vertex(hx, hy, now, r.left, e)
+            n1 = _Vertex(hx, hy, now, e, r.right)
+            m = len(other)
+            merged = [n2] + [other[(j + 1 + q) % m] for q in range(m)] + [n1] + \
+                [lav[(i + 1 + q) % len(lav)] for q in range(len(lav) - 1)]
+            poly.steer(n1)
+            poly.steer(n2)
+            lavs[li] = merged
+            del lavs[lj]
+        elif kind == EDGE:
+            va, vb = lav[i], lav[(i + 1) % len(lav)]
+            px = (va.x_at(now) + vb.x_at(now)) / 2.0
+            py = (va.y_at(now) + vb.y_at(now)) / 2.0
+            _arc(arcs, va, px, py, now)
+            _arc(arcs, vb, px, py, now)
+            joined = _Vertex(px, py, now, va.left, vb.right)
+            if len(lav) > 3:
+                poly.steer(joined)
+            if (i + 1) % len(lav) == 0:  # vb is lav[0]
+                lav = [joined] + lav[1:i]
+            else:
+                lav = lav[:i] + [joined] + lav[i + 2:]
+            lavs[li] = lav
+        else:
+            r = lav[i]
+            hx, hy = r.x_at(now), r.y_at(now)
+            _arc(arcs, r, hx, hy, now)
+            e = lav[j].right
+            n1 = _Vertex(hx, hy, now, e, r.right)
+            n2 = _Vertex(hx, hy, now, r.left, e)
+            m = len(lav)
+            # LAV 1: n1, the vertices after r up to j; LAV 2: n2, those after j up to before r.
+            first, second = [n1], [n2]
+            k = (i + 1) % m
+            while True:
+                first.append(lav[k])
+                if k == j:
+                    break
+                k = (k + 1) % m
+            k = (j + 1) % m
+            while k != i:
+                second.append(lav[k])
+                k = (k + 1) % m
+            if len(first) > 2:
+                poly.steer(n1)
+            if len(second) > 2:
+                poly.steer(n2)
+            lavs[li] = first
+            lavs.append(second)
+    raise SkeletonError("too many events")
+
+
+EDGE: Final = 0
+SPLIT: Final = 1
+MERGE: Final = 2
+#: (time, kind, wavefront, vertex, edge's start vertex (split, merge), the edge's wavefront (merge))
+Event = tuple[float, int, int, int, int, int]
+
+
+def _arc(arcs: list[Arc], v: _Vertex, px: float, py: float, t: float) -> None:
+    if math.hypot(px - v.ox, py - v.oy) > 1e-9 or t - v.t0 > 1e-9:
+        arcs.append(Arc((v.ox, v.oy), v.t0, (px, py), t, v.left, v.right))
+
+
+def _finish_small(lav: list[_Vertex], now: float, arcs: list[Arc]) -> bool:
+    """Close a wavefront that has no area left (two vertices, or all on one line).
+
+    Returns whether the wavefront still moves. A flat wavefront is a ridge: each
+    stretch of it lies between the face of an edge seen from one side and the face
+    of an edge seen from the other.
+    """
+    m = len(lav)
+    if m < 2:
+        return False
+    xs = [v.base_x() + v.vx * now for v in lav]
+    ys = [v.base_y() + v.vy * now for v in lav]
+    i, j = 0, 1
+    if m >= 3:
+        # Cheap test first: a wavefront that still encloses area moves on.
+        area = 0.0
+        for q in range(m):
+            area += xs[q] * ys[(q + 1) % m] - ys[q] * xs[(q + 1) % m]
+        area *= 0.5
+        extent = max(max(xs) - min(xs), max(ys) - min(ys))
+        if abs(area) > 1e-7 * max(extent, 1.0):
+            return True
+        far = -1.0
+        for qa in range(m):
+            for qb in range(m):
+                d = math.hypot(xs[qa] - xs[qb], ys[qa] - ys[qb])
+                if d > far:
+                    far, i, j = d, qa, qb
+        sx, sy = xs[i] - xs[j], ys[i] - ys[j]
+    else:
+        sx, sy = xs[1] - xs[0], ys[1] - ys[0]
+    length = math.hypot(sx, sy)
+    ux, uy = (sx / length, sy / length) if length > 1e-12 else (1.0, 0.0)
+    bx, by = xs[0], ys[0]
+    if m >= 3:
+        off = 0.0
+        for q in range(m):
+            off = max(off, abs((xs[q] - bx) * uy - (ys[q] - by) * ux))
+        if off > 1e-7:
+            return True
+    for q in range(m):  # vertices created at ``now`` are already where they stop
+        if now - lav[q].t0 > 1e-12:
+            _arc(arcs, lav[q], xs[q], ys[q], now)
+    coord = [(xs[q] - bx) * ux + (ys[q] - by) * uy for q in range(m)]
+    forward: list[tuple[float, float, int]] = []
+    backward: list[tuple[float, float, int]] = []
+    for q in range(m):
+        ca, cb, e = coord[q], coord[(q + 1) % m], lav[q].right
+        if cb > ca + 1e-9:
+            forward.append((ca, cb, e))
+        elif ca > cb + 1e-9:
+            backward.append((cb, ca, e))
+    exact: dict[float, Point] = {}
+    for q in range(m):  # the last corner at a cut gives its position, as ever
+        exact[round(coord[q], 9)] = (xs[q], ys[q])
+    cuts = sorted(exact)
+    for k in range(len(cuts) - 1):
+        c0, c1 = cuts[k], cuts[k + 1]
+        mid = (c0 + c1) / 2
+        f = -1
+        for lo, hi, e in forward:
+            if lo - 1e-9 <= mid <= hi + 1e-9:
+                f = e
+                break
+        g = -1
+        for lo, hi, e in backward:
+            if lo - 1e-9 <= mid <= hi + 1e-9:
+                g = e
+                break
+        if f >= 0 and g >= 0:
+            arcs.append(Arc(exact[c0], now, exact[c1], now, f, g))
+    return False
+
+
+#: Wavefronts with more vertices than this use the vectorised event search (numpy's
+#: per-call cost pays off only on large footprints; measured, see the benchmark).
+VECTOR_FROM = 80
+
+
+def _next_event(lavs: list[list[_Vertex]], poly: _Polygon, now: float) -> Event | None:
+    total = 0
+    for lav in lavs:
+        total += len(lav)
+    if total > VECTOR_FROM:
+        return _next_event_vectorised(lavs, poly, now)
+    return _next_event_scalar(lavs, poly, now)
+
+
+#: Per wavefront edge (from vertex k to k + 1): its normal, the offset of its line at
+#: t = 0, and both end vertices' paths (position at t = 0 and velocity).
+_EdgeRow = tuple[float, float, float, float, float, float, float, float, float, float, float]
+
+
+def _next_event_scalar(lavs: list[list[_Vertex]], poly: _Polygon, now: float) -> Event | None:
+    """The earliest event: for the few vertices of a building footprint a loop over
+    floats is several times faster than numpy calls."""
+    nrm, pts = poly.normals, poly.pts
+    tables: list[list[_EdgeRow]] = []
+    for lav in lavs:
+        m = len(lav)
+        table: list[_EdgeRow] = []
+        for k in range(m):
+            x, y = lav[k], lav[(k + 1) % m]
+            e = x.right
+            nex, ney = nrm[e]
+            px, py = pts[e]
+            table.append((nex, ney, px * nex + py * ney, x.base_x(), x.base_y(), x.vx, x.vy,
+                          y.base_x(), y.base_y(), y.vx, y.vy))
+        tables.append(table)
+    best: Event | None = None
+    best_t = math.inf
+    low = now - 1e-9
+    for li in range(len(lavs)):
+        lav = lavs[li]
+        m = len(lav)
+        table = tables[li]
+        for i in range(m):
+            nex, ney, _, ax, ay, avx, avy, bx, by, bvx, bvy = table[i]
+            dx, dy = ney, -nex  # the edge's direction
+            cx, cy = bx - ax, by - ay
+            wx, wy = bvx - avx, bvy - avy
+            if (cx + wx * now) * dx + (cy + wy * now) * dy <= 1e-9:
+                # Already of no length (several events at one instant): collapse it now.
+                if best is None or now < best_t - 1e-12:
+                    best, best_t = (now, EDGE, li, i, -1, -1), now
+                continue
+            wd = wx * dx + wy * dy
+            if wd < -EPS:
+                t = -(cx * dx + cy * dy) / wd
+                if t >= now - 1e-9 and (best is None or t < best_t - 1e-12):
+                    best_t = max(t, now)
+                    best = (best_t, EDGE, li, i, -1, -1)
+        # Then this wavefront's splits (in this order, ties go as the vectorised search sends them).
+        for i in range(m):
+            r = lav[i]
+            nax, nay = nrm[r.left]
+            nbx, nby = nrm[r.right]
+            if nax * nby - nay * nbx >= -EPS:
+                continue  # not a reflex vertex
+            rx, ry, rvx, rvy = r.base_x(), r.base_y(), r.vx, r.vy
+            for lj in range(len(tables)):
+                target = tables[lj]
+                mt = len(target)
+                own = lj == li
+                for k in range(mt):
+                    if own and (k == i or (k + 1) % mt == i):
+                        continue
+                    nex, ney, pd, xx, xy, xvx, xvy, yx, yy, yvx, yvy = target[k]
+                    denom = 1.0 - (rvx * nex + rvy * ney)
+                    if denom <= EPS:
+                        continue
+                    t = (rx * nex + ry * ney - pd) / denom
+                    if t < low or (best is not None and t >= best_t - 1e-12):
+                        continue
+                    hx, hy = rx + rvx * t, ry + rvy * t
+                    sx, sy = xx + xvx * t, xy + xvy * t
+                    length = (yx + yvx * t - sx) * ney - (yy + yvy * t - sy) * nex
+                    along = (hx - sx) * ney - (hy - sy) * nex
+                    if -1e-9 <= along <= length + 1e-9 and length > 1e-9:
+                        best_t = max(t, now)
+                        best = (best_t, SPLIT if own else MERGE, li, i, k, lj)
+    return best
+
+
+def _next_event_vectorised(lavs: list[list[_Vertex]], poly: _Polygon, now: float) -> Event | None:
+    """:func:`_next_event_scalar` in numpy: the same events, in the same order of preference."""
+    pts = np.array(poly.pts, dtype=np.float64)
+    normals = np.array(poly.normals, dtype=np.float64)
+    verts = [v for lav in lavs for v in lav]
+    n = len(verts)
+    lav_of = np.concatenate([np.full(len(lav), li) for li, lav in enumerate(lavs)])
+    pos_in = np.concatenate([np.arange(len(lav)) for lav in lavs])
+    starts = np.concatenate([[0], np.cumsum([len(lav) for lav in lavs])])
+    nxt = np.arange(1, n + 1)
+    nxt[starts[1:] - 1] = starts[:-1]
+    base = np.array([(v.base_x(), v.base_y()) for v in verts], dtype=np.float64)
+    vel = np.array([(v.vx, v.vy) for v in verts], dtype=np.float64)
+    right = np.array([v.right for v in verts])
+    left = np.array([v.left for v in verts])
+    candidates = []  # (t, order key, event)
+    # Edge events: each vertex with the next one.
+    dirv = np.column_stack([normals[right, 1], -normals[right, 0]])
+    c = base[nxt] - base
+    w = vel[nxt] - vel
+    wd = np.einsum("ij,ij->i", w, dirv)
+    now_len = np.einsum("ij,ij->i", c + w * now, dirv)
+    gone = now_len <= 1e-9
+    with np.errstate(divide="ignore", invalid="ignore"):
+        t_edge = np.where(wd < -EPS, -np.einsum("ij,ij->i", c, dirv) / wd, np.inf)
+    t_edge = np.where(gone, now, t_edge)
+    ok = gone | ((wd < -EPS) & (t_edge >= now - 1e-9))
+    t_edge = np.where(ok, np.maximum(t_edge, now), np.inf)
+    t_split = None
+    # Split and merge events: each reflex vertex against every edge not its own.
+    na, nb = normals[left], normals[right]
+    reflex = np.flatnonzero(na[:, 0] * nb[:, 1] - na[:, 1] * nb[:, 0] < -EPS)
+    if len(reflex):
+        ne = normals[right]  # edge k starts at vertex k
+        denom = 1.0 - vel[reflex] @ ne.T  # (R, E)
+        num = np.einsum("rd,ed->re", base[reflex], ne) - np.einsum("ed,ed->e", pts[right], ne)[None, :]
+        with np.errstate(divide="ignore", invalid="ignore"):
+            t = np.where(denom > EPS, num / denom, np.inf)
+        with np.errstate(invalid="ignore"):  # rows with no hit (t = inf) give NaN, filtered below
+            hit = base[reflex][:, None, :] + vel[reflex][:, None, :] * t[:, :, None]
+            xa = base[None, :, :] + vel[None, :, :] * t[:, :, None]
+            ya = base[nxt][None, :, :] + vel[nxt][None, :, :] * t[:, :, None]
+            edge_dir = np.column_stack([ne[:, 1], -ne[:, 0]])[None, :, :]
+            length = np.einsum("red,red->re", ya - xa, np.broadcast_to(edge_dir, xa.shape))
+            along = np.einsum("red,red->re", hit - xa, np.broadcast_to(edge_dir, xa.shape))
+        own = (np.arange(n)[None, :] == reflex[:, None]) | (nxt[None, :] == reflex[:, None])
+        with np.errstate(invalid="ignore"):
+            valid = (np.isfinite(t) & (t >= now - 1e-9) & ~own & (along >= -1e-9) & (along <= length + 1e-9)
+                     & (length > 1e-9))
+        t_split = np.where(valid, np.maximum(t, now), np.inf)
+    # Only the events at the earliest time compete on the order of preference.
+    tmin = float(t_edge.min()) if n else math.inf
+    if t_split is not None and t_split.size:
+        tmin = min(tmin, float(t_split.min()))
+    if not math.isfinite(tmin):
+        return None
+    for i in np.flatnonzero(t_edge <= tmin + 1e-12).tolist():
+        candidates.append((float(t_edge[i]), (int(lav_of[i]), 0, int(pos_in[i]), 0, 0),
+                           (EDGE, int(lav_of[i]), int(pos_in[i]), -1, -1)))
+    if t_split is not None:
+        for ri, k in zip(*(ix.tolist() for ix in np.nonzero(t_split <= tmin + 1e-12))):
+            r = int(reflex[ri])
+            li, lj = int(lav_of[r]), int(lav_of[k])
+            candidates.append((float(t_split[ri, k]), (li, 1, int(pos_in[r]), lj, int(pos_in[k])),
+                               (SPLIT if li == lj else MERGE, li, int(pos_in[r]), int(pos_in[k]), lj)))
+    if not candidates:
+        return None
+    tmin = min(cand[0] for cand in candidates)
+    t_best, _, (kind, li, i, j, lj) = min((cand for cand in candidates if cand[0] <= tmin + 1e-12),
+                                          key=lambda cand: cand[1])
+    return (t_best, kind, li, i, j, lj)
+
+
+def edges_of(rings: list[np.ndarray]) -> list[tuple[np.ndarray, np.ndarray]]:
+    """(start, end) of every edge, numbered as :func:`straight_skeleton` numbers them."""
+    return [(ring[i], ring[(i + 1) % len(ring)]) for ring in rings for i in range(len(ring))]
+
+
+Face = list[tuple[Point, float]]  # a ring of (point, time)
+
+
+#: Skeleton nodes closer than this are one node (metres, for footprints in metres).
+SNAP: Final = 1e-3
+
+
+def _clusters(xs: list[float], ys: list[float], tol: float) -> list[int]:
+    """For each point, the index of the first point of its cluster: points closer than
+    ``tol`` (in x and in y) are one, transitively."""
+    # Arcs share their ends, so most points repeat exactly: one of each goes on.
+    first: dict[Point, int] = {}
+    origin: list[int] = []
+    uid: list[int] = []
+    for i in range(len(xs)):
+        key = (xs[i], ys[i])
+        u = first.get(key, -1)
+        if u < 0:
+            u = first[key] = len(origin)
+            origin.append(i)
+        uid.append(u)
+    n = len(origin)
+    # Neighbours in a sweep over x; a cluster's root is its lowest index, whatever the
+    # order the pairs are found in.
+    order = sorted(range(n), key=lambda q: xs[origin[q]])
+    roots = list(range(n))
+    for a in range(n):
+        i = order[a]
+        xi, yi = xs[origin[i]], ys[origin[i]]
+        for b in range(a + 1, n):
+            j = order[b]
+            if xs[origin[j]] - xi >= tol:
+                break
+            if abs(ys[origin[j]] - yi) < tol:
+                ri, rj = _root(roots, i), _root(roots, j)
+                if ri != rj:
+                    roots[max(ri, rj)] = min(ri, rj)
+    return [origin[_root(roots, u)] for u in uid]
+
+
+def _root(roots: list[int], i: int) -> int:
+    while roots[i] != i:
+        roots[i] = roots[roots[i]]
+        i = roots[i]
+    return i
+
+
+def hipped_faces(points: Any, holes: Any = ()) -> tuple[list[np.ndarray], list[Face]]:
+    """The cleaned rings and, per edge, its roof face as a ring of (point, time)."""
+    rings = clean_rings(points, holes)
+    return [np.array(r, dtype=np.float64) for r in rings], ring_faces(rings)
+
+
+def ring_faces(rings: list[Ring]) -> list[Face]:
+    """Per edge of cleaned rings (:func:`clean_rings`), its roof face as a ring of (point, time).
+
+    Nodes are matched by position. Near-simultaneous events may end arcs up to about
+    a millimetre apart where one node is meant, so positions closer than :data:`SNAP`
+    count as one node and take its first position and time (measured on Helsinki's
+    buildings: without it 16 of 410 roofs had a face missing a corner its neighbour
+    had, and did not close).
+    """
+    arcs = skeleton_arcs(rings)
+    # Every node position: the rings' corners first (so they stay exactly as given),
+    # then each arc's start and end.
+    xs: list[float] = []
+    ys: list[float] = []
+    times: list[float] = []
+    for ring in rings:
+        for x, y in ring:
+            xs.append(x)
+            ys.append(y)
+            times.append(0.0)
+    base = len(xs)
+    for arc in arcs:
+        for (x, y), t in ((arc.start, arc.t_start), (arc.end, arc.t_end)):
+            xs.append(x)
+            ys.append(y)
+            times.append(t)
+    rep = _clusters(xs, ys, SNAP)
+    # Each arc's ends as node ids once: the face walk below looks them up many times.
+    by_edge: dict[int, list[tuple[int, int]]] = {}
+    for q in range(len(arcs)):
+        arc = arcs[q]
+        ks, ke = rep[base + 2 * q], rep[base + 2 * q + 1]
+        if ks == ke:
+            continue  # an arc shorter than SNAP joins a node to itself
+        by_edge.setdefault(arc.left, []).append((ks, ke))
+        if arc.right != arc.left:
+            by_edge.setdefault(arc.right, []).append((ks, ke))
+    faces: list[Face] = []
+    start = 0
+    for ring in rings:
+        m = len(ring)
+        for i in range(m):
+            k = start + i
+            links: dict[int, list[int]] = {}
+            for ks, ke in by_edge.get(k, []):
+                links.setdefault(ks, []).append(ke)
+                links.setdefault(ke, []).append(ks)
+            ia, ib = rep[k], rep[start + (i + 1) % m]
+            face: Face = [(ring[i], 0.0), (ring[(i + 1) % m], 0.0)]
+            current = ib
+            seen = {ia, ib}
+            for _ in range(len(arcs) + 2):
+                step = -1
+                for q in links.get(current, []):
+                    if q not in seen:
+                        step = q
+                        break
+                if step < 0:
+                    break
+                face.append(((xs[step], ys[step]), times[step]))
+                seen.add(step)
+                current = step
+            faces.append(face)
+        start += m
+    return faces
+
+
+def hipped_roof(points: np.ndarray, eave_z: float, *, pitch_deg: float | None = None,
+                height: float | None = None) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """A hipped roof on a simple footprint: (vertices, triangles, outline).
+
+    Give the roof's ``pitch_deg`` or its ``height`` above the eaves (the highest
+    ridge). Vertices are shared between faces, and the outline (counter-clockwise)
+    sits at ``eave_z``, so the roof closes a wall prism of the same outline.
+    """
+    import mapbox_earcut
+
+    rings, faces = hipped_faces(points)
+    pts = rings[0]
+    top = max(t for ring in faces for _, t in ring)
+    if height is not None:
+        slope = height / top if top > 0 else 0.0
+    elif pitch_deg is not None:
+        slope = float(np.tan(np.radians(pitch_deg)))
+    else:
+        raise ValueError("give pitch_deg or height")
+    index: dict[tuple[int, int], int] = {}
+    verts: list[tuple[float, float, float]] = []
+
+    def vid(p: Point, t: float) -> int:
+        key = (round(p[0] * 1e6), round(p[1] * 1e6))
+        found = index.get(key)
+        if found is None:
+            found = index[key] = len(verts)
+            verts.append((p[0], p[1], eave_z + t * slope))
+        return found
+
+    for i in range(len(pts)):  # the outline first, in order
+        vid((float(pts[i][0]), float(pts[i][1])), 0.0)
+    tris: list[tuple[int, int, int]] = []
+    for ring in faces:
+        if len(ring) < 3:
+            continue
+        xy = np.array([p for p, _ in ring], dtype=np.float64)
+        ids = [vid(p, t) for p, t in ring]
+        local = mapbox_earcut.triangulate_float64(xy - xy[0], np.array([len(xy)], dtype=np.uint32)).reshape(-1, 3)
+        for a, b, c in local.tolist():
+            pa, pb, pc = xy[a], xy[b], xy[c]
+            cross = (pb[0] - pa[0]) * (pc[1] - pa[1]) - (pb[1] - pa[1]) * (pc[0] - pa[0])
+            if abs(cross) < 1e-14:
+                continue
+            tris.append((ids[a], ids[b], ids[c]) if cross > 0 else (ids[a], ids[c], ids[b]))
+    return np.array(verts, dtype=np.float64), np.array(tris, dtype=np.int64), pts

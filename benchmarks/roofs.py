@@ -92,7 +92,7 @@ def skeleton_vs_cgal(polys: list[np.ndarray]) -> None:
     peer = json.loads(done.stdout.strip().splitlines()[-1])
     print(f"straight skeleton, CGAL: {peer['seconds'] / len(rings) * 1e6:7.0f} us per footprint "
           f"({peer['failed']} failed; CGAL 5 in WebAssembly, npm straight-skeleton 3.0.0)")
-    print(f"ratio vcm / CGAL: {ours / peer['seconds']:.2f}x the time")
+    print(f"ratio: CGAL takes {peer['seconds'] / ours:,.0f}x vcm's time")
 
 
 def write_city(path: Path, n: int) -> None:

@@ -46,7 +46,7 @@ class _FromSource(importlib.abc.MetaPathFinder):
 
 
 def _here(package: str) -> Path:
-    return Path(sys.modules[package].__file__).resolve().parent
+    return Path(str(sys.modules[package].__file__)).resolve().parent
 
 
 def choose(package: str, modules: tuple[str, ...]) -> None:

@@ -228,16 +228,24 @@ def test_profiled_roofs_on_l_t_u_footprints(shape, footprint):
             assert mesh.volume - area * 6.0 == pytest.approx((gabled - area * 6.0) * share / 0.5, rel=1e-6)
 
 
-@pytest.mark.parametrize("shape", ["gambrel", "round"])
-def test_profiled_roof_on_a_rectangle_matches_the_closed_form(shape, monkeypatch):
-    import vcm_building_creator.shapes as shapes
+def _near_rect() -> np.ndarray:
+    """RECT with one corner 0.1 mm off square: the skeleton's way, not the closed form's
+    (its area, and so its volume, is 8.3e-6 larger)."""
+    from vcm_building_creator import shapes
 
+    near = RECT.copy()
+    near[2] = [10.0, 6.0 + 1e-4]
+    assert shapes._rectangular(RECT, ()) and not shapes._rectangular(near, ())
+    return near
+
+
+@pytest.mark.parametrize("shape", ["gambrel", "round"])
+def test_profiled_roof_on_a_rectangle_matches_the_closed_form(shape):
     closed_form = solid(build(RECT, 0.0, 6.0, shape, 3.0)).volume
-    monkeypatch.setattr(shapes, "_rectangular", lambda outline, holes: False)  # take the skeleton's way
-    general = build(RECT, 0.0, 6.0, shape, 3.0)
+    general = build(_near_rect(), 0.0, 6.0, shape, 3.0)
     mesh = solid(general)
     assert general.shape == shape and mesh.is_watertight
-    assert mesh.volume == pytest.approx(closed_form, rel=1e-9)
+    assert mesh.volume == pytest.approx(closed_form * (1 + 8.3e-6), rel=1e-6)
 
 
 @pytest.mark.parametrize("footprint", ["L", "T", "U"])
@@ -254,14 +262,23 @@ def test_half_hipped_on_l_t_u_footprints(footprint):
     assert volume < solid(build(ring, 0.0, 6.0, "gabled", 3.0)).volume
 
 
-def test_half_hipped_from_the_skeleton_matches_the_closed_form_on_a_rectangle(monkeypatch):
-    import vcm_building_creator.shapes as shapes
-
+def test_half_hipped_from_the_skeleton_matches_the_closed_form_on_a_rectangle():
     closed_form = solid(build(RECT, 0.0, 6.0, "half_hipped", 3.0)).volume
-    monkeypatch.setattr(shapes, "_rectangular", lambda outline, holes: False)
-    general = build(RECT, 0.0, 6.0, "half_hipped", 3.0)
+    general = build(_near_rect(), 0.0, 6.0, "half_hipped", 3.0)
     assert general.shape == "half_hipped" and is_closed(general.primitives)
-    assert solid(general).volume == pytest.approx(closed_form, rel=1e-9)
+    assert solid(general).volume == pytest.approx(closed_form * (1 + 8.3e-6), rel=1e-6)
+
+
+@pytest.mark.parametrize("shape", SHAPES + ("gambrel", "round", "half_hipped", "saltbox", "dome"))
+def test_corners_on_straight_sides_and_a_repeated_first_corner_close(shape):
+    # OSM outlines often have a corner on a straight side (a node shared with the
+    # neighbour) and GIS rings repeat their first corner: the walls follow the same
+    # cleaned ring as the roof's wall tops.
+    for ring in ([[0, 0], [10, 0], [20, 0], [20, 6], [6, 6], [6, 16], [0, 16], [0, 0]],
+                 [[0, 0], [5, 0], [10, 0], [10, 6], [0, 6]]):
+        built = build(np.array(ring, float), 0.0, 6.0, shape, 3.0, [3.0])
+        assert is_closed(built.primitives), (shape, ring)
+        assert solid(built).is_watertight
 
 
 @pytest.mark.parametrize("shape", SHAPES + ("gambrel", "round", "half_hipped", "saltbox", "dome"))

@@ -9,12 +9,17 @@ close a watertight solid.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
+from typing import Any
 
 import mapbox_earcut
 import numpy as np
 
-from vcm_building_creator.skeleton import SkeletonError, edges_of, hipped_faces
+from vcm_building_creator.skeleton import Face, Point, Ring, SkeletonError, clean_rings, ring_faces
+
+P3 = tuple[float, float, float]
+Tri = tuple[P3, P3, P3]
 
 SHAPES = ("flat", "gabled", "cross_gabled", "hipped", "cross_hipped", "pyramidal", "mansard", "shed")
 #: Simple 3D Buildings shapes beyond the paper's eight that are built as their own forms.
@@ -27,8 +32,10 @@ class ShapeError(ValueError):
 
 @dataclass
 class Roof:
-    triangles: list[np.ndarray] = field(default_factory=list)  # each (3, 3), counter-clockwise from above
-    tops: list[list[np.ndarray]] = field(default_factory=list)  # per edge: points from its start to its end
+    # Points are (x, y, z) tuples or arrays: the skeleton roofs, most of a city, are built
+    # in plain floats; the rarer shapes in numpy.
+    triangles: list[Any] = field(default_factory=list)  # each three points, counter-clockwise from above
+    tops: list[list[Any]] = field(default_factory=list)  # per edge: points from its start to its end
     ridge_z: float = 0.0
 
 
@@ -55,9 +62,22 @@ def _earcut(xy: np.ndarray, ends: list[int] | None = None) -> np.ndarray:
     return t
 
 
-def _flat_tops(outline: np.ndarray, z: float, holes=()) -> list[list[np.ndarray]]:
+def _ring(points: Any) -> Ring:
+    """An outline (a list of points or an array) as a list of (x, y) floats."""
+    if isinstance(points, list) and (not points or isinstance(points[0], tuple)):
+        return points
+    return [(x, y) for x, y in np.asarray(points, dtype=np.float64).tolist()]
+
+
+def _flat_tops(outline: Any, z: float, holes: Any = ()) -> list[list[Any]]:
     """Wall tops at ``z`` for every edge, outline first, then each hole."""
-    return [[np.array([*a, z]), np.array([*b, z])] for a, b in edges_of([outline, *holes])]
+    tops: list[list[Any]] = []
+    for ring in [_ring(outline), *(_ring(h) for h in holes)]:
+        m = len(ring)
+        for i in range(m):
+            (ax, ay), (bx, by) = ring[i], ring[(i + 1) % m]
+            tops.append([(ax, ay, z), (bx, by, z)])
+    return tops
 
 
 def _with_holes(outline: np.ndarray, holes) -> tuple[np.ndarray, list[int]]:
@@ -101,15 +121,17 @@ def shed(outline: np.ndarray, eave: float, height: float, holes=(), direction_de
     def at(p):
         return np.array([*p, eave + height * (float(p @ -down) - lo) / span])
 
-    tops = [[at(a), at(b)] for a, b in edges_of([outline, *holes])]
+    rings = [outline, *holes]
+    tops = [[at(r[i]), at(r[(i + 1) % len(r)])] for r in rings for i in range(len(r))]
     return Roof([pts[t] for t in _earcut(xy, ends)], tops, float(z.max()))
 
 
-def _faces(outline: np.ndarray, holes=()):
-    """The skeleton's rings, roof faces and highest t (ShapeError where there is no
+def _faces(outline: Any, holes: Any = ()) -> tuple[list[Ring], list[Face], float]:
+    """The skeleton's cleaned rings, roof faces and highest t (ShapeError where there is no
     skeleton, or it has no height)."""
     try:
-        rings, faces = hipped_faces(outline, holes)
+        rings = clean_rings(outline, holes)
+        faces = ring_faces(rings)
     except SkeletonError as exc:
         raise ShapeError(f"no straight skeleton: {exc}") from None
     top = max(t for ring in faces for _, t in ring)
@@ -118,16 +140,15 @@ def _faces(outline: np.ndarray, holes=()):
     return rings, faces, top
 
 
-def _skeleton(outline: np.ndarray, eave: float, height: float, holes=()):
+def _skeleton(outline: Any, eave: float, height: float, holes: Any = ()) -> tuple[list[Ring], list[Face], float]:
     rings, faces, top = _faces(outline, holes)
     return rings, faces, height / top
 
 
-def _face_triangles(ring_xy: np.ndarray, ring_z: np.ndarray) -> list[np.ndarray]:
+def _face_triangles(xy: list[Point], ring_z: list[float]) -> list[Tri]:
     """Triangles (counter-clockwise from above) of one roof face."""
-    pts = _lift(ring_xy, ring_z)
-    xy = ring_xy.tolist()
     n = len(xy)
+    pts = [(xy[i][0], xy[i][1], ring_z[i]) for i in range(n)]
     # Most skeleton faces are convex (hip ends, the slopes of rectangles and L shapes):
     # a fan does for them what earcut does, several times faster.
     crosses = [(xy[(i + 1) % n][0] - xy[i][0]) * (xy[(i + 2) % n][1] - xy[i][1])
@@ -138,18 +159,17 @@ def _face_triangles(ring_xy: np.ndarray, ring_z: np.ndarray) -> list[np.ndarray]
         # and the face would need it to close.
         flat = [i for i in range(n) if abs(crosses[i]) <= 1e-14]
         apex = (flat[0] + 1) % n if flat else 0
-        order = [(apex + k) % n for k in range(n)]
-        return [pts[[order[0], order[k], order[k + 1]]] for k in range(1, n - 1)]
-    return [pts[t] for t in _earcut(ring_xy)]
+        return [(pts[apex], pts[(apex + k) % n], pts[(apex + k + 1) % n]) for k in range(1, n - 1)]
+    corners = _earcut(np.array(xy, dtype=np.float64)).tolist()
+    return [(pts[a], pts[b], pts[c]) for a, b, c in corners]
 
 
 def hipped(outline: np.ndarray, eave: float, height: float, holes=()) -> Roof:
     rings, faces, slope = _skeleton(outline, eave, height, holes)
-    tris = []
+    tris: list[Tri] = []
     for ring in faces:
         if len(ring) >= 3:
-            xy = np.array([p for p, _ in ring])
-            tris += _face_triangles(xy, eave + slope * np.array([t for _, t in ring]))
+            tris += _face_triangles([p for p, _ in ring], [eave + slope * t for _, t in ring])
     return Roof(tris, _flat_tops(rings[0], eave, rings[1:]), eave + height)
 
 
@@ -173,12 +193,12 @@ def _skeleton_gabled(outline: np.ndarray, eave: float, height: float, holes, sha
     """The gabled (``share`` 1) or half-hipped roof of any footprint from its skeleton."""
     rings, polygons, gables, top = _gabled_faces(outline, holes, share)
     slope = height / top
-    tris = []
+    tris: list[Tri] = []
     for xy, t in polygons:
-        tris += _face_triangles(xy, eave + slope * t)
+        tris += _face_triangles(xy, [eave + slope * ti for ti in t])
     tops = _flat_tops(rings[0], eave, rings[1:])
     for k, points in gables.items():
-        tops[k] = [tops[k][0], *(np.array([*xy, eave + slope * t]) for xy, t in points), tops[k][1]]
+        tops[k] = [tops[k][0], *((x, y, eave + slope * t) for (x, y), t in points), tops[k][1]]
     return _closed(Roof(tris, tops, eave + height), shape)
 
 
@@ -187,31 +207,56 @@ def _closed(roof: Roof, shape: str) -> Roof:
     ShapeError. Moving hip apexes out to gables can leave a face short of a corner where
     skeleton events coincide; the building then falls back to hipped, which closed on
     every footprint tried (Helsinki's and the benchmark's)."""
-    tris = np.asarray(roof.triangles, dtype=np.float64).reshape(-1, 3, 3)
-    tops = np.array([p for top in roof.tops for p in top], dtype=np.float64)
-    # Each wall top's segments: every point but a polyline's last starts one.
-    starts = np.ones(len(tops), dtype=bool)
-    starts[np.cumsum([len(top) for top in roof.tops]) - 1] = False
-    segments = [tris[:, [0, 1]], tris[:, [1, 2]], tris[:, [2, 0]],
-                np.stack([tops[starts], tops[np.roll(starts, 1)]], axis=1)]
-    raw = (np.concatenate(segments).reshape(-1, 3) + 0.0).tobytes()  # + 0.0: no -0.0
-    # Corners by their exact bits (ties, not a tolerance), then each edge as one number.
-    index: dict[bytes, int] = {}
-    ids = np.array([index.setdefault(raw[i:i + 24], len(index)) for i in range(0, len(raw), 24)],
-                   dtype=np.int64).reshape(-1, 2)
-    keys = np.minimum(ids[:, 0], ids[:, 1]) * len(index) + np.maximum(ids[:, 0], ids[:, 1])
-    counts = np.bincount(np.unique(keys, return_inverse=True)[1])
-    if not (counts == 2).all():
+    # Corners by their exact values (ties, not a tolerance; + 0.0 makes -0.0 one with 0.0),
+    # then each edge as a pair of corner numbers.
+    index: dict[P3, int] = {}
+    counts: dict[tuple[int, int], int] = {}
+
+    def corner(p: Any) -> int:
+        key = (float(p[0]) + 0.0, float(p[1]) + 0.0, float(p[2]) + 0.0)
+        found = index.get(key)
+        if found is None:
+            found = index[key] = len(index)
+        return found
+
+    def meet(a: int, b: int) -> None:
+        edge = (a, b) if a < b else (b, a)
+        counts[edge] = counts.get(edge, 0) + 1
+
+    for tri in roof.triangles:
+        a, b, c = corner(tri[0]), corner(tri[1]), corner(tri[2])
+        meet(a, b)
+        meet(b, c)
+        meet(c, a)
+    for top in roof.tops:
+        ids = [corner(p) for p in top]
+        for q in range(len(ids) - 1):
+            meet(ids[q], ids[q + 1])
+    if any(n != 2 for n in counts.values()):
         raise ShapeError(f"{shape}: the roof does not close over this footprint's skeleton")
     return roof
 
 
-def _gabled_faces(outline: np.ndarray, holes=(), share: float = 1.0):
+#: A gabled face: its corners and their wavefront times.
+Polygon = tuple[list[Point], list[float]]
+
+
+def _key(p: Point) -> tuple[int, int]:
+    return (round(p[0] * 1e6), round(p[1] * 1e6))
+
+
+def _length(a: Point, b: Point) -> float:
+    dx, dy = b[0] - a[0], b[1] - a[1]
+    return math.sqrt(dx * dx + dy * dy)
+
+
+def _gabled_faces(outline: Any, holes: Any = (), share: float = 1.0) \
+        -> tuple[list[Ring], list[Polygon], dict[int, list[tuple[Point, float]]], float]:
     """The faces of a gabled roof on any footprint, before heights are given.
 
-    Returns the skeleton's rings; each face as (xy, t) polygons, t being the
+    Returns the skeleton's rings; each face as (points, t) polygons, t being the
     wavefront time (the distance from its edge) at each corner; the gables, edge
-    index -> the points its wall's top passes between its corners, as (xy, t); and
+    index -> the points its wall's top passes between its corners, as (point, t); and
     the skeleton's highest t.
 
     A hip end is an edge whose skeleton face is a triangle. Its apex moves toward the
@@ -221,76 +266,82 @@ def _gabled_faces(outline: np.ndarray, holes=(), share: float = 1.0):
     from its top to the ridge).
     """
     rings, faces, top = _faces(outline, holes)
-    edges = edges_of(rings)
-
-    def key(p):
-        return (round(p[0] * 1e6), round(p[1] * 1e6))
-
-    ends = [k for k, ring in enumerate(faces) if len(ring) == 3]
+    edges = [(ring[i], ring[(i + 1) % len(ring)]) for ring in rings for i in range(len(ring))]
+    ends = [k for k in range(len(faces)) if len(faces[k]) == 3]
     # Each corner's two edges (within its own ring, holes included).
-    ending_at = {key(e[1]): j for j, e in enumerate(edges)}
-    starting_at = {key(e[0]): j for j, e in enumerate(edges)}
+    ending_at = {_key(e[1]): j for j, e in enumerate(edges)}
+    starting_at = {_key(e[0]): j for j, e in enumerate(edges)}
     apex_users: dict[tuple[int, int], list[int]] = {}
     for k in ends:
-        apex_users.setdefault(key(faces[k][2][0]), []).append(k)
-    moved: dict[tuple[int, int], np.ndarray] = {}
-    gables: dict[int, list[tuple[np.ndarray, float]]] = {}
-    hips: list[tuple[np.ndarray, np.ndarray]] = []
-    inserts: dict[tuple[tuple[int, int], tuple[int, int]], tuple[np.ndarray, float]] = {}
+        apex_users.setdefault(_key(faces[k][2][0]), []).append(k)
+    moved: dict[tuple[int, int], Point] = {}
+    gables: dict[int, list[tuple[Point, float]]] = {}
+    hips: list[Polygon] = []
+    inserts: dict[tuple[tuple[int, int], tuple[int, int]], tuple[Point, float]] = {}
     for apex, users in apex_users.items():
         if len(users) > 2:
             raise ShapeError("hip ends meet at one point (a pyramid): no ridge to gable")
         if len(users) == 2:  # a square-ish end: gable only one of the two, the shorter edge
-            users = [min(users, key=lambda k: np.linalg.norm(edges[k][1] - edges[k][0]))]
+            users = [min(users, key=lambda q: _length(edges[q][0], edges[q][1]))]
         k = users[0]
         a, b = edges[k]
-        p = np.array(faces[k][2][0])
-        t_apex = float(faces[k][2][1])
-        d = (b - a) / np.linalg.norm(b - a)
-        foot = a + d * float(np.dot(p - a, d))
+        p, t_apex = faces[k][2]
+        length = _length(a, b)
+        dx, dy = (b[0] - a[0]) / length, (b[1] - a[1]) / length
+        along = (p[0] - a[0]) * dx + (p[1] - a[1]) * dy
+        foot = (a[0] + dx * along, a[1] + dy * along)
         if share >= 1.0:
             moved[apex] = foot
             gables[k] = [(foot, t_apex)]
             continue
-        moved[apex] = p + (foot - p) * share
+        moved[apex] = (p[0] + (foot[0] - p[0]) * share, p[1] + (foot[1] - p[1]) * share)
         # Where the wall's top meets the slopes either side: on the edge's line, at the
         # height the slope reaches there (t = share of the apex's).
         t_wall = share * t_apex
-        side = []
-        for neighbour, corner, inward in ((ending_at[key(a)], a, d), (starting_at[key(b)], b, -d)):
-            n = edges[neighbour][1] - edges[neighbour][0]
-            sine = abs(float(d[0] * n[1] - d[1] * n[0])) / float(np.linalg.norm(n))
+        side: list[Point] = []
+        for neighbour, corner, sign in ((ending_at[_key(a)], a, 1.0), (starting_at[_key(b)], b, -1.0)):
+            na, nb = edges[neighbour]
+            nx, ny = nb[0] - na[0], nb[1] - na[1]
+            sine = abs(dx * ny - dy * nx) / _length(na, nb)
             if sine < 1e-9:
                 raise ShapeError("half-hip beside a straight corner")
-            side.append(corner + inward * (t_wall / sine))  # t_wall from the neighbour's edge
+            reach = sign * (t_wall / sine)  # t_wall from the neighbour's edge
+            side.append((corner[0] + dx * reach, corner[1] + dy * reach))
         g_a, g_b = side
-        if float(np.dot(g_b - g_a, d)) <= 1e-9:
+        if (g_b[0] - g_a[0]) * dx + (g_b[1] - g_a[1]) * dy <= 1e-9:
             raise ShapeError("the end is too narrow for a half-hip")
         gables[k] = [(g_a, t_wall), (g_b, t_wall)]
-        hips.append((np.array([g_a, g_b, moved[apex]]), np.array([t_wall, t_wall, t_apex])))
-        inserts[(key(a), apex)] = (g_a, t_wall)
-        inserts[(apex, key(b))] = (g_b, t_wall)
-    polygons = []
-    for k, ring in enumerate(faces):
+        hips.append(([g_a, g_b, moved[apex]], [t_wall, t_wall, t_apex]))
+        inserts[(_key(a), apex)] = (g_a, t_wall)
+        inserts[(apex, _key(b))] = (g_b, t_wall)
+    polygons: list[Polygon] = []
+    for k in range(len(faces)):
+        ring = faces[k]
         if k in gables or len(ring) < 3:
             continue
-        corners = []
+        xy: list[Point] = []
+        ts: list[float] = []
         n = len(ring)
-        for i, (p, t) in enumerate(ring):
-            corners.append((moved.get(key(p), np.array(p)), t))
-            extra = inserts.get((key(p), key(ring[(i + 1) % n][0])))
+        for i in range(n):
+            p, t = ring[i]
+            kp = _key(p)
+            xy.append(moved.get(kp, p))
+            ts.append(t)
+            extra = inserts.get((kp, _key(ring[(i + 1) % n][0])))
             if extra is not None:  # the wall's top point between a corner and a moved apex
-                corners.append(extra)
-        polygons.append((np.array([c for c, _ in corners]), np.array([t for _, t in corners], dtype=np.float64)))
+                xy.append(extra[0])
+                ts.append(extra[1])
+        polygons.append((xy, ts))
     return rings, polygons + hips, gables, top
 
 
-def _split_at(a: np.ndarray, ta: float, b: np.ndarray, tb: float, level: float) -> np.ndarray:
+def _split_at(a: Any, ta: float, b: Any, tb: float, level: float) -> Point:
     """The point where t = ``level`` on segment a-b (t linear along it). Computed from the
     lower endpoint, so the two faces sharing the segment get the same bits."""
     if (ta, a[0], a[1]) > (tb, b[0], b[1]):
         a, ta, b, tb = b, tb, a, ta
-    return a + (b - a) * ((level - ta) / (tb - ta))
+    f = (level - ta) / (tb - ta)
+    return (a[0] + (b[0] - a[0]) * f, a[1] + (b[1] - a[1]) * f)
 
 
 def _profiled(outline: np.ndarray, eave: float, height: float, holes, profile, shape: str) -> Roof:
@@ -313,7 +364,7 @@ def _profiled(outline: np.ndarray, eave: float, height: float, holes, profile, s
     tris = []
     for xy, t in polygons:
         for tri in _face_triangles(xy, t):  # (x, y, t) triangles, counter-clockwise from above
-            corners = [(tri[i, :2], float(tri[i, 2])) for i in range(3)]
+            corners = [((tri[i][0], tri[i][1]), tri[i][2]) for i in range(3)]
             ts = [c[1] for c in corners]
             for lo, hi in zip(bounds[:-1], bounds[1:]):
                 if hi < min(ts) or lo > max(ts):
@@ -333,14 +384,14 @@ def _profiled(outline: np.ndarray, eave: float, height: float, holes, profile, s
                     pts = np.array([[*p, z_of(pt)] for p, pt in piece])
                     tris += [pts[[0, k, k + 1]] for k in range(1, len(pts) - 1)]
     tops = _flat_tops(rings[0], eave, rings[1:])
-    for k, ((foot, t),) in gables.items():
+    for k, ((foot, t_foot),) in gables.items():
         a, b = tops[k][0][:2], tops[k][1][:2]
-        inner = [lv for lv in levels if lv < t]
-        rise = [np.array([*_split_at(a, 0.0, foot, t, lv), z_of(lv)]) for lv in inner]
-        fall = [np.array([*_split_at(foot, t, b, 0.0, lv), z_of(lv)]) for lv in reversed(inner)]
-        tops[k] = [tops[k][0], *rise, np.array([*foot, z_of(t)]), *fall, tops[k][1]]
-    tris = [t for t in tris if abs((t[1, 0] - t[0, 0]) * (t[2, 1] - t[0, 1])
-                                   - (t[1, 1] - t[0, 1]) * (t[2, 0] - t[0, 0])) > 1e-14]
+        inner = [lv for lv in levels if lv < t_foot]
+        rise = [np.array([*_split_at(a, 0.0, foot, t_foot, lv), z_of(lv)]) for lv in inner]
+        fall = [np.array([*_split_at(foot, t_foot, b, 0.0, lv), z_of(lv)]) for lv in reversed(inner)]
+        tops[k] = [tops[k][0], *rise, np.array([*foot, z_of(t_foot)]), *fall, tops[k][1]]
+    tris = [tri for tri in tris if abs((tri[1, 0] - tri[0, 0]) * (tri[2, 1] - tri[0, 1])
+                                       - (tri[1, 1] - tri[0, 1]) * (tri[2, 0] - tri[0, 0])) > 1e-14]
     if not tris:
         raise ShapeError(f"{shape}: no roof faces")
     return _closed(Roof(tris, tops, eave + height), shape)
@@ -576,20 +627,20 @@ def mansard(outline: np.ndarray, eave: float, height: float, holes=(), lower_sha
     """A steep lower slope up to a break line set in from the walls, then a low hipped top."""
     _no_holes(holes, "mansard")
     rings, faces, slope = _skeleton(outline, eave, height)
-    pts = rings[0]
+    pts = np.array(rings[0], dtype=np.float64)
     first_event = min(t for ring in faces for _, t in ring if t > 0)
     inset = min(0.6 * first_event, 0.25 * max(t for ring in faces for _, t in ring))
     n = len(pts)
     d = np.roll(pts, -1, axis=0) - pts
     d /= np.linalg.norm(d, axis=1)[:, None]
     normals = np.column_stack([-d[:, 1], d[:, 0]])
-    inner = []
+    moved = []
     for i in range(n):  # the wavefront at time ``inset``: each vertex along its bisector
         na, nb = normals[i - 1], normals[i]
         det = na[0] * nb[1] - na[1] * nb[0]
         v = np.array([(nb[1] - na[1]) / det, (na[0] - nb[0]) / det]) if abs(det) > 1e-12 else na
-        inner.append(pts[i] + v * inset)
-    inner = np.array(inner)
+        moved.append(pts[i] + v * inset)
+    inner = np.array(moved)
     z_break = eave + lower_share * height
     tris = []
     for i in range(n):

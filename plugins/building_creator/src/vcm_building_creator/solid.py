@@ -2,11 +2,14 @@
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
-from vcm_building_creator.shapes import ACROSS, BUILDERS, FALLBACK, Roof, ShapeError, _coincident, _earcut
+from vcm_building_creator.shapes import ACROSS, BUILDERS, FALLBACK, Roof, ShapeError, _earcut, _ring
+from vcm_building_creator.skeleton import SkeletonError, clean_rings
 from vcm_building_creator.texturing import metre_uvs, wall_uvs
 from vcm_core.scene import Primitive, merge_by_material
 
@@ -102,43 +105,91 @@ def roof_for(shape: str, outline: np.ndarray, eave: float, height: float,
                 return BUILDERS["flat"](outline, eave, 0.0, holes), "flat", reason
 
 
-def _flat_primitive(tris, material: int) -> Primitive:
-    """Triangles (a list of (3, 3) arrays or one (n, 3, 3) array) as a flat-shaded primitive.
-
-    Triangles with two corners in one place (to a nanometre) are dropped. Slivers of
-    no area over collinear corners stay, since they join the mesh up, with the
-    primitive's mean normal: they show nothing, and their neighbours' edges meet theirs."""
-    arr = np.asarray(tris, dtype=np.float64).reshape(-1, 3, 3)
-    e1, e2 = arr[:, 1] - arr[:, 0], arr[:, 2] - arr[:, 0]
-    normal = np.empty((len(arr), 3))
-    normal[:, 0] = e1[:, 1] * e2[:, 2] - e1[:, 2] * e2[:, 1]
-    normal[:, 1] = e1[:, 2] * e2[:, 0] - e1[:, 0] * e2[:, 2]
-    normal[:, 2] = e1[:, 0] * e2[:, 1] - e1[:, 1] * e2[:, 0]
-    length = np.sqrt(np.einsum("ij,ij->i", normal, normal))
-    flat = length <= 1e-12
-    if flat.any():
-        same = _coincident(arr)
-        if same.any():
-            arr, normal, length, flat = arr[~same], normal[~same], length[~same], flat[~same]
-        mean = normal.sum(axis=0)
-        size = float(np.linalg.norm(mean))
-        normal[flat] = mean / size if size > 1e-12 else (0.0, 0.0, 1.0)
-        length[flat] = 1.0
-    normal /= length[:, None]
-    return Primitive(arr.reshape(-1, 3), np.arange(len(arr) * 3, dtype=np.uint32).reshape(-1, 3), material,
-                     normals=np.repeat(normal.astype(np.float32), 3, axis=0), check=False)
+def _triangles(tris: Any) -> list[Any]:
+    """Triangles as a list of three-point rows: tuples as the skeleton roofs give them, or
+    lists from an array (the numpy builders' (3, 3) arrays, or one (n, 3, 3) array)."""
+    if isinstance(tris, list) and (not tris or isinstance(tris[0], tuple)):
+        return tris
+    return np.asarray(tris, dtype=np.float64).reshape(-1, 3, 3).tolist()
 
 
-def _walls(a: np.ndarray, b: np.ndarray, z0: float, z1: float) -> np.ndarray:
-    """(2 * edges, 3, 3) triangles of the walls from edge starts ``a`` to ends ``b``, z0 to z1."""
-    out = np.empty((len(a), 2, 3, 3))
-    out[:, 0, 0, :2], out[:, 0, 0, 2] = a, z0
-    out[:, 0, 1, :2], out[:, 0, 1, 2] = b, z0
-    out[:, 0, 2, :2], out[:, 0, 2, 2] = b, z1
-    out[:, 1, 0] = out[:, 0, 0]
-    out[:, 1, 1] = out[:, 0, 2]
-    out[:, 1, 2, :2], out[:, 1, 2, 2] = a, z1
-    return out.reshape(-1, 3, 3)
+def _flat_primitive(tris: Any, material: int) -> Primitive:
+    """Triangles (a list of three points each, or an (n, 3, 3) array) as a flat-shaded primitive.
+
+    Where any triangle has no area, those with two corners in one place (to a
+    nanometre) are dropped. Slivers of no area over collinear corners stay, since they
+    join the mesh up, with the primitive's mean normal: they show nothing, and their
+    neighbours' edges meet theirs. In plain floats: a building's few dozen triangles
+    cost numpy more in calls than in arithmetic.
+    """
+    rows = _triangles(tris)
+    coords: list[float] = []
+    normals: list[float] = []
+    lengths: list[float] = []
+    any_flat = False
+    for tri in rows:
+        a, b, c = tri[0], tri[1], tri[2]
+        ax, ay, az = float(a[0]), float(a[1]), float(a[2])
+        bx, by, bz = float(b[0]), float(b[1]), float(b[2])
+        cx, cy, cz = float(c[0]), float(c[1]), float(c[2])
+        e1x, e1y, e1z = bx - ax, by - ay, bz - az
+        e2x, e2y, e2z = cx - ax, cy - ay, cz - az
+        nx = e1y * e2z - e1z * e2y
+        ny = e1z * e2x - e1x * e2z
+        nz = e1x * e2y - e1y * e2x
+        length = math.sqrt(nx * nx + ny * ny + nz * nz)
+        any_flat = any_flat or length <= 1e-12
+        coords += [ax, ay, az, bx, by, bz, cx, cy, cz]
+        normals += [nx, ny, nz]
+        lengths.append(length)
+    if any_flat:
+        keep = [q for q in range(len(lengths)) if not _same_point(coords, 9 * q)]
+        if len(keep) < len(lengths):
+            coords = [x for q in keep for x in coords[9 * q:9 * q + 9]]
+            normals = [x for q in keep for x in normals[3 * q:3 * q + 3]]
+            lengths = [lengths[q] for q in keep]
+        mx = my = mz = 0.0
+        for q in range(len(lengths)):
+            mx, my, mz = mx + normals[3 * q], my + normals[3 * q + 1], mz + normals[3 * q + 2]
+        size = math.sqrt(mx * mx + my * my + mz * mz)
+        mean = (mx / size, my / size, mz / size) if size > 1e-12 else (0.0, 0.0, 1.0)
+        for q in range(len(lengths)):
+            if lengths[q] <= 1e-12:
+                normals[3 * q], normals[3 * q + 1], normals[3 * q + 2] = mean
+                lengths[q] = 1.0
+    for q in range(len(lengths)):
+        length = lengths[q]
+        normals[3 * q] /= length
+        normals[3 * q + 1] /= length
+        normals[3 * q + 2] /= length
+    count = len(lengths)
+    unit = np.array(normals, dtype=np.float32).reshape(-1, 3)
+    return Primitive(np.array(coords, dtype=np.float64).reshape(-1, 3),
+                     np.arange(count * 3, dtype=np.uint32).reshape(-1, 3), material,
+                     normals=np.repeat(unit, 3, axis=0), check=False)
+
+
+def _same_point(coords: list[float], at: int) -> bool:
+    """Whether two corners of the triangle at ``coords[at:at + 9]`` are in one place (to a
+    nanometre, so rounding counts): such a triangle joins nothing up."""
+    for i in range(3):
+        p, q = at + 3 * i, at + 3 * ((i + 1) % 3)
+        if max(abs(coords[p] - coords[q]), abs(coords[p + 1] - coords[q + 1]),
+               abs(coords[p + 2] - coords[q + 2])) < 1e-9:
+            return True
+    return False
+
+
+def _walls(rings: list[list[tuple[float, float]]], z0: float, z1: float) -> list[Any]:
+    """Two triangles per edge of ``rings``: the walls from z0 to z1."""
+    out: list[Any] = []
+    for ring in rings:
+        m = len(ring)
+        for i in range(m):
+            (ax, ay), (bx, by) = ring[i], ring[(i + 1) % m]
+            out.append(((ax, ay, z0), (bx, by, z0), (bx, by, z1)))
+            out.append(((ax, ay, z0), (bx, by, z1), (ax, ay, z1)))
+    return out
 
 
 def _wall(a: np.ndarray, b: np.ndarray, z0: float, z1: float) -> list[np.ndarray]:
@@ -157,49 +208,56 @@ def build(outline: np.ndarray, base: float, eave: float, shape: str, roof_height
     shell beside the main one. ``uvs`` gives every part metre-based texture
     coordinates (facades tile per storey, roofs along their slope).
     """
-    outline = np.asarray(outline, dtype=np.float64)
-    holes = [np.asarray(h, dtype=np.float64) for h in holes]
+    try:
+        # Walls, floor and roof all follow the cleaned rings: a skeleton roof's wall tops
+        # are per edge of them, so a corner on a straight side (common in OSM, where
+        # neighbours share nodes) would otherwise leave the walls one edge out of step.
+        cleaned = clean_rings(outline, holes)
+    except SkeletonError:
+        cleaned = [_ring(outline), *(_ring(h) for h in holes)]  # degenerate: the flat fallback takes it
+    outline = np.array(cleaned[0], dtype=np.float64)
+    holes = [np.array(h, dtype=np.float64) for h in cleaned[1:]]
     insets = insets or Insets()
     levels = sorted({float(h) for h in (floor_heights or []) if 0 < h < eave - base - 1e-6})
     cuts = [base] + [base + h for h in levels][: MAX_FLOORS - 1] + [eave]
     if insets.terrace_m > 0 and len(cuts) >= 3 and not holes:
         inner = _offset(outline, -insets.terrace_m)
         if inner is not None:
-            lower = build(outline, base, cuts[-2], "flat", 0.0, [c - base for c in cuts[1:-2]],
+            below = build(outline, base, cuts[-2], "flat", 0.0, [c - base for c in cuts[1:-2]],
                           Insets(insets.cornice_m, insets.cornice_height_m, insets.plinth_m, insets.plinth_height_m),
                           uvs=uvs)
-            upper = build(inner, cuts[-2], eave, shape, roof_height, None,
+            above = build(inner, cuts[-2], eave, shape, roof_height, None,
                           Insets(insets.cornice_m, insets.cornice_height_m), orientation=orientation, uvs=uvs)
-            top = len(cuts) - 2
-            for p in upper.primitives:  # the set-back storey keeps its own storey material
+            last = len(cuts) - 2
+            for p in above.primitives:  # the set-back storey keeps its own storey material
                 if p.material == FLOOR:
-                    p.material = FLOOR + top
-            return Built(lower.primitives + upper.primitives, upper.shape, upper.reason, upper.ridge_z)
+                    p.material = FLOOR + last
+            return Built(below.primitives + above.primitives, above.shape, above.reason, above.ridge_z)
     roof, built_shape, reason = roof_for(shape, outline, eave, roof_height, holes, orientation)
     if built_shape == "flat" and shape != "flat" and roof_height > 0:
         # Fell back all the way: a flat top at the building's full height, not at the eaves.
         flat_top = build(outline, base, eave + roof_height, "flat", 0.0, floor_heights, insets, holes, uvs=uvs)
         return Built(flat_top.primitives, "flat", reason, flat_top.ridge_z)
-    rings = [outline, *holes]
-    starts = np.concatenate(rings)
-    ends_xy = np.concatenate([np.roll(r, -1, axis=0) for r in rings])
+    rings = cleaned
+    corners = [p for ring in rings for p in ring]
+    following = [ring[(i + 1) % len(ring)] for ring in rings for i in range(len(ring))]
     storeys = list(zip(cuts[:-1], cuts[1:]))
-    gable_tris = []
+    gable_tris: list[Any] = []
     for i, top in enumerate(roof.tops):
         if len(top) > 2 or abs(top[0][2] - eave) > 1e-9 or abs(top[-1][2] - eave) > 1e-9:
             # A gable or a sloped wall top above the eaves: a fan over the eave line
             # (convex for gables and sheds).
-            upper = [np.array([*starts[i], eave]), np.array([*ends_xy[i], eave]), *reversed(top)]
-            gable_tris += [np.array([upper[0], upper[j], upper[j + 1]]) for j in range(1, len(upper) - 1)]
-    floor_xy = np.vstack([outline, *holes]) if holes else outline
+            upper = [(*corners[i], eave), (*following[i], eave), *reversed(top)]
+            gable_tris += [(upper[0], upper[j], upper[j + 1]) for j in range(1, len(upper) - 1)]
+    floor_xy = np.array(corners, dtype=np.float64)
     ends = list(np.cumsum([len(outline)] + [len(h) for h in holes]))
-    tri = _earcut(floor_xy, ends)[:, ::-1]
-    slab = np.concatenate([floor_xy[tri], np.full((len(tri), 3, 1), base)], axis=2)
+    slab = [((x, y, base), (u, v, base), (p, q, base))  # facing down: earcut's order reversed
+            for (p, q), (u, v), (x, y) in ([corners[k] for k in t] for t in _earcut(floor_xy, ends).tolist())]
     prims = [_flat_primitive(slab, SLAB)]
     # Every storey's walls are the same triangles at another height: build them once at
     # unit height and reuse the faces, normals and (for equal storey heights) UVs, which
     # the glTF writer then stores once for all storeys.
-    unit = _flat_primitive(_walls(starts, ends_xy, 0.0, 1.0), FLOOR)
+    unit = _flat_primitive(_walls(rings, 0.0, 1.0), FLOOR)
     uvs_by_height: dict[float, np.ndarray] = {}
     for k, (z0, z1) in enumerate(storeys):
         v = unit.vertices.copy()
@@ -212,7 +270,7 @@ def build(outline: np.ndarray, base: float, eave: float, shape: str, roof_height
                                              z1 - z0, base_z=z0)
         prim = Primitive(v, unit.faces, FLOOR + k, normals=unit.normals, uvs=uvs_by_height.get(height), check=False)
         if gable_tris and k == len(storeys) - 1:
-            gables = _flat_primitive(np.asarray(gable_tris, dtype=np.float64), FLOOR + k)
+            gables = _flat_primitive(gable_tris, FLOOR + k)
             if uvs:
                 gables.uvs = wall_uvs(gables, z1 - z0, base_z=z0)
             (prim,) = merge_by_material([prim, gables])

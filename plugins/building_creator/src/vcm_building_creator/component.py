@@ -170,7 +170,7 @@ class Roofs(SceneGenerator):
         for p in node.primitives:
             # Built in float64 for exact joins; kept in float32 as the GIS step keeps a city
             # (half the memory, and glTF stores float32 anyway: 0.5 mm 5 km from the origin).
-            p.vertices = p.vertices.astype(np.float32)
+            p.vertices = np.asarray(p.vertices, dtype=np.float32)
         meta.update(roof_shape=shapes[0], roof_shape_asked=asked, roof_height_m=round(rh, 4),
                     eave_height_m=round(eave, 4))
         if reasons:

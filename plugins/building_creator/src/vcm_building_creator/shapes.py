@@ -39,27 +39,51 @@ class Roof:
     ridge_z: float = 0.0
 
 
-def _coincident(tris: np.ndarray) -> np.ndarray:
-    """For (n, 3, d) triangles, whether two of each one's corners are in one place (to a
-    nanometre, so rounding counts): such a triangle joins nothing up."""
-    return np.min([np.abs(tris[:, i] - tris[:, (i + 1) % 3]).max(axis=1) for i in range(3)], axis=0) < 1e-9
-
-
-def _earcut(xy: np.ndarray, ends: list[int] | None = None) -> np.ndarray:
+def _earcut(xy: list[Point], ends: list[int] | None = None) -> list[tuple[int, int, int]]:
     """Triangles (indices into ``xy``) counter-clockwise; ``ends`` closes rings (holes after the first)."""
+    x0, y0 = xy[0]
+    flat = np.array([(x - x0, y - y0) for x, y in xy], dtype=np.float64)
     ends_arr = np.array(ends if ends else [len(xy)], dtype=np.uint32)
-    t = mapbox_earcut.triangulate_float64(xy - xy[0], ends_arr).reshape(-1, 3)
-    a, b, c = xy[t[:, 0]], xy[t[:, 1]], xy[t[:, 2]]
-    cross = (b[:, 0] - a[:, 0]) * (c[:, 1] - a[:, 1]) - (b[:, 1] - a[:, 1]) * (c[:, 0] - a[:, 0])
+    found = mapbox_earcut.triangulate_float64(flat, ends_arr).reshape(-1, 3).tolist()
+    tris: list[tuple[int, int, int]] = []
+    crosses: list[float] = []
+    slivers = False
+    for a, b, c in found:
+        (ax, ay), (bx, by), (cx, cy) = xy[a], xy[b], xy[c]
+        cross = (bx - ax) * (cy - ay) - (by - ay) * (cx - ax)
+        slivers = slivers or abs(cross) <= 1e-12
+        tris.append((a, b, c))
+        crosses.append(cross)
     # Slivers over collinear outline corners (a T's straight side) have no area but
-    # join the corner in the middle to the rest: they stay, or the floor has a crack.
+    # join the corner in the middle to the rest: they stay, or the floor has a crack;
+    # those with two corners in one place (to a nanometre) join nothing and go.
+    if slivers:
+        keep = [q for q in range(len(tris)) if not _coincident([xy[k] for k in tris[q]])]
+        tris = [tris[q] for q in keep]
+        crosses = [crosses[q] for q in keep]
     # Earcut winds all its triangles one way, so the total area says which.
-    if (np.abs(cross) <= 1e-12).any():
-        same = _coincident(xy[t])
-        t, cross = t[~same], cross[~same]
-    if cross.sum() < 0:
-        t = t[:, ::-1]
-    return t
+    if sum(crosses) < 0:
+        tris = [(c, b, a) for a, b, c in tris]
+    return tris
+
+
+def _coincident(corners: list[Point]) -> bool:
+    """Whether two of a triangle's corners are in one place (to a nanometre, so rounding counts)."""
+    for i in range(3):
+        (px, py), (qx, qy) = corners[i], corners[(i + 1) % 3]
+        if max(abs(px - qx), abs(py - qy)) < 1e-9:
+            return True
+    return False
+
+
+def _with_holes(outline: Any, holes: Any) -> tuple[list[Point], list[int]]:
+    rings = [_ring(outline), *(_ring(h) for h in holes)]
+    ends = []
+    total = 0
+    for ring in rings:
+        total += len(ring)
+        ends.append(total)
+    return [p for ring in rings for p in ring], ends
 
 
 def _ring(points: Any) -> Ring:
@@ -80,12 +104,6 @@ def _flat_tops(outline: Any, z: float, holes: Any = ()) -> list[list[Any]]:
     return tops
 
 
-def _with_holes(outline: np.ndarray, holes) -> tuple[np.ndarray, list[int]]:
-    xy = np.vstack([outline, *holes]) if holes else outline
-    ends = list(np.cumsum([len(outline)] + [len(h) for h in holes]))
-    return xy, ends
-
-
 def _no_holes(holes, shape: str) -> None:
     if len(holes):
         raise ShapeError(f"{shape} roofs are not built over courtyards")
@@ -95,10 +113,10 @@ def _lift(xy: np.ndarray, z: np.ndarray) -> np.ndarray:
     return np.column_stack([xy, z])
 
 
-def flat(outline: np.ndarray, eave: float, height: float, holes=()) -> Roof:
+def flat(outline: Any, eave: float, height: float, holes: Any = ()) -> Roof:
     xy, ends = _with_holes(outline, holes)
-    pts = _lift(xy, np.full(len(xy), eave))
-    return Roof([pts[t] for t in _earcut(xy, ends)], _flat_tops(outline, eave, holes), eave)
+    pts = [(x, y, eave) for x, y in xy]
+    return Roof([(pts[a], pts[b], pts[c]) for a, b, c in _earcut(xy, ends)], _flat_tops(outline, eave, holes), eave)
 
 
 def shed(outline: np.ndarray, eave: float, height: float, holes=(), direction_deg: float | None = None) -> Roof:
@@ -115,15 +133,15 @@ def shed(outline: np.ndarray, eave: float, height: float, holes=(), direction_de
     s0 = outline @ -down
     lo, span = s0.min(), max(s0.max() - s0.min(), 1e-9)
     xy, ends = _with_holes(outline, holes)
-    z = eave + height * (xy @ -down - lo) / span
-    pts = _lift(xy, z)
+    z = eave + height * (np.array(xy) @ -down - lo) / span
+    pts = _lift(np.array(xy), z)
 
     def at(p):
         return np.array([*p, eave + height * (float(p @ -down) - lo) / span])
 
     rings = [outline, *holes]
     tops = [[at(r[i]), at(r[(i + 1) % len(r)])] for r in rings for i in range(len(r))]
-    return Roof([pts[t] for t in _earcut(xy, ends)], tops, float(z.max()))
+    return Roof([pts[list(t)] for t in _earcut(xy, ends)], tops, float(z.max()))
 
 
 def _faces(outline: Any, holes: Any = ()) -> tuple[list[Ring], list[Face], float]:
@@ -160,8 +178,7 @@ def _face_triangles(xy: list[Point], ring_z: list[float]) -> list[Tri]:
         flat = [i for i in range(n) if abs(crosses[i]) <= 1e-14]
         apex = (flat[0] + 1) % n if flat else 0
         return [(pts[apex], pts[(apex + k) % n], pts[(apex + k + 1) % n]) for k in range(1, n - 1)]
-    corners = _earcut(np.array(xy, dtype=np.float64)).tolist()
-    return [(pts[a], pts[b], pts[c]) for a, b, c in corners]
+    return [(pts[a], pts[b], pts[c]) for a, b, c in _earcut(xy)]
 
 
 def hipped(outline: np.ndarray, eave: float, height: float, holes=()) -> Roof:
@@ -401,10 +418,11 @@ def pyramidal(outline: np.ndarray, eave: float, height: float, holes=()) -> Roof
     """All faces meet at one apex above the centroid (the footprint must be star-shaped around it)."""
     _no_holes(holes, "pyramidal")
     c = _star_centre(outline)
-    n = len(outline)
-    apex = np.array([*c, eave + height])
-    tris = [np.array([[*outline[i], eave], [*outline[(i + 1) % n], eave], apex]) for i in range(n)]
-    return Roof(tris, _flat_tops(outline, eave), eave + height)
+    ring = _ring(outline)
+    n = len(ring)
+    apex = (float(c[0]), float(c[1]), eave + height)
+    tris = [((*ring[i], eave), (*ring[(i + 1) % n], eave), apex) for i in range(n)]
+    return Roof(tris, _flat_tops(ring, eave), eave + height)
 
 
 def _centroid(outline: np.ndarray) -> np.ndarray:
@@ -461,55 +479,67 @@ def onion(outline: np.ndarray, eave: float, height: float, holes=()) -> Roof:
     return _lofted(outline, eave, height, holes, profile, "onion")
 
 
-def _upward(tris: list[np.ndarray]) -> list[np.ndarray]:
+def _upward(tris: list[Any]) -> list[Any]:
     """Triangles wound so that they face up (every roof face here does)."""
-    out = []
+    out: list[Any] = []
     for t in tris:
-        e1, e2 = t[1] - t[0], t[2] - t[0]
-        out.append(t if e1[0] * e2[1] - e1[1] * e2[0] >= 0 else t[[0, 2, 1]])
+        a, b, c = t
+        cross = (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0])
+        out.append(t if cross >= 0 else (a, c, b))
     return out
 
 
-def _rectangle(outline: np.ndarray, holes, shape: str, across: bool = False):
+def _rectangle(outline: Any, holes: Any, shape: str, across: bool = False) -> tuple[int, list[Point]]:
     """Corners a, b, c, d with a-b a short side (a long one when ``across``), counter-clockwise,
     for rectangle-only shapes: their ridge runs from a-b to c-d."""
     _no_holes(holes, shape)
     if not _rectangular(outline, ()):
         raise ShapeError(f"{shape} roofs need a rectangular footprint")
-    sides = [outline[(i + 1) % 4] - outline[i] for i in range(4)]
-    k = 0 if np.linalg.norm(sides[0]) <= np.linalg.norm(sides[1]) else 1
+    ring = _ring(outline)
+    k = 0 if _length(ring[0], ring[1]) <= _length(ring[1], ring[2]) else 1
     if across:
         k = 1 - k
-    return k, [outline[(k + i) % 4] for i in range(4)]
+    return k, [ring[(k + i) % 4] for i in range(4)]
 
 
-def _vault(outline, eave, height, holes, shape, profile, across: bool = False) -> Roof:
+def _along(p: Point, q: Point, s: float) -> Point:
+    """The point ``s`` of the way from p to q; the corners themselves at the ends (p + (q - p)
+    need not be q)."""
+    if s == 0:
+        return p
+    if s == 1:
+        return q
+    return (p[0] + (q[0] - p[0]) * s, p[1] + (q[1] - p[1]) * s)
+
+
+def _vault(outline: Any, eave: float, height: float, holes: Any, shape: str, profile: list[tuple[float, float]],
+           across: bool = False) -> Roof:
     """A roof whose cross-section ``profile`` (share across the short side, share of the
     height) runs the length of a rectangle (its width when ``across``), with gable walls at both ends."""
     k, (a, b, c, d) = _rectangle(outline, holes, shape, across)
-
-    def along(p, q, s):  # the corners themselves at the ends: p + (q - p) need not be q
-        return p if s == 0 else q if s == 1 else p + (q - p) * s
-
-    arc_ab = [np.array([*along(a, b, s), eave + height * z]) for s, z in profile]
-    arc_dc = [np.array([*along(d, c, s), eave + height * z]) for s, z in profile]
-    tris = []
+    arc_ab: list[P3] = [(*_along(a, b, s), eave + height * z) for s, z in profile]
+    arc_dc: list[P3] = [(*_along(d, c, s), eave + height * z) for s, z in profile]
+    tris: list[Tri] = []
     for i in range(len(profile) - 1):
         p0, p1, q0, q1 = arc_ab[i], arc_ab[i + 1], arc_dc[i], arc_dc[i + 1]
-        tris += [np.array([p0, p1, q0]), np.array([q0, p1, q1])]
+        tris += [(p0, p1, q0), (q0, p1, q1)]
     tops = _flat_tops(outline, eave)
-    tops[k % 4] = arc_ab  # the end over a-b, from a to b
+    tops[k % 4] = list(arc_ab)  # the end over a-b, from a to b
     tops[(k + 2) % 4] = arc_dc[::-1]  # over c-d, from c to d
     return Roof(_upward(tris), tops, eave + height * max(z for _, z in profile))
 
 
-def _rectangular(outline: np.ndarray, holes) -> bool:
+def _rectangular(outline: Any, holes: Any) -> bool:
     """Whether the footprint is a rectangle without courtyards (closed-form roofs)."""
     if len(holes) or len(outline) != 4:
         return False
-    sides = [outline[(i + 1) % 4] - outline[i] for i in range(4)]
-    return all(abs(float(np.dot(sides[i], sides[(i + 1) % 4]))) <= 1e-6 * np.linalg.norm(sides[i]) ** 2
-               for i in range(4))
+    ring = _ring(outline)
+    sides = [(ring[(i + 1) % 4][0] - ring[i][0], ring[(i + 1) % 4][1] - ring[i][1]) for i in range(4)]
+    for i in range(4):
+        (ux, uy), (vx, vy) = sides[i], sides[(i + 1) % 4]
+        if abs(ux * vx + uy * vy) > 1e-6 * (ux * ux + uy * uy):
+            return False
+    return True
 
 
 def round_roof(outline: np.ndarray, eave: float, height: float, holes=(), segments: int = 10,
@@ -549,7 +579,8 @@ def half_hipped(outline: np.ndarray, eave: float, height: float, holes=(), gable
     other footprints (each wing's end half-hipped)."""
     if not _rectangular(outline, holes):
         return _skeleton_gabled(outline, eave, height, holes, gable_share, "half-hipped")
-    k, (a, b, c, d) = _rectangle(outline, holes, "half-hipped", across)
+    k, corners = _rectangle(outline, holes, "half-hipped", across)
+    a, b, c, d = (np.array(p, dtype=np.float64) for p in corners)
     width, length = float(np.linalg.norm(b - a)), float(np.linalg.norm(c - b))
     ey, ex = (b - a) / width, (c - b) / length
     run = (width / 2) * (1 - gable_share)  # the hips keep the long slopes' pitch

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, Final
 
 import numpy as np
 
@@ -157,16 +157,35 @@ def _flat_primitive(tris: Any, material: int) -> Primitive:
             if lengths[q] <= 1e-12:
                 normals[3 * q], normals[3 * q + 1], normals[3 * q + 2] = mean
                 lengths[q] = 1.0
-    for q in range(len(lengths)):
-        length = lengths[q]
-        normals[3 * q] /= length
-        normals[3 * q + 1] /= length
-        normals[3 * q + 2] /= length
     count = len(lengths)
-    unit = np.array(normals, dtype=np.float32).reshape(-1, 3)
-    return Primitive(np.array(coords, dtype=np.float64).reshape(-1, 3),
-                     np.arange(count * 3, dtype=np.uint32).reshape(-1, 3), material,
-                     normals=np.repeat(unit, 3, axis=0), check=False)
+    per_vertex: list[float] = []
+    for q in range(count):
+        length = lengths[q]
+        unit = [normals[3 * q] / length, normals[3 * q + 1] / length, normals[3 * q + 2] / length]
+        per_vertex += unit * 3
+    return Primitive(np.array(coords, dtype=np.float64).reshape(-1, 3), _sequence(count), material,
+                     normals=np.array(per_vertex, dtype=np.float32).reshape(-1, 3), check=False)
+
+
+#: Faces arrays kept for triangle counts up to this (12 bytes a triangle: 1.5 MB for all).
+_SHARED_UP_TO: Final = 512
+_SEQUENCES: dict[int, np.ndarray] = {}
+
+
+def _sequence(count: int) -> np.ndarray:
+    """Faces 0, 1, 2 / 3, 4, 5 / ... of ``count`` flat-shaded triangles (uint32, read-only).
+
+    One array per count up to :data:`_SHARED_UP_TO`, shared by every primitive of that
+    many triangles: the glTF writer then finds it by identity and stores it once, and
+    being read-only, no caller can change it under the others.
+    """
+    found = _SEQUENCES.get(count)
+    if found is None:
+        found = np.arange(count * 3, dtype=np.uint32).reshape(-1, 3)
+        found.flags.writeable = False
+        if count <= _SHARED_UP_TO:
+            _SEQUENCES[count] = found
+    return found
 
 
 def _same_point(coords: list[float], at: int) -> bool:
@@ -249,19 +268,23 @@ def build(outline: np.ndarray, base: float, eave: float, shape: str, roof_height
             # (convex for gables and sheds).
             upper = [(*corners[i], eave), (*following[i], eave), *reversed(top)]
             gable_tris += [(upper[0], upper[j], upper[j + 1]) for j in range(1, len(upper) - 1)]
-    floor_xy = np.array(corners, dtype=np.float64)
-    ends = list(np.cumsum([len(outline)] + [len(h) for h in holes]))
+    ends = [len(rings[0])]
+    for ring in rings[1:]:
+        ends.append(ends[-1] + len(ring))
     slab = [((x, y, base), (u, v, base), (p, q, base))  # facing down: earcut's order reversed
-            for (p, q), (u, v), (x, y) in ([corners[k] for k in t] for t in _earcut(floor_xy, ends).tolist())]
+            for (p, q), (u, v), (x, y) in ([corners[k] for k in t] for t in _earcut(corners, ends))]
     prims = [_flat_primitive(slab, SLAB)]
     # Every storey's walls are the same triangles at another height: build them once at
     # unit height and reuse the faces, normals and (for equal storey heights) UVs, which
     # the glTF writer then stores once for all storeys.
     unit = _flat_primitive(_walls(rings, 0.0, 1.0), FLOOR)
+    # All storeys' vertices in one block (each storey's rows a view of it).
+    block = np.repeat(unit.vertices[None], len(storeys), axis=0)
+    block[:, :, 2] = (np.array([z0 for z0, _ in storeys])[:, None]
+                      + unit.vertices[None, :, 2] * np.array([z1 - z0 for z0, z1 in storeys])[:, None])
     uvs_by_height: dict[float, np.ndarray] = {}
     for k, (z0, z1) in enumerate(storeys):
-        v = unit.vertices.copy()
-        v[:, 2] = z0 + v[:, 2] * (z1 - z0)
+        v = block[k]
         height = round(z1 - z0, 9)
         if uvs and height not in uvs_by_height:
             # A facade image tiles once per storey: v runs 0..1 up each storey (on into a

@@ -339,9 +339,13 @@ def _finish_small(lav: list[_Vertex], now: float, arcs: list[Arc]) -> bool:
     return False
 
 
-#: Wavefronts with more vertices than this use the vectorised event search (numpy's
-#: per-call cost pays off only on large footprints; measured, see the benchmark).
-VECTOR_FROM = 80
+#: Wavefronts with more vertices than this use the vectorised event search: numpy's
+#: per-call cost pays off only on large footprints, and far later once this module is
+#: compiled. Per skeleton of a random star polygon, loop against numpy, compiled: 40
+#: vertices 1.2 against 7.7 ms, 150 33 against 81 ms, 300 225 against 486 ms, 600 2.1
+#: against 3.5 s (plain Python: 28 vertices 2.3 against 4.2 ms, 100 46 against 38 ms).
+#: One threshold for both, so that the build and the source give the same bits.
+VECTOR_FROM = 1000
 
 
 def _next_event(lavs: list[list[_Vertex]], poly: _Polygon, now: float) -> Event | None:

@@ -11,7 +11,7 @@ import numpy as np
 from vcm_building_creator.shapes import ACROSS, BUILDERS, FALLBACK, Roof, ShapeError, _earcut, _ring
 from vcm_building_creator.skeleton import SkeletonError, clean_rings
 from vcm_building_creator.texturing import metre_uvs, wall_uvs
-from vcm_core.scene import Primitive, merge_by_material
+from vcm_core.scene import Primitive
 
 #: Material IDs: the ground slab, the roof, and storey ``i`` (0 = ground floor) at FLOOR + i.
 SLAB, ROOF, INSET, FLOOR = 3, 2, 4, 10
@@ -278,12 +278,20 @@ def build(outline: np.ndarray, base: float, eave: float, shape: str, roof_height
     # unit height and reuse the faces, normals and (for equal storey heights) UVs, which
     # the glTF writer then stores once for all storeys.
     unit = _flat_primitive(_walls(rings, 0.0, 1.0), FLOOR)
-    # All storeys' vertices in one block (each storey's rows a view of it).
+    # All storeys' vertices in one block (each storey's rows a view of it), each at its
+    # storey's very heights, so storeys and the roof meet on the same bits.
     block = np.repeat(unit.vertices[None], len(storeys), axis=0)
-    block[:, :, 2] = (np.array([z0 for z0, _ in storeys])[:, None]
-                      + unit.vertices[None, :, 2] * np.array([z1 - z0 for z0, z1 in storeys])[:, None])
+    block[:, :, 2] = np.where(unit.vertices[None, :, 2] > 0.5, np.array([z1 for _, z1 in storeys])[:, None],
+                              np.array([z0 for z0, _ in storeys])[:, None])
     uvs_by_height: dict[float, np.ndarray] = {}
     for k, (z0, z1) in enumerate(storeys):
+        if gable_tris and k == len(storeys) - 1:
+            # The top storey and the gables above it: one primitive, built at once.
+            crowned = _flat_primitive(_walls(rings, z0, z1) + gable_tris, FLOOR + k)
+            if uvs:
+                crowned.uvs = wall_uvs(crowned, z1 - z0, base_z=z0)
+            prims.append(crowned)
+            continue
         v = block[k]
         height = round(z1 - z0, 9)
         if uvs and height not in uvs_by_height:
@@ -291,13 +299,8 @@ def build(outline: np.ndarray, base: float, eave: float, shape: str, roof_height
             # gable above the eaves), u the same metres along the wall.
             uvs_by_height[height] = wall_uvs(Primitive(v, unit.faces, FLOOR, normals=unit.normals, check=False),
                                              z1 - z0, base_z=z0)
-        prim = Primitive(v, unit.faces, FLOOR + k, normals=unit.normals, uvs=uvs_by_height.get(height), check=False)
-        if gable_tris and k == len(storeys) - 1:
-            gables = _flat_primitive(gable_tris, FLOOR + k)
-            if uvs:
-                gables.uvs = wall_uvs(gables, z1 - z0, base_z=z0)
-            (prim,) = merge_by_material([prim, gables])
-        prims.append(prim)
+        prims.append(Primitive(v, unit.faces, FLOOR + k, normals=unit.normals, uvs=uvs_by_height.get(height),
+                               check=False))
     extras: list[np.ndarray] = []
     # Bands reach 1 mm into the wall, so they are shells of their own rather than
     # sharing (and doubling) the wall's edges.

@@ -286,7 +286,7 @@ class GltfBuilder:
         self._accessor_cache: dict[tuple, int] = {}
         # Accessors by array identity, one table per variant; the arrays are kept
         # referenced (in _kept) so no id can be reused by another array.
-        self._accessor_by_id: dict[Any, dict[int, int]] = {}
+        self._accessor_by_id: dict[Any, dict[int, int]] = {None: {}, np.uint16: {}, np.uint32: {}}
         self._kept: list[np.ndarray] = []
         #: "<node>:<joint>" -> glTF node index, for animations of skeletons
         self.joint_nodes: dict[str, int] = {}
@@ -384,7 +384,8 @@ class GltfBuilder:
     def primitive(self, prim: Primitive, extra_attributes: dict[str, int] | None = None) -> dict[str, Any] | _Prim:
         """The primitive's JSON: a compact :class:`_Prim` when it is plain (no skin, morph
         targets or extra attributes), else a dict."""
-        # POSITION and NORMAL inline: a city writes hundreds of thousands of them.
+        # POSITION, NORMAL and indices inline, with their look-ups by identity first: a
+        # city writes over a million primitives, most sharing their normals and indices.
         vec3, accessors = self.groups["vec3"], self.doc["accessors"]
         n = len(prim.vertices)
         offset = vec3.add(prim.vertices)
@@ -392,8 +393,10 @@ class GltfBuilder:
         vec3.minmax_doc.append(len(accessors))
         position = accessors.add(self._group_ids["vec3"], offset, FLOAT, n, "VEC3")
         normal = texcoord = -1
-        if prim.normals is not None:
-            normal = self._shared(prim.normals, lambda: self._vec3_accessor(prim.normals))
+        normals = prim.normals
+        if normals is not None:
+            found = self._accessor_by_id[None].get(id(normals))
+            normal = found if found is not None else self._shared(normals, lambda: self._vec3_accessor(normals))
         faces = prim.faces
         if prim.uvs is not None and prim.material in self.textured:
             # UVs only where a texture reads them: elsewhere they are dead weight
@@ -408,8 +411,10 @@ class GltfBuilder:
             skin["JOINTS_0"] = self.accessor("joints4" if joints.dtype == np.uint8 else "joints8", joints, "VEC4")
             skin["WEIGHTS_0"] = self.accessor("vec4", weights, "VEC4")
         index_type = np.uint16 if n < 65536 else np.uint32
-        indices = self._shared(faces, lambda: self.accessor("index", faces.astype(index_type).ravel(), "SCALAR"),
-                               index_type)
+        indices = self._accessor_by_id[index_type].get(id(faces))
+        if indices is None:
+            indices = self._shared(faces, lambda: self.accessor("index", faces.astype(index_type).ravel(), "SCALAR"),
+                                   index_type)
         plain = _Prim(position, normal, texcoord, indices, self.material_index.get(prim.material, -1))
         if not (skin or extra_attributes or prim.morph_targets):
             return plain

@@ -67,11 +67,12 @@ def _earcut(xy: list[Point], ends: list[int] | None = None) -> list[tuple[int, i
     return tris
 
 
-def _coincident(corners: list[Point]) -> bool:
-    """Whether two of a triangle's corners are in one place (to a nanometre, so rounding counts)."""
+def _coincident(corners: Any) -> bool:
+    """Whether two of a triangle's three corners (2D or 3D points) are in one place, to a
+    nanometre so that rounding counts: such a triangle joins nothing up."""
     for i in range(3):
-        (px, py), (qx, qy) = corners[i], corners[(i + 1) % 3]
-        if max(abs(px - qx), abs(py - qy)) < 1e-9:
+        p, q = corners[i], corners[(i + 1) % 3]
+        if max(abs(float(p[k]) - float(q[k])) for k in range(len(p))) < 1e-9:
             return True
     return False
 

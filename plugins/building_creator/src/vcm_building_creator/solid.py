@@ -8,7 +8,7 @@ from typing import Any, Final
 
 import numpy as np
 
-from vcm_building_creator.shapes import ACROSS, BUILDERS, FALLBACK, Roof, ShapeError, _earcut, _ring
+from vcm_building_creator.shapes import ACROSS, BUILDERS, FALLBACK, Roof, ShapeError, _coincident, _earcut, _ring
 from vcm_building_creator.skeleton import SkeletonError, clean_rings
 from vcm_building_creator.texturing import metre_uvs, wall_uvs
 from vcm_core.scene import Primitive
@@ -143,7 +143,7 @@ def _flat_primitive(tris: Any, material: int) -> Primitive:
         normals += [nx, ny, nz]
         lengths.append(length)
     if any_flat:
-        keep = [q for q in range(len(lengths)) if not _same_point(coords, 9 * q)]
+        keep = [q for q in range(len(lengths)) if not _coincident(rows[q])]
         if len(keep) < len(lengths):
             coords = [x for q in keep for x in coords[9 * q:9 * q + 9]]
             normals = [x for q in keep for x in normals[3 * q:3 * q + 3]]
@@ -186,17 +186,6 @@ def _sequence(count: int) -> np.ndarray:
         if count <= _SHARED_UP_TO:
             _SEQUENCES[count] = found
     return found
-
-
-def _same_point(coords: list[float], at: int) -> bool:
-    """Whether two corners of the triangle at ``coords[at:at + 9]`` are in one place (to a
-    nanometre, so rounding counts): such a triangle joins nothing up."""
-    for i in range(3):
-        p, q = at + 3 * i, at + 3 * ((i + 1) % 3)
-        if max(abs(coords[p] - coords[q]), abs(coords[p + 1] - coords[q + 1]),
-               abs(coords[p + 2] - coords[q + 2])) < 1e-9:
-            return True
-    return False
 
 
 def _walls(rings: list[list[tuple[float, float]]], z0: float, z1: float) -> list[Any]:

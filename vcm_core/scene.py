@@ -214,10 +214,11 @@ class Scene:
 
         def flush() -> None:
             # Concatenating a few thousand small arrays, then one reduction, is far
-            # cheaper than a reduction per array.
+            # cheaper than a reduction per array; and a column at a time, since numpy
+            # reduces an (n, 3) array over its rows about ten times slower.
             joined = np.concatenate(chunk)
-            lo.append(joined.min(axis=0))
-            hi.append(joined.max(axis=0))
+            lo.append([joined[:, k].min() for k in range(joined.shape[1])])
+            hi.append([joined[:, k].max() for k in range(joined.shape[1])])
             chunk.clear()
 
         for node in self.nodes:

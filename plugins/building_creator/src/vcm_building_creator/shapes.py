@@ -16,7 +16,7 @@ from typing import Any
 import mapbox_earcut
 import numpy as np
 
-from vcm_building_creator.skeleton import Face, Point, Ring, SkeletonError, clean_rings, ring_faces
+from vcm_building_creator.skeleton import Face, Point, Ring, SkeletonError, clean_rings, edges_of, points_of, ring_faces
 
 P3 = tuple[float, float, float]
 Tri = tuple[P3, P3, P3]
@@ -91,18 +91,12 @@ def _ring(points: Any) -> Ring:
     """An outline (a list of points or an array) as a list of (x, y) floats."""
     if isinstance(points, list) and (not points or isinstance(points[0], tuple)):
         return points
-    return [(x, y) for x, y in np.asarray(points, dtype=np.float64).tolist()]
+    return points_of(points)
 
 
 def _flat_tops(outline: Any, z: float, holes: Any = ()) -> list[list[Any]]:
     """Wall tops at ``z`` for every edge, outline first, then each hole."""
-    tops: list[list[Any]] = []
-    for ring in [_ring(outline), *(_ring(h) for h in holes)]:
-        m = len(ring)
-        for i in range(m):
-            (ax, ay), (bx, by) = ring[i], ring[(i + 1) % m]
-            tops.append([(ax, ay, z), (bx, by, z)])
-    return tops
+    return [[(ax, ay, z), (bx, by, z)] for (ax, ay), (bx, by) in edges_of([_ring(outline), *(_ring(h) for h in holes)])]
 
 
 def _no_holes(holes, shape: str) -> None:
@@ -284,7 +278,7 @@ def _gabled_faces(outline: Any, holes: Any = (), share: float = 1.0) \
     from its top to the ridge).
     """
     rings, faces, top = _faces(outline, holes)
-    edges = [(ring[i], ring[(i + 1) % len(ring)]) for ring in rings for i in range(len(ring))]
+    edges = edges_of(rings)
     ends = [k for k in range(len(faces)) if len(faces[k]) == 3]
     # Each corner's two edges (within its own ring, holes included).
     ending_at = {_key(e[1]): j for j, e in enumerate(edges)}

@@ -147,13 +147,14 @@ def _clean(points: list[Point]) -> Ring:
     return pts
 
 
-def _points(points: Any) -> list[Point]:
+def points_of(points: Any) -> list[Point]:
+    """A ring of points (an array or a sequence of pairs) as a list of (x, y) floats."""
     return [(float(p[0]), float(p[1])) for p in np.asarray(points, dtype=np.float64).reshape(-1, 2).tolist()]
 
 
 def clean_rings(points: Any, holes: Any = ()) -> list[Ring]:
     """The outline counter-clockwise first, then each hole clockwise, cleaned."""
-    return [_clean(_points(points))] + [_clean(_points(h))[::-1] for h in holes]
+    return [_clean(points_of(points))] + [_clean(points_of(h))[::-1] for h in holes]
 
 
 def straight_skeleton(points: Any, holes: Any = ()) -> tuple[list[np.ndarray], list[Arc]]:
@@ -506,8 +507,9 @@ def _next_event_vectorised(lavs: list[list[_Vertex]], poly: _Polygon, now: float
     return (t_best, kind, li, i, j, lj)
 
 
-def edges_of(rings: list[np.ndarray]) -> list[tuple[np.ndarray, np.ndarray]]:
-    """(start, end) of every edge, numbered as :func:`straight_skeleton` numbers them."""
+def edges_of(rings: Any) -> list[tuple[Any, Any]]:
+    """(start, end) of every edge of ``rings`` (arrays or lists of points), numbered as
+    :func:`straight_skeleton` numbers them."""
     return [(ring[i], ring[(i + 1) % len(ring)]) for ring in rings for i in range(len(ring))]
 
 

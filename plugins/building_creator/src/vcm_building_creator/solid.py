@@ -8,8 +8,18 @@ from typing import Any, Final
 
 import numpy as np
 
-from vcm_building_creator.shapes import ACROSS, BUILDERS, FALLBACK, Roof, ShapeError, _coincident, _earcut, _ring
-from vcm_building_creator.skeleton import SkeletonError, clean_rings
+from vcm_building_creator.shapes import (
+    ACROSS,
+    BUILDERS,
+    FALLBACK,
+    Roof,
+    ShapeError,
+    _coincident,
+    _earcut,
+    _ring,
+    _with_holes,
+)
+from vcm_building_creator.skeleton import SkeletonError, clean_rings, edges_of
 from vcm_building_creator.texturing import metre_uvs, wall_uvs
 from vcm_core.scene import Primitive
 
@@ -41,11 +51,11 @@ def _offset(outline: np.ndarray, distance: float) -> np.ndarray | None:
     return ring if len(ring) >= 3 else None
 
 
-def _band(inner: np.ndarray, outer: np.ndarray, z0: float, z1: float) -> list[np.ndarray]:
+def _band(inner: np.ndarray, outer: np.ndarray, z0: float, z1: float) -> list[Any]:
     """A closed ring solid between two outlines (counter-clockwise), from z0 to z1."""
     import mapbox_earcut
 
-    tris: list[np.ndarray] = []
+    tris: list[Any] = []
     xy = np.vstack([outer, inner[::-1]])  # earcut wants the hole clockwise
     t = mapbox_earcut.triangulate_float64(xy, np.array([len(outer), len(xy)], dtype=np.uint32)).reshape(-1, 3)
     for a, b, c in t:
@@ -56,13 +66,8 @@ def _band(inner: np.ndarray, outer: np.ndarray, z0: float, z1: float) -> list[np
         up = [pa, pb, pc] if cross > 0 else [pa, pc, pb]
         tris.append(np.array([[*q, z1] for q in up]))
         tris.append(np.array([[*q, z0] for q in up[::-1]]))
-    for ring, outward in ((outer, True), (inner, False)):
-        n = len(ring)
-        for i in range(n):
-            a, b = ring[i], ring[(i + 1) % n]
-            quad = _wall(a, b, z0, z1) if outward else _wall(b, a, z0, z1)
-            tris.extend(quad)
-    return tris
+    # The inner ring's walls face the courtyard: its edges run the other way round.
+    return tris + _walls([_ring(outer), _ring(inner)[::-1]], z0, z1)
 
 
 @dataclass
@@ -200,11 +205,6 @@ def _walls(rings: list[list[tuple[float, float]]], z0: float, z1: float) -> list
     return out
 
 
-def _wall(a: np.ndarray, b: np.ndarray, z0: float, z1: float) -> list[np.ndarray]:
-    A0, B0, B1, A1 = (np.array([*a, z0]), np.array([*b, z0]), np.array([*b, z1]), np.array([*a, z1]))
-    return [np.array([A0, B0, B1]), np.array([A0, B1, A1])]
-
-
 def build(outline: np.ndarray, base: float, eave: float, shape: str, roof_height: float,
           floor_heights: list[float] | None = None, insets: Insets | None = None, holes=(),
           orientation: Orientation | None = None, uvs: bool = True) -> Built:
@@ -247,19 +247,15 @@ def build(outline: np.ndarray, base: float, eave: float, shape: str, roof_height
         flat_top = build(outline, base, eave + roof_height, "flat", 0.0, floor_heights, insets, holes, uvs=uvs)
         return Built(flat_top.primitives, "flat", reason, flat_top.ridge_z)
     rings = cleaned
-    corners = [p for ring in rings for p in ring]
-    following = [ring[(i + 1) % len(ring)] for ring in rings for i in range(len(ring))]
     storeys = list(zip(cuts[:-1], cuts[1:]))
     gable_tris: list[Any] = []
-    for i, top in enumerate(roof.tops):
+    for (start, end), top in zip(edges_of(rings), roof.tops):
         if len(top) > 2 or abs(top[0][2] - eave) > 1e-9 or abs(top[-1][2] - eave) > 1e-9:
             # A gable or a sloped wall top above the eaves: a fan over the eave line
             # (convex for gables and sheds).
-            upper = [(*corners[i], eave), (*following[i], eave), *reversed(top)]
+            upper = [(*start, eave), (*end, eave), *reversed(top)]
             gable_tris += [(upper[0], upper[j], upper[j + 1]) for j in range(1, len(upper) - 1)]
-    ends = [len(rings[0])]
-    for ring in rings[1:]:
-        ends.append(ends[-1] + len(ring))
+    corners, ends = _with_holes(rings[0], rings[1:])
     slab = [((x, y, base), (u, v, base), (p, q, base))  # facing down: earcut's order reversed
             for (p, q), (u, v), (x, y) in ([corners[k] for k in t] for t in _earcut(corners, ends))]
     prims = [_flat_primitive(slab, SLAB)]
@@ -290,7 +286,7 @@ def build(outline: np.ndarray, base: float, eave: float, shape: str, roof_height
                                              z1 - z0, base_z=z0)
         prims.append(Primitive(v, unit.faces, FLOOR + k, normals=unit.normals, uvs=uvs_by_height.get(height),
                                check=False))
-    extras: list[np.ndarray] = []
+    extras: list[Any] = []
     # Bands reach 1 mm into the wall, so they are shells of their own rather than
     # sharing (and doubling) the wall's edges.
     embedded = _offset(outline, -0.001) if (insets.cornice_m > 0 or insets.plinth_m > 0) else None

@@ -284,8 +284,8 @@ class GltfBuilder:
         self.material_index: dict[int, int] = {}
         self.textured: set[int] = set()
         self._accessor_cache: dict[tuple, int] = {}
-        # Accessors by array identity, one table per variant; the arrays are kept
-        # referenced (in _kept) so no id can be reused by another array.
+        # Accessors by array identity, one table per variant (see _shared); the arrays are
+        # kept referenced (in _kept) so no id can be reused by another array.
         self._accessor_by_id: dict[Any, dict[int, int]] = {None: {}, np.uint16: {}, np.uint32: {}}
         self._kept: list[np.ndarray] = []
         #: "<node>:<joint>" -> glTF node index, for animations of skeletons
@@ -320,16 +320,19 @@ class GltfBuilder:
         offset = self.groups["vec3"].add(array)
         return self.doc["accessors"].add(self._group_ids["vec3"], offset, FLOAT, len(array), "VEC3")
 
-    def _shared(self, array: np.ndarray, make, variant: Any = None) -> int:
+    def _index_accessor(self, faces: np.ndarray, index_type: type) -> int:
+        return self.accessor("index", faces.astype(index_type).ravel(), "SCALAR")
+
+    def _shared(self, array: np.ndarray, variant: Any, make, *args: Any) -> int:
         """The accessor for ``array``: reused when the same array object (or, for tiny
-        arrays, the same bytes) was written before, else ``make()``.
+        arrays, the same bytes) was written before, else ``make(*args)``.
 
         Generators that reuse one array for many meshes (extruded walls of the same
         vertex count share their indices, caps their normals) get one accessor for all.
+        ``variant`` is None for normals and the index type for indices; ``make`` takes
+        arguments rather than being a closure, since a city calls this millions of times.
         """
-        by_id = self._accessor_by_id.get(variant)
-        if by_id is None:
-            by_id = self._accessor_by_id[variant] = {}
+        by_id = self._accessor_by_id[variant]
         found = by_id.get(id(array))
         if found is not None:
             return found
@@ -337,9 +340,9 @@ class GltfBuilder:
             key = (array.dtype.str, array.shape, array.tobytes(), variant)
             found = self._accessor_cache.get(key)
             if found is None:
-                found = self._accessor_cache[key] = make()
+                found = self._accessor_cache[key] = make(*args)
         else:
-            found = make()
+            found = make(*args)
         self._kept.append(array)
         by_id[id(array)] = found
         return found
@@ -384,8 +387,7 @@ class GltfBuilder:
     def primitive(self, prim: Primitive, extra_attributes: dict[str, int] | None = None) -> dict[str, Any] | _Prim:
         """The primitive's JSON: a compact :class:`_Prim` when it is plain (no skin, morph
         targets or extra attributes), else a dict."""
-        # POSITION, NORMAL and indices inline, with their look-ups by identity first: a
-        # city writes over a million primitives, most sharing their normals and indices.
+        # POSITION and NORMAL inline: a city writes over a million primitives.
         vec3, accessors = self.groups["vec3"], self.doc["accessors"]
         n = len(prim.vertices)
         offset = vec3.add(prim.vertices)
@@ -393,10 +395,8 @@ class GltfBuilder:
         vec3.minmax_doc.append(len(accessors))
         position = accessors.add(self._group_ids["vec3"], offset, FLOAT, n, "VEC3")
         normal = texcoord = -1
-        normals = prim.normals
-        if normals is not None:
-            found = self._accessor_by_id[None].get(id(normals))
-            normal = found if found is not None else self._shared(normals, lambda: self._vec3_accessor(normals))
+        if prim.normals is not None:
+            normal = self._shared(prim.normals, None, self._vec3_accessor, prim.normals)
         faces = prim.faces
         if prim.uvs is not None and prim.material in self.textured:
             # UVs only where a texture reads them: elsewhere they are dead weight
@@ -411,10 +411,7 @@ class GltfBuilder:
             skin["JOINTS_0"] = self.accessor("joints4" if joints.dtype == np.uint8 else "joints8", joints, "VEC4")
             skin["WEIGHTS_0"] = self.accessor("vec4", weights, "VEC4")
         index_type = np.uint16 if n < 65536 else np.uint32
-        indices = self._accessor_by_id[index_type].get(id(faces))
-        if indices is None:
-            indices = self._shared(faces, lambda: self.accessor("index", faces.astype(index_type).ravel(), "SCALAR"),
-                                   index_type)
+        indices = self._shared(faces, index_type, self._index_accessor, faces, index_type)
         plain = _Prim(position, normal, texcoord, indices, self.material_index.get(prim.material, -1))
         if not (skin or extra_attributes or prim.morph_targets):
             return plain

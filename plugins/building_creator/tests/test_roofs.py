@@ -7,7 +7,7 @@ import pytest
 import trimesh
 
 from vcm_building_creator.shapes import SHAPES
-from vcm_building_creator.solid import FLOOR, ROOF, SLAB, build
+from vcm_building_creator.solid import FLOOR, ROOF, SLAB, FlatMesh, build
 from vcm_core.testing.meshes import is_closed
 
 RECT = np.array([[0, 0], [10, 0], [10, 6], [0, 6]], float)
@@ -293,6 +293,31 @@ def test_footprints_off_the_grid_close_too(shape):
     for footprint in (FOOTPRINTS["T"] * 1.37 @ rot.T + (385012.3, 12.7), RECT * 0.83 @ rot.T, spike):
         built = build(footprint - footprint.mean(axis=0), 0.0, 9.0, shape, 3.0, [3.0, 6.0])
         assert is_closed(built.primitives), (shape, built.shape)
+
+
+def test_a_shed_whose_wall_top_ends_a_rounding_off_the_eaves_closes():
+    # An L from the benchmark city (tagged skillion): its wall tops end 6e-14 m below
+    # the eaves, so the gable fan over them had slivers of a near-zero edge, joined to
+    # nothing, that left it open.
+    outline = np.array([[5652.63125597184, 462.38513076518893], [5677.63112088641, 478.6592994265164],
+                        [5664.611784772101, 498.65919108015464], [5657.111825705284, 493.77694000916017],
+                        [5665.248910531543, 481.27700804092467], [5655.2489648233, 474.7673404537481],
+                        [5647.1118804261905, 487.26727221804634], [5639.611921574221, 482.38502160307826]])
+    built = build(outline, 0.0, 16.94 - 3.0, "shed", 3.0, [3.0, 6.0, 9.0, 12.0], uvs=False)
+    assert built.shape == "shed"
+    assert is_closed(built.primitives)
+
+
+def test_flat_mesh_drops_triangles_with_two_corners_in_one_place():
+    mesh = FlatMesh(FLOOR)
+    mesh.add(0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0, 0.0)
+    mesh.add(0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 1.0, 0.0, 1e-10)  # two corners a tenth of a nanometre apart
+    mesh.add(0.0, 0.0, 0.0, 0.5, 0.0, 0.0, 1.0, 0.0, 0.0)  # a sliver over collinear corners: it stays
+    prim = mesh.primitive()
+    assert prim.triangle_count == 2
+    assert prim.vertices.tolist()[3:] == [[0.0, 0.0, 0.0], [0.5, 0.0, 0.0], [1.0, 0.0, 0.0]]
+    # the sliver takes the mean normal of the rest; every normal has unit length
+    assert prim.normals.tolist() == [[0.0, 0.0, 1.0]] * 6
 
 
 @pytest.mark.parametrize("shape", ["gambrel", "saltbox", "half_hipped", "round"])

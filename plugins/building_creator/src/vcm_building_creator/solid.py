@@ -7,6 +7,9 @@ from dataclasses import dataclass
 from typing import Any, Final
 
 import numpy as np
+from librt.strings import BytesWriter, write_f32_le
+from librt.vecs import append, vec
+from mypy_extensions import i64
 
 from vcm_building_creator.shapes import (
     ACROSS,
@@ -14,7 +17,6 @@ from vcm_building_creator.shapes import (
     FALLBACK,
     Roof,
     ShapeError,
-    _coincident,
     _earcut,
     _ring,
     _with_holes,
@@ -118,58 +120,158 @@ def _triangles(tris: Any) -> list[Any]:
     return np.asarray(tris, dtype=np.float64).reshape(-1, 3, 3).tolist()
 
 
-def _flat_primitive(tris: Any, material: int) -> Primitive:
-    """Triangles (a list of three points each, or an (n, 3, 3) array) as a flat-shaded primitive.
+class FlatMesh:
+    """Triangles gathered into one flat-shaded primitive (vertices repeated per face).
 
-    Where any triangle has no area, those with two corners in one place (to a
-    nanometre) are dropped. Slivers of no area over collinear corners stay, since they
-    join the mesh up, with the primitive's mean normal: they show nothing, and their
-    neighbours' edges meet theirs. In plain floats: a building's few dozen triangles
-    cost numpy more in calls than in arithmetic.
+    Coordinates and normals go straight into unboxed buffers (``librt.vecs``, mypyc's
+    native vectors), which numpy then reads without a copy: a building's few hundred
+    coordinates as Python floats in lists cost more to make, and to convert, than all
+    the arithmetic on them.
     """
-    rows = _triangles(tris)
-    coords: list[float] = []
-    normals: list[float] = []
-    lengths: list[float] = []
-    any_flat = False
-    for tri in rows:
-        a, b, c = tri[0], tri[1], tri[2]
-        ax, ay, az = float(a[0]), float(a[1]), float(a[2])
-        bx, by, bz = float(b[0]), float(b[1]), float(b[2])
-        cx, cy, cz = float(c[0]), float(c[1]), float(c[2])
+
+    def __init__(self, material: int) -> None:
+        self.material = material
+        self.coords: vec[float] = vec[float]()
+        self.normals: vec[float] = vec[float]()  # per triangle, not unit length
+        self.lengths: vec[float] = vec[float]()
+        self.any_flat = False
+
+    def add(self, ax: float, ay: float, az: float, bx: float, by: float, bz: float,
+            cx: float, cy: float, cz: float) -> None:
+        """One triangle, counter-clockwise seen from outside."""
         e1x, e1y, e1z = bx - ax, by - ay, bz - az
         e2x, e2y, e2z = cx - ax, cy - ay, cz - az
         nx = e1y * e2z - e1z * e2y
         ny = e1z * e2x - e1x * e2z
         nz = e1x * e2y - e1y * e2x
         length = math.sqrt(nx * nx + ny * ny + nz * nz)
-        any_flat = any_flat or length <= 1e-12
-        coords += [ax, ay, az, bx, by, bz, cx, cy, cz]
-        normals += [nx, ny, nz]
-        lengths.append(length)
-    if any_flat:
-        keep = [q for q in range(len(lengths)) if not _coincident(rows[q])]
-        if len(keep) < len(lengths):
-            coords = [x for q in keep for x in coords[9 * q:9 * q + 9]]
-            normals = [x for q in keep for x in normals[3 * q:3 * q + 3]]
-            lengths = [lengths[q] for q in keep]
-        mx = my = mz = 0.0
+        if length <= 1e-12:
+            self.any_flat = True
+        c = self.coords
+        c = append(c, ax)
+        c = append(c, ay)
+        c = append(c, az)
+        c = append(c, bx)
+        c = append(c, by)
+        c = append(c, bz)
+        c = append(c, cx)
+        c = append(c, cy)
+        c = append(c, cz)
+        self.coords = c
+        n = self.normals
+        n = append(n, nx)
+        n = append(n, ny)
+        n = append(n, nz)
+        self.normals = n
+        self.lengths = append(self.lengths, length)
+
+    def extend(self, tris: Any) -> None:
+        """Triangles of three points each: tuples as the skeleton roofs give them, or an
+        array (the numpy builders' (3, 3) arrays, or one (n, 3, 3) array)."""
+        for tri in _triangles(tris):
+            a, b, c = tri[0], tri[1], tri[2]
+            self.add(float(a[0]), float(a[1]), float(a[2]), float(b[0]), float(b[1]), float(b[2]),
+                     float(c[0]), float(c[1]), float(c[2]))
+
+    def walls(self, rings: list[list[tuple[float, float]]], z0: float, z1: float) -> None:
+        """Two triangles per edge of ``rings``: the walls from z0 to z1 (as :func:`_walls`)."""
+        for ring in rings:
+            m = len(ring)
+            for i in range(m):
+                (ax, ay), (bx, by) = ring[i], ring[(i + 1) % m]
+                self.add(ax, ay, z0, bx, by, z0, bx, by, z1)
+                self.add(ax, ay, z0, bx, by, z1, ax, ay, z1)
+
+    def _drop_coincident(self) -> None:
+        """Drop the triangles with two corners in one place (to a nanometre): they join
+        nothing up (see :func:`shapes._coincident`)."""
+        c, n, lengths = self.coords, self.normals, self.lengths
+        keep: vec[i64] = vec[i64]()
         for q in range(len(lengths)):
-            mx, my, mz = mx + normals[3 * q], my + normals[3 * q + 1], mz + normals[3 * q + 2]
-        size = math.sqrt(mx * mx + my * my + mz * mz)
-        mean = (mx / size, my / size, mz / size) if size > 1e-12 else (0.0, 0.0, 1.0)
-        for q in range(len(lengths)):
-            if lengths[q] <= 1e-12:
-                normals[3 * q], normals[3 * q + 1], normals[3 * q + 2] = mean
-                lengths[q] = 1.0
-    count = len(lengths)
-    per_vertex: list[float] = []
-    for q in range(count):
-        length = lengths[q]
-        unit = [normals[3 * q] / length, normals[3 * q + 1] / length, normals[3 * q + 2] / length]
-        per_vertex += unit * 3
-    return Primitive(np.array(coords, dtype=np.float64).reshape(-1, 3), _sequence(count), material,
-                     normals=np.array(per_vertex, dtype=np.float32).reshape(-1, 3), check=False)
+            if not _coincident_at(c, 9 * q):
+                keep = append(keep, q)
+        if len(keep) == len(lengths):
+            return
+        c2, n2, l2 = vec[float](), vec[float](), vec[float]()
+        for q in keep:
+            for k in range(9):
+                c2 = append(c2, c[9 * q + k])
+            for k in range(3):
+                n2 = append(n2, n[3 * q + k])
+            l2 = append(l2, lengths[q])
+        self.coords, self.normals, self.lengths = c2, n2, l2
+
+    def primitive(self) -> Primitive:
+        """The gathered triangles as a primitive.
+
+        Where any triangle has no area, those with two corners in one place (to a
+        nanometre) are dropped. Slivers of no area over collinear corners stay, since
+        they join the mesh up, with the primitive's mean normal: they show nothing,
+        and their neighbours' edges meet theirs.
+        """
+        if self.any_flat:
+            self._drop_coincident()
+        n, lengths = self.normals, self.lengths
+        count = len(lengths)
+        if self.any_flat:
+            mx = my = mz = 0.0
+            for q in range(count):
+                mx, my, mz = mx + n[3 * q], my + n[3 * q + 1], mz + n[3 * q + 2]
+            size = math.sqrt(mx * mx + my * my + mz * mz)
+            if size > 1e-12:
+                mx, my, mz = mx / size, my / size, mz / size
+            else:
+                mx, my, mz = 0.0, 0.0, 1.0
+            for q in range(count):
+                if lengths[q] <= 1e-12:
+                    n[3 * q], n[3 * q + 1], n[3 * q + 2] = mx, my, mz
+                    lengths[q] = 1.0
+        per_vertex = BytesWriter()
+        for q in range(count):
+            length = lengths[q]
+            ux, uy, uz = n[3 * q] / length, n[3 * q + 1] / length, n[3 * q + 2] / length
+            for _ in range(3):
+                write_f32_le(per_vertex, ux)
+                write_f32_le(per_vertex, uy)
+                write_f32_le(per_vertex, uz)
+        vertices = np.frombuffer(self.coords, dtype=np.float64).reshape(-1, 3)  # type: ignore[call-overload]
+        normals = np.frombuffer(per_vertex.getvalue(), dtype=np.float32).reshape(-1, 3)
+        return Primitive(vertices, _sequence(count), self.material, normals=normals, check=False)
+
+
+def _coincident_at(c: vec[float], at: i64) -> bool:
+    """:func:`shapes._coincident` for the triangle whose nine coordinates start at ``at``."""
+    for i in range(3):
+        p, q = at + 3 * i, at + 3 * ((i + 1) % 3)
+        if max(abs(c[p] - c[q]), abs(c[p + 1] - c[q + 1]), abs(c[p + 2] - c[q + 2])) < 1e-9:
+            return True
+    return False
+
+
+def _distinct(loop: list[Any]) -> list[Any]:
+    """A fan's outline without repeated points (in one place to a nanometre, as
+    :func:`shapes._coincident` has it), so the fan from its first point has no triangles
+    to drop: of two in a row the later stays, as the fan's kept triangle would have it;
+    one like the first goes."""
+    out = [loop[0]]
+    for p in loop[1:]:
+        q = out[-1]
+        if max(abs(float(p[0]) - float(q[0])), abs(float(p[1]) - float(q[1])), abs(float(p[2]) - float(q[2]))) >= 1e-9:
+            out.append(p)
+        elif len(out) > 1:
+            out[-1] = p
+    first, last = out[0], out[-1]
+    if len(out) > 1 and max(abs(float(first[k]) - float(last[k])) for k in range(3)) < 1e-9:
+        out.pop()
+    return out
+
+
+def _flat_primitive(tris: Any, material: int) -> Primitive:
+    """Triangles (a list of three points each, or an (n, 3, 3) array) as a flat-shaded
+    primitive (see :class:`FlatMesh`)."""
+    mesh = FlatMesh(material)
+    mesh.extend(tris)
+    return mesh.primitive()
 
 
 #: Faces arrays kept for triangle counts up to this (12 bytes a triangle: 1.5 MB for all).
@@ -253,16 +355,20 @@ def build(outline: np.ndarray, base: float, eave: float, shape: str, roof_height
         if len(top) > 2 or abs(top[0][2] - eave) > 1e-9 or abs(top[-1][2] - eave) > 1e-9:
             # A gable or a sloped wall top above the eaves: a fan over the eave line
             # (convex for gables and sheds).
-            upper = [(*start, eave), (*end, eave), *reversed(top)]
+            upper = _distinct([(*start, eave), (*end, eave), *reversed(top)])
             gable_tris += [(upper[0], upper[j], upper[j + 1]) for j in range(1, len(upper) - 1)]
     corners, ends = _with_holes(rings[0], rings[1:])
-    slab = [((x, y, base), (u, v, base), (p, q, base))  # facing down: earcut's order reversed
-            for (p, q), (u, v), (x, y) in ([corners[k] for k in t] for t in _earcut(corners, ends))]
-    prims = [_flat_primitive(slab, SLAB)]
+    slab = FlatMesh(SLAB)
+    for i, j, k in _earcut(corners, ends):  # facing down: earcut's order reversed
+        (px, py), (ux, uy), (xx, xy) = corners[i], corners[j], corners[k]
+        slab.add(xx, xy, base, ux, uy, base, px, py, base)
+    prims = [slab.primitive()]
     # Every storey's walls are the same triangles at another height: build them once at
     # unit height and reuse the faces, normals and (for equal storey heights) UVs, which
     # the glTF writer then stores once for all storeys.
-    unit = _flat_primitive(_walls(rings, 0.0, 1.0), FLOOR)
+    walls = FlatMesh(FLOOR)
+    walls.walls(rings, 0.0, 1.0)
+    unit = walls.primitive()
     # All storeys' vertices in one block (each storey's rows a view of it), each at its
     # storey's very heights, so storeys and the roof meet on the same bits.
     block = np.repeat(unit.vertices[None], len(storeys), axis=0)
@@ -272,7 +378,10 @@ def build(outline: np.ndarray, base: float, eave: float, shape: str, roof_height
     for k, (z0, z1) in enumerate(storeys):
         if gable_tris and k == len(storeys) - 1:
             # The top storey and the gables above it: one primitive, built at once.
-            crowned = _flat_primitive(_walls(rings, z0, z1) + gable_tris, FLOOR + k)
+            crown = FlatMesh(FLOOR + k)
+            crown.walls(rings, z0, z1)
+            crown.extend(gable_tris)
+            crowned = crown.primitive()
             if uvs:
                 crowned.uvs = wall_uvs(crowned, z1 - z0, base_z=z0)
             prims.append(crowned)

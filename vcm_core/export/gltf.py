@@ -104,20 +104,29 @@ class _Group:
             self.size += pad
         return offset
 
-    def _enu_chunks(self):
-        """``(first, end, rows)``: the arrays ``first:end`` as float32 rows in glTF axes, a
-        million rows at a time, so a city's positions are never joined in memory at once."""
+    def _enu_chunks(self, gltf_axes: bool = True):
+        """``(first, end, rows)``: the arrays ``first:end`` as float32 rows, in glTF axes
+        unless ``gltf_axes`` is False, a million rows at a time, so a city's positions are
+        never joined in memory at once. The rows are one buffer, reused for every chunk:
+        fresh gigabytes would cost a page fault per 4 kB, a fifth of the time."""
         arrays, i, n = self.arrays, 0, len(self.arrays)
         rows_per_chunk = _ENU_CHUNK_ROWS
+        buffer = np.empty((0, 3), dtype=np.float32)
+        north = np.empty(0, dtype=np.float32)
         while i < n:
             j, rows = i, 0
             while j < n and (j == i or rows + len(arrays[j]) <= rows_per_chunk):
                 rows += len(arrays[j])
                 j += 1
-            out = np.concatenate(arrays[i:j], dtype=np.float32, casting="same_kind")
-            north = out[:, 1].copy()  # (e, n, u) -> (e, u, -n) in place
-            out[:, 1] = out[:, 2]
-            out[:, 2] = -north
+            if len(buffer) < rows:
+                buffer = np.empty((rows, 3), dtype=np.float32)
+                north = np.empty(rows, dtype=np.float32)
+            out = buffer[:rows]
+            np.concatenate(arrays[i:j], out=out, casting="same_kind")
+            if gltf_axes:  # (e, n, u) -> (e, u, -n) in place
+                np.copyto(north[:rows], out[:, 1])
+                out[:, 1] = out[:, 2]
+                np.negative(north[:rows], out=out[:, 2])
             yield i, j, out
             i = j
 
@@ -132,7 +141,9 @@ class _Group:
         self.bounds = np.zeros((len(wanted), 6), dtype=np.float32)
         if not (self.enu and len(wanted)):
             return
-        for first, end, out in self._enu_chunks():
+        # Reduced in ENU axes and then turned: glTF's (e, u, -n) has min (e, u, -max n)
+        # and max (e, u, -min n), the same bits without turning every row first.
+        for first, end, out in self._enu_chunks(gltf_axes=False):
             k0, k1 = np.searchsorted(wanted, [first, end])
             if k0 == k1:
                 continue
@@ -150,7 +161,9 @@ class _Group:
             for k in np.flatnonzero(~keep):  # the chunk's last array: reduceat's range runs to the end
                 a, b = seg[k], seg[k] + length[k]
                 lo[k], hi[k] = out[a:b].min(axis=0), out[a:b].max(axis=0)
-            self.bounds[k0:k1, :3], self.bounds[k0:k1, 3:] = lo, hi
+            box = self.bounds[k0:k1]
+            box[:, 0], box[:, 1], box[:, 2] = lo[:, 0], lo[:, 2], -hi[:, 1]
+            box[:, 3], box[:, 4], box[:, 5] = hi[:, 0], hi[:, 2], -lo[:, 1]
 
     def chunks(self):
         """The group's bytes, in order, as uint8 arrays of bounded size."""
@@ -423,6 +436,56 @@ class GltfBuilder:
                               for delta in prim.morph_targets.values()]
         return out
 
+    def primitives(self, prims: list[Primitive]) -> list[dict[str, Any] | _Prim]:
+        """:meth:`primitive` for each of ``prims`` with triangles, in order.
+
+        The plain ones (no skin, morph targets or textured UVs: nearly all of a city's
+        million) take a path of their own, with the position accessor written here and
+        shared normals and indices found by identity at once; it gives the same document
+        as :meth:`primitive`, in half the time.
+        """
+        vec3, rows = self.groups["vec3"], self.doc["accessors"].rows
+        arrays, minmax_array, minmax_doc = vec3.arrays, vec3.minmax_array, vec3.minmax_doc
+        vec3_id, vec3_code = self._group_ids["vec3"], _TYPE_CODE["VEC3"]
+        normals_by_id = self._accessor_by_id[None]
+        short_by_id, int_by_id = self._accessor_by_id[np.uint16], self._accessor_by_id[np.uint32]
+        material_index, textured = self.material_index, self.textured
+        out: list[dict[str, Any] | _Prim] = []
+        for prim in prims:
+            faces = prim.faces
+            if not len(faces):
+                continue
+            if (prim.joints is not None or prim.morph_targets
+                    or (prim.uvs is not None and prim.material in textured)):
+                out.append(self.primitive(prim))
+                continue
+            vertices = prim.vertices
+            n = len(vertices)
+            # as _Group.add: 12-byte rows never need padding
+            offset = vec3.size
+            arrays.append(vertices)
+            vec3.size = offset + 12 * n
+            position = len(rows) // 5
+            minmax_array.append(len(arrays) - 1)
+            minmax_doc.append(position)
+            rows.extend((vec3_id, offset, FLOAT, n, vec3_code))
+            normals = prim.normals
+            if normals is None:
+                normal = -1
+            else:
+                found = normals_by_id.get(id(normals))
+                normal = found if found is not None else self._shared(normals, None, self._vec3_accessor, normals)
+            if n < 65536:
+                found = short_by_id.get(id(faces))
+                indices = found if found is not None else self._shared(faces, np.uint16, self._index_accessor,
+                                                                       faces, np.uint16)
+            else:
+                found = int_by_id.get(id(faces))
+                indices = found if found is not None else self._shared(faces, np.uint32, self._index_accessor,
+                                                                       faces, np.uint32)
+            out.append(_Prim(position, normal, -1, indices, material_index.get(prim.material, -1)))
+        return out
+
     def _morph_accessor(self, delta: np.ndarray) -> int:
         """A morph target's offsets, as a sparse accessor when most vertices do not move.
 
@@ -465,7 +528,7 @@ class GltfBuilder:
         return index
 
     def scene_node(self, node: Node) -> int:
-        prims = [self.primitive(p) for p in node.primitives if p.triangle_count]
+        prims = self.primitives(node.primitives)
         entry: dict[str, Any] = {"name": node.name}
         names = list(node.primitives[0].morph_targets) if node.primitives else []
         if prims:
@@ -485,7 +548,7 @@ class GltfBuilder:
             ids, coverage = [], []
             for i, (screen, lod_prims) in enumerate(node.lods):
                 lod_entry: dict[str, Any] = {"name": f"{node.name}:lod{i + 1}"}
-                built = [self.primitive(p) for p in lod_prims if p.triangle_count]
+                built = self.primitives(lod_prims)
                 if built:
                     lod_entry["mesh"] = self.mesh(f"{node.name}:lod{i + 1}", built)
                 if "translation" in entry:

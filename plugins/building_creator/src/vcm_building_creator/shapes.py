@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
-from typing import Any
+from typing import Any, Final
 
 import mapbox_earcut
 import numpy as np
@@ -220,33 +220,45 @@ def _closed(roof: Roof, shape: str) -> Roof:
     skeleton events coincide; the building then falls back to hipped, which closed on
     every footprint tried (Helsinki's and the benchmark's)."""
     # Corners by their exact values (ties, not a tolerance; + 0.0 makes -0.0 one with 0.0),
-    # then each edge as a pair of corner numbers.
+    # then each edge as one number from its pair of corner numbers. Plain loops, not
+    # closures: compiled, a closure call costs more than the dict work it does.
     index: dict[P3, int] = {}
-    counts: dict[tuple[int, int], int] = {}
-
-    def corner(p: Any) -> int:
-        key = (float(p[0]) + 0.0, float(p[1]) + 0.0, float(p[2]) + 0.0)
-        found = index.get(key)
-        if found is None:
-            found = index[key] = len(index)
-        return found
-
-    def meet(a: int, b: int) -> None:
-        edge = (a, b) if a < b else (b, a)
-        counts[edge] = counts.get(edge, 0) + 1
-
+    counts: dict[int, int] = {}
     for tri in roof.triangles:
-        a, b, c = corner(tri[0]), corner(tri[1]), corner(tri[2])
-        meet(a, b)
-        meet(b, c)
-        meet(c, a)
+        a, b, c = _corner(index, tri[0]), _corner(index, tri[1]), _corner(index, tri[2])
+        _meet(counts, a, b)
+        _meet(counts, b, c)
+        _meet(counts, c, a)
     for top in roof.tops:
-        ids = [corner(p) for p in top]
-        for q in range(len(ids) - 1):
-            meet(ids[q], ids[q + 1])
+        if not top:
+            continue
+        previous = _corner(index, top[0])
+        for q in range(1, len(top)):
+            current = _corner(index, top[q])
+            _meet(counts, previous, current)
+            previous = current
     if any(n != 2 for n in counts.values()):
         raise ShapeError(f"{shape}: the roof does not close over this footprint's skeleton")
     return roof
+
+
+def _corner(index: dict[P3, int], p: Any) -> int:
+    """The number of corner ``p`` in ``index``, numbering it if new (see :func:`_closed`)."""
+    key = (float(p[0]) + 0.0, float(p[1]) + 0.0, float(p[2]) + 0.0)
+    found = index.get(key)
+    if found is None:
+        found = index[key] = len(index)
+    return found
+
+
+def _meet(counts: dict[int, int], a: int, b: int) -> None:
+    """Count edge a-b (either way round) once more."""
+    edge = a * _EDGE_KEY + b if a < b else b * _EDGE_KEY + a
+    counts[edge] = counts.get(edge, 0) + 1
+
+
+#: Edge a-b (a < b) is a * _EDGE_KEY + b: no roof has this many corners.
+_EDGE_KEY: Final = 1 << 32
 
 
 #: A gabled face: its corners and their wavefront times.

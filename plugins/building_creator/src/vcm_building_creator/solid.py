@@ -121,7 +121,8 @@ def _triangles(tris: Any) -> list[Any]:
 
 
 class FlatMesh:
-    """Triangles gathered into one flat-shaded primitive (vertices repeated per face).
+    """Faces gathered into one flat-shaded primitive: triangles, and quads (walls) as two
+    triangles on four vertices; each face has vertices of its own, so it keeps its normal.
 
     Coordinates and normals go straight into unboxed buffers (``librt.vecs``, mypyc's
     native vectors), which numpy then reads without a copy: a building's few hundred
@@ -132,21 +133,29 @@ class FlatMesh:
     def __init__(self, material: int) -> None:
         self.material = material
         self.coords: vec[float] = vec[float]()
-        self.normals: vec[float] = vec[float]()  # per triangle, not unit length
+        self.normals: vec[float] = vec[float]()  # per face, not unit length
         self.lengths: vec[float] = vec[float]()
+        self.corners: vec[i64] = vec[i64]()  # per face: 3 or 4
+        self.quads = 0
         self.any_flat = False
+
+    def _face(self, nx: float, ny: float, nz: float, corners: i64) -> None:
+        length = math.sqrt(nx * nx + ny * ny + nz * nz)
+        if length <= 1e-12:
+            self.any_flat = True
+        n = self.normals
+        n = append(n, nx)
+        n = append(n, ny)
+        n = append(n, nz)
+        self.normals = n
+        self.lengths = append(self.lengths, length)
+        self.corners = append(self.corners, corners)
 
     def add(self, ax: float, ay: float, az: float, bx: float, by: float, bz: float,
             cx: float, cy: float, cz: float) -> None:
         """One triangle, counter-clockwise seen from outside."""
         e1x, e1y, e1z = bx - ax, by - ay, bz - az
         e2x, e2y, e2z = cx - ax, cy - ay, cz - az
-        nx = e1y * e2z - e1z * e2y
-        ny = e1z * e2x - e1x * e2z
-        nz = e1x * e2y - e1y * e2x
-        length = math.sqrt(nx * nx + ny * ny + nz * nz)
-        if length <= 1e-12:
-            self.any_flat = True
         c = self.coords
         c = append(c, ax)
         c = append(c, ay)
@@ -158,12 +167,31 @@ class FlatMesh:
         c = append(c, cy)
         c = append(c, cz)
         self.coords = c
-        n = self.normals
-        n = append(n, nx)
-        n = append(n, ny)
-        n = append(n, nz)
-        self.normals = n
-        self.lengths = append(self.lengths, length)
+        self._face(e1y * e2z - e1z * e2y, e1z * e2x - e1x * e2z, e1x * e2y - e1y * e2x, 3)
+
+    def wall(self, ax: float, ay: float, bx: float, by: float, z0: float, z1: float) -> None:
+        """The upright quad from (a, z0) to (b, z1), facing right of a -> b; none where it
+        has no width or height (to a nanometre: both its triangles would be dropped)."""
+        if max(abs(bx - ax), abs(by - ay)) < 1e-9 or abs(z1 - z0) < 1e-9:
+            return
+        c = self.coords
+        c = append(c, ax)
+        c = append(c, ay)
+        c = append(c, z0)
+        c = append(c, bx)
+        c = append(c, by)
+        c = append(c, z0)
+        c = append(c, bx)
+        c = append(c, by)
+        c = append(c, z1)
+        c = append(c, ax)
+        c = append(c, ay)
+        c = append(c, z1)
+        self.coords = c
+        # the first triangle's normal, (b - a, 0) x (b - a, dz), in add()'s very steps
+        ex, ey, dz = bx - ax, by - ay, z1 - z0
+        self._face(ey * dz - 0.0 * ey, 0.0 * ex - ex * dz, ex * ey - ey * ex, 4)
+        self.quads += 1
 
     def extend(self, tris: Any) -> None:
         """Triangles of three points each: tuples as the skeleton roofs give them, or an
@@ -174,44 +202,49 @@ class FlatMesh:
                      float(c[0]), float(c[1]), float(c[2]))
 
     def walls(self, rings: list[list[tuple[float, float]]], z0: float, z1: float) -> None:
-        """Two triangles per edge of ``rings``: the walls from z0 to z1 (as :func:`_walls`)."""
+        """A quad per edge of ``rings``: the walls from z0 to z1 (as :func:`_walls`)."""
         for ring in rings:
             m = len(ring)
             for i in range(m):
                 (ax, ay), (bx, by) = ring[i], ring[(i + 1) % m]
-                self.add(ax, ay, z0, bx, by, z0, bx, by, z1)
-                self.add(ax, ay, z0, bx, by, z1, ax, ay, z1)
+                self.wall(ax, ay, bx, by, z0, z1)
 
     def _drop_coincident(self) -> None:
         """Drop the triangles with two corners in one place (to a nanometre): they join
-        nothing up (see :func:`shapes._coincident`)."""
-        c, n, lengths = self.coords, self.normals, self.lengths
+        nothing up (see :func:`shapes._coincident`). Quads never have such corners."""
+        c, n, lengths, corners = self.coords, self.normals, self.lengths, self.corners
         keep: vec[i64] = vec[i64]()
+        starts: vec[i64] = vec[i64]()
+        at: i64 = 0
         for q in range(len(lengths)):
-            if not _coincident_at(c, 9 * q):
+            if corners[q] == 4 or not _coincident_at(c, at):
                 keep = append(keep, q)
+                starts = append(starts, at)
+            at += 3 * corners[q]
         if len(keep) == len(lengths):
             return
-        c2, n2, l2 = vec[float](), vec[float](), vec[float]()
-        for q in keep:
-            for k in range(9):
-                c2 = append(c2, c[9 * q + k])
+        c2, n2, l2, k2 = vec[float](), vec[float](), vec[float](), vec[i64]()
+        for j in range(len(keep)):
+            q, at = keep[j], starts[j]
+            for k in range(3 * corners[q]):
+                c2 = append(c2, c[at + k])
             for k in range(3):
                 n2 = append(n2, n[3 * q + k])
             l2 = append(l2, lengths[q])
-        self.coords, self.normals, self.lengths = c2, n2, l2
+            k2 = append(k2, corners[q])
+        self.coords, self.normals, self.lengths, self.corners = c2, n2, l2, k2
 
     def primitive(self) -> Primitive:
-        """The gathered triangles as a primitive.
+        """The gathered faces as a primitive.
 
-        Where any triangle has no area, those with two corners in one place (to a
+        Where any face has no area, the triangles with two corners in one place (to a
         nanometre) are dropped. Slivers of no area over collinear corners stay, since
         they join the mesh up, with the primitive's mean normal: they show nothing,
         and their neighbours' edges meet theirs.
         """
         if self.any_flat:
             self._drop_coincident()
-        n, lengths = self.normals, self.lengths
+        n, lengths, corners = self.normals, self.lengths, self.corners
         count = len(lengths)
         if self.any_flat:
             mx = my = mz = 0.0
@@ -230,13 +263,34 @@ class FlatMesh:
         for q in range(count):
             length = lengths[q]
             ux, uy, uz = n[3 * q] / length, n[3 * q + 1] / length, n[3 * q + 2] / length
-            for _ in range(3):
+            for _ in range(corners[q]):
                 write_f32_le(per_vertex, ux)
                 write_f32_le(per_vertex, uy)
                 write_f32_le(per_vertex, uz)
         vertices = np.frombuffer(self.coords, dtype=np.float64).reshape(-1, 3)  # type: ignore[call-overload]
         normals = np.frombuffer(per_vertex.getvalue(), dtype=np.float32).reshape(-1, 3)
-        return Primitive(vertices, _sequence(count), self.material, normals=normals, check=False)
+        if not self.quads:
+            faces = _sequence(count)
+        elif self.quads == count:
+            faces = _quad_faces(count)
+        else:
+            faces = self._faces()
+        return Primitive(vertices, faces, self.material, normals=normals, check=False)
+
+    def _faces(self) -> np.ndarray:
+        """Triangles of mixed triangles and quads (a quad's two share its diagonal)."""
+        out: vec[i64] = vec[i64]()
+        v: i64 = 0
+        for q in range(len(self.corners)):
+            out = append(out, v)
+            out = append(out, v + 1)
+            out = append(out, v + 2)
+            if self.corners[q] == 4:
+                out = append(out, v)
+                out = append(out, v + 2)
+                out = append(out, v + 3)
+            v += self.corners[q]
+        return np.frombuffer(out, dtype=np.int64).astype(np.uint32).reshape(-1, 3)  # type: ignore[call-overload]
 
 
 def _coincident_at(c: vec[float], at: i64) -> bool:
@@ -292,6 +346,22 @@ def _sequence(count: int) -> np.ndarray:
         found.flags.writeable = False
         if count <= _SHARED_UP_TO:
             _SEQUENCES[count] = found
+    return found
+
+
+_QUAD_FACES: dict[int, np.ndarray] = {}
+
+
+def _quad_faces(count: int) -> np.ndarray:
+    """Faces 0, 1, 2 / 0, 2, 3 / 4, 5, 6 / ... of ``count`` quads (uint32, read-only), one
+    array per count up to :data:`_SHARED_UP_TO`, shared as :func:`_sequence`'s are."""
+    found = _QUAD_FACES.get(count)
+    if found is None:
+        base = np.arange(count, dtype=np.uint32)[:, None] * np.uint32(4)
+        found = (base + np.array([0, 1, 2, 0, 2, 3], dtype=np.uint32)).reshape(-1, 3)
+        found.flags.writeable = False
+        if count <= _SHARED_UP_TO:
+            _QUAD_FACES[count] = found
     return found
 
 

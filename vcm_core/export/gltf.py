@@ -229,22 +229,23 @@ class _Accessors:
     def dicts(self, start: int, end: int, bounds: list[list]) -> list[dict[str, Any]]:
         """Accessors ``start:end`` as dicts, with min/max from ``bounds``: per ENU group a
         list ``[doc indices, bounds rows, next position]`` that this call advances."""
-        rows, special, remap = self.rows, self.special, self.remap
+        special, remap = self.special, self.remap
+        # The batch's rows as Python ints in one call, not five array look-ups each.
+        batch = np.frombuffer(self.rows, dtype=np.int64)[5 * start:5 * end].reshape(-1, 5).tolist()
         out: list[dict[str, Any]] = []
-        for i in range(start, end):
-            view = rows[5 * i]
+        for i, (view, offset, component, count, code) in enumerate(batch, start):
             if view < 0:
                 out.append(special[i])
                 continue
-            out.append({"bufferView": remap[view] if remap is not None else view, "byteOffset": rows[5 * i + 1],
-                        "componentType": rows[5 * i + 2], "count": rows[5 * i + 3], "type": _TYPES[rows[5 * i + 4]]})
+            out.append({"bufferView": remap[view] if remap is not None else view, "byteOffset": offset,
+                        "componentType": component, "count": count, "type": _TYPES[code]})
         for source in bounds:
             docs, box, k = source
-            while k < len(docs) and docs[k] < end:
-                acc = out[docs[k] - start]
-                acc["min"], acc["max"] = box[k, :3].tolist(), box[k, 3:].tolist()
-                k += 1
-            source[2] = k
+            stop = int(np.searchsorted(np.frombuffer(docs, dtype=np.int64), end)) if len(docs) else 0
+            for doc, row in zip(docs[k:stop], box[k:stop].tolist()):
+                acc = out[doc - start]
+                acc["min"], acc["max"] = row[:3], row[3:]
+            source[2] = max(k, stop)
         return out
 
 

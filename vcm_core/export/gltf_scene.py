@@ -56,8 +56,10 @@ def _merged(b: GltfBuilder, scene: Scene, tile_size_m: float) -> None:
         prims = [p for p in node.primitives if p.triangle_count]
         if not prims:
             continue
-        lo = np.min([p.vertices.min(axis=0) for p in prims], axis=0) + node.translation
-        hi = np.max([p.vertices.max(axis=0) for p in prims], axis=0) + node.translation
+        # One reduction per node, not two per primitive: a city has a million primitives.
+        joined = np.concatenate([p.vertices for p in prims]) if len(prims) > 1 else prims[0].vertices
+        lo = joined.min(axis=0) + node.translation
+        hi = joined.max(axis=0) + node.translation
         centre = (lo + hi) / 2.0
         key = (math.floor(centre[0] / tile_size_m), math.floor(centre[1] / tile_size_m))
         for p in prims:
@@ -65,31 +67,37 @@ def _merged(b: GltfBuilder, scene: Scene, tile_size_m: float) -> None:
     for key in sorted(tiles):
         built = []
         for material in sorted(tiles[key]):
-            parts = tiles[key][material]
-            verts, faces, normals, fids = [], [], [], []
-            base = 0
-            for fid, p in parts:
-                node = scene.nodes[fid]
-                verts.append(p.vertices + np.asarray(node.translation))
-                faces.append(p.faces.astype(np.int64) + base)
-                normals.append(p.normals)
-                fids.append(np.full(len(p.vertices), fid, dtype=np.float32))
-                base += len(p.vertices)
-            # Without normals on every part, leave them out: viewers then shade flat.
-            has_normals = all(n is not None for n in normals)
-            prim = Primitive(np.concatenate(verts), np.concatenate(faces), material,
-                             normals=np.concatenate(normals) if has_normals else None)
-            fid_all = np.concatenate(fids)
-            feature = b.accessor("scalar", fid_all, "SCALAR")
-            entry = b.primitive(prim, {"_FEATURE_ID_0": feature})
-            entry["extensions"] = {"EXT_mesh_features": {"featureIds": [
-                {"featureCount": int(len(np.unique(fid_all))), "attribute": 0, "propertyTable": 0}]}}
-            built.append(entry)
+            built.append(_tile_primitive(b, scene, tiles[key][material], material))
         name = f"tile_{key[0]}_{key[1]}"
         b.node({"name": name, "mesh": b.mesh(name, built),
                 "extras": {"tile_size_m": tile_size_m, "tile": list(key)}})
     _property_table(b, scene)
     b.extensions_used.update({"EXT_mesh_features", "EXT_structural_metadata"})
+
+
+def _tile_primitive(b: GltfBuilder, scene: Scene, parts: list[tuple[int, Primitive]], material: int) -> dict[str, Any]:
+    """One tile's primitives of one material as one, each vertex with its node's feature ID."""
+    prims = [p for _, p in parts]
+    fid_list = [fid for fid, _ in parts]
+    counts = np.array([len(p.vertices) for p in prims], dtype=np.int64)
+    if any(any(scene.nodes[fid].translation) for fid in fid_list):
+        verts = np.concatenate([p.vertices + np.asarray(scene.nodes[fid].translation) for fid, p in parts])
+    else:
+        # + 0.0 as the moved ones get it (it makes -0.0 one with 0.0), in one pass
+        verts = np.concatenate([p.vertices for p in prims]) + 0.0
+    bases = np.concatenate([[0], np.cumsum(counts)[:-1]]).astype(np.uint32)
+    triangles = np.array([len(p.faces) for p in prims], dtype=np.int64)
+    faces = np.concatenate([p.faces for p in prims]).astype(np.uint32) + np.repeat(bases, triangles)[:, None]
+    # Without normals on every part, leave them out: viewers then shade flat.
+    has_normals = all(p.normals is not None for p in prims)
+    prim = Primitive(verts, faces, material,
+                     normals=np.concatenate([p.normals for p in prims]) if has_normals else None, check=False)
+    fid_all = np.repeat(np.array(fid_list, dtype=np.float32), counts)
+    feature = b.accessor("scalar", fid_all, "SCALAR")
+    entry = b.primitive(prim, {"_FEATURE_ID_0": feature})
+    entry["extensions"] = {"EXT_mesh_features": {"featureIds": [
+        {"featureCount": len(set(fid_list)), "attribute": 0, "propertyTable": 0}]}}
+    return entry
 
 
 def _property_table(b: GltfBuilder, scene: Scene) -> None:

@@ -12,7 +12,9 @@ The peer is CGAL's straight skeleton, compiled to WebAssembly in the npm package
 repository root), timed inside node on the same footprints in the same run.
 ``--city N`` writes an N-building shapefile whose ``roof:shape`` attributes mix the
 shapes as tagged cities do (most untagged, which take the recipe's default) and
-times ``vcm run`` on it: read, reproject, repair, extrude, roofs, GLB.
+times ``vcm run`` on it: read, reproject, repair, extrude, roofs, GLB (``--layout
+merged`` writes merged tiles with per-building feature IDs, the layout for real-time
+viewers, instead of a node per building).
 """
 
 from __future__ import annotations
@@ -114,7 +116,7 @@ def write_city(path: Path, n: int) -> None:
     path.with_suffix(".prj").write_text(CRS.from_epsg(3067).to_wkt("WKT1_ESRI"))
 
 
-def city_run(n: int) -> None:
+def city_run(n: int, layout: str = "nodes") -> None:
     with tempfile.TemporaryDirectory() as tmp:
         shp = Path(tmp) / "city.shp"
         write_city(shp, n)
@@ -123,7 +125,7 @@ def city_run(n: int) -> None:
             "vcm: 1\nscene: {name: bench}\nsteps:\n"
             f"  - use: gis.buildings\n    with: {{source: {shp}}}\n"
             "  - use: building_creator.roofs\n    with: {default_shape: gabled}\n"
-            "outputs:\n  - {format: glb, path: city.glb}\n")
+            f"outputs:\n  - {{format: glb, path: city.glb, with: {{layout: {layout}}}}}\n")
         code = ("import resource, sys, time; from vcm_core.cli import main; t = time.perf_counter(); "
                 f"rc = main(['run', {str(recipe)!r}]); "
                 "print('ELAPSED', time.perf_counter() - t, file=sys.stderr); "
@@ -138,8 +140,8 @@ def city_run(n: int) -> None:
                                                                              "glb ->"))]
         size = (Path(tmp) / "city.glb").stat().st_size
     print(f"whole city run, {n:,} buildings with tag-driven roofs (read shapefile, reproject, repair, extrude, "
-          f"roofs, write GLB): {float(lines['ELAPSED']):.1f} s, peak RSS {int(lines['MAXRSS']) / 1024:,.0f} MB, "
-          f"GLB {size / 1e6:.0f} MB (goal: 30 s, 3 GB)")
+          f"roofs, write GLB, {layout} layout): {float(lines['ELAPSED']):.1f} s, "
+          f"peak RSS {int(lines['MAXRSS']) / 1024:,.0f} MB, GLB {size / 1e6:.0f} MB (goal: 30 s, 3 GB)")
     for line in steps:
         print(f"  {line}")
 
@@ -148,6 +150,8 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--count", type=int, default=2_000)
     parser.add_argument("--city", type=int, default=0, help="buildings in the whole-city run (0: skip)")
+    parser.add_argument("--layout", choices=("nodes", "merged"), default="nodes",
+                        help="the city GLB's layout: a node per building, or merged tiles (real-time use)")
     parser.add_argument("--peer-count", type=int, default=2_000,
                         help="footprints for the skeleton comparison (CGAL takes about 14 ms each)")
     args = parser.parse_args()
@@ -169,7 +173,7 @@ def main() -> None:
           f"on one core; peak RSS {resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024:.0f} MB")
     skeleton_vs_cgal(polys[: args.peer_count])
     if args.city:
-        city_run(args.city)
+        city_run(args.city, args.layout)
 
 
 if __name__ == "__main__":

@@ -308,6 +308,19 @@ def test_a_shed_whose_wall_top_ends_a_rounding_off_the_eaves_closes():
     assert is_closed(built.primitives)
 
 
+def test_a_hipped_roof_that_does_not_close_falls_back():
+    # A T from the benchmark city whose stem is about as wide as its bar is deep: in the
+    # event where they meet, a wavefront corner between near-antiparallel edges shot off
+    # along the ridge and left the hipped roof open.
+    outline = np.array([[1480.7651224254341, -582.4558162167282], [1498.3243177431534, -581.8449620465825],
+                        [1498.1716041711516, -577.4551631177072], [1491.5869058333794, -577.6842335092275],
+                        [1491.2814785408975, -568.9046358086787], [1486.8916797176503, -569.057349504522],
+                        [1487.1971070060015, -577.8369471031023], [1480.6124088616036, -578.0660174889576]])
+    built = build(outline, 0.0, 21.32 - 3.0, "hipped", 3.0, [3.0 * k for k in range(1, 7)], uvs=False)
+    assert is_closed(built.primitives)
+    assert built.shape == "flat" and "does not close" in built.reason
+
+
 def test_flat_mesh_drops_triangles_with_two_corners_in_one_place():
     mesh = FlatMesh(FLOOR)
     mesh.add(0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0, 0.0)

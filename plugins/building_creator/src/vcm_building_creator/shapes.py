@@ -182,7 +182,11 @@ def hipped(outline: np.ndarray, eave: float, height: float, holes=()) -> Roof:
     for ring in faces:
         if len(ring) >= 3:
             tris += _face_triangles([p for p, _ in ring], [eave + slope * t for _, t in ring])
-    return Roof(tris, _flat_tops(rings[0], eave, rings[1:]), eave + height)
+    # Checked as the gabled roofs are: where near-antiparallel edges meet in one event
+    # (a T whose stem is as wide as its bar is deep), a wavefront corner can shoot off
+    # along the ridge and leave it open (3 of the benchmark city's 10,000; the building
+    # falls back to a flat top, counted).
+    return _closed(Roof(tris, _flat_tops(rings[0], eave, rings[1:]), eave + height), "hipped")
 
 
 def gabled(outline: np.ndarray, eave: float, height: float, holes=(), across: bool = False) -> Roof:

@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 import trimesh
 
+from vcm_building_creator import skeleton
 from vcm_building_creator.shapes import SHAPES
 from vcm_building_creator.solid import FLOOR, ROOF, SLAB, FlatMesh, build
 from vcm_core.testing.meshes import is_closed
@@ -308,15 +309,30 @@ def test_a_shed_whose_wall_top_ends_a_rounding_off_the_eaves_closes():
     assert is_closed(built.primitives)
 
 
-def test_a_hipped_roof_that_does_not_close_falls_back():
-    # A T from the benchmark city whose stem is about as wide as its bar is deep: in the
-    # event where they meet, a wavefront corner between near-antiparallel edges shot off
-    # along the ridge and left the hipped roof open.
-    outline = np.array([[1480.7651224254341, -582.4558162167282], [1498.3243177431534, -581.8449620465825],
-                        [1498.1716041711516, -577.4551631177072], [1491.5869058333794, -577.6842335092275],
-                        [1491.2814785408975, -568.9046358086787], [1486.8916797176503, -569.057349504522],
-                        [1487.1971070060015, -577.8369471031023], [1480.6124088616036, -578.0660174889576]])
-    built = build(outline, 0.0, 21.32 - 3.0, "hipped", 3.0, [3.0 * k for k in range(1, 7)], uvs=False)
+#: A T from the benchmark city whose arms are all about as wide: every wavefront collapses
+#: at once, and near-antiparallel edges meet there.
+EVEN_T = np.array([[1480.7651224254341, -582.4558162167282], [1498.3243177431534, -581.8449620465825],
+                   [1498.1716041711516, -577.4551631177072], [1491.5869058333794, -577.6842335092275],
+                   [1491.2814785408975, -568.9046358086787], [1486.8916797176503, -569.057349504522],
+                   [1487.1971070060015, -577.8369471031023], [1480.6124088616036, -578.0660174889576]])
+
+
+@pytest.mark.parametrize("shape", ["hipped", "gabled"])
+def test_a_t_whose_arms_collapse_at_once_gets_its_roof(shape):
+    # The wavefront corner between near-antiparallel edges used to shoot off along the
+    # ridge (its speed 2 / det, some 1e8) and leave the roof open.
+    built = build(EVEN_T, 0.0, 21.32 - 3.0, shape, 3.0, [3.0 * k for k in range(1, 7)], uvs=False)
+    assert built.shape == shape
+    assert is_closed(built.primitives)
+    top = max(float(p.vertices[:, 2].max()) for p in built.primitives)
+    assert top == pytest.approx(21.32, abs=0.01)
+
+
+def test_a_hipped_roof_that_does_not_close_falls_back(monkeypatch):
+    # With the skeleton's antiparallel tolerance back at rounding level, the T's hipped
+    # roof does not close: the closure check catches it and the building takes a flat top.
+    monkeypatch.setattr(skeleton, "ANTIPARALLEL", 1e-12)
+    built = build(EVEN_T, 0.0, 21.32 - 3.0, "hipped", 3.0, [3.0 * k for k in range(1, 7)], uvs=False)
     assert is_closed(built.primitives)
     assert built.shape == "flat" and "does not close" in built.reason
 

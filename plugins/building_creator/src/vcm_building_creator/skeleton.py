@@ -75,6 +75,12 @@ class Arc:
         self.right = right
 
 
+#: Edges this close to antiparallel (the sine of the angle between their normals) meet
+#: at a ridge's end: a vertex between them stays put (see :meth:`_Polygon.steer`). A
+#: wedge this thin is 0.01 mm wide 100 m from its tip.
+ANTIPARALLEL = 1e-7
+
+
 class _Polygon:
     """The cleaned rings' corners and edge normals, edges numbered ring after ring."""
 
@@ -97,14 +103,18 @@ class _Polygon:
         nax, nay = self.normals[v.left]
         nbx, nby = self.normals[v.right]
         det = nax * nby - nay * nbx
-        if abs(det) < 1e-12:
-            if nax * nbx + nay * nby > 0:
-                v.vx, v.vy = nax, nay  # collinear edges: the vertex moves with them
-            else:
-                # Antiparallel edges whose wavefronts have met: the region between them has
-                # no width left, so the vertex stays where it is while the rest of its
-                # wavefront collapses onto it (a ridge's end).
-                v.vx, v.vy = 0.0, 0.0
+        dot = nax * nbx + nay * nby
+        if abs(det) < 1e-12 and dot > 0:
+            v.vx, v.vy = nax, nay  # collinear edges: the vertex moves with them
+            return
+        if abs(det) < ANTIPARALLEL and dot < 0:
+            # Antiparallel edges whose wavefronts have met: the region between them has
+            # no width left, so the vertex stays where it is while the rest of its
+            # wavefront collapses onto it (a ridge's end). Within ANTIPARALLEL of it, too:
+            # the bisector's speed, 2 / det, would carry the vertex metres in the
+            # rounding of the next event's time (a T whose arms are equally wide meets
+            # such edges where they all collapse at once).
+            v.vx, v.vy = 0.0, 0.0
             return
         # Solve v . na = 1, v . nb = 1.
         v.vx, v.vy = (nby - nay) / det, (nax - nbx) / det

@@ -120,6 +120,13 @@ def _triangles(tris: Any) -> list[Any]:
     return np.asarray(tris, dtype=np.float64).reshape(-1, 3, 3).tolist()
 
 
+def _point(c: vec[float], x: float, y: float, z: float) -> vec[float]:
+    """``c`` with one more point (a vec grows in place where it has room, as a list does)."""
+    c = append(c, x)
+    c = append(c, y)
+    return append(c, z)
+
+
 class FlatMesh:
     """Faces gathered into one flat-shaded primitive: triangles, and quads (walls) as two
     triangles on four vertices; each face has vertices of its own, so it keeps its normal.
@@ -156,17 +163,7 @@ class FlatMesh:
         """One triangle, counter-clockwise seen from outside."""
         e1x, e1y, e1z = bx - ax, by - ay, bz - az
         e2x, e2y, e2z = cx - ax, cy - ay, cz - az
-        c = self.coords
-        c = append(c, ax)
-        c = append(c, ay)
-        c = append(c, az)
-        c = append(c, bx)
-        c = append(c, by)
-        c = append(c, bz)
-        c = append(c, cx)
-        c = append(c, cy)
-        c = append(c, cz)
-        self.coords = c
+        self.coords = _point(_point(_point(self.coords, ax, ay, az), bx, by, bz), cx, cy, cz)
         self._face(e1y * e2z - e1z * e2y, e1z * e2x - e1x * e2z, e1x * e2y - e1y * e2x, 3)
 
     def wall(self, ax: float, ay: float, bx: float, by: float, z0: float, z1: float) -> None:
@@ -174,20 +171,8 @@ class FlatMesh:
         has no width or height (to a nanometre: both its triangles would be dropped)."""
         if max(abs(bx - ax), abs(by - ay)) < 1e-9 or abs(z1 - z0) < 1e-9:
             return
-        c = self.coords
-        c = append(c, ax)
-        c = append(c, ay)
-        c = append(c, z0)
-        c = append(c, bx)
-        c = append(c, by)
-        c = append(c, z0)
-        c = append(c, bx)
-        c = append(c, by)
-        c = append(c, z1)
-        c = append(c, ax)
-        c = append(c, ay)
-        c = append(c, z1)
-        self.coords = c
+        c = _point(_point(self.coords, ax, ay, z0), bx, by, z0)
+        self.coords = _point(_point(c, bx, by, z1), ax, ay, z1)
         # the first triangle's normal, (b - a, 0) x (b - a, dz), in add()'s very steps
         ex, ey, dz = bx - ax, by - ay, z1 - z0
         self._face(ey * dz - 0.0 * ey, 0.0 * ex - ex * dz, ex * ey - ey * ex, 4)

@@ -28,6 +28,9 @@ class Material:
     texture_png: bytes | None = None  # base-colour image, embedded by exporters
 
 
+_F32, _F64, _U32 = np.dtype(np.float32), np.dtype(np.float64), np.dtype(np.uint32)
+
+
 # Slotted: a city holds over a million primitives, and a __dict__ each cost ~300 bytes.
 @dataclass(slots=True)
 class Primitive:
@@ -56,11 +59,15 @@ class Primitive:
     def __post_init__(self, check: bool) -> None:
         v = self.vertices
         # float32 is kept as is: batched generators build whole cities in it, and
-        # glTF stores float32 anyway (0.5 mm resolution 5 km from the origin).
-        if not (isinstance(v, np.ndarray) and v.dtype in (np.float32, np.float64) and v.ndim == 2):
+        # glTF stores float32 anyway (0.5 mm resolution 5 km from the origin). The
+        # identity tests first: a city makes a million primitives, and comparing a
+        # dtype with a type costs five times as much.
+        if not (type(v) is np.ndarray and v.ndim == 2 and (v.dtype is _F64 or v.dtype is _F32)) and \
+                not (isinstance(v, np.ndarray) and v.dtype in (np.float32, np.float64) and v.ndim == 2):
             self.vertices = np.ascontiguousarray(v, dtype=np.float64).reshape(-1, 3)
         f = self.faces
-        if not (isinstance(f, np.ndarray) and f.dtype == np.uint32 and f.ndim == 2):
+        if not (type(f) is np.ndarray and f.ndim == 2 and f.dtype is _U32) and \
+                not (isinstance(f, np.ndarray) and f.dtype == np.uint32 and f.ndim == 2):
             self.faces = np.ascontiguousarray(f, dtype=np.uint32).reshape(-1, 3)
         if check and len(self.faces) and int(self.faces.max()) >= len(self.vertices):
             raise ValueError("face index out of range")

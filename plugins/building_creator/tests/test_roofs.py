@@ -334,7 +334,8 @@ def test_a_hipped_roof_that_does_not_close_falls_back(monkeypatch):
     monkeypatch.setattr(skeleton, "ANTIPARALLEL", 1e-12)
     built = build(EVEN_T, 0.0, 21.32 - 3.0, "hipped", 3.0, [3.0 * k for k in range(1, 7)], uvs=False)
     assert is_closed(built.primitives)
-    assert built.shape == "flat" and "does not close" in built.reason
+    assert built.shape == "flat"
+    assert built.reason == "hipped: the roof does not close over this footprint's skeleton"  # the shape named once
 
 
 def test_flat_mesh_drops_triangles_with_two_corners_in_one_place():

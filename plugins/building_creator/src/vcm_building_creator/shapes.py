@@ -186,7 +186,7 @@ def hipped(outline: np.ndarray, eave: float, height: float, holes=()) -> Roof:
     # (a T whose stem is as wide as its bar is deep), a wavefront corner can shoot off
     # along the ridge and leave it open (3 of the benchmark city's 10,000; the building
     # falls back to a flat top, counted).
-    return _closed(Roof(tris, _flat_tops(rings[0], eave, rings[1:]), eave + height), "hipped")
+    return _closed(Roof(tris, _flat_tops(rings[0], eave, rings[1:]), eave + height))
 
 
 def gabled(outline: np.ndarray, eave: float, height: float, holes=(), across: bool = False) -> Roof:
@@ -202,10 +202,10 @@ def gabled(outline: np.ndarray, eave: float, height: float, holes=(), across: bo
         # A rectangle's gabled roof in closed form (the skeleton would give the same
         # ridge along the long side, at several times the cost); across turns it.
         return _vault(outline, eave, height, holes, "gabled", [(0.0, 0.0), (0.5, 1.0), (1.0, 0.0)], across)
-    return _skeleton_gabled(outline, eave, height, holes, 1.0, "gabled")
+    return _skeleton_gabled(outline, eave, height, holes, 1.0)
 
 
-def _skeleton_gabled(outline: np.ndarray, eave: float, height: float, holes, share: float, shape: str) -> Roof:
+def _skeleton_gabled(outline: np.ndarray, eave: float, height: float, holes, share: float) -> Roof:
     """The gabled (``share`` 1) or half-hipped roof of any footprint from its skeleton."""
     rings, polygons, gables, top = _gabled_faces(outline, holes, share)
     slope = height / top
@@ -215,10 +215,10 @@ def _skeleton_gabled(outline: np.ndarray, eave: float, height: float, holes, sha
     tops = _flat_tops(rings[0], eave, rings[1:])
     for k, points in gables.items():
         tops[k] = [tops[k][0], *((x, y, eave + slope * t) for (x, y), t in points), tops[k][1]]
-    return _closed(Roof(tris, tops, eave + height), shape)
+    return _closed(Roof(tris, tops, eave + height))
 
 
-def _closed(roof: Roof, shape: str) -> Roof:
+def _closed(roof: Roof) -> Roof:
     """``roof`` if its faces and wall tops close up (every edge met exactly twice), else
     ShapeError. Moving hip apexes out to gables can leave a face short of a corner where
     skeleton events coincide; the building then falls back to hipped, which closed on
@@ -242,7 +242,8 @@ def _closed(roof: Roof, shape: str) -> Roof:
             _meet(counts, previous, current)
             previous = current
     if any(n != 2 for n in counts.values()):
-        raise ShapeError(f"{shape}: the roof does not close over this footprint's skeleton")
+        # (the caller's fallback names the shape)
+        raise ShapeError("the roof does not close over this footprint's skeleton")
     return roof
 
 
@@ -372,7 +373,7 @@ def _split_at(a: Any, ta: float, b: Any, tb: float, level: float) -> Point:
     return (a[0] + (b[0] - a[0]) * f, a[1] + (b[1] - a[1]) * f)
 
 
-def _profiled(outline: np.ndarray, eave: float, height: float, holes, profile, shape: str) -> Roof:
+def _profiled(outline: np.ndarray, eave: float, height: float, holes, profile) -> Roof:
     """A gabled roof on any footprint whose slopes follow ``profile``: (share of the way
     in to the highest ridge, share of the height) pairs from (0, 0) to (1, 1).
 
@@ -421,8 +422,8 @@ def _profiled(outline: np.ndarray, eave: float, height: float, holes, profile, s
     tris = [tri for tri in tris if abs((tri[1, 0] - tri[0, 0]) * (tri[2, 1] - tri[0, 1])
                                        - (tri[1, 1] - tri[0, 1]) * (tri[2, 0] - tri[0, 0])) > 1e-14]
     if not tris:
-        raise ShapeError(f"{shape}: no roof faces")
-    return _closed(Roof(tris, tops, eave + height), shape)
+        raise ShapeError("no roof faces")
+    return _closed(Roof(tris, tops, eave + height))
 
 
 def pyramidal(outline: np.ndarray, eave: float, height: float, holes=()) -> Roof:
@@ -562,7 +563,7 @@ def round_roof(outline: np.ndarray, eave: float, height: float, holes=(), segmen
         return _vault(outline, eave, height, holes, "round", list(zip((1 - np.cos(angles)) / 2, np.sin(angles))),
                       across)
     half = angles[: segments // 2 + 1]
-    return _profiled(outline, eave, height, holes, list(zip(1 - np.cos(half), np.sin(half))), "round")
+    return _profiled(outline, eave, height, holes, list(zip(1 - np.cos(half), np.sin(half))))
 
 
 #: The gambrel's cross-section: the lower slope takes 68% of the height in 36% of the run.
@@ -575,7 +576,7 @@ def gambrel(outline: np.ndarray, eave: float, height: float, holes=(), across: b
     if _rectangular(outline, holes):
         half = [(s / 2, z) for s, z in _GAMBREL]
         return _vault(outline, eave, height, holes, "gambrel", half + [(1 - s, z) for s, z in half[-2::-1]], across)
-    return _profiled(outline, eave, height, holes, _GAMBREL, "gambrel")
+    return _profiled(outline, eave, height, holes, _GAMBREL)
 
 
 def saltbox(outline: np.ndarray, eave: float, height: float, holes=(), across: bool = False) -> Roof:
@@ -589,7 +590,7 @@ def half_hipped(outline: np.ndarray, eave: float, height: float, holes=(), gable
     above at the slopes' pitch: in closed form on a rectangle, and from the skeleton on
     other footprints (each wing's end half-hipped)."""
     if not _rectangular(outline, holes):
-        return _skeleton_gabled(outline, eave, height, holes, gable_share, "half-hipped")
+        return _skeleton_gabled(outline, eave, height, holes, gable_share)
     k, corners = _rectangle(outline, holes, "half-hipped", across)
     a, b, c, d = (np.array(p, dtype=np.float64) for p in corners)
     width, length = float(np.linalg.norm(b - a)), float(np.linalg.norm(c - b))

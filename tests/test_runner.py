@@ -35,6 +35,30 @@ class BrokenPlugin:
         return [Broken]
 
 
+class Seen(SceneGenerator):
+    """Notes the rebuilt_later its step was given."""
+
+    name = "seen.note"
+    params: ClassVar[Schema] = Schema()
+    given: ClassVar[list[frozenset[str]]] = []
+
+    def generate(self, scene, ctx):
+        Seen.given.append(ctx.rebuilt_later)
+
+
+class Rebuilder(Seen):
+    """Claims to rebuild every building from its footprint."""
+
+    name = "seen.rebuilder"
+    rebuilds: ClassVar[frozenset[str]] = frozenset({"building"})
+
+
+class SeenPlugin:
+    @hookimpl
+    def vcm_scene_generators(self):
+        return [Seen, Rebuilder]
+
+
 RECIPE = """vcm: 1
 scene: {name: t}
 steps:
@@ -46,7 +70,7 @@ outputs:
 
 @pytest.fixture
 def registry(vcm_registry):
-    return vcm_registry("core", extra=[EXAMPLE, ("broken", BrokenPlugin())])
+    return vcm_registry("core", extra=[EXAMPLE, ("broken", BrokenPlugin()), ("seen", SeenPlugin())])
 
 
 def test_failed_output_leaves_no_partial_file_and_keeps_the_old_one(tmp_path, registry):
@@ -107,3 +131,12 @@ def test_progress_plain_lines_and_bar():
     with Progress("work", 10, stream=bar, tty=True) as p:
         p.advance(5)
     assert "\r" in bar.getvalue() and "[" in bar.getvalue() and bar.getvalue().endswith("\n")
+
+
+def test_earlier_steps_are_told_what_later_ones_rebuild(tmp_path, registry):
+    path = tmp_path / "r.yaml"
+    path.write_text("vcm: 1\nscene: {name: t}\nsteps:\n  - use: seen.note\n  - use: seen.rebuilder\n"
+                    "  - use: seen.note\n")
+    Seen.given.clear()
+    run_recipe(load_recipe(path, registry), registry, stream=io.StringIO(), tty=False)
+    assert Seen.given == [frozenset({"building"}), frozenset(), frozenset()]

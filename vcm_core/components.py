@@ -63,6 +63,10 @@ class SceneGenerator(Component):
     """Adds content to a scene."""
 
     kind = "generator"
+    #: Kinds of node (``"building"``) whose geometry this generator makes anew from
+    #: their footprints, replacing what earlier steps gave them; those steps are told
+    #: (:attr:`StepContext.rebuilt_later`) and may leave it out.
+    rebuilds: ClassVar[frozenset[str]] = frozenset()
 
     @abstractmethod
     def generate(self, scene: Scene, ctx: StepContext) -> None:

@@ -25,6 +25,10 @@ class StepContext:
     warnings: list[str] = field(default_factory=list)
     counts: collections.Counter = field(default_factory=collections.Counter)
     facts: dict[str, Any] = field(default_factory=dict)
+    #: Kinds of node a later step of the recipe rebuilds from their footprints
+    #: (:attr:`SceneGenerator.rebuilds`): a generator may give such nodes their
+    #: footprints and attributes only, since their geometry would be thrown away.
+    rebuilt_later: frozenset[str] = frozenset()
 
     def progress(self, total: int, label: str | None = None) -> Progress:
         """A progress display for ``total`` units of work."""

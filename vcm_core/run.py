@@ -120,8 +120,9 @@ def _run(recipe: Recipe, registry: Registry, *, stream: TextIO | None, tty: bool
 
     total = len(recipe.steps)
     for n, step in enumerate(recipe.steps, start=1):
+        later = frozenset().union(*(getattr(s.component, "rebuilds", frozenset()) for s in recipe.steps[n:]))
         ctx = StepContext(label=f"[{n}/{total}] {step.label}", base_dir=recipe.base_dir, recipe=recipe,
-                          stream=stream, tty=tty)
+                          stream=stream, tty=tty, rebuilt_later=later)
         stream.write(f"{ctx.label}\n")
         t0 = time.perf_counter()
         try:

@@ -111,3 +111,20 @@ def test_drawn_footprints_take_roof_direction_and_orientation():
     roof = next(p for p in shed.primitives if p.material == 2).vertices
     assert roof[np.argmin(roof[:, 2]), 0] == pytest.approx(10.0)  # lowest on the east side
     assert ctx.counts["roof.direction"] == 1 and ctx.counts["roof.orientation_across"] == 1
+
+
+def test_gis_leaves_the_extrusion_to_the_roofs_step(tmp_path, monkeypatch):
+    # The roofs step builds every building anew, so gis.buildings need not extrude them;
+    # the result is the very same file as when it does.
+    from vcm_building_creator.component import Roofs
+
+    pbf = shared_file("osm/Helsinki.osm.pbf")
+    files = []
+    for claim in (Roofs.rebuilds, frozenset()):
+        monkeypatch.setattr(Roofs, "rebuilds", claim)
+        out = tmp_path / str(len(files))
+        _, report = run(ROOT / "recipes" / "default.yaml", f"steps[0].with.source={pbf}",
+                        "outputs[1].with.width=96", "outputs[1].with.height=64", out=out)
+        files.append((out / "out" / "helsinki.glb").read_bytes())
+        assert ("extrusion.left_to_a_later_step" in counts(report)) == bool(claim)
+    assert files[0] == files[1]

@@ -57,6 +57,8 @@ class Roofs(SceneGenerator):
     """
 
     name = "building_creator.roofs"
+    # Every building with a footprint is built anew, so gis.buildings need not extrude them.
+    rebuilds: ClassVar[frozenset[str]] = frozenset({"building"})
     params: ClassVar[Schema] = Schema(
         default_shape=Param("choice", "flat", "shape for buildings without roof:shape",
                             choices=SHAPES + EXTRA_SHAPES),

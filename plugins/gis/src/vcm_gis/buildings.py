@@ -155,9 +155,15 @@ def build_nodes(scene: Scene, layer: Layer, opt: dict, ctx: StepContext) -> None
     geoms_present, feature_of_poly = geoms_present[sel], feature_of_poly[sel]
 
     footprints = from_shapely(geoms_present)
-    bottoms = np.array([heights[i].min_height_m for i in feature_of_poly], dtype=np.float64)
-    tops = np.array([heights[i].height_m for i in feature_of_poly], dtype=np.float64)
-    ex = extrude(footprints, bottoms, tops)
+    # A later step (building_creator.roofs) that builds every building anew from its
+    # footprint would throw the extrusion away: a tenth of this step on a city.
+    ex = None
+    if "building" not in ctx.rebuilt_later:
+        bottoms = np.array([heights[i].min_height_m for i in feature_of_poly], dtype=np.float64)
+        tops = np.array([heights[i].height_m for i in feature_of_poly], dtype=np.float64)
+        ex = extrude(footprints, bottoms, tops)
+    else:
+        counts["extrusion.left_to_a_later_step"] += len(feature_of_poly)
     progress.advance(1)
 
     scene.material(WALL_MATERIAL, "wall", color=(0.82, 0.74, 0.60, 1.0), roughness=0.9)
@@ -171,8 +177,11 @@ def build_nodes(scene: Scene, layer: Layer, opt: dict, ctx: StepContext) -> None
     coords, ring_at, poly_at = footprints.coords, footprints.ring_offsets.tolist(), footprints.poly_offsets.tolist()
     for k, fi in enumerate(sorted(polys_of_feature)):
         f, h = features[fi], heights[fi]
-        prims = [ex.primitives(p, WALL_MATERIAL, ROOF_MATERIAL) for p in polys_of_feature[fi]]
-        node_prims = prims[0] if len(prims) == 1 else merge_by_material([q for ps in prims for q in ps])
+        if ex is None:
+            node_prims = []
+        else:
+            prims = [ex.primitives(p, WALL_MATERIAL, ROOF_MATERIAL) for p in polys_of_feature[fi]]
+            node_prims = prims[0] if len(prims) == 1 else merge_by_material([q for ps in prims for q in ps])
         scene.add(Node(name=f.id, primitives=node_prims, kind="building",
                        metadata=_metadata(f, h, layer.kind),
                        footprint=[[coords[ring_at[r]:ring_at[r + 1]] for r in range(poly_at[p], poly_at[p + 1])]

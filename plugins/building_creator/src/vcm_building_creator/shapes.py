@@ -15,6 +15,7 @@ from typing import Any, Final
 
 import mapbox_earcut
 import numpy as np
+from librt.vecs import append, vec
 
 from vcm_building_creator.skeleton import Face, Point, Ring, SkeletonError, clean_rings, edges_of, points_of, ring_faces
 
@@ -42,7 +43,13 @@ class Roof:
 def _earcut(xy: list[Point], ends: list[int] | None = None) -> list[tuple[int, int, int]]:
     """Triangles (indices into ``xy``) counter-clockwise; ``ends`` closes rings (holes after the first)."""
     x0, y0 = xy[0]
-    flat = np.array([(x - x0, y - y0) for x, y in xy], dtype=np.float64)
+    # Unboxed, then one copy (earcut wants a writable array): on a footprint's few
+    # corners, making the array from tuples cost as much as the triangulation.
+    shifted: vec[float] = vec[float]()
+    for x, y in xy:
+        shifted = append(shifted, x - x0)
+        shifted = append(shifted, y - y0)
+    flat = np.frombuffer(shifted, dtype=np.float64).reshape(-1, 2).copy()  # type: ignore[call-overload]
     ends_arr = np.array(ends if ends else [len(xy)], dtype=np.uint32)
     found = mapbox_earcut.triangulate_float64(flat, ends_arr).reshape(-1, 3).tolist()
     tris: list[tuple[int, int, int]] = []

@@ -401,13 +401,9 @@ class GltfBuilder:
     def primitive(self, prim: Primitive, extra_attributes: dict[str, int] | None = None) -> dict[str, Any] | _Prim:
         """The primitive's JSON: a compact :class:`_Prim` when it is plain (no skin, morph
         targets or extra attributes), else a dict."""
-        # POSITION and NORMAL inline: a city writes over a million primitives.
-        vec3, accessors = self.groups["vec3"], self.doc["accessors"]
+        # (a city's plain primitives take primitives(), with this inline)
         n = len(prim.vertices)
-        offset = vec3.add(prim.vertices)
-        vec3.minmax_array.append(len(vec3.arrays) - 1)
-        vec3.minmax_doc.append(len(accessors))
-        position = accessors.add(self._group_ids["vec3"], offset, FLOAT, n, "VEC3")
+        position = self.accessor("vec3", prim.vertices, "VEC3", minmax=True)
         normal = texcoord = -1
         if prim.normals is not None:
             normal = self._shared(prim.normals, None, self._vec3_accessor, prim.normals)
@@ -441,15 +437,13 @@ class GltfBuilder:
         """:meth:`primitive` for each of ``prims`` with triangles, in order.
 
         The plain ones (no skin, morph targets or textured UVs: nearly all of a city's
-        million) take a path of their own, with the position accessor written here and
-        shared normals and indices found by identity at once; it gives the same document
-        as :meth:`primitive`, in half the time.
+        million) take a path of their own, with the position accessor written inline; it
+        gives the same document as :meth:`primitive`.
         """
         vec3, rows = self.groups["vec3"], self.doc["accessors"].rows
         arrays, minmax_array, minmax_doc = vec3.arrays, vec3.minmax_array, vec3.minmax_doc
         vec3_id, vec3_code = self._group_ids["vec3"], _TYPE_CODE["VEC3"]
-        normals_by_id = self._accessor_by_id[None]
-        short_by_id, int_by_id = self._accessor_by_id[np.uint16], self._accessor_by_id[np.uint32]
+        shared, vec3_accessor, index_accessor = self._shared, self._vec3_accessor, self._index_accessor
         material_index, textured = self.material_index, self.textured
         out: list[dict[str, Any] | _Prim] = []
         for prim in prims:
@@ -471,19 +465,9 @@ class GltfBuilder:
             minmax_doc.append(position)
             rows.extend((vec3_id, offset, FLOAT, n, vec3_code))
             normals = prim.normals
-            if normals is None:
-                normal = -1
-            else:
-                found = normals_by_id.get(id(normals))
-                normal = found if found is not None else self._shared(normals, None, self._vec3_accessor, normals)
-            if n < 65536:
-                found = short_by_id.get(id(faces))
-                indices = found if found is not None else self._shared(faces, np.uint16, self._index_accessor,
-                                                                       faces, np.uint16)
-            else:
-                found = int_by_id.get(id(faces))
-                indices = found if found is not None else self._shared(faces, np.uint32, self._index_accessor,
-                                                                       faces, np.uint32)
+            normal = -1 if normals is None else shared(normals, None, vec3_accessor, normals)
+            index_type = np.uint16 if n < 65536 else np.uint32
+            indices = shared(faces, index_type, index_accessor, faces, index_type)
             out.append(_Prim(position, normal, -1, indices, material_index.get(prim.material, -1)))
         return out
 

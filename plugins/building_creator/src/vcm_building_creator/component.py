@@ -168,11 +168,8 @@ class Roofs(SceneGenerator):
         if not parts:
             return
         counts[f"roof.{shapes[0]}"] += 1
-        prims = [p for b in parts for p in b.primitives]
-        # A solid whose primitives have a material each (all but terraced ones): in
-        # material order they are what merging would give, without its pass.
-        unique = len(parts) == 1 and len({p.material for p in prims}) == len(prims)
-        node.primitives = sorted(prims, key=_material) if unique else merge_by_material(prims)
+        # (a material with one primitive keeps it: a plain solid's are only sorted)
+        node.primitives = merge_by_material([p for b in parts for p in b.primitives])
         for p in node.primitives:
             # Built in float64 for exact joins; kept in float32 as the GIS step keeps a city
             # (half the memory, and glTF stores float32 anyway: 0.5 mm 5 km from the origin).
@@ -181,10 +178,6 @@ class Roofs(SceneGenerator):
                     eave_height_m=round(eave, 4))
         if reasons:
             meta["roof_fallback"] = "; ".join(sorted(set(reasons)))
-
-
-def _material(prim) -> int:
-    return prim.material
 
 
 def _drawn_attributes(spec: dict) -> dict:

@@ -75,13 +75,17 @@ def _earcut(xy: list[Point], ends: list[int] | None = None) -> list[tuple[int, i
 
 
 def _coincident(corners: Any) -> bool:
-    """Whether two of a triangle's three corners (2D or 3D points) are in one place, to a
-    nanometre so that rounding counts: such a triangle joins nothing up."""
+    """Whether two of a triangle's three corners (2D or 3D points) are in one place (see
+    :func:`_same_place`): such a triangle joins nothing up."""
     for i in range(3):
-        p, q = corners[i], corners[(i + 1) % 3]
-        if max(abs(float(p[k]) - float(q[k])) for k in range(len(p))) < 1e-9:
+        if _same_place(corners[i], corners[(i + 1) % 3]):
             return True
     return False
+
+
+def _same_place(p: Any, q: Any) -> bool:
+    """Whether two points (2D or 3D) are in one place, to a nanometre so that rounding counts."""
+    return max(abs(float(p[k]) - float(q[k])) for k in range(len(p))) < 1e-9
 
 
 def _with_holes(outline: Any, holes: Any) -> tuple[list[Point], list[int]]:
@@ -135,8 +139,9 @@ def shed(outline: np.ndarray, eave: float, height: float, holes=(), direction_de
     s0 = outline @ -down
     lo, span = s0.min(), max(s0.max() - s0.min(), 1e-9)
     xy, ends = _with_holes(outline, holes)
-    z = eave + height * (np.array(xy) @ -down - lo) / span
-    pts = _lift(np.array(xy), z)
+    corners = np.array(xy)
+    z = eave + height * (corners @ -down - lo) / span
+    pts = _lift(corners, z)
 
     def at(p):
         return np.array([*p, eave + height * (float(p @ -down) - lo) / span])
@@ -228,8 +233,8 @@ def _skeleton_gabled(outline: np.ndarray, eave: float, height: float, holes, sha
 def _closed(roof: Roof) -> Roof:
     """``roof`` if its faces and wall tops close up (every edge met exactly twice), else
     ShapeError. Moving hip apexes out to gables can leave a face short of a corner where
-    skeleton events coincide; the building then falls back to hipped, which closed on
-    every footprint tried (Helsinki's and the benchmark's)."""
+    skeleton events coincide; the building then falls back to hipped, checked the same
+    way, and to a flat top where that does not close either."""
     # Corners by their exact values (ties, not a tolerance; + 0.0 makes -0.0 one with 0.0),
     # then each edge as one number from its pair of corner numbers. Plain loops, not
     # closures: compiled, a closure call costs more than the dict work it does.

@@ -19,6 +19,7 @@ from vcm_building_creator.shapes import (
     ShapeError,
     _earcut,
     _ring,
+    _same_place,
     _with_holes,
 )
 from vcm_building_creator.skeleton import SkeletonError, clean_rings, edges_of
@@ -53,11 +54,10 @@ def _offset(outline: np.ndarray, distance: float) -> np.ndarray | None:
     return ring if len(ring) >= 3 else None
 
 
-def _band(inner: np.ndarray, outer: np.ndarray, z0: float, z1: float) -> list[Any]:
-    """A closed ring solid between two outlines (counter-clockwise), from z0 to z1."""
+def _band(mesh: FlatMesh, inner: np.ndarray, outer: np.ndarray, z0: float, z1: float) -> None:
+    """Add to ``mesh`` a closed ring solid between two outlines (counter-clockwise), from z0 to z1."""
     import mapbox_earcut
 
-    tris: list[Any] = []
     xy = np.vstack([outer, inner[::-1]])  # earcut wants the hole clockwise
     t = mapbox_earcut.triangulate_float64(xy, np.array([len(outer), len(xy)], dtype=np.uint32)).reshape(-1, 3)
     for a, b, c in t:
@@ -65,11 +65,11 @@ def _band(inner: np.ndarray, outer: np.ndarray, z0: float, z1: float) -> list[An
         cross = (pb[0] - pa[0]) * (pc[1] - pa[1]) - (pb[1] - pa[1]) * (pc[0] - pa[0])
         if abs(cross) < 1e-14:
             continue
-        up = [pa, pb, pc] if cross > 0 else [pa, pc, pb]
-        tris.append(np.array([[*q, z1] for q in up]))
-        tris.append(np.array([[*q, z0] for q in up[::-1]]))
+        p, q, r = (pa, pb, pc) if cross > 0 else (pa, pc, pb)
+        mesh.add(float(p[0]), float(p[1]), z1, float(q[0]), float(q[1]), z1, float(r[0]), float(r[1]), z1)
+        mesh.add(float(r[0]), float(r[1]), z0, float(q[0]), float(q[1]), z0, float(p[0]), float(p[1]), z0)
     # The inner ring's walls face the courtyard: its edges run the other way round.
-    return tris + _walls([_ring(outer), _ring(inner)[::-1]], z0, z1)
+    mesh.walls([_ring(outer), _ring(inner)[::-1]], z0, z1)
 
 
 @dataclass
@@ -187,7 +187,7 @@ class FlatMesh:
                      float(c[0]), float(c[1]), float(c[2]))
 
     def walls(self, rings: list[list[tuple[float, float]]], z0: float, z1: float) -> None:
-        """A quad per edge of ``rings``: the walls from z0 to z1 (as :func:`_walls`)."""
+        """A quad per edge of ``rings``: the walls from z0 to z1."""
         for ring in rings:
             m = len(ring)
             for i in range(m):
@@ -288,19 +288,16 @@ def _coincident_at(c: vec[float], at: i64) -> bool:
 
 
 def _distinct(loop: list[Any]) -> list[Any]:
-    """A fan's outline without repeated points (in one place to a nanometre, as
-    :func:`shapes._coincident` has it), so the fan from its first point has no triangles
-    to drop: of two in a row the later stays, as the fan's kept triangle would have it;
-    one like the first goes."""
+    """A fan's outline without repeated points (:func:`shapes._same_place`), so the fan
+    from its first point has no triangles to drop: of two in a row the later stays, as
+    the fan's kept triangle would have it; one like the first goes."""
     out = [loop[0]]
     for p in loop[1:]:
-        q = out[-1]
-        if max(abs(float(p[0]) - float(q[0])), abs(float(p[1]) - float(q[1])), abs(float(p[2]) - float(q[2]))) >= 1e-9:
+        if not _same_place(p, out[-1]):
             out.append(p)
         elif len(out) > 1:
             out[-1] = p
-    first, last = out[0], out[-1]
-    if len(out) > 1 and max(abs(float(first[k]) - float(last[k])) for k in range(3)) < 1e-9:
+    if len(out) > 1 and _same_place(out[0], out[-1]):
         out.pop()
     return out
 
@@ -348,18 +345,6 @@ def _quad_faces(count: int) -> np.ndarray:
         if count <= _SHARED_UP_TO:
             _QUAD_FACES[count] = found
     return found
-
-
-def _walls(rings: list[list[tuple[float, float]]], z0: float, z1: float) -> list[Any]:
-    """Two triangles per edge of ``rings``: the walls from z0 to z1."""
-    out: list[Any] = []
-    for ring in rings:
-        m = len(ring)
-        for i in range(m):
-            (ax, ay), (bx, by) = ring[i], ring[(i + 1) % m]
-            out.append(((ax, ay, z0), (bx, by, z0), (bx, by, z1)))
-            out.append(((ax, ay, z0), (bx, by, z1), (ax, ay, z1)))
-    return out
 
 
 def build(outline: np.ndarray, base: float, eave: float, shape: str, roof_height: float,
@@ -450,7 +435,7 @@ def build(outline: np.ndarray, base: float, eave: float, shape: str, roof_height
                                              z1 - z0, base_z=z0)
         prims.append(Primitive(v, unit.faces, FLOOR + k, normals=unit.normals, uvs=uvs_by_height.get(height),
                                check=False))
-    extras: list[Any] = []
+    bands = FlatMesh(INSET)
     # Bands reach 1 mm into the wall, so they are shells of their own rather than
     # sharing (and doubling) the wall's edges.
     embedded = _offset(outline, -0.001) if (insets.cornice_m > 0 or insets.plinth_m > 0) else None
@@ -458,18 +443,17 @@ def build(outline: np.ndarray, base: float, eave: float, shape: str, roof_height
         outer = _offset(outline, insets.cornice_m)
         if outer is not None:
             for z in cuts[1:]:
-                extras += _band(embedded, outer, z - insets.cornice_height_m, z)
+                _band(bands, embedded, outer, z - insets.cornice_height_m, z)
     if insets.plinth_m > 0 and embedded is not None:
         outer = _offset(outline, insets.plinth_m)
         if outer is not None:
-            extras += _band(embedded, outer, base, base + min(insets.plinth_height_m, eave - base))
-    if extras:
-        band = _flat_primitive(extras, INSET)
-        prims.append(band)
-    roof_prim = _flat_primitive(roof.triangles, ROOF)
-    prims.append(roof_prim)
+            _band(bands, embedded, outer, base, base + min(insets.plinth_height_m, eave - base))
+    has_bands = len(bands.lengths) > 0
+    if has_bands:
+        prims.append(bands.primitive())
+    prims.append(_flat_primitive(roof.triangles, ROOF))
     if uvs:
-        for part in prims[-2:] if extras else prims[-1:]:
+        for part in prims[-2:] if has_bands else prims[-1:]:
             part.uvs = metre_uvs(part, ROOF_TILE_M)
         prims[0].uvs = (prims[0].vertices[:, :2] * np.array([1.0, -1.0]) / ROOF_TILE_M).astype(np.float32)
     return Built([p for p in prims if p.triangle_count], built_shape, reason, roof.ridge_z)

@@ -81,13 +81,15 @@ def plugin_versions(recipe: Recipe, registry: Registry) -> dict[str, str]:
 
 
 @contextlib.contextmanager
-def _gc_paused():
+def gc_paused():
     """Pause the cyclic garbage collector while a run builds its scene.
 
     A city is hundreds of thousands of long-lived objects and no reference cycles
     to speak of; the collector would rescan them all again and again (a third of
     the export time, measured on 100,000 buildings). Reference counting still frees
-    everything as usual.
+    everything as usual. A caller that drops the scene straight after the run (the
+    ``vcm run`` command) holds the pause until then: the first collection after it
+    would otherwise walk every object the run made (1.5 s for 100,000 buildings).
     """
     was_enabled = gc.isenabled()
     gc.disable()
@@ -101,7 +103,7 @@ def _gc_paused():
 def run_recipe(recipe: Recipe, registry: Registry, *, stream: TextIO | None = None,
                tty: bool | None = None) -> tuple[Scene, RunReport]:
     """Run ``recipe``; outputs appear only if every step and every exporter succeeds."""
-    with _gc_paused():
+    with gc_paused():
         return _run(recipe, registry, stream=stream, tty=tty)
 
 

@@ -242,7 +242,10 @@ class Scene:
         return np.array([np.min(lo, axis=0), np.max(hi, axis=0)], dtype=np.float64)
 
     def stats(self) -> dict[str, int]:
-        tris = sum(n.triangle_count for n in self.nodes)
-        verts = sum(len(p.vertices) for n in self.nodes for p in n.primitives)
+        tris = verts = 0
+        for node in self.nodes:  # one pass: a city has a million primitives
+            for p in node.primitives:
+                tris += len(p.faces)
+                verts += len(p.vertices)
         return {"nodes": len(self.nodes), "triangles": tris, "vertices": verts,
                 "materials": len(self.materials)}

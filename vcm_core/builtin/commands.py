@@ -78,11 +78,13 @@ def _run_configure(p: argparse.ArgumentParser) -> None:
 def _run_run(args: argparse.Namespace) -> int:
     from vcm_core.atomic import write_bytes_atomic
     from vcm_core.recipe import load_recipe
-    from vcm_core.run import run_recipe
+    from vcm_core.run import gc_paused, run_recipe
 
     registry = _registry()
     recipe = load_recipe(args.recipe, registry, args.overrides, out_dir=args.out_dir)
-    _, report = run_recipe(recipe, registry, stream=sys.stderr)
+    with gc_paused():  # until the scene is gone (see gc_paused)
+        scene, report = run_recipe(recipe, registry, stream=sys.stderr)
+        del scene
     print(report.format())
     if args.report_json:
         write_bytes_atomic(args.report_json, json.dumps(report.as_dict(), indent=2).encode())

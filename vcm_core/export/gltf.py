@@ -242,9 +242,13 @@ class _Accessors:
         for source in bounds:
             docs, box, k = source
             stop = int(np.searchsorted(np.frombuffer(docs, dtype=np.int64), end)) if len(docs) else 0
-            for doc, row in zip(docs[k:stop], box[k:stop].tolist()):
-                acc = out[doc - start]
-                acc["min"], acc["max"] = row[:3], row[3:]
+            # float32 views, which orjson writes in the shortest text that reads back as
+            # the same float32 (glTF's min/max are single precision): "6.97", where the
+            # float64 of the same value takes "6.96999979019165", and no Python floats.
+            lows, highs = box[:, :3], box[:, 3:]
+            for q in range(k, stop):
+                acc = out[docs[q] - start]
+                acc["min"], acc["max"] = lows[q], highs[q]
             source[2] = max(k, stop)
         return out
 
@@ -772,15 +776,16 @@ class GltfBuilder:
             self._write_pieces(pieces, joined)
             binary = joined.getvalue()
             doc["buffers"][0]["uri"] = "data:application/octet-stream;base64," + base64.b64encode(binary).decode()
-        return orjson.dumps(doc, option=orjson.OPT_INDENT_2, default=_default) + b"\n"
+        return orjson.dumps(doc, option=orjson.OPT_INDENT_2 | orjson.OPT_SERIALIZE_NUMPY, default=_default) + b"\n"
 
 
 def _dumps(doc: dict[str, Any]) -> bytes:
     """Compact UTF-8 JSON. orjson writes a city's 100 MB of glTF JSON about 14 times
     faster than the standard library (measured: 0.13 s against 1.8 s for 400,000
-    accessors), with the same shortest round-trip floats. Metadata has been through
-    :func:`_clean`, so no NaN or infinity can reach it."""
-    return orjson.dumps(doc, default=_default)
+    accessors), with the same shortest round-trip floats, and numpy arrays (position
+    bounds) directly. Metadata has been through :func:`_clean`, so no NaN or infinity
+    can reach it."""
+    return orjson.dumps(doc, default=_default, option=orjson.OPT_SERIALIZE_NUMPY)
 
 
 def _quat_from_to(a: np.ndarray, b: np.ndarray) -> list[float]:

@@ -187,10 +187,27 @@ def test_domes_are_closed_and_reach_their_top(shape, footprint):
     built = build(ring, 0.0, 8.0, shape, 5.0, [4.0])
     mesh = solid(built)
     assert built.shape == shape and mesh.is_watertight and mesh.is_winding_consistent
+    assert is_closed(built.primitives, float32=False)  # the lowest ring is the walls' top, to the bit
     assert max(float(p.vertices[:, 2].max()) for p in built.primitives) == pytest.approx(13.0, abs=0.01)
     if shape == "onion":  # it swells past the walls
         roof = next(p for p in built.primitives if p.material == ROOF)
         assert np.abs(roof.vertices[:, :2]).max() > np.abs(ring).max() * 1.1
+
+
+@pytest.mark.parametrize("shape", ["dome", "onion", "pyramidal"])
+def test_domes_off_the_grid_close_to_the_bit(shape):
+    # A centroid off the grid: c + (x - c) * 1.0 is not always x, so the eave ring takes the corners.
+    ring = np.array([[0.1, 0.3], [7.3, 0.7], [9.9, 5.1], [4.7, 8.3], [0.3, 6.1]]) + [385012.37, 6672013.91]
+    built = build(ring - ring.mean(axis=0) + [0.123456789, -3.3333333], 0.0, 8.0, shape, 4.0, [4.0])
+    assert built.shape == shape and is_closed(built.primitives, float32=False)
+
+
+def test_profile_heights_follow_numpy_interp_to_the_bit():
+    from vcm_building_creator.shapes import _interp
+
+    xs, ys = [0.0, 0.36, 1.0], [0.0, 0.68, 1.0]
+    for x in [-1.0, 0.0, 1e-9, 0.2, 0.36, 0.5000001, 0.99, 1.0, 2.0, *np.random.default_rng(0).uniform(0, 1, 200)]:
+        assert _interp(float(x), xs, ys) == float(np.interp(x, xs, ys))
 
 
 def test_dome_on_an_l_falls_back():

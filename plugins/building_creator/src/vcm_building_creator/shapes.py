@@ -125,30 +125,36 @@ def flat(outline: Any, eave: float, height: float, holes: Any = ()) -> Roof:
     return Roof([(pts[a], pts[b], pts[c]) for a, b, c in _earcut(xy, ends)], _flat_tops(outline, eave, holes), eave)
 
 
-def shed(outline: np.ndarray, eave: float, height: float, holes=(), direction_deg: float | None = None) -> Roof:
+def shed(outline: Any, eave: float, height: float, holes=(), direction_deg: float | None = None) -> Roof:
     """A single sloped plane, lowest along the longest edge (or falling towards ``direction_deg``)."""
-    n = len(outline)
+    ring = _ring(outline)
+    n = len(ring)
     if direction_deg is None:
-        lengths = np.linalg.norm(np.roll(outline, -1, axis=0) - outline, axis=1)
-        i = int(np.argmax(lengths))
-        d = outline[(i + 1) % n] - outline[i]
-        down = np.array([d[1], -d[0]]) / np.linalg.norm(d)  # outward normal of the longest edge
+        longest, best = 0, -1.0
+        for i in range(n):
+            size = _length(ring[i], ring[(i + 1) % n])
+            if size > best:  # the first of equals, as argmax
+                longest, best = i, size
+        (ax, ay), (bx, by) = ring[longest], ring[(longest + 1) % n]
+        dx, dy = bx - ax, by - ay
+        size = math.sqrt(dx * dx + dy * dy)
+        down = (dy / size, -dx / size)  # outward normal of the longest edge
     else:
-        az = np.radians(direction_deg)
-        down = np.array([np.sin(az), np.cos(az)])  # the way the roof faces (downhill), clockwise from north
-    s0 = outline @ -down
-    lo, span = s0.min(), max(s0.max() - s0.min(), 1e-9)
+        az = math.radians(direction_deg)
+        down = (math.sin(az), math.cos(az))  # the way the roof faces (downhill), clockwise from north
+    # Height follows the distance up the slope, -down . p, from the lowest corner.
+    up = [-x * down[0] - y * down[1] for x, y in ring]
+    lo = min(up)
+    span = max(max(up) - lo, 1e-9)
     xy, ends = _with_holes(outline, holes)
-    corners = np.array(xy)
-    z = eave + height * (corners @ -down - lo) / span
-    pts = _lift(corners, z)
-
-    def at(p):
-        return np.array([*p, eave + height * (float(p @ -down) - lo) / span])
-
-    rings = [outline, *holes]
-    tops = [[at(r[i]), at(r[(i + 1) % len(r)])] for r in rings for i in range(len(r))]
-    return Roof([pts[list(t)] for t in _earcut(xy, ends)], tops, float(z.max()))
+    pts = [(x, y, eave + height * ((-x * down[0] - y * down[1]) - lo) / span) for x, y in xy]
+    tops: list[list[Any]] = []
+    at = 0
+    for end in ends:  # each ring's edges, the outline's first
+        for i in range(at, end):
+            tops.append([pts[i], pts[i + 1 if i + 1 < end else at]])
+        at = end
+    return Roof([(pts[a], pts[b], pts[c]) for a, b, c in _earcut(xy, ends)], tops, max(p[2] for p in pts))
 
 
 def _faces(outline: Any, holes: Any = ()) -> tuple[list[Ring], list[Face], float]:
@@ -188,7 +194,7 @@ def _face_triangles(xy: list[Point], ring_z: list[float]) -> list[Tri]:
     return [(pts[a], pts[b], pts[c]) for a, b, c in _earcut(xy)]
 
 
-def hipped(outline: np.ndarray, eave: float, height: float, holes=()) -> Roof:
+def hipped(outline: Any, eave: float, height: float, holes=()) -> Roof:
     rings, faces, slope = _skeleton(outline, eave, height, holes)
     tris: list[Tri] = []
     for ring in faces:
@@ -385,6 +391,23 @@ def _split_at(a: Any, ta: float, b: Any, tb: float, level: float) -> Point:
     return (a[0] + (b[0] - a[0]) * f, a[1] + (b[1] - a[1]) * f)
 
 
+def _interp(x: float, xs: list[float], ys: list[float]) -> float:
+    """``np.interp(x, xs, ys)`` for one value, in its very arithmetic (so the same bits),
+    without an array round trip: a round roof calls this for every corner."""
+    if x <= xs[0]:
+        return ys[0]
+    last = len(xs) - 1
+    if x >= xs[last]:
+        return ys[last]
+    j = 0
+    while xs[j + 1] <= x:
+        j += 1
+    if x == xs[j]:
+        return ys[j]
+    slope = (ys[j + 1] - ys[j]) / (xs[j + 1] - xs[j])
+    return slope * (x - xs[j]) + ys[j]
+
+
 def _profiled(outline: np.ndarray, eave: float, height: float, holes, profile) -> Roof:
     """A gabled roof on any footprint whose slopes follow ``profile``: (share of the way
     in to the highest ridge, share of the height) pairs from (0, 0) to (1, 1).
@@ -394,15 +417,15 @@ def _profiled(outline: np.ndarray, eave: float, height: float, holes, profile) -
     than the widest stop lower on the profile, as their gabled ridges stop lower.
     """
     rings, polygons, gables, top = _gabled_faces(outline, holes)
-    shares = np.array([s for s, _ in profile], dtype=np.float64)
-    heights = np.array([z for _, z in profile], dtype=np.float64)
-    levels = [float(s) * top for s in shares[1:-1]]
+    shares = [float(s) for s, _ in profile]
+    heights = [float(z) for _, z in profile]
+    levels = [s * top for s in shares[1:-1]]
 
-    def z_of(t: np.ndarray | float):
-        return eave + height * np.interp(np.asarray(t, dtype=np.float64) / top, shares, heights)
+    def z_of(t: float) -> float:
+        return eave + height * _interp(t / top, shares, heights)
 
     bounds = [0.0, *levels, top]
-    tris = []
+    tris: list[Tri] = []
     for xy, t in polygons:
         for tri in _face_triangles(xy, t):  # (x, y, t) triangles, counter-clockwise from above
             corners = [((tri[i][0], tri[i][1]), tri[i][2]) for i in range(3)]
@@ -422,72 +445,83 @@ def _profiled(outline: np.ndarray, eave: float, height: float, holes, profile) -
                                        reverse=tq < tp)
                     piece += [(_split_at(p, tp, q, tq, lv), lv) for lv in crossings]
                 if len(piece) >= 3:
-                    pts = np.array([[*p, z_of(pt)] for p, pt in piece])
-                    tris += [pts[[0, k, k + 1]] for k in range(1, len(pts) - 1)]
+                    pts = [(p[0], p[1], z_of(pt)) for p, pt in piece]
+                    for k in range(1, len(pts) - 1):
+                        a, b, c = pts[0], pts[k], pts[k + 1]
+                        if abs((b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0])) > 1e-14:
+                            tris.append((a, b, c))
     tops = _flat_tops(rings[0], eave, rings[1:])
     for k, ((foot, t_foot),) in gables.items():
-        a, b = tops[k][0][:2], tops[k][1][:2]
+        start, end = tops[k][0][:2], tops[k][1][:2]
         inner = [lv for lv in levels if lv < t_foot]
-        rise = [np.array([*_split_at(a, 0.0, foot, t_foot, lv), z_of(lv)]) for lv in inner]
-        fall = [np.array([*_split_at(foot, t_foot, b, 0.0, lv), z_of(lv)]) for lv in reversed(inner)]
-        tops[k] = [tops[k][0], *rise, np.array([*foot, z_of(t_foot)]), *fall, tops[k][1]]
-    tris = [tri for tri in tris if abs((tri[1, 0] - tri[0, 0]) * (tri[2, 1] - tri[0, 1])
-                                       - (tri[1, 1] - tri[0, 1]) * (tri[2, 0] - tri[0, 0])) > 1e-14]
+        rise = [(*_split_at(start, 0.0, foot, t_foot, lv), z_of(lv)) for lv in inner]
+        fall = [(*_split_at(foot, t_foot, end, 0.0, lv), z_of(lv)) for lv in reversed(inner)]
+        tops[k] = [tops[k][0], *rise, (foot[0], foot[1], z_of(t_foot)), *fall, tops[k][1]]
     if not tris:
         raise ShapeError("no roof faces")
     return _closed(Roof(tris, tops, eave + height))
 
 
-def pyramidal(outline: np.ndarray, eave: float, height: float, holes=()) -> Roof:
+def pyramidal(outline: Any, eave: float, height: float, holes=()) -> Roof:
     """All faces meet at one apex above the centroid (the footprint must be star-shaped around it)."""
     _no_holes(holes, "pyramidal")
-    c = _star_centre(outline)
+    cx, cy = _star_centre(outline)
     ring = _ring(outline)
     n = len(ring)
-    apex = (float(c[0]), float(c[1]), eave + height)
+    apex = (cx, cy, eave + height)
     tris = [((*ring[i], eave), (*ring[(i + 1) % n], eave), apex) for i in range(n)]
     return Roof(tris, _flat_tops(ring, eave), eave + height)
 
 
-def _centroid(outline: np.ndarray) -> np.ndarray:
-    x, y = outline[:, 0], outline[:, 1]
-    xn, yn = np.roll(x, -1), np.roll(y, -1)
-    cross = x * yn - xn * y
-    area = 0.5 * float(cross.sum())
-    return np.array([float(np.sum((x + xn) * cross)) / (6 * area), float(np.sum((y + yn) * cross)) / (6 * area)])
-
-
-def _star_centre(outline: np.ndarray) -> np.ndarray:
-    """The centroid, when every edge sees it on its inner side (else ShapeError)."""
-    c = _centroid(outline)
-    n = len(outline)
+def _centroid(outline: Any) -> Point:
+    ring = _ring(outline)
+    n = len(ring)
+    twice_area = sx = sy = 0.0
     for i in range(n):
-        a, b = outline[i], outline[(i + 1) % n]
-        if (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]) <= 1e-9:
+        (x, y), (xn, yn) = ring[i], ring[(i + 1) % n]
+        cross = x * yn - xn * y
+        twice_area += cross
+        sx += (x + xn) * cross
+        sy += (y + yn) * cross
+    return (sx / (3 * twice_area), sy / (3 * twice_area))
+
+
+def _star_centre(outline: Any) -> Point:
+    """The centroid, when every edge sees it on its inner side (else ShapeError)."""
+    cx, cy = _centroid(outline)
+    ring = _ring(outline)
+    n = len(ring)
+    for i in range(n):
+        (ax, ay), (bx, by) = ring[i], ring[(i + 1) % n]
+        if (bx - ax) * (cy - ay) - (by - ay) * (cx - ax) <= 1e-9:
             raise ShapeError("the footprint is not star-shaped around its centroid")
-    return c
+    return (cx, cy)
 
 
-def _lofted(outline: np.ndarray, eave: float, height: float, holes, profile, shape: str) -> Roof:
+def _lofted(outline: Any, eave: float, height: float, holes, profile, shape: str) -> Roof:
     """Rings of the outline scaled about its centroid, stacked up to an apex.
 
     ``profile`` lists (height share, scale) from the eaves (0, 1) to the top (1, 0);
     the footprint must be star-shaped around its centroid.
     """
     _no_holes(holes, shape)
-    c = _star_centre(outline)
-    n = len(outline)
-    rings = [np.column_stack([c + (outline - c) * scale, np.full(n, eave + height * share)])
-             for share, scale in profile[:-1]]
-    apex = np.array([*c, eave + height])
-    tris = []
+    cx, cy = _star_centre(outline)
+    ring = _ring(outline)
+    n = len(ring)
+    rings: list[list[P3]] = []
+    for share, scale in profile[:-1]:
+        z, f = eave + height * float(share), float(scale)
+        # At scale 1 the corners themselves, so the lowest ring meets the walls' tops exactly.
+        rings.append([(x, y, z) if f == 1.0 else (cx + (x - cx) * f, cy + (y - cy) * f, z) for x, y in ring])
+    apex = (cx, cy, eave + height)
+    tris: list[Tri] = []
     for lower, upper in zip(rings[:-1], rings[1:]):
         for i in range(n):
             j = (i + 1) % n
-            tris += [np.array([lower[i], lower[j], upper[j]]), np.array([lower[i], upper[j], upper[i]])]
+            tris += [(lower[i], lower[j], upper[j]), (lower[i], upper[j], upper[i])]
     top = rings[-1]
-    tris += [np.array([top[i], top[(i + 1) % n], apex]) for i in range(n)]
-    return Roof(tris, _flat_tops(outline, eave), eave + height)
+    tris += [(top[i], top[(i + 1) % n], apex) for i in range(n)]
+    return Roof(tris, _flat_tops(ring, eave), eave + height)
 
 
 def dome(outline: np.ndarray, eave: float, height: float, holes=()) -> Roof:
@@ -678,31 +712,32 @@ def cross_hipped(outline: np.ndarray, eave: float, height: float, holes=()) -> R
     return _cross(outline, eave, height, hips=True) if _is_convex(outline) else hipped(outline, eave, height)
 
 
-def mansard(outline: np.ndarray, eave: float, height: float, holes=(), lower_share: float = 0.7) -> Roof:
+def mansard(outline: Any, eave: float, height: float, holes=(), lower_share: float = 0.7) -> Roof:
     """A steep lower slope up to a break line set in from the walls, then a low hipped top."""
     _no_holes(holes, "mansard")
     rings, faces, slope = _skeleton(outline, eave, height)
-    pts = np.array(rings[0], dtype=np.float64)
+    pts = rings[0]
     first_event = min(t for ring in faces for _, t in ring if t > 0)
     inset = min(0.6 * first_event, 0.25 * max(t for ring in faces for _, t in ring))
     n = len(pts)
-    d = np.roll(pts, -1, axis=0) - pts
-    d /= np.linalg.norm(d, axis=1)[:, None]
-    normals = np.column_stack([-d[:, 1], d[:, 0]])
-    moved = []
+    normals: list[Point] = []
+    for i in range(n):
+        (ax, ay), (bx, by) = pts[i], pts[(i + 1) % n]
+        size = _length(pts[i], pts[(i + 1) % n])
+        normals.append((-(by - ay) / size, (bx - ax) / size))
+    inner: list[Point] = []
     for i in range(n):  # the wavefront at time ``inset``: each vertex along its bisector
-        na, nb = normals[i - 1], normals[i]
-        det = na[0] * nb[1] - na[1] * nb[0]
-        v = np.array([(nb[1] - na[1]) / det, (na[0] - nb[0]) / det]) if abs(det) > 1e-12 else na
-        moved.append(pts[i] + v * inset)
-    inner = np.array(moved)
+        (nax, nay), (nbx, nby) = normals[i - 1], normals[i]
+        det = nax * nby - nay * nbx
+        vx, vy = ((nby - nay) / det, (nax - nbx) / det) if abs(det) > 1e-12 else (nax, nay)
+        inner.append((pts[i][0] + vx * inset, pts[i][1] + vy * inset))
     z_break = eave + lower_share * height
-    tris = []
+    tris: list[Any] = []
     for i in range(n):
         j = (i + 1) % n
-        A, B = np.array([*pts[i], eave]), np.array([*pts[j], eave])
-        C, D = np.array([*inner[j], z_break]), np.array([*inner[i], z_break])
-        tris += [np.array([A, B, C]), np.array([A, C, D])]
+        A, B = (*pts[i], eave), (*pts[j], eave)
+        C, D = (*inner[j], z_break), (*inner[i], z_break)
+        tris += [(A, B, C), (A, C, D)]
     upper = hipped(inner, z_break, height * (1 - lower_share))
     return Roof(tris + upper.triangles, _flat_tops(pts, eave), eave + height)
 

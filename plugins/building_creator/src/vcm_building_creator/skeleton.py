@@ -159,6 +159,8 @@ def _clean(points: list[Point]) -> Ring:
 
 def points_of(points: Any) -> list[Point]:
     """A ring of points (an array or a sequence of pairs) as a list of (x, y) floats."""
+    if isinstance(points, list) and points and isinstance(points[0], tuple):
+        return [(float(p[0]), float(p[1])) for p in points]  # as the shapes give them: no array round trip
     return [(float(p[0]), float(p[1])) for p in np.asarray(points, dtype=np.float64).reshape(-1, 2).tolist()]
 
 

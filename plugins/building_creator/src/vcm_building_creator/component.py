@@ -159,7 +159,11 @@ class Roofs(SceneGenerator):
                           holes=polygon[1:], orientation=orientation,
                           # UVs only for a textured run: the glTF writer leaves them out
                           # for plain colours, and a city's would cost ~250 MB and 8% of the time.
-                          uvs=bool(opt["textures"]))
+                          uvs=bool(opt["textures"]),
+                          # Built in float64 for exact joins; kept in float32 as the GIS step
+                          # keeps a city (half the memory, and glTF stores float32 anyway:
+                          # 0.5 mm 5 km from the origin).
+                          float32=True)
             parts.append(built)
             shapes.append(built.shape)
             if built.reason:
@@ -170,10 +174,6 @@ class Roofs(SceneGenerator):
         counts[f"roof.{shapes[0]}"] += 1
         # (a material with one primitive keeps it: a plain solid's are only sorted)
         node.primitives = merge_by_material([p for b in parts for p in b.primitives])
-        for p in node.primitives:
-            # Built in float64 for exact joins; kept in float32 as the GIS step keeps a city
-            # (half the memory, and glTF stores float32 anyway: 0.5 mm 5 km from the origin).
-            p.vertices = np.asarray(p.vertices, dtype=np.float32)
         meta.update(roof_shape=shapes[0], roof_shape_asked=asked, roof_height_m=round(rh, 4),
                     eave_height_m=round(eave, 4))
         if reasons:

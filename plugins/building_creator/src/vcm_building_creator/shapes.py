@@ -241,7 +241,7 @@ def _closed(roof: Roof) -> Roof:
     ShapeError. Moving hip apexes out to gables can leave a face short of a corner where
     skeleton events coincide; the building then falls back to hipped, checked the same
     way, and to a flat top where that does not close either."""
-    # Corners by their exact values (ties, not a tolerance; + 0.0 makes -0.0 one with 0.0),
+    # Corners by their exact values (ties, not a tolerance; -0.0 == 0.0, and hashes alike),
     # then each edge as one number from its pair of corner numbers. Plain loops, not
     # closures: compiled, a closure call costs more than the dict work it does.
     index: dict[P3, int] = {}
@@ -267,7 +267,9 @@ def _closed(roof: Roof) -> Roof:
 
 def _corner(index: dict[P3, int], p: Any) -> int:
     """The number of corner ``p`` in ``index``, numbering it if new (see :func:`_closed`)."""
-    key = (float(p[0]) + 0.0, float(p[1]) + 0.0, float(p[2]) + 0.0)
+    # A tuple is its own key (the skeleton roofs' corners; a float and a numpy float of
+    # one value are equal and hash alike); an array row becomes one.
+    key = p if type(p) is tuple else (float(p[0]), float(p[1]), float(p[2]))
     found = index.get(key)
     if found is None:
         found = index[key] = len(index)
@@ -286,10 +288,6 @@ _EDGE_KEY: Final = 1 << 32
 
 #: A gabled face: its corners and their wavefront times.
 Polygon = tuple[list[Point], list[float]]
-
-
-def _key(p: Point) -> tuple[int, int]:
-    return (round(p[0] * 1e6), round(p[1] * 1e6))
 
 
 def _length(a: Point, b: Point) -> float:
@@ -316,15 +314,17 @@ def _gabled_faces(outline: Any, holes: Any = (), share: float = 1.0) \
     edges = edges_of(rings)
     ends = [k for k in range(len(faces)) if len(faces[k]) == 3]
     # Each corner's two edges (within its own ring, holes included).
-    ending_at = {_key(e[1]): j for j, e in enumerate(edges)}
-    starting_at = {_key(e[0]): j for j, e in enumerate(edges)}
-    apex_users: dict[tuple[int, int], list[int]] = {}
+    ending_at = {e[1]: j for j, e in enumerate(edges)}
+    starting_at = {e[0]: j for j, e in enumerate(edges)}
+    # Corners are keyed by their exact values: the skeleton gives every face of a node
+    # the same point (and the same tuple).
+    apex_users: dict[Point, list[int]] = {}
     for k in ends:
-        apex_users.setdefault(_key(faces[k][2][0]), []).append(k)
-    moved: dict[tuple[int, int], Point] = {}
+        apex_users.setdefault(faces[k][2][0], []).append(k)
+    moved: dict[Point, Point] = {}
     gables: dict[int, list[tuple[Point, float]]] = {}
     hips: list[Polygon] = []
-    inserts: dict[tuple[tuple[int, int], tuple[int, int]], tuple[Point, float]] = {}
+    inserts: dict[tuple[Point, Point], tuple[Point, float]] = {}
     for apex, users in apex_users.items():
         if len(users) > 2:
             raise ShapeError("hip ends meet at one point (a pyramid): no ridge to gable")
@@ -346,7 +346,7 @@ def _gabled_faces(outline: Any, holes: Any = (), share: float = 1.0) \
         # height the slope reaches there (t = share of the apex's).
         t_wall = share * t_apex
         side: list[Point] = []
-        for neighbour, corner, sign in ((ending_at[_key(a)], a, 1.0), (starting_at[_key(b)], b, -1.0)):
+        for neighbour, corner, sign in ((ending_at[a], a, 1.0), (starting_at[b], b, -1.0)):
             na, nb = edges[neighbour]
             nx, ny = nb[0] - na[0], nb[1] - na[1]
             sine = abs(dx * ny - dy * nx) / _length(na, nb)
@@ -359,8 +359,8 @@ def _gabled_faces(outline: Any, holes: Any = (), share: float = 1.0) \
             raise ShapeError("the end is too narrow for a half-hip")
         gables[k] = [(g_a, t_wall), (g_b, t_wall)]
         hips.append(([g_a, g_b, moved[apex]], [t_wall, t_wall, t_apex]))
-        inserts[(_key(a), apex)] = (g_a, t_wall)
-        inserts[(apex, _key(b))] = (g_b, t_wall)
+        inserts[(a, apex)] = (g_a, t_wall)
+        inserts[(apex, b)] = (g_b, t_wall)
     polygons: list[Polygon] = []
     for k in range(len(faces)):
         ring = faces[k]
@@ -371,10 +371,9 @@ def _gabled_faces(outline: Any, holes: Any = (), share: float = 1.0) \
         n = len(ring)
         for i in range(n):
             p, t = ring[i]
-            kp = _key(p)
-            xy.append(moved.get(kp, p))
+            xy.append(moved.get(p, p))
             ts.append(t)
-            extra = inserts.get((kp, _key(ring[(i + 1) % n][0])))
+            extra = inserts.get((p, ring[(i + 1) % n][0]))
             if extra is not None:  # the wall's top point between a corner and a moved apex
                 xy.append(extra[0])
                 ts.append(extra[1])

@@ -288,18 +288,30 @@ def _finish_small(lav: list[_Vertex], now: float, arcs: list[Arc]) -> bool:
     m = len(lav)
     if m < 2:
         return False
+    if m >= 3:
+        # Cheap test first: a wavefront that still encloses area moves on. Every event
+        # asks it of every wavefront, so it walks the corners without making lists.
+        first = lav[0]
+        x0, y0 = first.base_x() + first.vx * now, first.base_y() + first.vy * now
+        px, py = x0, y0
+        lo_x = hi_x = x0
+        lo_y = hi_y = y0
+        area = 0.0
+        for q in range(1, m):
+            v = lav[q]
+            x, y = v.base_x() + v.vx * now, v.base_y() + v.vy * now
+            area += px * y - py * x
+            lo_x, hi_x, lo_y, hi_y = min(lo_x, x), max(hi_x, x), min(lo_y, y), max(hi_y, y)
+            px, py = x, y
+        area += px * y0 - py * x0
+        area *= 0.5
+        extent = max(hi_x - lo_x, hi_y - lo_y)
+        if abs(area) > 1e-7 * max(extent, 1.0):
+            return True
     xs = [v.base_x() + v.vx * now for v in lav]
     ys = [v.base_y() + v.vy * now for v in lav]
     i, j = 0, 1
     if m >= 3:
-        # Cheap test first: a wavefront that still encloses area moves on.
-        area = 0.0
-        for q in range(m):
-            area += xs[q] * ys[(q + 1) % m] - ys[q] * xs[(q + 1) % m]
-        area *= 0.5
-        extent = max(max(xs) - min(xs), max(ys) - min(ys))
-        if abs(area) > 1e-7 * max(extent, 1.0):
-            return True
         far = -1.0
         for qa in range(m):
             for qb in range(m):
@@ -593,17 +605,22 @@ def ring_faces(rings: list[Ring]) -> list[Face]:
     xs: list[float] = []
     ys: list[float] = []
     times: list[float] = []
+    # Each node's point, one tuple shared by every face that has it: the roof builders
+    # key corners by value, and a dict finds an identical object without comparing.
+    points: list[Point] = []
     for ring in rings:
-        for x, y in ring:
-            xs.append(x)
-            ys.append(y)
+        for p in ring:
+            xs.append(p[0])
+            ys.append(p[1])
             times.append(0.0)
+            points.append(p)
     base = len(xs)
     for arc in arcs:
-        for (x, y), t in ((arc.start, arc.t_start), (arc.end, arc.t_end)):
-            xs.append(x)
-            ys.append(y)
+        for p, t in ((arc.start, arc.t_start), (arc.end, arc.t_end)):
+            xs.append(p[0])
+            ys.append(p[1])
             times.append(t)
+            points.append(p)
     rep = _clusters(xs, ys, SNAP)
     # Each arc's ends as node ids once: the face walk below looks them up many times.
     by_edge: dict[int, list[tuple[int, int]]] = {}
@@ -621,24 +638,27 @@ def ring_faces(rings: list[Ring]) -> list[Face]:
         m = len(ring)
         for i in range(m):
             k = start + i
-            links: dict[int, list[int]] = {}
-            for ks, ke in by_edge.get(k, []):
-                links.setdefault(ks, []).append(ke)
-                links.setdefault(ke, []).append(ks)
+            pairs = by_edge.get(k, [])
             ia, ib = rep[k], rep[start + (i + 1) % m]
             face: Face = [(ring[i], 0.0), (ring[(i + 1) % m], 0.0)]
             current = ib
-            seen = {ia, ib}
+            seen = [ia, ib]
             for _ in range(len(arcs) + 2):
+                # The next node: the first unseen one that an arc of this face joins to
+                # the current one, in the arcs' order (a face has a handful: a scan
+                # costs less than a table of links).
                 step = -1
-                for q in links.get(current, []):
-                    if q not in seen:
-                        step = q
+                for ks, ke in pairs:
+                    if ks == current and ke not in seen:
+                        step = ke
+                        break
+                    if ke == current and ks not in seen:
+                        step = ks
                         break
                 if step < 0:
                     break
-                face.append(((xs[step], ys[step]), times[step]))
-                seen.add(step)
+                face.append((points[step], times[step]))
+                seen.append(step)
                 current = step
             faces.append(face)
         start += m

@@ -349,14 +349,15 @@ def _quad_faces(count: int) -> np.ndarray:
 
 def build(outline: np.ndarray, base: float, eave: float, shape: str, roof_height: float,
           floor_heights: list[float] | None = None, insets: Insets | None = None, holes=(),
-          orientation: Orientation | None = None, uvs: bool = True) -> Built:
+          orientation: Orientation | None = None, uvs: bool = True, float32: bool = False) -> Built:
     """The solid for one outline (counter-clockwise, no holes).
 
     ``floor_heights`` are the heights above ``base`` where storeys end (the last
     one at the eaves); each storey's walls get their own material ID. ``insets``
     add cornice bands, a plinth and a set-back top storey; each is its own closed
     shell beside the main one. ``uvs`` gives every part metre-based texture
-    coordinates (facades tile per storey, roofs along their slope).
+    coordinates (facades tile per storey, roofs along their slope). ``float32`` gives
+    the vertices as float32, each the float64 one rounded (as a scene keeps a city).
     """
     try:
         # Walls, floor and roof all follow the cleaned rings: a skeleton roof's wall tops
@@ -375,9 +376,10 @@ def build(outline: np.ndarray, base: float, eave: float, shape: str, roof_height
         if inner is not None:
             below = build(outline, base, cuts[-2], "flat", 0.0, [c - base for c in cuts[1:-2]],
                           Insets(insets.cornice_m, insets.cornice_height_m, insets.plinth_m, insets.plinth_height_m),
-                          uvs=uvs)
+                          uvs=uvs, float32=float32)
             above = build(inner, cuts[-2], eave, shape, roof_height, None,
-                          Insets(insets.cornice_m, insets.cornice_height_m), orientation=orientation, uvs=uvs)
+                          Insets(insets.cornice_m, insets.cornice_height_m), orientation=orientation, uvs=uvs,
+                          float32=float32)
             last = len(cuts) - 2
             for p in above.primitives:  # the set-back storey keeps its own storey material
                 if p.material == FLOOR:
@@ -386,7 +388,8 @@ def build(outline: np.ndarray, base: float, eave: float, shape: str, roof_height
     roof, built_shape, reason = roof_for(shape, outline, eave, roof_height, holes, orientation)
     if built_shape == "flat" and shape != "flat" and roof_height > 0:
         # Fell back all the way: a flat top at the building's full height, not at the eaves.
-        flat_top = build(outline, base, eave + roof_height, "flat", 0.0, floor_heights, insets, holes, uvs=uvs)
+        flat_top = build(outline, base, eave + roof_height, "flat", 0.0, floor_heights, insets, holes, uvs=uvs,
+                         float32=float32)
         return Built(flat_top.primitives, "flat", reason, flat_top.ridge_z)
     rings = cleaned
     storeys = list(zip(cuts[:-1], cuts[1:]))
@@ -414,6 +417,8 @@ def build(outline: np.ndarray, base: float, eave: float, shape: str, roof_height
     block = np.repeat(unit.vertices[None], len(storeys), axis=0)
     block[:, :, 2] = np.where(unit.vertices[None, :, 2] > 0.5, np.array([z1 for _, z1 in storeys])[:, None],
                               np.array([z0 for z0, _ in storeys])[:, None])
+    # (rounded at once: one conversion for all storeys, not one each)
+    kept = block.astype(np.float32) if float32 else block
     uvs_by_height: dict[float, np.ndarray] = {}
     for k, (z0, z1) in enumerate(storeys):
         if gable_tris and k == len(storeys) - 1:
@@ -433,7 +438,7 @@ def build(outline: np.ndarray, base: float, eave: float, shape: str, roof_height
             # gable above the eaves), u the same metres along the wall.
             uvs_by_height[height] = wall_uvs(Primitive(v, unit.faces, FLOOR, normals=unit.normals, check=False),
                                              z1 - z0, base_z=z0)
-        prims.append(Primitive(v, unit.faces, FLOOR + k, normals=unit.normals, uvs=uvs_by_height.get(height),
+        prims.append(Primitive(kept[k], unit.faces, FLOOR + k, normals=unit.normals, uvs=uvs_by_height.get(height),
                                check=False))
     bands = FlatMesh(INSET)
     # Bands reach 1 mm into the wall, so they are shells of their own rather than
@@ -456,4 +461,9 @@ def build(outline: np.ndarray, base: float, eave: float, shape: str, roof_height
         for part in prims[-2:] if has_bands else prims[-1:]:
             part.uvs = metre_uvs(part, ROOF_TILE_M)
         prims[0].uvs = (prims[0].vertices[:, :2] * np.array([1.0, -1.0]) / ROOF_TILE_M).astype(np.float32)
-    return Built([p for p in prims if p.triangle_count], built_shape, reason, roof.ridge_z)
+    out = [p for p in prims if p.triangle_count]
+    if float32:
+        for p in out:
+            if p.vertices.dtype != np.float32:
+                p.vertices = p.vertices.astype(np.float32)
+    return Built(out, built_shape, reason, roof.ridge_z)

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import collections
+import math
 from pathlib import Path
 from typing import ClassVar
 
@@ -92,6 +93,8 @@ class Roofs(SceneGenerator):
                     raise InputError(f"{self.name}: drawn footprints need scene.location or the origin option")
             else:
                 scene.frame = GeoFrame(GeoPoint(lat=opt["origin"][0], lon=opt["origin"][1]))
+        # the same for every building of the step
+        self._insets = Insets(cornice_m=opt["cornice_m"], plinth_m=opt["plinth_m"], terrace_m=opt["terrace_m"])
         existing = [n for n in scene.nodes if n.kind == "building" and n.footprint]
         drawn = list(opt["footprints"])
         for plan in opt["plans"]:
@@ -144,18 +147,18 @@ class Roofs(SceneGenerator):
             n = max(1, int(round(float(levels))))
             storeys = [(eave - base) * (i + 1) / n for i in range(n - 1)]
         else:
-            storeys = list(np.arange(opt["storey_height_m"], eave - base, opt["storey_height_m"]))
-        orientation = Orientation(roof_direction(attrs), roof_across(attrs))
-        if orientation.direction_deg is not None:
+            storeys = _arange(opt["storey_height_m"], eave - base, opt["storey_height_m"])
+        direction, across = roof_direction(attrs), roof_across(attrs)
+        orientation = _ALONG if direction is None and not across else Orientation(direction, across)
+        if direction is not None:
             counts["roof.direction"] += 1
-        if orientation.across:
+        if across:
             counts["roof.orientation_across"] += 1
         parts, shapes, reasons = [], [], []
         for polygon in node.footprint or []:
             if len(polygon) > 1:
                 counts["roof.courtyards"] += 1
-            built = build(polygon[0], base, eave, asked, rh, storeys,
-                          Insets(cornice_m=opt["cornice_m"], plinth_m=opt["plinth_m"], terrace_m=opt["terrace_m"]),
+            built = build(polygon[0], base, eave, asked, rh, storeys, self._insets,
                           holes=polygon[1:], orientation=orientation,
                           # UVs only for a textured run: the glTF writer leaves them out
                           # for plain colours, and a city's would cost ~250 MB and 8% of the time.
@@ -178,6 +181,21 @@ class Roofs(SceneGenerator):
                     eave_height_m=round(eave, 4))
         if reasons:
             meta["roof_fallback"] = "; ".join(sorted(set(reasons)))
+
+
+_ALONG = Orientation()
+
+
+def _arange(start: float, stop: float, step: float) -> list[float]:
+    """``np.arange(start, stop, step)`` as a list of floats, in its very arithmetic (a
+    count from the span, then start + i * (the second value - start)), without numpy
+    per building."""
+    count = math.ceil((stop - start) / step)
+    if count <= 1:
+        return [start] if count == 1 else []
+    second = start + step
+    delta = second - start
+    return [start, second] + [start + i * delta for i in range(2, count)]
 
 
 def _drawn_attributes(spec: dict) -> dict:

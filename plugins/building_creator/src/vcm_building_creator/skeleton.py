@@ -544,24 +544,30 @@ Face = list[tuple[Point, float]]  # a ring of (point, time)
 SNAP: Final = 1e-3
 
 
-def _clusters(xs: list[float], ys: list[float], tol: float) -> list[int]:
+def _clusters(points: list[Point], tol: float) -> list[int]:
     """For each point, the index of the first point of its cluster: points closer than
     ``tol`` (in x and in y) are one, transitively."""
     # Arcs share their ends, so most points repeat exactly: one of each goes on.
     first: dict[Point, int] = {}
     origin: list[int] = []
     uid: list[int] = []
-    for i in range(len(xs)):
-        key = (xs[i], ys[i])
-        u = first.get(key, -1)
+    xs: list[float] = []
+    ys: list[float] = []
+    for i in range(len(points)):
+        p = points[i]
+        u = first.get(p, -1)
         if u < 0:
-            u = first[key] = len(origin)
+            u = first[p] = len(origin)
             origin.append(i)
         uid.append(u)
+        xs.append(p[0])
+        ys.append(p[1])
     n = len(origin)
     # Neighbours in a sweep over x; a cluster's root is its lowest index, whatever the
-    # order the pairs are found in.
-    order = sorted(range(n), key=lambda q: xs[origin[q]])
+    # order the pairs are found in. (Sorted by a list's own look-up: a key function
+    # called per point costs more than the sort.)
+    unique_x = [xs[origin[q]] for q in range(n)]
+    order = sorted(range(n), key=unique_x.__getitem__)
     roots = list(range(n))
     for a in range(n):
         i = order[a]
@@ -602,26 +608,21 @@ def ring_faces(rings: list[Ring]) -> list[Face]:
     arcs = skeleton_arcs(rings)
     # Every node position: the rings' corners first (so they stay exactly as given),
     # then each arc's start and end.
-    xs: list[float] = []
-    ys: list[float] = []
     times: list[float] = []
     # Each node's point, one tuple shared by every face that has it: the roof builders
     # key corners by value, and a dict finds an identical object without comparing.
     points: list[Point] = []
     for ring in rings:
         for p in ring:
-            xs.append(p[0])
-            ys.append(p[1])
             times.append(0.0)
             points.append(p)
-    base = len(xs)
+    base = len(points)
     for arc in arcs:
-        for p, t in ((arc.start, arc.t_start), (arc.end, arc.t_end)):
-            xs.append(p[0])
-            ys.append(p[1])
-            times.append(t)
-            points.append(p)
-    rep = _clusters(xs, ys, SNAP)
+        points.append(arc.start)
+        times.append(arc.t_start)
+        points.append(arc.end)
+        times.append(arc.t_end)
+    rep = _clusters(points, SNAP)
     # Each arc's ends as node ids once: the face walk below looks them up many times.
     by_edge: dict[int, list[tuple[int, int]]] = {}
     for q in range(len(arcs)):

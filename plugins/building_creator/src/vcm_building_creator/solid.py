@@ -461,7 +461,7 @@ def build(outline: np.ndarray, base: float, eave: float, shape: str, roof_height
         for part in prims[-2:] if has_bands else prims[-1:]:
             part.uvs = metre_uvs(part, ROOF_TILE_M)
         prims[0].uvs = (prims[0].vertices[:, :2] * np.array([1.0, -1.0]) / ROOF_TILE_M).astype(np.float32)
-    out = [p for p in prims if p.triangle_count]
+    out = [p for p in prims if len(p.faces)]  # (len, not the triangle_count property: a Python call each)
     if float32:
         for p in out:
             if p.vertices.dtype != np.float32:

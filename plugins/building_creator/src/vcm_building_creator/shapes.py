@@ -85,7 +85,10 @@ def _coincident(corners: Any) -> bool:
 
 def _same_place(p: Any, q: Any) -> bool:
     """Whether two points (2D or 3D) are in one place, to a nanometre so that rounding counts."""
-    return max(abs(float(p[k]) - float(q[k])) for k in range(len(p))) < 1e-9
+    for k in range(len(p)):  # (a loop: a generator's max costs more than the test)
+        if abs(float(p[k]) - float(q[k])) >= 1e-9:
+            return False
+    return True
 
 
 def _with_holes(outline: Any, holes: Any) -> tuple[list[Point], list[int]]:
@@ -207,7 +210,7 @@ def hipped(outline: Any, eave: float, height: float, holes=()) -> Roof:
     return _closed(Roof(tris, _flat_tops(rings[0], eave, rings[1:]), eave + height))
 
 
-def gabled(outline: np.ndarray, eave: float, height: float, holes=(), across: bool = False) -> Roof:
+def gabled(outline: Any, eave: float, height: float, holes=(), across: bool = False) -> Roof:
     """Hipped, with each hip-end triangle turned into a vertical gable above its edge.
 
     A hip end is an edge whose skeleton face is a triangle; its apex moves out onto
@@ -223,7 +226,7 @@ def gabled(outline: np.ndarray, eave: float, height: float, holes=(), across: bo
     return _skeleton_gabled(outline, eave, height, holes, 1.0)
 
 
-def _skeleton_gabled(outline: np.ndarray, eave: float, height: float, holes, share: float) -> Roof:
+def _skeleton_gabled(outline: Any, eave: float, height: float, holes, share: float) -> Roof:
     """The gabled (``share`` 1) or half-hipped roof of any footprint from its skeleton."""
     rings, polygons, gables, top = _gabled_faces(outline, holes, share)
     slope = height / top
@@ -407,7 +410,7 @@ def _interp(x: float, xs: list[float], ys: list[float]) -> float:
     return slope * (x - xs[j]) + ys[j]
 
 
-def _profiled(outline: np.ndarray, eave: float, height: float, holes, profile) -> Roof:
+def _profiled(outline: Any, eave: float, height: float, holes, profile) -> Roof:
     """A gabled roof on any footprint whose slopes follow ``profile``: (share of the way
     in to the highest ridge, share of the height) pairs from (0, 0) to (1, 1).
 
@@ -523,13 +526,13 @@ def _lofted(outline: Any, eave: float, height: float, holes, profile, shape: str
     return Roof(tris, _flat_tops(ring, eave), eave + height)
 
 
-def dome(outline: np.ndarray, eave: float, height: float, holes=()) -> Roof:
+def dome(outline: Any, eave: float, height: float, holes=()) -> Roof:
     """A dome: a quarter circle in profile."""
     angles = np.linspace(0, np.pi / 2, 9)
     return _lofted(outline, eave, height, holes, list(zip(np.sin(angles), np.cos(angles))), "dome")
 
 
-def onion(outline: np.ndarray, eave: float, height: float, holes=()) -> Roof:
+def onion(outline: Any, eave: float, height: float, holes=()) -> Roof:
     """An onion dome: it swells past the walls, then draws to a point."""
     profile = [(0.0, 1.0), (0.12, 1.16), (0.3, 1.24), (0.48, 1.12), (0.63, 0.82), (0.78, 0.45), (0.9, 0.18),
                (1.0, 0.0)]
@@ -599,7 +602,7 @@ def _rectangular(outline: Any, holes: Any) -> bool:
     return True
 
 
-def round_roof(outline: np.ndarray, eave: float, height: float, holes=(), segments: int = 10,
+def round_roof(outline: Any, eave: float, height: float, holes=(), segments: int = 10,
                across: bool = False) -> Roof:
     """A barrel vault (OSM roof:shape=round): along the longer side of a rectangle, and on
     other footprints over each wing of their gabled roof."""
@@ -615,7 +618,7 @@ def round_roof(outline: np.ndarray, eave: float, height: float, holes=(), segmen
 _GAMBREL = [(0.0, 0.0), (0.36, 0.68), (1.0, 1.0)]
 
 
-def gambrel(outline: np.ndarray, eave: float, height: float, holes=(), across: bool = False) -> Roof:
+def gambrel(outline: Any, eave: float, height: float, holes=(), across: bool = False) -> Roof:
     """Two slopes a side, the lower steep: a barn roof along the longer side of a rectangle,
     and on other footprints over each wing of their gabled roof."""
     if _rectangular(outline, holes):
@@ -624,12 +627,12 @@ def gambrel(outline: np.ndarray, eave: float, height: float, holes=(), across: b
     return _profiled(outline, eave, height, holes, _GAMBREL)
 
 
-def saltbox(outline: np.ndarray, eave: float, height: float, holes=(), across: bool = False) -> Roof:
+def saltbox(outline: Any, eave: float, height: float, holes=(), across: bool = False) -> Roof:
     """A gabled roof whose ridge stands off-centre: one slope short and steep, one long."""
     return _vault(outline, eave, height, holes, "saltbox", [(0.0, 0.0), (0.35, 1.0), (1.0, 0.0)], across)
 
 
-def half_hipped(outline: np.ndarray, eave: float, height: float, holes=(), gable_share: float = 0.5,
+def half_hipped(outline: Any, eave: float, height: float, holes=(), gable_share: float = 0.5,
                 across: bool = False) -> Roof:
     """A gabled roof whose gables stop at ``gable_share`` of the height, with small hips
     above at the slopes' pitch: in closed form on a rectangle, and from the skeleton on
@@ -662,18 +665,19 @@ def half_hipped(outline: np.ndarray, eave: float, height: float, holes=(), gable
     return Roof(_upward(tris), tops, eave + height)
 
 
-def _is_convex(outline: np.ndarray) -> bool:
+def _is_convex(outline: Any) -> bool:
     d = np.roll(outline, -1, axis=0) - outline
     cross = d[:, 0] * np.roll(d[:, 1], -1) - d[:, 1] * np.roll(d[:, 0], -1)
     return bool((cross > -1e-12).all())
 
 
-def _cross(outline: np.ndarray, eave: float, height: float, hips: bool) -> Roof:
+def _cross(outline: Any, eave: float, height: float, hips: bool) -> Roof:
     """Ridges from the centre to every edge, with a gable (or a hip) at each end.
 
     For convex footprints; on footprints with inner corners the skeleton roofs
     already cross (``gabled`` and ``hipped`` give the cross forms there).
     """
+    outline = np.asarray(outline, dtype=np.float64)
     n = len(outline)
     c = outline.mean(axis=0)
     centre = np.array([*c, eave + height])
@@ -701,12 +705,12 @@ def _cross(outline: np.ndarray, eave: float, height: float, hips: bool) -> Roof:
     return Roof(tris, tops, eave + height)
 
 
-def cross_gabled(outline: np.ndarray, eave: float, height: float, holes=()) -> Roof:
+def cross_gabled(outline: Any, eave: float, height: float, holes=()) -> Roof:
     _no_holes(holes, "cross-gabled")
     return _cross(outline, eave, height, hips=False) if _is_convex(outline) else gabled(outline, eave, height)
 
 
-def cross_hipped(outline: np.ndarray, eave: float, height: float, holes=()) -> Roof:
+def cross_hipped(outline: Any, eave: float, height: float, holes=()) -> Roof:
     _no_holes(holes, "cross-hipped")
     return _cross(outline, eave, height, hips=True) if _is_convex(outline) else hipped(outline, eave, height)
 

@@ -89,7 +89,7 @@ class Orientation:
     across: bool = False
 
 
-def roof_for(shape: str, outline: np.ndarray, eave: float, height: float,
+def roof_for(shape: str, outline: Any, eave: float, height: float,
              holes=(), orientation: Orientation | None = None) -> tuple[Roof, str, str | None]:
     """Build ``shape``, falling back to simpler shapes when it cannot be built here."""
     reason = None
@@ -366,8 +366,11 @@ def build(outline: np.ndarray, base: float, eave: float, shape: str, roof_height
         cleaned = clean_rings(outline, holes)
     except SkeletonError:
         cleaned = [_ring(outline), *(_ring(h) for h in holes)]  # degenerate: the flat fallback takes it
-    outline = np.array(cleaned[0], dtype=np.float64)
-    holes = [np.array(h, dtype=np.float64) for h in cleaned[1:]]
+    # The roof builders take the cleaned rings as they are (lists of points): most work
+    # in plain floats, and each would turn an array back into one.
+    ring, hole_rings = cleaned[0], cleaned[1:]
+    outline = np.array(ring, dtype=np.float64)
+    holes = [np.array(h, dtype=np.float64) for h in hole_rings]
     insets = insets or Insets()
     levels = sorted({float(h) for h in (floor_heights or []) if 0 < h < eave - base - 1e-6})
     cuts = [base] + [base + h for h in levels][: MAX_FLOORS - 1] + [eave]
@@ -385,7 +388,7 @@ def build(outline: np.ndarray, base: float, eave: float, shape: str, roof_height
                 if p.material == FLOOR:
                     p.material = FLOOR + last
             return Built(below.primitives + above.primitives, above.shape, above.reason, above.ridge_z)
-    roof, built_shape, reason = roof_for(shape, outline, eave, roof_height, holes, orientation)
+    roof, built_shape, reason = roof_for(shape, ring, eave, roof_height, hole_rings, orientation)
     if built_shape == "flat" and shape != "flat" and roof_height > 0:
         # Fell back all the way: a flat top at the building's full height, not at the eaves.
         flat_top = build(outline, base, eave + roof_height, "flat", 0.0, floor_heights, insets, holes, uvs=uvs,

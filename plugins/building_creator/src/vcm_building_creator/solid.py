@@ -26,6 +26,8 @@ from vcm_building_creator.skeleton import SkeletonError, clean_rings, edges_of
 from vcm_building_creator.texturing import metre_uvs, wall_uvs
 from vcm_core.scene import Primitive
 
+_F32: Final = np.dtype(np.float32)
+
 #: Material IDs: the ground slab, the roof, and storey ``i`` (0 = ground floor) at FLOOR + i.
 SLAB, ROOF, INSET, FLOOR = 3, 2, 4, 10
 MAX_FLOORS = 40
@@ -347,7 +349,7 @@ def _quad_faces(count: int) -> np.ndarray:
     return found
 
 
-def build(outline: np.ndarray, base: float, eave: float, shape: str, roof_height: float,
+def build(outline: Any, base: float, eave: float, shape: str, roof_height: float,
           floor_heights: list[float] | None = None, insets: Insets | None = None, holes=(),
           orientation: Orientation | None = None, uvs: bool = True, float32: bool = False) -> Built:
     """The solid for one outline (counter-clockwise, no holes).
@@ -369,15 +371,13 @@ def build(outline: np.ndarray, base: float, eave: float, shape: str, roof_height
     # The roof builders take the cleaned rings as they are (lists of points): most work
     # in plain floats, and each would turn an array back into one.
     ring, hole_rings = cleaned[0], cleaned[1:]
-    outline = np.array(ring, dtype=np.float64)
-    holes = [np.array(h, dtype=np.float64) for h in hole_rings]
     insets = insets or Insets()
     levels = sorted({float(h) for h in (floor_heights or []) if 0 < h < eave - base - 1e-6})
     cuts = [base] + [base + h for h in levels][: MAX_FLOORS - 1] + [eave]
-    if insets.terrace_m > 0 and len(cuts) >= 3 and not holes:
-        inner = _offset(outline, -insets.terrace_m)
+    if insets.terrace_m > 0 and len(cuts) >= 3 and not hole_rings:
+        inner = _offset(np.array(ring, dtype=np.float64), -insets.terrace_m)
         if inner is not None:
-            below = build(outline, base, cuts[-2], "flat", 0.0, [c - base for c in cuts[1:-2]],
+            below = build(ring, base, cuts[-2], "flat", 0.0, [c - base for c in cuts[1:-2]],
                           Insets(insets.cornice_m, insets.cornice_height_m, insets.plinth_m, insets.plinth_height_m),
                           uvs=uvs, float32=float32)
             above = build(inner, cuts[-2], eave, shape, roof_height, None,
@@ -391,7 +391,7 @@ def build(outline: np.ndarray, base: float, eave: float, shape: str, roof_height
     roof, built_shape, reason = roof_for(shape, ring, eave, roof_height, hole_rings, orientation)
     if built_shape == "flat" and shape != "flat" and roof_height > 0:
         # Fell back all the way: a flat top at the building's full height, not at the eaves.
-        flat_top = build(outline, base, eave + roof_height, "flat", 0.0, floor_heights, insets, holes, uvs=uvs,
+        flat_top = build(ring, base, eave + roof_height, "flat", 0.0, floor_heights, insets, hole_rings, uvs=uvs,
                          float32=float32)
         return Built(flat_top.primitives, "flat", reason, flat_top.ridge_z)
     rings = cleaned
@@ -446,14 +446,15 @@ def build(outline: np.ndarray, base: float, eave: float, shape: str, roof_height
     bands = FlatMesh(INSET)
     # Bands reach 1 mm into the wall, so they are shells of their own rather than
     # sharing (and doubling) the wall's edges.
-    embedded = _offset(outline, -0.001) if (insets.cornice_m > 0 or insets.plinth_m > 0) else None
-    if insets.cornice_m > 0 and embedded is not None:
-        outer = _offset(outline, insets.cornice_m)
+    drawn = np.array(ring, dtype=np.float64) if (insets.cornice_m > 0 or insets.plinth_m > 0) else None
+    embedded = _offset(drawn, -0.001) if drawn is not None else None
+    if insets.cornice_m > 0 and drawn is not None and embedded is not None:
+        outer = _offset(drawn, insets.cornice_m)
         if outer is not None:
             for z in cuts[1:]:
                 _band(bands, embedded, outer, z - insets.cornice_height_m, z)
-    if insets.plinth_m > 0 and embedded is not None:
-        outer = _offset(outline, insets.plinth_m)
+    if insets.plinth_m > 0 and drawn is not None and embedded is not None:
+        outer = _offset(drawn, insets.plinth_m)
         if outer is not None:
             _band(bands, embedded, outer, base, base + min(insets.plinth_height_m, eave - base))
     has_bands = len(bands.lengths) > 0
@@ -467,6 +468,7 @@ def build(outline: np.ndarray, base: float, eave: float, shape: str, roof_height
     out = [p for p in prims if len(p.faces)]  # (len, not the triangle_count property: a Python call each)
     if float32:
         for p in out:
-            if p.vertices.dtype != np.float32:
+            kind = p.vertices.dtype
+            if kind is not _F32 and kind != _F32:  # (identity first: a dtype comparison costs more)
                 p.vertices = p.vertices.astype(np.float32)
     return Built(out, built_shape, reason, roof.ridge_z)

@@ -416,10 +416,12 @@ def build(outline: Any, base: float, eave: float, shape: str, roof_height: float
     walls.walls(rings, 0.0, 1.0)
     unit = walls.primitive()
     # All storeys' vertices in one block (each storey's rows a view of it), each at its
-    # storey's very heights, so storeys and the roof meet on the same bits.
-    block = np.repeat(unit.vertices[None], len(storeys), axis=0)
-    block[:, :, 2] = np.where(unit.vertices[None, :, 2] > 0.5, np.array([z1 for _, z1 in storeys])[:, None],
-                              np.array([z0 for z0, _ in storeys])[:, None])
+    # storey's very heights, so storeys and the roof meet on the same bits; the top
+    # storey is not in it where it is built with its gables (the block outlives the step).
+    plain = storeys[:-1] if gable_tris else storeys
+    block = np.repeat(unit.vertices[None], len(plain), axis=0)
+    block[:, :, 2] = np.where(unit.vertices[None, :, 2] > 0.5, np.array([z1 for _, z1 in plain])[:, None],
+                              np.array([z0 for z0, _ in plain])[:, None])
     # (rounded at once: one conversion for all storeys, not one each)
     kept = block.astype(np.float32) if float32 else block
     uvs_by_height: dict[float, np.ndarray] = {}

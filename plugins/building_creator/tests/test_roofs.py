@@ -433,3 +433,39 @@ def test_roof_direction_and_orientation_tags_parse():
     assert roof_direction({"roof:direction": "uphill"}) is None
     assert roof_direction({"roof:direction": "nan"}) is None
     assert roof_across({"roof:orientation": "Across"}) and not roof_across({"roof:orientation": "along"})
+
+
+def test_ear_clipping_covers_each_polygon_once():
+    from vcm_building_creator.shapes import _ear_clip, _flat_triangles
+
+    rng = np.random.default_rng(7)
+    clipped = 0
+    for k in range(300):
+        n = int(rng.integers(3, 20))
+        ang = np.sort(rng.uniform(0, 2 * np.pi, n))
+        ring = np.column_stack([np.cos(ang), np.sin(ang)]) * rng.uniform(3, 12, n)[:, None] + [385000.0, 6672000.0]
+        if k % 2:
+            ring = ring[::-1]  # either winding
+        xy = [(float(x), float(y)) for x, y in ring]
+        tris = _ear_clip(xy)
+        if tris is None:
+            continue
+        clipped += 1
+        assert tris == _flat_triangles(xy, [len(xy)]) and len(tris) == n - 2
+        pts = np.array(xy) - xy[0]
+        corners = pts[np.array(tris)]  # (n - 2, 3, 2)
+        u, v = corners[:, 1] - corners[:, 0], corners[:, 2] - corners[:, 0]
+        cross = (u[:, 0] * v[:, 1] - u[:, 1] * v[:, 0]).tolist()
+        assert min(cross) > 0  # counter-clockwise, none flat
+        area = 0.5 * abs(float(np.sum(pts[:, 0] * np.roll(pts[:, 1], -1) - np.roll(pts[:, 0], -1) * pts[:, 1])))
+        assert sum(cross) / 2 == pytest.approx(area, rel=1e-9)
+        # each side of the ring once, each cut twice: the triangles tile the polygon
+        edges: dict = {}
+        for a, b, c in tris:
+            for e in ((a, b), (b, c), (c, a)):
+                edges[frozenset(e)] = edges.get(frozenset(e), 0) + 1
+        sides = {frozenset((i, (i + 1) % n)) for i in range(n)}
+        assert all(edges[s] == 1 for s in sides) and all(v == 2 for e, v in edges.items() if e not in sides)
+    assert clipped > 250
+    # a flat corner (a T's straight side) is left to earcut
+    assert _ear_clip([(0.0, 0.0), (5.0, 0.0), (10.0, 0.0), (10.0, 4.0), (0.0, 4.0)]) is None

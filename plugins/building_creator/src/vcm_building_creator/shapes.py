@@ -40,6 +40,84 @@ class Roof:
     ridge_z: float = 0.0
 
 
+#: Polygons up to this many corners (without holes) are ear-clipped here, not by mapbox.
+_EAR_CLIP_MAX: Final = 24
+#: Twice a triangle's area (m²) below which a corner is flat (no ear, and a point this
+#: close to an ear's side counts as on it).
+_EAR_TOL: Final = 1e-9
+
+
+def _ear_clip(xy: list[Point]) -> list[tuple[int, int, int]] | None:
+    """Triangles (indices into ``xy``) of a small simple polygon, counter-clockwise, by ear
+    clipping; None where a corner is flat or repeated, or no ear is found (mapbox earcut
+    then takes the polygon).
+
+    Every building's floor is one such polygon: here it costs a fraction of a call
+    into earcut through numpy arrays. An ear is a convex corner whose triangle holds no
+    other corner, not even on its sides, so no cut runs through a corner.
+    """
+    n = len(xy)
+    x0, y0 = xy[0]
+    xs = [p[0] - x0 for p in xy]  # about the first corner, as earcut is given them
+    ys = [p[1] - y0 for p in xy]
+    area = 0.0
+    for i in range(n):
+        j = (i + 1) % n
+        area += xs[i] * ys[j] - ys[i] * xs[j]
+    if area == 0.0:
+        return None
+    sign = 1.0 if area > 0 else -1.0
+    for i in range(n):
+        a, c = (i - 1) % n, (i + 1) % n
+        if abs((xs[i] - xs[a]) * (ys[c] - ys[a]) - (ys[i] - ys[a]) * (xs[c] - xs[a])) <= _EAR_TOL:
+            return None
+    left = list(range(n))
+    out: list[tuple[int, int, int]] = []
+    at = 0
+    while len(left) > 3:
+        m = len(left)
+        clipped = False
+        for _ in range(m):
+            ia, ib, ic = left[(at - 1) % m], left[at % m], left[(at + 1) % m]
+            ax, ay, bx, by, cx, cy = xs[ia], ys[ia], xs[ib], ys[ib], xs[ic], ys[ic]
+            if sign * ((bx - ax) * (cy - ay) - (by - ay) * (cx - ax)) > _EAR_TOL:
+                inside = False
+                for q in left:
+                    if q == ia or q == ib or q == ic:
+                        continue
+                    px, py = xs[q], ys[q]
+                    if sign * ((bx - ax) * (py - ay) - (by - ay) * (px - ax)) >= -_EAR_TOL and \
+                            sign * ((cx - bx) * (py - by) - (cy - by) * (px - bx)) >= -_EAR_TOL and \
+                            sign * ((ax - cx) * (py - cy) - (ay - cy) * (px - cx)) >= -_EAR_TOL:
+                        inside = True
+                        break
+                if not inside:
+                    out.append((ia, ib, ic) if sign > 0 else (ic, ib, ia))
+                    del left[at % m]
+                    at = (at % m - 1) % (m - 1)  # the corner before may be an ear now
+                    clipped = True
+                    break
+            at += 1
+        if not clipped:
+            return None
+    ia, ib, ic = left[0], left[1], left[2]
+    if sign * ((xs[ib] - xs[ia]) * (ys[ic] - ys[ia]) - (ys[ib] - ys[ia]) * (xs[ic] - xs[ia])) <= _EAR_TOL:
+        return None
+    out.append((ia, ib, ic) if sign > 0 else (ic, ib, ia))
+    return out
+
+
+def _flat_triangles(xy: list[Point], ends: list[int] | None = None) -> list[tuple[int, int, int]]:
+    """:func:`_earcut` for a flat polygon (a floor, a flat or shed roof), whose every
+    triangulation is the same surface: small ones without holes are ear-clipped here.
+    (Not for skeleton faces, which need not be flat once gables move their apexes.)"""
+    if (not ends or len(ends) == 1) and 3 <= len(xy) <= _EAR_CLIP_MAX:
+        clipped = _ear_clip(xy)
+        if clipped is not None:
+            return clipped
+    return _earcut(xy, ends)
+
+
 def _earcut(xy: list[Point], ends: list[int] | None = None) -> list[tuple[int, int, int]]:
     """Triangles (indices into ``xy``) counter-clockwise; ``ends`` closes rings (holes after the first)."""
     x0, y0 = xy[0]
@@ -125,7 +203,8 @@ def _lift(xy: np.ndarray, z: np.ndarray) -> np.ndarray:
 def flat(outline: Any, eave: float, height: float, holes: Any = ()) -> Roof:
     xy, ends = _with_holes(outline, holes)
     pts = [(x, y, eave) for x, y in xy]
-    return Roof([(pts[a], pts[b], pts[c]) for a, b, c in _earcut(xy, ends)], _flat_tops(outline, eave, holes), eave)
+    return Roof([(pts[a], pts[b], pts[c]) for a, b, c in _flat_triangles(xy, ends)], _flat_tops(outline, eave, holes),
+                eave)
 
 
 def shed(outline: Any, eave: float, height: float, holes=(), direction_deg: float | None = None) -> Roof:
@@ -157,7 +236,7 @@ def shed(outline: Any, eave: float, height: float, holes=(), direction_deg: floa
         for i in range(at, end):
             tops.append([pts[i], pts[i + 1 if i + 1 < end else at]])
         at = end
-    return Roof([(pts[a], pts[b], pts[c]) for a, b, c in _earcut(xy, ends)], tops, max(p[2] for p in pts))
+    return Roof([(pts[a], pts[b], pts[c]) for a, b, c in _flat_triangles(xy, ends)], tops, max(p[2] for p in pts))
 
 
 def _faces(outline: Any, holes: Any = ()) -> tuple[list[Ring], list[Face], float]:

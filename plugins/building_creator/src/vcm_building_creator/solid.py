@@ -17,7 +17,7 @@ from vcm_building_creator.shapes import (
     FALLBACK,
     Roof,
     ShapeError,
-    _earcut,
+    _flat_triangles,
     _ring,
     _same_place,
     _with_holes,
@@ -405,7 +405,7 @@ def build(outline: Any, base: float, eave: float, shape: str, roof_height: float
             gable_tris += [(upper[0], upper[j], upper[j + 1]) for j in range(1, len(upper) - 1)]
     corners, ends = _with_holes(rings[0], rings[1:])
     slab = FlatMesh(SLAB)
-    for i, j, k in _earcut(corners, ends):  # facing down: earcut's order reversed
+    for i, j, k in _flat_triangles(corners, ends):  # facing down: the triangles' order reversed
         (px, py), (ux, uy), (xx, xy) = corners[i], corners[j], corners[k]
         slab.add(xx, xy, base, ux, uy, base, px, py, base)
     prims = [slab.primitive()]

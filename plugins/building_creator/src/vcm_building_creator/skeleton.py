@@ -21,6 +21,7 @@ import math
 from typing import Any, Final
 
 import numpy as np
+from librt.vecs import append, vec
 
 EPS: Final = 1e-9
 
@@ -382,26 +383,37 @@ def _next_event(lavs: list[list[_Vertex]], poly: _Polygon, now: float) -> Event 
     return _next_event_scalar(lavs, poly, now)
 
 
-#: Per wavefront edge (from vertex k to k + 1): its normal, the offset of its line at
-#: t = 0, and both end vertices' paths (position at t = 0 and velocity).
-_EdgeRow = tuple[float, float, float, float, float, float, float, float, float, float, float]
+#: Per wavefront edge (from vertex k to k + 1), _ROW numbers: its normal, the offset of
+#: its line at t = 0, and both end vertices' paths (position at t = 0 and velocity).
+_ROW: Final = 11
 
 
 def _next_event_scalar(lavs: list[list[_Vertex]], poly: _Polygon, now: float) -> Event | None:
     """The earliest event: for the few vertices of a building footprint a loop over
     floats is several times faster than numpy calls."""
     nrm, pts = poly.normals, poly.pts
-    tables: list[list[_EdgeRow]] = []
+    # Each wavefront's edge rows, unboxed: every event makes them afresh, and as tuples
+    # of floats they were most of a footprint's allocations.
+    tables: list[vec[float]] = []
     for lav in lavs:
         m = len(lav)
-        table: list[_EdgeRow] = []
+        table: vec[float] = vec[float]()
         for k in range(m):
             x, y = lav[k], lav[(k + 1) % m]
             e = x.right
             nex, ney = nrm[e]
             px, py = pts[e]
-            table.append((nex, ney, px * nex + py * ney, x.base_x(), x.base_y(), x.vx, x.vy,
-                          y.base_x(), y.base_y(), y.vx, y.vy))
+            table = append(table, nex)
+            table = append(table, ney)
+            table = append(table, px * nex + py * ney)
+            table = append(table, x.base_x())
+            table = append(table, x.base_y())
+            table = append(table, x.vx)
+            table = append(table, x.vy)
+            table = append(table, y.base_x())
+            table = append(table, y.base_y())
+            table = append(table, y.vx)
+            table = append(table, y.vy)
         tables.append(table)
     best: Event | None = None
     best_t = math.inf
@@ -411,7 +423,10 @@ def _next_event_scalar(lavs: list[list[_Vertex]], poly: _Polygon, now: float) ->
         m = len(lav)
         table = tables[li]
         for i in range(m):
-            nex, ney, _, ax, ay, avx, avy, bx, by, bvx, bvy = table[i]
+            at = _ROW * i
+            nex, ney = table[at], table[at + 1]
+            ax, ay, avx, avy = table[at + 3], table[at + 4], table[at + 5], table[at + 6]
+            bx, by, bvx, bvy = table[at + 7], table[at + 8], table[at + 9], table[at + 10]
             dx, dy = ney, -nex  # the edge's direction
             cx, cy = bx - ax, by - ay
             wx, wy = bvx - avx, bvy - avy
@@ -436,12 +451,15 @@ def _next_event_scalar(lavs: list[list[_Vertex]], poly: _Polygon, now: float) ->
             rx, ry, rvx, rvy = r.base_x(), r.base_y(), r.vx, r.vy
             for lj in range(len(tables)):
                 target = tables[lj]
-                mt = len(target)
+                mt = len(target) // _ROW
                 own = lj == li
                 for k in range(mt):
                     if own and (k == i or (k + 1) % mt == i):
                         continue
-                    nex, ney, pd, xx, xy, xvx, xvy, yx, yy, yvx, yvy = target[k]
+                    at = _ROW * k
+                    nex, ney, pd = target[at], target[at + 1], target[at + 2]
+                    xx, xy, xvx, xvy = target[at + 3], target[at + 4], target[at + 5], target[at + 6]
+                    yx, yy, yvx, yvy = target[at + 7], target[at + 8], target[at + 9], target[at + 10]
                     denom = 1.0 - (rvx * nex + rvy * ney)
                     if denom <= EPS:
                         continue

@@ -436,15 +436,17 @@ def build(outline: Any, base: float, eave: float, shape: str, roof_height: float
                 crowned.uvs = wall_uvs(crowned, z1 - z0, base_z=z0)
             prims.append(crowned)
             continue
-        v = block[k]
-        height = round(z1 - z0, 9)
-        if uvs and height not in uvs_by_height:
-            # A facade image tiles once per storey: v runs 0..1 up each storey (on into a
-            # gable above the eaves), u the same metres along the wall.
-            uvs_by_height[height] = wall_uvs(Primitive(v, unit.faces, FLOOR, normals=unit.normals, check=False),
-                                             z1 - z0, base_z=z0)
-        prims.append(Primitive(kept[k], unit.faces, FLOOR + k, normals=unit.normals, uvs=uvs_by_height.get(height),
-                               check=False))
+        storey_uvs = None
+        if uvs:
+            # (round(x, 9) formats a string: only for a textured run)
+            height = round(z1 - z0, 9)
+            if height not in uvs_by_height:
+                # A facade image tiles once per storey: v runs 0..1 up each storey (on into
+                # a gable above the eaves), u the same metres along the wall.
+                uvs_by_height[height] = wall_uvs(Primitive(block[k], unit.faces, FLOOR, normals=unit.normals,
+                                                           check=False), z1 - z0, base_z=z0)
+            storey_uvs = uvs_by_height[height]
+        prims.append(Primitive(kept[k], unit.faces, FLOOR + k, normals=unit.normals, uvs=storey_uvs, check=False))
     bands = FlatMesh(INSET)
     # Bands reach 1 mm into the wall, so they are shells of their own rather than
     # sharing (and doubling) the wall's edges.

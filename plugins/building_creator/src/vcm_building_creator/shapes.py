@@ -399,7 +399,7 @@ def _gabled_faces(outline: Any, holes: Any = (), share: float = 1.0) \
     ending_at = {e[1]: j for j, e in enumerate(edges)}
     starting_at = {e[0]: j for j, e in enumerate(edges)}
     # Corners are keyed by their exact values: the skeleton gives every face of a node
-    # the same point (and the same tuple).
+    # the same point.
     apex_users: dict[Point, list[int]] = {}
     for k in ends:
         apex_users.setdefault(faces[k][2][0], []).append(k)

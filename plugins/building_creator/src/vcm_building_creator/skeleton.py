@@ -627,8 +627,9 @@ def ring_faces(rings: list[Ring]) -> list[Face]:
     # Every node position: the rings' corners first (so they stay exactly as given),
     # then each arc's start and end.
     times: list[float] = []
-    # Each node's point, one tuple shared by every face that has it: the roof builders
-    # key corners by value, and a dict finds an identical object without comparing.
+    # Each node's point, as every face that has it gets it: the same values, so the roof
+    # builders can key corners by value. (Not the same object once compiled: mypyc keeps
+    # a pair of floats unboxed and boxes it afresh where it goes into a list.)
     points: list[Point] = []
     for ring in rings:
         for p in ring:

@@ -16,6 +16,7 @@ from typing import Any, Final
 import mapbox_earcut
 import numpy as np
 from librt.vecs import append, vec
+from mypy_extensions import i64
 
 from vcm_building_creator.skeleton import Face, Point, Ring, SkeletonError, clean_rings, edges_of, points_of, ring_faces
 
@@ -324,24 +325,38 @@ def _closed(roof: Roof) -> Roof:
     skeleton events coincide; the building then falls back to hipped, checked the same
     way, and to a flat top where that does not close either."""
     # Corners by their exact values (ties, not a tolerance; -0.0 == 0.0, and hashes alike),
-    # then each edge as one number from its pair of corner numbers. Plain loops, not
-    # closures: compiled, a closure call costs more than the dict work it does.
+    # then each edge as one number a * count + b from its corners' numbers (a < b), all in
+    # a list that is then sorted: every number must come exactly twice. (Sorting small
+    # ints costs less than counting them in a dict, which boxes every count.) Plain
+    # loops, not closures: compiled, a closure call costs more than the dict work it does.
     index: dict[P3, int] = {}
-    counts: dict[int, int] = {}
+    ends: vec[i64] = vec[i64]()  # corner pairs, one edge each
     for tri in roof.triangles:
         a, b, c = _corner(index, tri[0]), _corner(index, tri[1]), _corner(index, tri[2])
-        _meet(counts, a, b)
-        _meet(counts, b, c)
-        _meet(counts, c, a)
+        ends = append(append(ends, a), b)
+        ends = append(append(ends, b), c)
+        ends = append(append(ends, c), a)
     for top in roof.tops:
         if not top:
             continue
         previous = _corner(index, top[0])
         for q in range(1, len(top)):
             current = _corner(index, top[q])
-            _meet(counts, previous, current)
+            ends = append(append(ends, previous), current)
             previous = current
-    if any(n != 2 for n in counts.values()):
+    count: i64 = len(index)
+    edges: list[int] = []
+    for e in range(0, len(ends), 2):
+        a, b = ends[e], ends[e + 1]
+        edges.append(a * count + b if a < b else b * count + a)
+    edges.sort()
+    n = len(edges)
+    closes = n % 2 == 0
+    i = 0
+    while closes and i < n:
+        closes = edges[i] == edges[i + 1] and (i + 2 == n or edges[i + 2] != edges[i])
+        i += 2
+    if not closes:
         # (the caller's fallback names the shape)
         raise ShapeError("the roof does not close over this footprint's skeleton")
     return roof
@@ -356,16 +371,6 @@ def _corner(index: dict[P3, int], p: Any) -> int:
     if found is None:
         found = index[key] = len(index)
     return found
-
-
-def _meet(counts: dict[int, int], a: int, b: int) -> None:
-    """Count edge a-b (either way round) once more."""
-    edge = a * _EDGE_KEY + b if a < b else b * _EDGE_KEY + a
-    counts[edge] = counts.get(edge, 0) + 1
-
-
-#: Edge a-b (a < b) is a * _EDGE_KEY + b: no roof has this many corners.
-_EDGE_KEY: Final = 1 << 32
 
 
 #: A gabled face: its corners and their wavefront times.

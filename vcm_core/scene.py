@@ -72,6 +72,19 @@ class Primitive:
         if check and len(self.faces) and int(self.faces.max()) >= len(self.vertices):
             raise ValueError("face index out of range")
 
+    @classmethod
+    def of_arrays(cls, vertices: np.ndarray, faces: np.ndarray, material: int = 0,
+                  normals: np.ndarray | None = None, uvs: np.ndarray | None = None) -> Primitive:
+        """A primitive from arrays that already are what the fields ask: ``vertices``
+        (n, 3) float64 or float32, ``faces`` (m, 3) uint32 indexing them, ``normals``
+        (n, 3) float32 or None. Nothing is converted or checked: for compiled generators
+        that make a dozen primitives a building (a third of the usual constructor's time).
+        """
+        prim = object.__new__(cls)
+        prim.vertices, prim.faces, prim.material, prim.normals, prim.uvs = vertices, faces, material, normals, uvs
+        prim.morph_targets, prim.joints, prim.weights = {}, None, None
+        return prim
+
     @property
     def triangle_count(self) -> int:
         return int(len(self.faces))

@@ -254,15 +254,17 @@ class FlatMesh:
                 write_f32_le(per_vertex, ux)
                 write_f32_le(per_vertex, uy)
                 write_f32_le(per_vertex, uz)
-        vertices = np.frombuffer(self.coords, dtype=np.float64).reshape(-1, 3)  # type: ignore[call-overload]
-        normals = np.frombuffer(per_vertex.getvalue(), dtype=np.float32).reshape(-1, 3)
+        # (arrays straight over the buffers: frombuffer and reshape are two calls each)
+        rows = len(self.coords) // 3
+        vertices = np.ndarray((rows, 3), np.float64, self.coords)  # type: ignore[arg-type]
+        normals = np.ndarray((rows, 3), np.float32, per_vertex.getvalue())
         if not self.quads:
             faces = _sequence(count)
         elif self.quads == count:
             faces = _quad_faces(count)
         else:
             faces = self._faces()
-        return Primitive(vertices, faces, self.material, normals=normals, check=False)
+        return Primitive.of_arrays(vertices, faces, self.material, normals)
 
     def _faces(self) -> np.ndarray:
         """Triangles of mixed triangles and quads (a quad's two share its diagonal)."""
@@ -446,7 +448,7 @@ def build(outline: Any, base: float, eave: float, shape: str, roof_height: float
                 uvs_by_height[height] = wall_uvs(Primitive(block[k], unit.faces, FLOOR, normals=unit.normals,
                                                            check=False), z1 - z0, base_z=z0)
             storey_uvs = uvs_by_height[height]
-        prims.append(Primitive(kept[k], unit.faces, FLOOR + k, normals=unit.normals, uvs=storey_uvs, check=False))
+        prims.append(Primitive.of_arrays(kept[k], unit.faces, FLOOR + k, unit.normals, storey_uvs))
     bands = FlatMesh(INSET)
     # Bands reach 1 mm into the wall, so they are shells of their own rather than
     # sharing (and doubling) the wall's edges.

@@ -240,11 +240,12 @@ def shed(outline: Any, eave: float, height: float, holes=(), direction_deg: floa
     return Roof([(pts[a], pts[b], pts[c]) for a, b, c in _flat_triangles(xy, ends)], tops, max(p[2] for p in pts))
 
 
-def _faces(outline: Any, holes: Any = ()) -> tuple[list[Ring], list[Face], float]:
+def _faces(outline: Any, holes: Any = (), clean: bool = False) -> tuple[list[Ring], list[Face], float]:
     """The skeleton's cleaned rings, roof faces and highest t (ShapeError where there is no
-    skeleton, or it has no height)."""
+    skeleton, or it has no height). ``clean`` says the rings already are (as
+    :func:`clean_rings` gives them: lists, holes clockwise), as build() passes them."""
     try:
-        rings = clean_rings(outline, holes)
+        rings = [outline, *holes] if clean else clean_rings(outline, holes)
         faces = ring_faces(rings)
     except SkeletonError as exc:
         raise ShapeError(f"no straight skeleton: {exc}") from None
@@ -254,8 +255,9 @@ def _faces(outline: Any, holes: Any = ()) -> tuple[list[Ring], list[Face], float
     return rings, faces, top
 
 
-def _skeleton(outline: Any, eave: float, height: float, holes: Any = ()) -> tuple[list[Ring], list[Face], float]:
-    rings, faces, top = _faces(outline, holes)
+def _skeleton(outline: Any, eave: float, height: float, holes: Any = (),
+              clean: bool = False) -> tuple[list[Ring], list[Face], float]:
+    rings, faces, top = _faces(outline, holes, clean)
     return rings, faces, height / top
 
 
@@ -277,8 +279,8 @@ def _face_triangles(xy: list[Point], ring_z: list[float]) -> list[Tri]:
     return [(pts[a], pts[b], pts[c]) for a, b, c in _earcut(xy)]
 
 
-def hipped(outline: Any, eave: float, height: float, holes=()) -> Roof:
-    rings, faces, slope = _skeleton(outline, eave, height, holes)
+def hipped(outline: Any, eave: float, height: float, holes=(), clean: bool = False) -> Roof:
+    rings, faces, slope = _skeleton(outline, eave, height, holes, clean)
     tris: list[Tri] = []
     for ring in faces:
         if len(ring) >= 3:
@@ -290,7 +292,7 @@ def hipped(outline: Any, eave: float, height: float, holes=()) -> Roof:
     return _closed(Roof(tris, _flat_tops(rings[0], eave, rings[1:]), eave + height))
 
 
-def gabled(outline: Any, eave: float, height: float, holes=(), across: bool = False) -> Roof:
+def gabled(outline: Any, eave: float, height: float, holes=(), across: bool = False, clean: bool = False) -> Roof:
     """Hipped, with each hip-end triangle turned into a vertical gable above its edge.
 
     A hip end is an edge whose skeleton face is a triangle; its apex moves out onto
@@ -303,12 +305,12 @@ def gabled(outline: Any, eave: float, height: float, holes=(), across: bool = Fa
         # A rectangle's gabled roof in closed form (the skeleton would give the same
         # ridge along the long side, at several times the cost); across turns it.
         return _vault(outline, eave, height, holes, "gabled", [(0.0, 0.0), (0.5, 1.0), (1.0, 0.0)], across)
-    return _skeleton_gabled(outline, eave, height, holes, 1.0)
+    return _skeleton_gabled(outline, eave, height, holes, 1.0, clean)
 
 
-def _skeleton_gabled(outline: Any, eave: float, height: float, holes, share: float) -> Roof:
+def _skeleton_gabled(outline: Any, eave: float, height: float, holes, share: float, clean: bool = False) -> Roof:
     """The gabled (``share`` 1) or half-hipped roof of any footprint from its skeleton."""
-    rings, polygons, gables, top = _gabled_faces(outline, holes, share)
+    rings, polygons, gables, top = _gabled_faces(outline, holes, share, clean)
     slope = height / top
     tris: list[Tri] = []
     for xy, t in polygons:
@@ -382,7 +384,7 @@ def _length(a: Point, b: Point) -> float:
     return math.sqrt(dx * dx + dy * dy)
 
 
-def _gabled_faces(outline: Any, holes: Any = (), share: float = 1.0) \
+def _gabled_faces(outline: Any, holes: Any = (), share: float = 1.0, clean: bool = False) \
         -> tuple[list[Ring], list[Polygon], dict[int, list[tuple[Point, float]]], float]:
     """The faces of a gabled roof on any footprint, before heights are given.
 
@@ -397,7 +399,7 @@ def _gabled_faces(outline: Any, holes: Any = (), share: float = 1.0) \
     to ``share`` of the apex's height, and a small hip of the slopes' pitch runs on
     from its top to the ridge).
     """
-    rings, faces, top = _faces(outline, holes)
+    rings, faces, top = _faces(outline, holes, clean)
     edges = edges_of(rings)
     ends = [k for k in range(len(faces)) if len(faces[k]) == 3]
     # Each corner's two edges (within its own ring, holes included).
@@ -494,7 +496,7 @@ def _interp(x: float, xs: list[float], ys: list[float]) -> float:
     return slope * (x - xs[j]) + ys[j]
 
 
-def _profiled(outline: Any, eave: float, height: float, holes, profile) -> Roof:
+def _profiled(outline: Any, eave: float, height: float, holes, profile, clean: bool = False) -> Roof:
     """A gabled roof on any footprint whose slopes follow ``profile``: (share of the way
     in to the highest ridge, share of the height) pairs from (0, 0) to (1, 1).
 
@@ -502,7 +504,7 @@ def _profiled(outline: Any, eave: float, height: float, holes, profile) -> Roof:
     to their eaves), each band a plane; gables follow the profile too. Wings narrower
     than the widest stop lower on the profile, as their gabled ridges stop lower.
     """
-    rings, polygons, gables, top = _gabled_faces(outline, holes)
+    rings, polygons, gables, top = _gabled_faces(outline, holes, clean=clean)
     shares = [float(s) for s, _ in profile]
     heights = [float(z) for _, z in profile]
     levels = [s * top for s in shares[1:-1]]
@@ -687,7 +689,7 @@ def _rectangular(outline: Any, holes: Any) -> bool:
 
 
 def round_roof(outline: Any, eave: float, height: float, holes=(), segments: int = 10,
-               across: bool = False) -> Roof:
+               across: bool = False, clean: bool = False) -> Roof:
     """A barrel vault (OSM roof:shape=round): along the longer side of a rectangle, and on
     other footprints over each wing of their gabled roof."""
     angles = np.linspace(0.0, np.pi, segments + 1)
@@ -695,20 +697,20 @@ def round_roof(outline: Any, eave: float, height: float, holes=(), segments: int
         return _vault(outline, eave, height, holes, "round", list(zip((1 - np.cos(angles)) / 2, np.sin(angles))),
                       across)
     half = angles[: segments // 2 + 1]
-    return _profiled(outline, eave, height, holes, list(zip(1 - np.cos(half), np.sin(half))))
+    return _profiled(outline, eave, height, holes, list(zip(1 - np.cos(half), np.sin(half))), clean)
 
 
 #: The gambrel's cross-section: the lower slope takes 68% of the height in 36% of the run.
 _GAMBREL = [(0.0, 0.0), (0.36, 0.68), (1.0, 1.0)]
 
 
-def gambrel(outline: Any, eave: float, height: float, holes=(), across: bool = False) -> Roof:
+def gambrel(outline: Any, eave: float, height: float, holes=(), across: bool = False, clean: bool = False) -> Roof:
     """Two slopes a side, the lower steep: a barn roof along the longer side of a rectangle,
     and on other footprints over each wing of their gabled roof."""
     if _rectangular(outline, holes):
         half = [(s / 2, z) for s, z in _GAMBREL]
         return _vault(outline, eave, height, holes, "gambrel", half + [(1 - s, z) for s, z in half[-2::-1]], across)
-    return _profiled(outline, eave, height, holes, _GAMBREL)
+    return _profiled(outline, eave, height, holes, _GAMBREL, clean)
 
 
 def saltbox(outline: Any, eave: float, height: float, holes=(), across: bool = False) -> Roof:
@@ -717,12 +719,12 @@ def saltbox(outline: Any, eave: float, height: float, holes=(), across: bool = F
 
 
 def half_hipped(outline: Any, eave: float, height: float, holes=(), gable_share: float = 0.5,
-                across: bool = False) -> Roof:
+                across: bool = False, clean: bool = False) -> Roof:
     """A gabled roof whose gables stop at ``gable_share`` of the height, with small hips
     above at the slopes' pitch: in closed form on a rectangle, and from the skeleton on
     other footprints (each wing's end half-hipped)."""
     if not _rectangular(outline, holes):
-        return _skeleton_gabled(outline, eave, height, holes, gable_share)
+        return _skeleton_gabled(outline, eave, height, holes, gable_share, clean)
     k, corners = _rectangle(outline, holes, "half-hipped", across)
     a, b, c, d = (np.array(p, dtype=np.float64) for p in corners)
     width, length = float(np.linalg.norm(b - a)), float(np.linalg.norm(c - b))
@@ -789,20 +791,23 @@ def _cross(outline: Any, eave: float, height: float, hips: bool) -> Roof:
     return Roof(tris, tops, eave + height)
 
 
-def cross_gabled(outline: Any, eave: float, height: float, holes=()) -> Roof:
+def cross_gabled(outline: Any, eave: float, height: float, holes=(), clean: bool = False) -> Roof:
     _no_holes(holes, "cross-gabled")
-    return _cross(outline, eave, height, hips=False) if _is_convex(outline) else gabled(outline, eave, height)
+    return _cross(outline, eave, height, hips=False) if _is_convex(outline) else \
+        gabled(outline, eave, height, clean=clean)
 
 
-def cross_hipped(outline: Any, eave: float, height: float, holes=()) -> Roof:
+def cross_hipped(outline: Any, eave: float, height: float, holes=(), clean: bool = False) -> Roof:
     _no_holes(holes, "cross-hipped")
-    return _cross(outline, eave, height, hips=True) if _is_convex(outline) else hipped(outline, eave, height)
+    return _cross(outline, eave, height, hips=True) if _is_convex(outline) else \
+        hipped(outline, eave, height, clean=clean)
 
 
-def mansard(outline: Any, eave: float, height: float, holes=(), lower_share: float = 0.7) -> Roof:
+def mansard(outline: Any, eave: float, height: float, holes=(), lower_share: float = 0.7,
+            clean: bool = False) -> Roof:
     """A steep lower slope up to a break line set in from the walls, then a low hipped top."""
     _no_holes(holes, "mansard")
-    rings, faces, slope = _skeleton(outline, eave, height)
+    rings, faces, slope = _skeleton(outline, eave, height, clean=clean)
     pts = rings[0]
     first_event = min(t for ring in faces for _, t in ring if t > 0)
     inset = min(0.6 * first_event, 0.25 * max(t for ring in faces for _, t in ring))
@@ -833,6 +838,9 @@ BUILDERS = {"flat": flat, "gabled": gabled, "cross_gabled": cross_gabled, "hippe
             "cross_hipped": cross_hipped, "pyramidal": pyramidal, "mansard": mansard, "shed": shed,
             "dome": dome, "onion": onion, "round": round_roof, "gambrel": gambrel, "saltbox": saltbox,
             "half_hipped": half_hipped}
+#: Shapes built from the straight skeleton: build() tells them its rings are clean already.
+CLEAN_RINGS = frozenset({"gabled", "cross_gabled", "hipped", "cross_hipped", "mansard", "round", "gambrel",
+                         "half_hipped"})
 #: Shapes whose ridge can be turned across a rectangle (OSM roof:orientation=across).
 ACROSS = frozenset({"gabled", "round", "gambrel", "saltbox", "half_hipped"})
 #: What to try when a shape cannot be built on a footprint.

@@ -14,6 +14,7 @@ from mypy_extensions import i64
 from vcm_building_creator.shapes import (
     ACROSS,
     BUILDERS,
+    CLEAN_RINGS,
     FALLBACK,
     Roof,
     ShapeError,
@@ -92,8 +93,10 @@ class Orientation:
 
 
 def roof_for(shape: str, outline: Any, eave: float, height: float,
-             holes=(), orientation: Orientation | None = None) -> tuple[Roof, str, str | None]:
-    """Build ``shape``, falling back to simpler shapes when it cannot be built here."""
+             holes=(), orientation: Orientation | None = None, clean: bool = False) -> tuple[Roof, str, str | None]:
+    """Build ``shape``, falling back to simpler shapes when it cannot be built here.
+    ``clean``: the rings are as :func:`clean_rings` gives them (the skeleton shapes then
+    do not clean them again)."""
     reason = None
     current = shape
     orientation = orientation or Orientation()
@@ -106,6 +109,8 @@ def roof_for(shape: str, outline: Any, eave: float, height: float,
                 extra["direction_deg"] = orientation.direction_deg
             if orientation.across and current in ACROSS:
                 extra["across"] = True
+            if clean and current in CLEAN_RINGS:
+                extra["clean"] = True
             return BUILDERS[current](outline, eave, height, holes, **extra), current, reason
         except ShapeError as exc:
             reason = reason or f"{current}: {exc}"
@@ -368,8 +373,10 @@ def build(outline: Any, base: float, eave: float, shape: str, roof_height: float
         # are per edge of them, so a corner on a straight side (common in OSM, where
         # neighbours share nodes) would otherwise leave the walls one edge out of step.
         cleaned = clean_rings(outline, holes)
+        cleaned_ok = True
     except SkeletonError:
         cleaned = [_ring(outline), *(_ring(h) for h in holes)]  # degenerate: the flat fallback takes it
+        cleaned_ok = False
     # The roof builders take the cleaned rings as they are (lists of points): most work
     # in plain floats, and each would turn an array back into one.
     ring, hole_rings = cleaned[0], cleaned[1:]
@@ -390,7 +397,8 @@ def build(outline: Any, base: float, eave: float, shape: str, roof_height: float
                 if p.material == FLOOR:
                     p.material = FLOOR + last
             return Built(below.primitives + above.primitives, above.shape, above.reason, above.ridge_z)
-    roof, built_shape, reason = roof_for(shape, ring, eave, roof_height, hole_rings, orientation)
+    roof, built_shape, reason = roof_for(shape, ring, eave, roof_height, hole_rings, orientation,
+                                         clean=cleaned_ok)
     if built_shape == "flat" and shape != "flat" and roof_height > 0:
         # Fell back all the way: a flat top at the building's full height, not at the eaves.
         flat_top = build(ring, base, eave + roof_height, "flat", 0.0, floor_heights, insets, hole_rings, uvs=uvs,

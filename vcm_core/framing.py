@@ -10,14 +10,16 @@ from vcm_core.scene import Camera, Scene
 
 
 def frame_camera(scene: Scene, *, azimuth_deg: float = 200.0, elevation_deg: float = 35.0,
-                 yfov_deg: float = 30.0, aspect: float = 16 / 10, name: str = "preview") -> Camera:
+                 yfov_deg: float = 30.0, aspect: float = 16 / 10, name: str = "preview",
+                 bounds: np.ndarray | None = None) -> Camera:
     """A camera looking at the scene's bounding sphere from the given direction.
 
     ``azimuth_deg`` is where the camera stands as seen from the scene's centre,
     clockwise from north; the default stands south-south-west, looking north-east,
-    so north is up-right in the picture.
+    so north is up-right in the picture. ``bounds`` are the scene's, where the caller
+    has them (:meth:`Scene.survey`).
     """
-    bounds = scene.bounds()
+    bounds = scene.bounds() if bounds is None else bounds
     if bounds is None:
         bounds = np.array([[-10.0, -10.0, 0.0], [10.0, 10.0, 10.0]])
     centre = bounds.mean(axis=0)

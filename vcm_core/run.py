@@ -135,9 +135,10 @@ def _run(recipe: Recipe, registry: Registry, *, stream: TextIO | None, tty: bool
             raise StepError(f"steps[{step.index}] ({step.use}) failed: {type(exc).__name__}: {exc}") from exc
         report.entries.append((step.label, time.perf_counter() - t0, dict(ctx.counts), ctx.warnings))
 
+    stats, bounds = scene.survey()  # one walk over a city's million primitives for both
     if not scene.cameras:
-        scene.cameras.append(frame_camera(scene))
-    report.stats = scene.stats()
+        scene.cameras.append(frame_camera(scene, bounds=bounds))
+    report.stats = stats
     with staged_outputs() as stage:
         for out in recipe.outputs:
             ctx = StepContext(label=f"output {out.format}", base_dir=recipe.base_dir, recipe=recipe,

@@ -229,6 +229,21 @@ class Scene:
 
     def bounds(self) -> np.ndarray | None:
         """``[[xmin, ymin, zmin], [xmax, ymax, zmax]]`` of all geometry, or None if empty."""
+        return self.survey()[1]
+
+    def stats(self) -> dict[str, int]:
+        """Counts of nodes, triangles, vertices and materials."""
+        tris = verts = 0
+        for node in self.nodes:  # one pass: a city has a million primitives
+            for p in node.primitives:
+                tris += len(p.faces)
+                verts += len(p.vertices)
+        return {"nodes": len(self.nodes), "triangles": tris, "vertices": verts,
+                "materials": len(self.materials)}
+
+    def survey(self) -> tuple[dict[str, int], np.ndarray | None]:
+        """:meth:`stats` and :meth:`bounds` in one walk over the primitives (a run wants
+        both, and a city has a million)."""
         lo, hi = [], []
         chunk: list[np.ndarray] = []
 
@@ -241,24 +256,20 @@ class Scene:
             hi.append([joined[:, k].max() for k in range(joined.shape[1])])
             chunk.clear()
 
+        tris = verts = 0
         for node in self.nodes:
             moved = any(node.translation)
             for prim in node.primitives:
-                if len(prim.vertices):
+                tris += len(prim.faces)
+                count = len(prim.vertices)
+                if count:
+                    verts += count
                     chunk.append(prim.vertices + node.translation if moved else prim.vertices)
                     if len(chunk) >= 4096:
                         flush()
         if chunk:
             flush()
+        stats = {"nodes": len(self.nodes), "triangles": tris, "vertices": verts, "materials": len(self.materials)}
         if not lo:
-            return None
-        return np.array([np.min(lo, axis=0), np.max(hi, axis=0)], dtype=np.float64)
-
-    def stats(self) -> dict[str, int]:
-        tris = verts = 0
-        for node in self.nodes:  # one pass: a city has a million primitives
-            for p in node.primitives:
-                tris += len(p.faces)
-                verts += len(p.vertices)
-        return {"nodes": len(self.nodes), "triangles": tris, "vertices": verts,
-                "materials": len(self.materials)}
+            return stats, None
+        return stats, np.array([np.min(lo, axis=0), np.max(hi, axis=0)], dtype=np.float64)

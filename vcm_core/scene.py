@@ -238,7 +238,10 @@ class Scene:
             for p in node.primitives:
                 tris += len(p.faces)
                 verts += len(p.vertices)
-        return {"nodes": len(self.nodes), "triangles": tris, "vertices": verts,
+        return self._counts(tris, verts)
+
+    def _counts(self, triangles: int, vertices: int) -> dict[str, int]:
+        return {"nodes": len(self.nodes), "triangles": triangles, "vertices": vertices,
                 "materials": len(self.materials)}
 
     def survey(self) -> tuple[dict[str, int], np.ndarray | None]:
@@ -269,7 +272,7 @@ class Scene:
                         flush()
         if chunk:
             flush()
-        stats = {"nodes": len(self.nodes), "triangles": tris, "vertices": verts, "materials": len(self.materials)}
+        stats = self._counts(tris, verts)
         if not lo:
             return stats, None
         return stats, np.array([np.min(lo, axis=0), np.max(hi, axis=0)], dtype=np.float64)

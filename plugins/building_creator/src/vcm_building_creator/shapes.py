@@ -197,10 +197,6 @@ def _no_holes(holes, shape: str) -> None:
         raise ShapeError(f"{shape} roofs are not built over courtyards")
 
 
-def _lift(xy: np.ndarray, z: np.ndarray) -> np.ndarray:
-    return np.column_stack([xy, z])
-
-
 def flat(outline: Any, eave: float, height: float, holes: Any = ()) -> Roof:
     xy, ends = _with_holes(outline, holes)
     pts = [(x, y, eave) for x, y in xy]
@@ -330,7 +326,7 @@ def _closed(roof: Roof) -> Roof:
     # then each edge as one number a * count + b from its corners' numbers (a < b), all in
     # a list that is then sorted: every number must come exactly twice. (Sorting small
     # ints costs less than counting them in a dict, which boxes every count.) Plain
-    # loops, not closures: compiled, a closure call costs more than the dict work it does.
+    # loops, not closures: compiled, a closure call costs more than the look-up it does.
     index: dict[P3, int] = {}
     ends: vec[i64] = vec[i64]()  # corner pairs, one edge each
     for tri in roof.triangles:

@@ -565,7 +565,8 @@ SNAP: Final = 1e-3
 def _clusters(points: list[Point], tol: float) -> list[int]:
     """For each point, the index of the first point of its cluster: points closer than
     ``tol`` (in x and in y) are one, transitively."""
-    # Arcs share their ends, so most points repeat exactly: one of each goes on.
+    # Arcs share their ends, so most points repeat exactly: one of each goes on, with
+    # its coordinates.
     first: dict[Point, int] = {}
     origin: list[int] = []
     uid: list[int] = []
@@ -577,24 +578,23 @@ def _clusters(points: list[Point], tol: float) -> list[int]:
         if u < 0:
             u = first[p] = len(origin)
             origin.append(i)
+            xs.append(p[0])
+            ys.append(p[1])
         uid.append(u)
-        xs.append(p[0])
-        ys.append(p[1])
     n = len(origin)
     # Neighbours in a sweep over x; a cluster's root is its lowest index, whatever the
     # order the pairs are found in. (Sorted by a list's own look-up: a key function
     # called per point costs more than the sort.)
-    unique_x = [xs[origin[q]] for q in range(n)]
-    order = sorted(range(n), key=unique_x.__getitem__)
+    order = sorted(range(n), key=xs.__getitem__)
     roots = list(range(n))
     for a in range(n):
         i = order[a]
-        xi, yi = xs[origin[i]], ys[origin[i]]
+        xi, yi = xs[i], ys[i]
         for b in range(a + 1, n):
             j = order[b]
-            if xs[origin[j]] - xi >= tol:
+            if xs[j] - xi >= tol:
                 break
-            if abs(ys[origin[j]] - yi) < tol:
+            if abs(ys[j] - yi) < tol:
                 ri, rj = _root(roots, i), _root(roots, j)
                 if ri != rj:
                     roots[max(ri, rj)] = min(ri, rj)

@@ -185,6 +185,9 @@ class _Group:
 
 _TYPES = ("SCALAR", "VEC2", "VEC3", "VEC4", "MAT2", "MAT3", "MAT4")
 _TYPE_CODE = {t: i for i, t in enumerate(_TYPES)}
+# An accessor's five numbers as the bytes of its row: appending them with frombytes costs
+# a third of what extend does with a tuple (which converts item by item).
+_ROW = struct.Struct("=5q").pack
 
 
 class _Accessors:
@@ -206,12 +209,12 @@ class _Accessors:
         return len(self.rows) // 5
 
     def add(self, view: int, offset: int, component: int, count: int, type_: str) -> int:
-        self.rows.extend((view, offset, component, count, _TYPE_CODE[type_]))
+        self.rows.frombytes(_ROW(view, offset, component, count, _TYPE_CODE[type_]))
         return len(self.rows) // 5 - 1
 
     def add_dict(self, acc: dict[str, Any]) -> int:
         index = len(self)
-        self.rows.extend((-1, 0, 0, 0, 0))
+        self.rows.frombytes(_ROW(-1, 0, 0, 0, 0))
         self.special[index] = acc
         return index
 
@@ -449,7 +452,13 @@ class GltfBuilder:
         vec3_id, vec3_code = self._group_ids["vec3"], _TYPE_CODE["VEC3"]
         shared, vec3_accessor, index_accessor = self._shared, self._vec3_accessor, self._index_accessor
         material_index, textured = self.material_index, self.textured
+        add_row = rows.frombytes
         out: list[dict[str, Any] | _Prim] = []
+        # The last normals and faces and their accessors: a building's storeys share one
+        # array of each, one after another, which saves two look-ups by id a storey.
+        last_normals: np.ndarray | None = None
+        last_faces: np.ndarray | None = None
+        last_normal, last_indices, last_type = -1, -1, None
         for prim in prims:
             faces = prim.faces
             if not len(faces):
@@ -467,11 +476,17 @@ class GltfBuilder:
             position = len(rows) // 5
             minmax_array.append(len(arrays) - 1)
             minmax_doc.append(position)
-            rows.extend((vec3_id, offset, FLOAT, n, vec3_code))
+            add_row(_ROW(vec3_id, offset, FLOAT, n, vec3_code))
             normals = prim.normals
-            normal = -1 if normals is None else shared(normals, None, vec3_accessor, normals)
+            if normals is not last_normals:
+                last_normals = normals
+                last_normal = -1 if normals is None else shared(normals, None, vec3_accessor, normals)
+            normal = last_normal
             index_type = np.uint16 if n < 65536 else np.uint32
-            indices = shared(faces, index_type, index_accessor, faces, index_type)
+            if faces is not last_faces or index_type is not last_type:
+                last_faces, last_type = faces, index_type
+                last_indices = shared(faces, index_type, index_accessor, faces, index_type)
+            indices = last_indices
             out.append(_Prim(position, normal, -1, indices, material_index.get(prim.material, -1)))
         return out
 

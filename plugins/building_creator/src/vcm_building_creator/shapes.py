@@ -135,7 +135,9 @@ def _earcut(xy: list[Point], ends: list[int] | None = None) -> list[tuple[int, i
     crosses: list[float] = []
     slivers = False
     for a, b, c in found:
-        (ax, ay), (bx, by), (cx, cy) = xy[a], xy[b], xy[c]
+        ax, ay = xy[a]
+        bx, by = xy[b]
+        cx, cy = xy[c]
         cross = (bx - ax) * (cy - ay) - (by - ay) * (cx - ax)
         slivers = slivers or abs(cross) <= 1e-12
         tris.append((a, b, c))
@@ -174,10 +176,12 @@ def _with_holes(outline: Any, holes: Any) -> tuple[list[Point], list[int]]:
     rings = [_ring(outline), *(_ring(h) for h in holes)]
     ends = []
     total = 0
+    joined: list[Any] = []
     for ring in rings:
         total += len(ring)
         ends.append(total)
-    return [p for ring in rings for p in ring], ends
+        joined.extend(ring)  # (the very point objects: a comprehension, compiled, would box each afresh)
+    return joined, ends
 
 
 def _ring(points: Any) -> Ring:
@@ -189,7 +193,15 @@ def _ring(points: Any) -> Ring:
 
 def _flat_tops(outline: Any, z: float, holes: Any = ()) -> list[list[Any]]:
     """Wall tops at ``z`` for every edge, outline first, then each hole."""
-    return [[(ax, ay, z), (bx, by, z)] for (ax, ay), (bx, by) in edges_of([_ring(outline), *(_ring(h) for h in holes)])]
+    tops: list[list[Any]] = []
+    for ring in [_ring(outline), *(_ring(h) for h in holes)]:
+        m = len(ring)
+        for i in range(m):
+            # (a pair at a time: compiled, nested unpacking goes through iterators)
+            ax, ay = ring[i]
+            bx, by = ring[(i + 1) % m]
+            tops.append([(ax, ay, z), (bx, by, z)])
+    return tops
 
 
 def _no_holes(holes, shape: str) -> None:
@@ -257,21 +269,43 @@ def _skeleton(outline: Any, eave: float, height: float, holes: Any = (),
     return rings, faces, height / top
 
 
-def _face_triangles(xy: list[Point], ring_z: list[float]) -> list[Tri]:
-    """Triangles (counter-clockwise from above) of one roof face."""
+def _face_triangles(xy: list[Point], ring_z: list[float]) -> list[Any]:
+    """Triangles (counter-clockwise from above) of one roof face, three (x, y, z) corners
+    each: the face's corner objects, shared (compiled, a typed corner would be boxed
+    afresh in every triangle that has it)."""
     n = len(xy)
-    pts = [(xy[i][0], xy[i][1], ring_z[i]) for i in range(n)]
+    xs: vec[float] = vec[float]()
+    ys: vec[float] = vec[float]()
+    pts: list[Any] = []
+    for i in range(n):
+        x, y = xy[i]
+        xs, ys = append(xs, x), append(ys, y)
+        pts.append((x, y, ring_z[i]))
     # Most skeleton faces are convex (hip ends, the slopes of rectangles and L shapes):
     # a fan does for them what earcut does, several times faster.
-    crosses = [(xy[(i + 1) % n][0] - xy[i][0]) * (xy[(i + 2) % n][1] - xy[i][1])
-               - (xy[(i + 1) % n][1] - xy[i][1]) * (xy[(i + 2) % n][0] - xy[i][0]) for i in range(n)]
-    if min(crosses) >= -1e-12 and max(crosses) > 1e-14:
+    crosses: vec[float] = vec[float]()
+    lowest, highest = math.inf, -math.inf
+    for i in range(n):
+        i1, i2 = (i + 1) % n, (i + 2) % n
+        cross = (xs[i1] - xs[i]) * (ys[i2] - ys[i]) - (ys[i1] - ys[i]) * (xs[i2] - xs[i])
+        crosses = append(crosses, cross)
+        if cross < lowest:
+            lowest = cross
+        if cross > highest:
+            highest = cross
+    if lowest >= -1e-12 and highest > 1e-14:
         # Fanned from a corner where the ring runs straight on (if there is one), no fan
         # triangle lies along a side; fanned from beside it, one would, with no area,
         # and the face would need it to close.
-        flat = [i for i in range(n) if abs(crosses[i]) <= 1e-14]
-        apex = (flat[0] + 1) % n if flat else 0
-        return [(pts[apex], pts[(apex + k) % n], pts[(apex + k + 1) % n]) for k in range(1, n - 1)]
+        apex = 0
+        for i in range(n):
+            if abs(crosses[i]) <= 1e-14:
+                apex = (i + 1) % n
+                break
+        fan: list[Any] = []
+        for k in range(1, n - 1):
+            fan.append((pts[apex], pts[(apex + k) % n], pts[(apex + k + 1) % n]))
+        return fan
     return [(pts[a], pts[b], pts[c]) for a, b, c in _earcut(xy)]
 
 

@@ -22,6 +22,7 @@ from typing import Any, Final
 
 import numpy as np
 from librt.vecs import append, vec
+from mypy_extensions import i64
 
 EPS: Final = 1e-9
 
@@ -275,7 +276,11 @@ Event = tuple[float, int, int, int, int, int]
 
 
 def _arc(arcs: list[Arc], v: _Vertex, px: float, py: float, t: float) -> None:
-    if math.hypot(px - v.ox, py - v.oy) > 1e-9 or t - v.t0 > 1e-9:
+    dx, dy = px - v.ox, py - v.oy
+    d2 = dx * dx + dy * dy
+    # math.hypot(dx, dy) > 1e-9, asked of math.hypot only where the squared distance is
+    # too close to tell (compiled, math.hypot is a call through Python).
+    if t - v.t0 > 1e-9 or d2 > 1.000001e-18 or (d2 >= 0.999999e-18 and math.hypot(dx, dy) > 1e-9):
         arcs.append(Arc((v.ox, v.oy), v.t0, (px, py), t, v.left, v.right))
 
 
@@ -316,7 +321,12 @@ def _finish_small(lav: list[_Vertex], now: float, arcs: list[Arc]) -> bool:
         far = -1.0
         for qa in range(m):
             for qb in range(m):
-                d = math.hypot(xs[qa] - xs[qb], ys[qa] - ys[qb])
+                dx, dy = xs[qa] - xs[qb], ys[qa] - ys[qb]
+                # math.hypot only where it could beat the farthest so far (compiled, it
+                # is a call through Python): a squared distance this far below cannot.
+                if far > 0.0 and dx * dx + dy * dy < far * far * (1.0 - 1e-9):
+                    continue
+                d = math.hypot(dx, dy)
                 if d > far:
                     far, i, j = d, qa, qb
         sx, sy = xs[i] - xs[j], ys[i] - ys[j]
@@ -562,31 +572,19 @@ Face = list[tuple[Point, float]]  # a ring of (point, time)
 SNAP: Final = 1e-3
 
 
-def _clusters(points: list[Point], tol: float) -> list[int]:
-    """For each point, the index of the first point of its cluster: points closer than
-    ``tol`` (in x and in y) are one, transitively."""
-    # Arcs share their ends, so most points repeat exactly: one of each goes on, with
-    # its coordinates.
-    first: dict[Point, int] = {}
-    origin: list[int] = []
-    uid: list[int] = []
-    xs: list[float] = []
-    ys: list[float] = []
-    for i in range(len(points)):
-        p = points[i]
-        u = first.get(p, -1)
-        if u < 0:
-            u = first[p] = len(origin)
-            origin.append(i)
-            xs.append(p[0])
-            ys.append(p[1])
-        uid.append(u)
-    n = len(origin)
+def _clusters(xs: vec[float], ys: vec[float], tol: float) -> vec[i64]:
+    """For each point (``xs[i]``, ``ys[i]``), the index of the first point of its cluster:
+    points closer than ``tol`` (in x and in y) are one, transitively."""
+    # No dict: keying points by value hashed a tuple per point (boxed afresh, compiled),
+    # most of the time this took. Exact repeats (arcs share their ends) are simply
+    # pairs at distance 0 in the sweep.
+    n = len(xs)
+    order = _order_by(xs)
     # Neighbours in a sweep over x; a cluster's root is its lowest index, whatever the
-    # order the pairs are found in. (Sorted by a list's own look-up: a key function
-    # called per point costs more than the sort.)
-    order = sorted(range(n), key=xs.__getitem__)
-    roots = list(range(n))
+    # order the pairs are found in.
+    roots: vec[i64] = vec[i64]()
+    for i in range(n):
+        roots = append(roots, i)
     for a in range(n):
         i = order[a]
         xi, yi = xs[i], ys[i]
@@ -598,10 +596,36 @@ def _clusters(points: list[Point], tol: float) -> list[int]:
                 ri, rj = _root(roots, i), _root(roots, j)
                 if ri != rj:
                     roots[max(ri, rj)] = min(ri, rj)
-    return [origin[_root(roots, u)] for u in uid]
+    for i in range(n):
+        roots[i] = _root(roots, i)
+    return roots
 
 
-def _root(roots: list[int], i: int) -> int:
+#: Up to this many values, :func:`_order_by` sorts by insertion (no Python calls).
+_INSERTION_SORT_MAX: Final = 64
+
+
+def _order_by(values: vec[float]) -> vec[i64]:
+    """The indices of ``values`` in ascending order of value (ties in index order)."""
+    n = len(values)
+    order: vec[i64] = vec[i64]()
+    if n > _INSERTION_SORT_MAX:
+        listed = [values[i] for i in range(n)]
+        for i in sorted(range(n), key=listed.__getitem__):
+            order = append(order, i)
+        return order
+    for i in range(n):
+        order = append(order, i)
+        v = values[i]
+        k = i
+        while k > 0 and values[order[k - 1]] > v:
+            order[k] = order[k - 1]
+            k -= 1
+        order[k] = i
+    return order
+
+
+def _root(roots: vec[i64], i: i64) -> i64:
     while roots[i] != i:
         roots[i] = roots[roots[i]]
         i = roots[i]
@@ -625,64 +649,117 @@ def ring_faces(rings: list[Ring]) -> list[Face]:
     """
     arcs = skeleton_arcs(rings)
     # Every node position: the rings' corners first (so they stay exactly as given),
-    # then each arc's start and end.
-    times: list[float] = []
-    # Each node's point, as every face that has it gets it: the same values, so the roof
-    # builders can key corners by value. (Not the same object once compiled: mypyc keeps
-    # a pair of floats unboxed and boxes it afresh where it goes into a list.)
-    points: list[Point] = []
+    # then each arc's start and end, as unboxed coordinates for the clustering.
+    xs: vec[float] = vec[float]()
+    ys: vec[float] = vec[float]()
+    corners: list[Any] = []  # the rings' own point objects
     for ring in rings:
-        for p in ring:
-            times.append(0.0)
-            points.append(p)
-    base = len(points)
+        given: list[Any] = ring
+        for q in range(len(ring)):
+            x, y = ring[q]
+            xs, ys = append(xs, x), append(ys, y)
+            corners.append(given[q])
+    base = len(xs)
     for arc in arcs:
-        points.append(arc.start)
-        times.append(arc.t_start)
-        points.append(arc.end)
-        times.append(arc.t_end)
-    rep = _clusters(points, SNAP)
-    # Each arc's ends as node ids once: the face walk below looks them up many times.
-    by_edge: dict[int, list[tuple[int, int]]] = {}
+        sx, sy = arc.start  # (one pair at a time: a nested unpacking goes through iterators)
+        ex, ey = arc.end
+        xs, ys = append(append(xs, sx), ex), append(append(ys, sy), ey)
+    rep = _clusters(xs, ys, SNAP)
+    # Each edge's arcs as their ends' node ids, in the arcs' order, packed edge after
+    # edge (the face walk below scans them many times; no tuple per arc).
+    lefts: vec[i64] = vec[i64]()
+    rights: vec[i64] = vec[i64]()
+    slots: vec[i64] = vec[i64]()
+    for _ in range(base + 1):
+        slots = append(slots, 0)
     for q in range(len(arcs)):
         arc = arcs[q]
+        left, right = arc.left, arc.right
+        lefts, rights = append(lefts, left), append(rights, right)
+        if rep[base + 2 * q] != rep[base + 2 * q + 1]:  # else an arc shorter than SNAP: a node to itself
+            slots[left + 1] += 1
+            if right != left:
+                slots[right + 1] += 1
+    for k in range(base):
+        slots[k + 1] += slots[k]
+    fill: vec[i64] = vec[i64]()
+    for k in range(base):
+        fill = append(fill, slots[k])
+    firsts: vec[i64] = vec[i64]()
+    seconds: vec[i64] = vec[i64]()
+    for _ in range(slots[base]):
+        firsts, seconds = append(firsts, 0), append(seconds, 0)
+    for q in range(len(arcs)):
         ks, ke = rep[base + 2 * q], rep[base + 2 * q + 1]
         if ks == ke:
-            continue  # an arc shorter than SNAP joins a node to itself
-        by_edge.setdefault(arc.left, []).append((ks, ke))
-        if arc.right != arc.left:
-            by_edge.setdefault(arc.right, []).append((ks, ke))
+            continue
+        left, right = lefts[q], rights[q]
+        firsts[fill[left]], seconds[fill[left]] = ks, ke
+        fill[left] += 1
+        if right != left:
+            firsts[fill[right]], seconds[fill[right]] = ks, ke
+            fill[right] += 1
+    # Each node's (point, time), made once and shared by every face that has it: the
+    # same values, so the roof builders can key corners by value, and no fresh tuples
+    # per face corner. (Held as objects: typed, mypyc would unbox the pair and box it
+    # afresh wherever it went into a list.)
+    nodes: list[Any] = [None] * len(xs)
     faces: list[Face] = []
     start = 0
     for ring in rings:
         m = len(ring)
         for i in range(m):
             k = start + i
-            pairs = by_edge.get(k, [])
-            ia, ib = rep[k], rep[start + (i + 1) % m]
-            face: Face = [(ring[i], 0.0), (ring[(i + 1) % m], 0.0)]
-            current = ib
-            seen = [ia, ib]
+            k_next = start + (i + 1) % m
+            a_node, b_node = nodes[k], nodes[k_next]
+            if a_node is None:
+                a_node = nodes[k] = (corners[k], 0.0)
+            if b_node is None:
+                b_node = nodes[k_next] = (corners[k_next], 0.0)
+            face: list[Any] = [a_node, b_node]
+            current = rep[k_next]
+            seen: vec[i64] = append(append(vec[i64](), rep[k]), current)
             for _ in range(len(arcs) + 2):
                 # The next node: the first unseen one that an arc of this face joins to
                 # the current one, in the arcs' order (a face has a handful: a scan
                 # costs less than a table of links).
-                step = -1
-                for ks, ke in pairs:
-                    if ks == current and ke not in seen:
+                step: i64 = -1
+                for slot in range(slots[k], slots[k + 1]):
+                    ks, ke = firsts[slot], seconds[slot]
+                    if ks == current and not _has(seen, ke):
                         step = ke
                         break
-                    if ke == current and ks not in seen:
+                    if ke == current and not _has(seen, ks):
                         step = ks
                         break
                 if step < 0:
                     break
-                face.append((points[step], times[step]))
-                seen.append(step)
+                node = nodes[step]
+                if node is None:
+                    node = nodes[step] = _node(corners, arcs, step, base)
+                face.append(node)
+                seen = append(seen, step)
                 current = step
             faces.append(face)
         start += m
     return faces
+
+
+def _node(corners: list[Any], arcs: list[Arc], k: i64, base: i64) -> tuple[Any, float]:
+    """Node ``k``'s (point, time): a ring's corner (``k`` < ``base``), else an arc's end."""
+    if k < base:
+        return corners[k], 0.0
+    arc = arcs[(k - base) // 2]
+    if (k - base) % 2 == 0:
+        return arc.start, arc.t_start
+    return arc.end, arc.t_end
+
+
+def _has(values: vec[i64], value: i64) -> bool:
+    for i in range(len(values)):
+        if values[i] == value:
+            return True
+    return False
 
 
 def hipped_roof(points: np.ndarray, eave_z: float, *, pitch_deg: float | None = None,

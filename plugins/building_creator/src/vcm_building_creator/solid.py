@@ -198,7 +198,9 @@ class FlatMesh:
         for ring in rings:
             m = len(ring)
             for i in range(m):
-                (ax, ay), (bx, by) = ring[i], ring[(i + 1) % m]
+                # (a pair at a time: compiled, nested unpacking goes through iterators)
+                ax, ay = ring[i]
+                bx, by = ring[(i + 1) % m]
                 self.wall(ax, ay, bx, by, z0, z1)
 
     def _drop_coincident(self) -> None:
@@ -407,7 +409,10 @@ def build(outline: Any, base: float, eave: float, shape: str, roof_height: float
     rings = cleaned
     storeys = list(zip(cuts[:-1], cuts[1:]))
     gable_tris: list[Any] = []
-    for (start, end), top in zip(edges_of(rings), roof.tops):
+    edges, tops = edges_of(rings), roof.tops
+    for e in range(min(len(edges), len(tops))):
+        start, end = edges[e]
+        top = tops[e]
         if len(top) > 2 or abs(top[0][2] - eave) > 1e-9 or abs(top[-1][2] - eave) > 1e-9:
             # A gable or a sloped wall top above the eaves: a fan over the eave line
             # (convex for gables and sheds).
@@ -416,7 +421,9 @@ def build(outline: Any, base: float, eave: float, shape: str, roof_height: float
     corners, ends = _with_holes(rings[0], rings[1:])
     slab = FlatMesh(SLAB)
     for i, j, k in _flat_triangles(corners, ends):  # facing down: the triangles' order reversed
-        (px, py), (ux, uy), (xx, xy) = corners[i], corners[j], corners[k]
+        px, py = corners[i]
+        ux, uy = corners[j]
+        xx, xy = corners[k]
         slab.add(xx, xy, base, ux, uy, base, px, py, base)
     prims = [slab.primitive()]
     # Every storey's walls are the same triangles at another height: build them once at

@@ -314,7 +314,8 @@ def hipped(outline: Any, eave: float, height: float, holes=(), clean: bool = Fal
     tris: list[Tri] = []
     for ring in faces:
         if len(ring) >= 3:
-            tris += _face_triangles([p for p, _ in ring], [eave + slope * t for _, t in ring])
+            nodes: list[Any] = ring  # (the nodes' points as they are: typed, each is boxed afresh)
+            tris += _face_triangles([node[0] for node in nodes], [eave + slope * t for _, t in ring])
     # Checked as the gabled roofs are: where near-antiparallel edges meet in one event
     # (a T whose stem is as wide as its bar is deep), a wavefront corner can shoot off
     # along the ridge and leave it open (3 of the benchmark city's 10,000; the building
@@ -347,7 +348,11 @@ def _skeleton_gabled(outline: Any, eave: float, height: float, holes, share: flo
         tris += _face_triangles(xy, [eave + slope * ti for ti in t])
     tops = _flat_tops(rings[0], eave, rings[1:])
     for k, points in gables.items():
-        tops[k] = [tops[k][0], *((x, y, eave + slope * t) for (x, y), t in points), tops[k][1]]
+        wall_top = [tops[k][0]]
+        for point, t_point in points:
+            x, y = point  # (a pair at a time: compiled, nested unpacking goes through iterators)
+            wall_top.append((x, y, eave + slope * t_point))
+        tops[k] = [*wall_top, tops[k][1]]
     return _closed(Roof(tris, tops, eave + height))
 
 
@@ -356,37 +361,55 @@ def _closed(roof: Roof) -> Roof:
     ShapeError. Moving hip apexes out to gables can leave a face short of a corner where
     skeleton events coincide; the building then falls back to hipped, checked the same
     way, and to a flat top where that does not close either."""
-    # Corners by their exact values (ties, not a tolerance; -0.0 == 0.0, and hashes alike),
-    # then each edge as one number a * count + b from its corners' numbers (a < b), all in
-    # a list that is then sorted: every number must come exactly twice. (Sorting small
-    # ints costs less than counting them in a dict, which boxes every count.) Plain
-    # loops, not closures: compiled, a closure call costs more than the look-up it does.
-    index: dict[P3, int] = {}
+    # Every corner of every triangle and wall top, unboxed; corners are then numbered by
+    # their exact values (ties, not a tolerance; -0.0 == 0.0) through one sort of them,
+    # rather than a dict keyed by value, whose tuple hashing cost a thousand instructions
+    # a corner. Each edge becomes one number a * count + b from its corners' numbers
+    # (a < b), all in a list that is then sorted: every number must come exactly twice.
+    # (Sorting small ints costs less than counting them in a dict, which boxes every count.)
+    xs: vec[float] = vec[float]()
+    ys: vec[float] = vec[float]()
+    zs: vec[float] = vec[float]()
     ends: vec[i64] = vec[i64]()  # corner pairs, one edge each
+    n: i64 = 0
     for tri in roof.triangles:
-        a, b, c = _corner(index, tri[0]), _corner(index, tri[1]), _corner(index, tri[2])
-        ends = append(append(ends, a), b)
-        ends = append(append(ends, b), c)
-        ends = append(append(ends, c), a)
+        for k in range(3):
+            x, y, z = _xyz(tri[k])
+            xs, ys, zs = append(xs, x), append(ys, y), append(zs, z)
+        ends = append(append(ends, n), n + 1)
+        ends = append(append(ends, n + 1), n + 2)
+        ends = append(append(ends, n + 2), n)
+        n += 3
     for top in roof.tops:
-        if not top:
-            continue
-        previous = _corner(index, top[0])
-        for q in range(1, len(top)):
-            current = _corner(index, top[q])
-            ends = append(append(ends, previous), current)
-            previous = current
-    count: i64 = len(index)
+        for q in range(len(top)):
+            x, y, z = _xyz(top[q])
+            xs, ys, zs = append(xs, x), append(ys, y), append(zs, z)
+            if q:
+                ends = append(append(ends, n - 1), n)
+            n += 1
+    order = _lexical_order(xs, ys, zs)
+    number: vec[i64] = vec[i64]()
+    for _ in range(n):
+        number = append(number, 0)
+    count: i64 = 0
+    for r in range(n):
+        i = order[r]
+        if r:
+            j = order[r - 1]
+            if xs[i] != xs[j] or ys[i] != ys[j] or zs[i] != zs[j]:
+                count += 1
+        number[i] = count
+    count += 1
     edges: list[int] = []
     for e in range(0, len(ends), 2):
-        a, b = ends[e], ends[e + 1]
+        a, b = number[ends[e]], number[ends[e + 1]]
         edges.append(a * count + b if a < b else b * count + a)
     edges.sort()
-    n = len(edges)
-    closes = n % 2 == 0
+    n_edges = len(edges)
+    closes = n_edges % 2 == 0
     i = 0
-    while closes and i < n:
-        closes = edges[i] == edges[i + 1] and (i + 2 == n or edges[i + 2] != edges[i])
+    while closes and i < n_edges:
+        closes = edges[i] == edges[i + 1] and (i + 2 == n_edges or edges[i + 2] != edges[i])
         i += 2
     if not closes:
         # (the caller's fallback names the shape)
@@ -394,15 +417,54 @@ def _closed(roof: Roof) -> Roof:
     return roof
 
 
-def _corner(index: dict[P3, int], p: Any) -> int:
-    """The number of corner ``p`` in ``index``, numbering it if new (see :func:`_closed`)."""
-    # A tuple is its own key (the skeleton roofs' corners; a float and a numpy float of
-    # one value are equal and hash alike); an array row becomes one.
-    key = p if type(p) is tuple else (float(p[0]), float(p[1]), float(p[2]))
-    found = index.get(key)
-    if found is None:
-        found = index[key] = len(index)
-    return found
+def _xyz(p: Any) -> P3:
+    """A corner's coordinates: a tuple of floats unboxed at once (the skeleton roofs'),
+    anything else (an array row) item by item."""
+    if type(p) is tuple:
+        try:
+            corner: P3 = p
+        except TypeError:
+            pass
+        else:
+            return corner
+    return float(p[0]), float(p[1]), float(p[2])
+
+
+def _lexical_order(xs: vec[float], ys: vec[float], zs: vec[float]) -> vec[i64]:
+    """The indices of the points (``xs[i]``, ``ys[i]``, ``zs[i]``) sorted by x, then y,
+    then z: a merge sort, bottom up, on unboxed values."""
+    n = len(xs)
+    a: vec[i64] = vec[i64]()
+    b: vec[i64] = vec[i64]()
+    for i in range(n):
+        a, b = append(a, i), append(b, i)
+    width: i64 = 1
+    while width < n:
+        lo: i64 = 0
+        while lo < n:
+            mid, hi = min(lo + width, n), min(lo + 2 * width, n)
+            i, j, k = lo, mid, lo
+            while i < mid and j < hi:
+                p, q = a[i], a[j]
+                if xs[q] < xs[p] or (xs[q] == xs[p] and (ys[q] < ys[p] or (ys[q] == ys[p] and zs[q] < zs[p]))):
+                    b[k] = q
+                    j += 1
+                else:
+                    b[k] = p
+                    i += 1
+                k += 1
+            while i < mid:
+                b[k] = a[i]
+                i += 1
+                k += 1
+            while j < hi:
+                b[k] = a[j]
+                j += 1
+                k += 1
+            lo = hi
+        a, b = b, a
+        width *= 2
+    return a
 
 
 #: A gabled face: its corners and their wavefront times.
@@ -432,15 +494,20 @@ def _gabled_faces(outline: Any, holes: Any = (), share: float = 1.0, clean: bool
     rings, faces, top = _faces(outline, holes, clean)
     edges = edges_of(rings)
     ends = [k for k in range(len(faces)) if len(faces[k]) == 3]
-    # Each corner's two edges (within its own ring, holes included).
-    ending_at = {e[1]: j for j, e in enumerate(edges)}
-    starting_at = {e[0]: j for j, e in enumerate(edges)}
+    # Each corner's two edges (within its own ring, holes included), for half-hips.
+    ending_at: dict[Any, int] = {}
+    starting_at: dict[Any, int] = {}
+    if share < 1.0:
+        ending_at = {e[1]: j for j, e in enumerate(edges)}
+        starting_at = {e[0]: j for j, e in enumerate(edges)}
     # Corners are keyed by their exact values: the skeleton gives every face of a node
-    # the same point.
-    apex_users: dict[Point, list[int]] = {}
+    # the same point. (Held as objects, not typed pairs: compiled, a typed pair would be
+    # boxed afresh for every look-up and every list it goes into.)
+    apex_users: dict[Any, list[int]] = {}
     for k in ends:
-        apex_users.setdefault(faces[k][2][0], []).append(k)
-    moved: dict[Point, Point] = {}
+        apex_node: Any = faces[k][2]
+        apex_users.setdefault(apex_node[0], []).append(k)
+    moved: dict[Any, Any] = {}
     gables: dict[int, list[tuple[Point, float]]] = {}
     hips: list[Polygon] = []
     inserts: dict[tuple[Point, Point], tuple[Point, float]] = {}
@@ -482,20 +549,22 @@ def _gabled_faces(outline: Any, holes: Any = (), share: float = 1.0, clean: bool
         inserts[(apex, b)] = (g_b, t_wall)
     polygons: list[Polygon] = []
     for k in range(len(faces)):
-        ring = faces[k]
+        ring: list[Any] = faces[k]
         if k in gables or len(ring) < 3:
             continue
-        xy: list[Point] = []
-        ts: list[float] = []
+        xy: list[Any] = []
+        ts: list[Any] = []
         n = len(ring)
         for i in range(n):
-            p, t = ring[i]
+            node = ring[i]
+            p = node[0]
             xy.append(moved.get(p, p))
-            ts.append(t)
-            extra = inserts.get((p, ring[(i + 1) % n][0]))
-            if extra is not None:  # the wall's top point between a corner and a moved apex
-                xy.append(extra[0])
-                ts.append(extra[1])
+            ts.append(node[1])
+            if inserts:  # (half-hips only)
+                extra = inserts.get((p, ring[(i + 1) % n][0]))
+                if extra is not None:  # the wall's top point between a corner and a moved apex
+                    xy.append(extra[0])
+                    ts.append(extra[1])
         polygons.append((xy, ts))
     return rings, polygons + hips, gables, top
 

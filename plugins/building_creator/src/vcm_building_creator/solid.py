@@ -28,6 +28,7 @@ from vcm_building_creator.texturing import metre_uvs, wall_uvs
 from vcm_core.scene import Primitive
 
 _F32: Final = np.dtype(np.float32)
+_P3 = tuple[float, float, float]
 
 #: Material IDs: the ground slab, the roof, and storey ``i`` (0 = ground floor) at FLOOR + i.
 SLAB, ROOF, INSET, FLOOR = 3, 2, 4, 10
@@ -189,6 +190,17 @@ class FlatMesh:
         """Triangles of three points each: tuples as the skeleton roofs give them, or an
         array (the numpy builders' (3, 3) arrays, or one (n, 3, 3) array)."""
         for tri in _triangles(tris):
+            if type(tri) is tuple:
+                # Typed, the corners are read unboxed; generic, each coordinate would be an
+                # item look-up and a float() call through Python (nine a triangle).
+                try:
+                    corners: tuple[_P3, _P3, _P3] = tri
+                except TypeError:  # (tuples of something else than floats)
+                    pass
+                else:
+                    a3, b3, c3 = corners[0], corners[1], corners[2]
+                    self.add(a3[0], a3[1], a3[2], b3[0], b3[1], b3[2], c3[0], c3[1], c3[2])
+                    continue
             a, b, c = tri[0], tri[1], tri[2]
             self.add(float(a[0]), float(a[1]), float(a[2]), float(b[0]), float(b[1]), float(b[2]),
                      float(c[0]), float(c[1]), float(c[2]))
@@ -442,7 +454,8 @@ def build(outline: Any, base: float, eave: float, shape: str, roof_height: float
     # (rounded at once: one conversion for all storeys, not one each)
     kept = block.astype(np.float32) if float32 else block
     uvs_by_height: dict[float, np.ndarray] = {}
-    for k, (z0, z1) in enumerate(storeys):
+    for k in range(len(storeys)):
+        z0, z1 = storeys[k]  # (not unpacked in the loop header: compiled, that goes through iterators)
         if gable_tris and k == len(storeys) - 1:
             # The top storey and the gables above it: one primitive, built at once.
             crown = FlatMesh(FLOOR + k)

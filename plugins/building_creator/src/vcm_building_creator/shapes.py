@@ -78,7 +78,7 @@ def _ear_clip(xy: list[Point]) -> list[tuple[int, int, int]] | None:
     while len(left) > 3:
         m = len(left)
         clipped = False
-        for _ in range(m):
+        for _turn in range(m):
             ia, ib, ic = left[(at - 1) % m], left[at % m], left[(at + 1) % m]
             ax, ay, bx, by, cx, cy = xs[ia], ys[ia], xs[ib], ys[ib], xs[ic], ys[ic]
             if sign * ((bx - ax) * (cy - ay) - (by - ay) * (cx - ax)) > _EAR_TOL:
@@ -389,7 +389,7 @@ def _closed(roof: Roof) -> Roof:
             n += 1
     order = _lexical_order(xs, ys, zs)
     number: vec[i64] = vec[i64]()
-    for _ in range(n):
+    for _turn in range(n):
         number = append(number, 0)
     count: i64 = 0
     for r in range(n):

@@ -137,22 +137,33 @@ def _clean(points: list[Point]) -> Ring:
     changed = True
     while changed and len(pts) >= 3:
         changed = False
-        keep: Ring = []
+        keep: list[Any] = []
+        given: list[Any] = pts  # (kept as the very objects: typed, each would be boxed afresh)
         n = len(pts)
         for i in range(n):
             ax, ay = pts[i - 1]
             bx, by = pts[i]
             cx, cy = pts[(i + 1) % n]
-            ab = math.hypot(bx - ax, by - ay)
-            if ab < 1e-9:
+            # math.hypot's answers, asked of it only where squared lengths cannot tell
+            # (compiled, it is a call through Python; most corners are far from both limits).
+            abx, aby, bcx, bcy = bx - ax, by - ay, cx - bx, cy - by
+            ab2, bc2 = abx * abx + aby * aby, bcx * bcx + bcy * bcy
+            if ab2 < 0.999999e-18 or (ab2 <= 1.000001e-18 and math.hypot(abx, aby) < 1e-9):
                 changed = True
                 continue
-            cross = (bx - ax) * (cy - by) - (by - ay) * (cx - bx)
-            if abs(cross) < 1e-12 * max(1.0, ab * math.hypot(cx - bx, cy - by)) and \
-                    (bx - ax) * (cx - bx) + (by - ay) * (cy - by) > 0:
+            cross = abx * bcy - aby * bcx
+            # the corner is straight where |cross| < 1e-12 * max(1, |ab| |bc|)
+            rough = 1e-12 * max(1.0, math.sqrt(ab2 * bc2))
+            if abs(cross) > rough * (1.0 + 1e-9):
+                straight = False
+            elif abs(cross) < rough * (1.0 - 1e-9):
+                straight = True
+            else:
+                straight = abs(cross) < 1e-12 * max(1.0, math.hypot(abx, aby) * math.hypot(bcx, bcy))
+            if straight and abx * bcx + aby * bcy > 0:
                 changed = True
                 continue
-            keep.append(pts[i])
+            keep.append(given[i])
         pts = keep
     if len(pts) < 3:
         raise SkeletonError("fewer than three distinct vertices")
@@ -198,7 +209,7 @@ def skeleton_arcs(rings: list[Ring]) -> list[Arc]:
     arcs: list[Arc] = []
     now = 0.0
     # A straight skeleton has O(n) events; more means degenerate input going round in circles.
-    for _ in range(12 * n + 50):
+    for _turn in range(12 * n + 50):
         lavs = [lav for lav in lavs if _finish_small(lav, now, arcs)]
         if not lavs:
             return arcs
@@ -670,7 +681,7 @@ def ring_faces(rings: list[Ring]) -> list[Face]:
     lefts: vec[i64] = vec[i64]()
     rights: vec[i64] = vec[i64]()
     slots: vec[i64] = vec[i64]()
-    for _ in range(base + 1):
+    for _turn in range(base + 1):
         slots = append(slots, 0)
     for q in range(len(arcs)):
         arc = arcs[q]
@@ -687,7 +698,7 @@ def ring_faces(rings: list[Ring]) -> list[Face]:
         fill = append(fill, slots[k])
     firsts: vec[i64] = vec[i64]()
     seconds: vec[i64] = vec[i64]()
-    for _ in range(slots[base]):
+    for _turn in range(slots[base]):
         firsts, seconds = append(firsts, 0), append(seconds, 0)
     for q in range(len(arcs)):
         ks, ke = rep[base + 2 * q], rep[base + 2 * q + 1]
@@ -719,7 +730,7 @@ def ring_faces(rings: list[Ring]) -> list[Face]:
             face: list[Any] = [a_node, b_node]
             current = rep[k_next]
             seen: vec[i64] = append(append(vec[i64](), rep[k]), current)
-            for _ in range(len(arcs) + 2):
+            for _turn in range(len(arcs) + 2):
                 # The next node: the first unseen one that an arc of this face joins to
                 # the current one, in the arcs' order (a face has a handful: a scan
                 # costs less than a table of links).

@@ -269,7 +269,7 @@ class FlatMesh:
         for q in range(count):
             length = lengths[q]
             ux, uy, uz = n[3 * q] / length, n[3 * q + 1] / length, n[3 * q + 2] / length
-            for _ in range(corners[q]):
+            for _turn in range(corners[q]):
                 write_f32_le(per_vertex, ux)
                 write_f32_le(per_vertex, uy)
                 write_f32_le(per_vertex, uz)

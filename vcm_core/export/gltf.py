@@ -739,8 +739,8 @@ class GltfBuilder:
         return struct.pack("<4sII", b"glTF", 2, total) + struct.pack("<I4s", json_size, b"JSON")
 
     def _json_parts(self, doc: dict[str, Any]):
-        """The JSON document as byte strings to write one after another: the bytes
-        ``_dumps(doc)`` would give.
+        """The JSON document as byte strings (or views of them) to write one after another:
+        the bytes ``_dumps(doc)`` would give.
 
         A city's long lists (millions of accessors, a mesh and a node per building) are
         serialised a batch at a time, so their text is never held whole; accessors
@@ -767,7 +767,12 @@ class GltfBuilder:
             for a in range(0, n, _JSON_BATCH):
                 b = min(n, a + _JSON_BATCH)
                 batch = items.dicts(a, b, bounds) if key == "accessors" else items[a:b]
-                yield (b"[" if a == 0 else b",") + _dumps(batch)[1:-1] + (b"]" if b == n else b"")
+                # The batch's text without its brackets, as a view: a city's are 275 MB,
+                # which slicing and joining would copy twice over.
+                yield b"[" if a == 0 else b","
+                yield memoryview(_dumps(batch))[1:-1]
+                if b == n:
+                    yield b"]"
         yield text[at:]
         for k in long:
             doc[k] = lists[k] if k != "accessors" else []

@@ -20,8 +20,8 @@ from vcm_building_creator.shapes import (
     ShapeError,
     _flat_triangles,
     _ring,
-    _same_place,
     _with_holes,
+    _xyz,
 )
 from vcm_building_creator.skeleton import SkeletonError, clean_rings, edges_of
 from vcm_building_creator.texturing import metre_uvs, wall_uvs
@@ -314,15 +314,26 @@ def _distinct(loop: list[Any]) -> list[Any]:
     """A fan's outline without repeated points (:func:`shapes._same_place`), so the fan
     from its first point has no triangles to drop: of two in a row the later stays, as
     the fan's kept triangle would have it; one like the first goes."""
+    # (each point unboxed once: _same_place, for any sequence, indexes and converts each
+    # coordinate through Python)
     out = [loop[0]]
+    last = _xyz(loop[0])
     for p in loop[1:]:
-        if not _same_place(p, out[-1]):
+        here = _xyz(p)
+        if not _near(here, last):
             out.append(p)
+            last = here
         elif len(out) > 1:
             out[-1] = p
-    if len(out) > 1 and _same_place(out[0], out[-1]):
+            last = here
+    if len(out) > 1 and _near(_xyz(out[0]), last):
         out.pop()
     return out
+
+
+def _near(p: _P3, q: _P3) -> bool:
+    """:func:`shapes._same_place` for two unboxed 3D points."""
+    return not (abs(p[0] - q[0]) >= 1e-9 or abs(p[1] - q[1]) >= 1e-9 or abs(p[2] - q[2]) >= 1e-9)
 
 
 def _flat_primitive(tris: Any, material: int) -> Primitive:
@@ -425,7 +436,8 @@ def build(outline: Any, base: float, eave: float, shape: str, roof_height: float
     for e in range(min(len(edges), len(tops))):
         start, end = edges[e]
         top = tops[e]
-        if len(top) > 2 or abs(top[0][2] - eave) > 1e-9 or abs(top[-1][2] - eave) > 1e-9:
+        # (the heights unboxed: indexing a corner of Any type goes through Python)
+        if len(top) > 2 or abs(_xyz(top[0])[2] - eave) > 1e-9 or abs(_xyz(top[-1])[2] - eave) > 1e-9:
             # A gable or a sloped wall top above the eaves: a fan over the eave line
             # (convex for gables and sheds).
             upper = _distinct([(*start, eave), (*end, eave), *reversed(top)])
@@ -448,7 +460,7 @@ def build(outline: Any, base: float, eave: float, shape: str, roof_height: float
     # storey's very heights, so storeys and the roof meet on the same bits; the top
     # storey is not in it where it is built with its gables (the block outlives the step).
     plain = storeys[:-1] if gable_tris else storeys
-    block = np.repeat(unit.vertices[None], len(plain), axis=0)
+    block = unit.vertices[None].repeat(len(plain), axis=0)  # (the method: np.repeat wraps it in Python)
     block[:, :, 2] = np.where(unit.vertices[None, :, 2] > 0.5, np.array([z1 for _, z1 in plain])[:, None],
                               np.array([z0 for z0, _ in plain])[:, None])
     # (rounded at once: one conversion for all storeys, not one each)

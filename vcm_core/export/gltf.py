@@ -110,14 +110,14 @@ class _Group:
         never joined in memory at once. The rows are one buffer, reused for every chunk:
         fresh gigabytes would cost a page fault per 4 kB, a fifth of the time."""
         arrays, i, n = self.arrays, 0, len(self.arrays)
-        rows_per_chunk = _ENU_CHUNK_ROWS
+        starts = self._row_starts()
         buffer = np.empty((0, 3), dtype=np.float32)
         north = np.empty(0, dtype=np.float32)
         while i < n:
-            j, rows = i, 0
-            while j < n and (j == i or rows + len(arrays[j]) <= rows_per_chunk):
-                rows += len(arrays[j])
-                j += 1
+            # as many arrays as fit in a chunk (at least one)
+            j = int(np.searchsorted(starts, starts[i] + _ENU_CHUNK_ROWS, side="right")) - 1
+            j = min(max(j, i + 1), n)
+            rows = int(starts[j] - starts[i])
             if len(buffer) < rows:
                 buffer = np.empty((rows, 3), dtype=np.float32)
                 north = np.empty(rows, dtype=np.float32)
@@ -129,6 +129,13 @@ class _Group:
                 np.negative(north[:rows], out=out[:, 2])
             yield i, j, out
             i = j
+
+    def _row_starts(self) -> np.ndarray:
+        """Each array's first row in the group, and the total rows last (int64): one pass
+        in C over a city's million arrays, where a Python loop took 0.4 s."""
+        starts = np.zeros(len(self.arrays) + 1, dtype=np.int64)
+        np.cumsum(np.fromiter(map(len, self.arrays), dtype=np.int64, count=len(self.arrays)), out=starts[1:])
+        return starts
 
     def fill_minmax(self) -> None:
         """Compute min/max of the ENU accessors that asked for them (a pass over the data).
@@ -143,12 +150,13 @@ class _Group:
             return
         # Reduced in ENU axes and then turned: glTF's (e, u, -n) has min (e, u, -max n)
         # and max (e, u, -min n), the same bits without turning every row first.
+        row_starts = self._row_starts()
         for first, end, out in self._enu_chunks(gltf_axes=False):
             k0, k1 = np.searchsorted(wanted, [first, end])
             if k0 == k1:
                 continue
-            lens = np.array([len(a) for a in self.arrays[first:end]], dtype=np.int64)
-            starts = np.concatenate([[0], np.cumsum(lens)[:-1]])
+            lens = np.diff(row_starts[first:end + 1])
+            starts = row_starts[first:end] - row_starts[first]
             sel = wanted[k0:k1] - first
             seg, length = starts[sel], lens[sel]
             # reduceat over each requested array's own row range: give it the ranges

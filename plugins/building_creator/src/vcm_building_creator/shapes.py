@@ -18,7 +18,17 @@ import numpy as np
 from librt.vecs import append, vec
 from mypy_extensions import i64
 
-from vcm_building_creator.skeleton import Face, Point, Ring, SkeletonError, clean_rings, edges_of, points_of, ring_faces
+from vcm_building_creator.skeleton import (
+    Face,
+    Point,
+    Ring,
+    SkeletonError,
+    clean_rings,
+    edges_of,
+    points_of,
+    ring_faces,
+    zeros,
+)
 
 P3 = tuple[float, float, float]
 Tri = tuple[P3, P3, P3]
@@ -388,9 +398,7 @@ def _closed(roof: Roof) -> Roof:
                 ends = append(append(ends, n - 1), n)
             n += 1
     order = _lexical_order(xs, ys, zs)
-    number: vec[i64] = vec[i64]()
-    for _turn in range(n):
-        number = append(number, 0)
+    number = zeros(n)
     count: i64 = 0
     for r in range(n):
         i = order[r]

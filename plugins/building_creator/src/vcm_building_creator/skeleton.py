@@ -680,9 +680,7 @@ def ring_faces(rings: list[Ring]) -> list[Face]:
     # edge (the face walk below scans them many times; no tuple per arc).
     lefts: vec[i64] = vec[i64]()
     rights: vec[i64] = vec[i64]()
-    slots: vec[i64] = vec[i64]()
-    for _turn in range(base + 1):
-        slots = append(slots, 0)
+    slots = zeros(base + 1)
     for q in range(len(arcs)):
         arc = arcs[q]
         left, right = arc.left, arc.right
@@ -696,10 +694,7 @@ def ring_faces(rings: list[Ring]) -> list[Face]:
     fill: vec[i64] = vec[i64]()
     for k in range(base):
         fill = append(fill, slots[k])
-    firsts: vec[i64] = vec[i64]()
-    seconds: vec[i64] = vec[i64]()
-    for _turn in range(slots[base]):
-        firsts, seconds = append(firsts, 0), append(seconds, 0)
+    firsts, seconds = zeros(slots[base]), zeros(slots[base])
     for q in range(len(arcs)):
         ks, ke = rep[base + 2 * q], rep[base + 2 * q + 1]
         if ks == ke:
@@ -764,6 +759,14 @@ def _node(corners: list[Any], arcs: list[Arc], k: i64, base: i64) -> tuple[Any, 
     if (k - base) % 2 == 0:
         return arc.start, arc.t_start
     return arc.end, arc.t_end
+
+
+def zeros(n: i64) -> vec[i64]:
+    """``n`` zeros, to fill in by index."""
+    out: vec[i64] = vec[i64]()
+    for _turn in range(n):
+        out = append(out, 0)
+    return out
 
 
 def _has(values: vec[i64], value: i64) -> bool:

@@ -190,20 +190,10 @@ class FlatMesh:
         """Triangles of three points each: tuples as the skeleton roofs give them, or an
         array (the numpy builders' (3, 3) arrays, or one (n, 3, 3) array)."""
         for tri in _triangles(tris):
-            if type(tri) is tuple:
-                # Typed, the corners are read unboxed; generic, each coordinate would be an
-                # item look-up and a float() call through Python (nine a triangle).
-                try:
-                    corners: tuple[_P3, _P3, _P3] = tri
-                except TypeError:  # (tuples of something else than floats)
-                    pass
-                else:
-                    a3, b3, c3 = corners[0], corners[1], corners[2]
-                    self.add(a3[0], a3[1], a3[2], b3[0], b3[1], b3[2], c3[0], c3[1], c3[2])
-                    continue
-            a, b, c = tri[0], tri[1], tri[2]
-            self.add(float(a[0]), float(a[1]), float(a[2]), float(b[0]), float(b[1]), float(b[2]),
-                     float(c[0]), float(c[1]), float(c[2]))
+            # (each corner unboxed at once where it is a tuple of floats: item by item, a
+            # coordinate is a look-up and a float() call through Python)
+            a, b, c = _xyz(tri[0]), _xyz(tri[1]), _xyz(tri[2])
+            self.add(a[0], a[1], a[2], b[0], b[1], b[2], c[0], c[1], c[2])
 
     def walls(self, rings: list[list[tuple[float, float]]], z0: float, z1: float) -> None:
         """A quad per edge of ``rings``: the walls from z0 to z1."""

@@ -138,5 +138,5 @@ def test_earlier_steps_are_told_what_later_ones_rebuild(tmp_path, registry):
     path.write_text("vcm: 1\nscene: {name: t}\nsteps:\n  - use: seen.note\n  - use: seen.rebuilder\n"
                     "  - use: seen.note\n")
     Seen.given.clear()
-    run_recipe(load_recipe(path, registry), registry, stream=io.StringIO(), tty=False)
+    run_recipe(load_recipe(path, registry), registry, stream=io.StringIO(), tty=False, allow_empty=True)
     assert Seen.given == [frozenset({"building"}), frozenset(), frozenset()]

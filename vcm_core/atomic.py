@@ -1,12 +1,58 @@
-"""Write files so that a reader sees the old file or the whole new one, never a part."""
+"""Write files so that a reader sees the old files or all the new ones, never a part.
+
+:func:`destination_problem` says, before any work, why a path cannot be written;
+:func:`staged_outputs` writes every output to a temporary name beside it and
+renames them only when all were written, putting back the files they replaced if a
+rename fails half way.
+"""
 
 from __future__ import annotations
 
 import contextlib
+import errno
 import os
+import shutil
 import tempfile
 from collections.abc import Callable, Iterator
 from pathlib import Path
+
+
+def destination_problem(path: Path) -> str | None:
+    """Why ``path`` cannot be written as an output file, or None when it can.
+
+    Nothing is created: the nearest folder that exists is probed with a temporary
+    file that is removed at once, which also catches read-only file systems and
+    permissions that ``os.access`` reports wrongly (for root, say).
+    """
+    path = Path(path)
+    if path.is_dir():
+        return f"{path} is a folder; name a file in it, e.g. {path / ('out' + (path.suffix or '.glb'))}"
+    parent = path.parent
+    while not parent.exists():
+        if parent == parent.parent:
+            break
+        parent = parent.parent
+    if not parent.is_dir():
+        return f"{parent} is a file, so the folder {path.parent} cannot be made"
+    try:
+        with tempfile.TemporaryFile(dir=parent):
+            pass
+    except OSError as exc:
+        reason = os.strerror(exc.errno) if exc.errno else str(exc)
+        if exc.errno in (errno.EACCES, errno.EPERM, errno.EROFS):
+            return f"cannot write in {parent} ({reason.lower()}); choose another folder (vcm run -o DIR)"
+        return f"cannot write in {parent} ({reason.lower()})"
+    return None
+
+
+def check_destinations(paths: list[Path]) -> list[tuple[Path, str]]:
+    """``(path, problem)`` for every path in ``paths`` that cannot be written."""
+    out = []
+    for path in paths:
+        problem = destination_problem(path)
+        if problem is not None:
+            out.append((path, problem))
+    return out
 
 
 def temp_path_for(path: Path) -> Path:
@@ -38,7 +84,8 @@ def staged_outputs() -> Iterator[Callable[[Path], Path]]:
     """Yield ``stage(path)``, which returns a temporary path to write ``path``'s content to.
 
     When the block ends without an error every staged file replaces its path; after an
-    error none does and the temporary files are removed: all outputs or none.
+    error none does and the temporary files are removed: all outputs or none, also when
+    a rename fails after others succeeded (those are undone).
     """
     staged: list[tuple[Path, Path]] = []
 
@@ -49,9 +96,43 @@ def staged_outputs() -> Iterator[Callable[[Path], Path]]:
 
     try:
         yield stage
-        for tmp, path in staged:
-            os.replace(tmp, path)
+        _commit(staged)
     finally:
         for tmp, _ in staged:
             with contextlib.suppress(FileNotFoundError):
                 tmp.unlink()
+
+
+def _commit(staged: list[tuple[Path, Path]]) -> None:
+    """Rename every temporary file onto its path, or leave every path as it was."""
+    for _, path in staged:
+        problem = destination_problem(path)
+        if problem is not None:
+            raise OSError(errno.EISDIR if path.is_dir() else errno.EACCES, problem, str(path))
+    # Keep each file about to be replaced under a second name (a hard link, so no
+    # copy), to put it back if a later rename fails.
+    kept: list[tuple[Path, Path | None]] = []
+    try:
+        for tmp, path in staged:
+            backup = None
+            if path.exists():
+                backup = temp_path_for(path)
+                backup.unlink()
+                try:
+                    os.link(path, backup)
+                except OSError:  # a file system without hard links
+                    shutil.copy2(path, backup)
+            kept.append((path, backup))
+            os.replace(tmp, path)
+    except BaseException:
+        for path, backup in reversed(kept):
+            if backup is not None:
+                os.replace(backup, path)
+            else:
+                with contextlib.suppress(FileNotFoundError):
+                    path.unlink()
+        raise
+    for _, backup in kept:
+        if backup is not None:
+            with contextlib.suppress(FileNotFoundError):
+                backup.unlink()

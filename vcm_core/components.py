@@ -11,7 +11,7 @@ from abc import ABC, abstractmethod
 from pathlib import Path
 from typing import TYPE_CHECKING, Any, ClassVar
 
-from vcm_core.params import Schema
+from vcm_core.params import Issue, Schema
 
 if TYPE_CHECKING:
     from vcm_core.context import StepContext
@@ -47,10 +47,24 @@ class Component(ABC):  # noqa: B024 - the kinds below declare the abstract metho
 
     @classmethod
     def configured(cls, options: dict[str, Any]) -> Component:
-        """An instance with options the recipe validator has already checked."""
-        obj = cls.__new__(cls)
-        obj.options = dict(options)
-        return obj
+        """An instance with options the recipe validator has already checked.
+
+        It goes through the component's own ``__init__``, as any instance does (the
+        values, already converted, check again unchanged).
+        """
+        return cls(**options)
+
+    @classmethod
+    def check(cls, options: dict[str, Any]) -> list[Issue]:
+        """Problems with valid ``options`` that only this component can see, before any step runs.
+
+        The recipe validator calls it once the schema has passed (paths resolved,
+        defaults filled), and reports each :class:`~vcm_core.params.Issue` at its key
+        with the recipe's file:line, as it does schema errors: an input file of the
+        wrong format, a shapefile without its ``.dbf``. Keep it cheap: read headers,
+        not data. The default finds nothing.
+        """
+        return []
 
     @classmethod
     def summary(cls) -> str:

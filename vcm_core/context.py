@@ -10,16 +10,22 @@ from typing import TYPE_CHECKING, Any, TextIO
 from vcm_core.progress import Progress
 
 if TYPE_CHECKING:
-    from vcm_core.recipe.model import Recipe
+    from vcm_core.recipe.model import LocationQuery
 
 
 @dataclass
 class StepContext:
-    """Handed to each step and exporter by the runner."""
+    """Handed to each step and exporter by the runner.
+
+    A step sees the scene, its own options and this: the recipe's folder, the place
+    the recipe asks for (``location``: its position, radius or box, to keep only what
+    lies there), and where to report progress, counts and warnings. It never sees
+    the rest of the recipe.
+    """
 
     label: str
     base_dir: Path
-    recipe: Recipe | None = None
+    location: LocationQuery | None = None
     stream: TextIO | None = None
     tty: bool | None = None
     warnings: list[str] = field(default_factory=list)

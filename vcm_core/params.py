@@ -42,7 +42,27 @@ class Issue:
 
 @dataclass(frozen=True)
 class Param:
-    """One parameter: its type, default, unit, range and help text."""
+    """One parameter of a component: its type, default, unit, range and help text.
+
+    Arguments, all but ``type`` optional:
+
+    - ``type``: one of :data:`TYPES` (``str``, ``int``, ``float``, ``bool``, ``path``,
+      ``choice``, ``list``, ``mapping``, ``any``).
+    - ``default``: the value when a recipe leaves the key out; without one the key is
+      required. A default of ``None`` also lets the recipe write ``null``.
+    - ``help``: one line for ``vcm describe`` and the reference; the contract suite
+      requires it.
+    - ``unit``: the unit of a number (``"m"``, ``"deg"``), shown in errors and docs.
+    - ``min``, ``max``: the inclusive range of an ``int`` or ``float``.
+    - ``choices``: the strings a ``choice`` accepts.
+    - ``item``: the :class:`Param` every entry of a ``list``, or every value of a
+      ``mapping`` whose keys are free (``{2: roof.png}``), is checked against.
+    - ``fields``: the :class:`Schema` a ``mapping``'s named keys are checked against
+      (with neither ``fields`` nor ``item``, any mapping is taken as it is).
+    - ``nullable``: ``null`` is accepted even though the default is not ``None``.
+    - ``must_exist``: for a ``path``, the file must exist when the recipe is
+      validated (inputs such as a step's source), so ``vcm validate`` finds it missing.
+    """
 
     type: str
     default: Any = _REQUIRED
@@ -54,12 +74,24 @@ class Param:
     item: Param | None = None
     fields: Schema | None = None
     nullable: bool = False
+    must_exist: bool = False
 
     def __post_init__(self) -> None:
         if self.type not in TYPES:
-            raise ValueError(f"unknown parameter type {self.type!r}")
+            close = difflib.get_close_matches(str(self.type), list(TYPES), n=1, cutoff=0.5)
+            hint = f" (did you mean {close[0]!r}?)" if close else ""
+            raise ValueError(f"unknown parameter type {self.type!r}{hint}; "
+                             f"the types are: {', '.join(TYPES)}")
         if self.type == "choice" and not self.choices:
-            raise ValueError("a choice parameter needs choices")
+            raise ValueError("a choice parameter needs choices=(...)")
+        if self.must_exist and self.type != "path":
+            raise ValueError(f"must_exist is for path parameters, not {self.type}")
+        if self.item is not None and self.type not in ("list", "mapping"):
+            raise ValueError(f"item= is for list and mapping parameters, not {self.type}")
+        if self.item is not None and self.fields is not None:
+            raise ValueError("give a mapping either fields= (named keys) or item= (any keys), not both")
+        if self.fields is not None and self.type != "mapping":
+            raise ValueError(f"fields= is for mapping parameters, not {self.type}")
 
     @property
     def required(self) -> bool:
@@ -83,6 +115,8 @@ class Param:
             out["fields"] = self.fields.describe()
         if self.nullable:
             out["nullable"] = True
+        if self.must_exist:
+            out["must_exist"] = True
         return out
 
     def check(self, value: Any, path: tuple[str | int, ...], base: Path | None) -> tuple[Any, list[Issue]]:
@@ -113,12 +147,13 @@ class Param:
                 return None, [Issue(path, f"must be at most {self.max:g}{unit}, got {value:g}")]
             return value, []
         if kind == "path" and isinstance(value, Path):
-            return value, []
+            return value, self._existence(value, path)
         if kind in ("str", "path", "choice"):
             if not isinstance(value, str):
                 return None, [Issue(path, f"must be {TYPES[kind]}, got {_show(value)}")]
             if kind == "path":
-                return (base / value if base is not None else Path(value)), []
+                resolved = base / value if base is not None else Path(value)
+                return resolved, self._existence(resolved, path)
             if kind == "choice" and value not in (self.choices or ()):
                 close = difflib.get_close_matches(value, self.choices or (), n=3, cutoff=0.5)
                 hints = (f"did you mean: {', '.join(close)}?",) if close else ()
@@ -139,9 +174,31 @@ class Param:
         # mapping
         if not isinstance(value, Mapping):
             return None, [Issue(path, f"must be a mapping, got {_show(value)}")]
-        if self.fields is None:
+        if self.fields is not None:
+            return self.fields.validate(value, path, base)
+        if self.item is None:
             return dict(value), []
-        return self.fields.validate(value, path, base)
+        out_map, issues = {}, []
+        for key, entry in value.items():
+            converted, found = self.item.check(entry, (*path, key), base)
+            out_map[key] = converted
+            issues.extend(found)
+        return out_map, issues
+
+
+    def _existence(self, file: Path, path: tuple[str | int, ...]) -> list[Issue]:
+        """A missing input file, with the nearest names in its folder."""
+        if not self.must_exist or file.is_file():
+            return []
+        if file.is_dir():
+            return [Issue(path, f"{file} is a folder, not a file")]
+        folder = file.parent
+        if not folder.is_dir():
+            return [Issue(path, f"file not found: {file} (no folder {folder})")]
+        names = sorted(p.name for p in folder.iterdir() if p.is_file())
+        close = difflib.get_close_matches(file.name, names, n=3, cutoff=0.5)
+        hints = (f"did you mean: {', '.join(close)}?",) if close else ()
+        return [Issue(path, f"file not found: {file}", hints)]
 
 
 def _show(value: Any) -> str:

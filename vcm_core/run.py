@@ -100,14 +100,34 @@ def gc_paused():
             gc.enable()
 
 
+class EmptySceneError(VcmError):
+    """The steps left nothing to draw; the message gives each step's counts."""
+
+
 def run_recipe(recipe: Recipe, registry: Registry, *, stream: TextIO | None = None,
-               tty: bool | None = None) -> tuple[Scene, RunReport]:
-    """Run ``recipe``; outputs appear only if every step and every exporter succeeds."""
+               tty: bool | None = None, allow_empty: bool = False) -> tuple[Scene, RunReport]:
+    """Run ``recipe``; outputs appear only if every step and every exporter succeeds.
+
+    A scene with no geometry after the steps fails the run before any output is
+    written (``allow_empty`` writes it, with a warning in the report).
+    """
     with gc_paused():
-        return _run(recipe, registry, stream=stream, tty=tty)
+        return _run(recipe, registry, stream=stream, tty=tty, allow_empty=allow_empty)
 
 
-def _run(recipe: Recipe, registry: Registry, *, stream: TextIO | None, tty: bool | None) -> tuple[Scene, RunReport]:
+def _explain_empty(report: RunReport) -> str:
+    """Why a scene came out empty: every step's counts and warnings, as the report has them."""
+    lines = ["the steps added nothing to draw (0 triangles), so no output was written:"]
+    for label, _, counts, warnings in report.entries:
+        shown = ", ".join(f"{k} {v}" for k, v in sorted(counts.items())) or "no counts"
+        lines.append(f"  {label}: {shown}")
+        lines.extend(f"    warning: {w}" for w in warnings)
+    lines.append("  (vcm run --allow-empty writes an empty scene all the same)")
+    return "\n".join(lines)
+
+
+def _run(recipe: Recipe, registry: Registry, *, stream: TextIO | None, tty: bool | None,
+         allow_empty: bool) -> tuple[Scene, RunReport]:
     stream = stream if stream is not None else sys.stderr
     started = time.perf_counter()
     report = RunReport(str(recipe.path))
@@ -123,8 +143,8 @@ def _run(recipe: Recipe, registry: Registry, *, stream: TextIO | None, tty: bool
     total = len(recipe.steps)
     for n, step in enumerate(recipe.steps, start=1):
         later = frozenset().union(*(getattr(s.component, "rebuilds", frozenset()) for s in recipe.steps[n:]))
-        ctx = StepContext(label=f"[{n}/{total}] {step.label}", base_dir=recipe.base_dir, recipe=recipe,
-                          stream=stream, tty=tty, rebuilt_later=later)
+        ctx = StepContext(label=f"[{n}/{total}] {step.label}", base_dir=recipe.base_dir,
+                          location=recipe.location, stream=stream, tty=tty, rebuilt_later=later)
         stream.write(f"{ctx.label}\n")
         t0 = time.perf_counter()
         try:
@@ -136,13 +156,25 @@ def _run(recipe: Recipe, registry: Registry, *, stream: TextIO | None, tty: bool
         report.entries.append((step.label, time.perf_counter() - t0, dict(ctx.counts), ctx.warnings))
 
     stats, bounds = scene.survey()  # one walk over a city's million primitives for both
+    report.stats = stats
+    notes = []
+    if not stats.get("triangles"):
+        if not allow_empty:
+            raise EmptySceneError(_explain_empty(report))
+        notes.append("the scene is empty (0 triangles); written because of --allow-empty")
+    if scene.frame is None:
+        notes.append("the scene has no place on Earth: no scene.location, and no step set one from its "
+                     "data, so the outputs carry no geo-reference; give scene.location {lat, lon}")
+    if notes:
+        report.entries.append(("scene", 0.0, {}, notes))
+        for note in notes:
+            stream.write(f"warning: {note}\n")
     if not scene.cameras:
         scene.cameras.append(frame_camera(scene, bounds=bounds))
-    report.stats = stats
     with staged_outputs() as stage:
         for out in recipe.outputs:
-            ctx = StepContext(label=f"output {out.format}", base_dir=recipe.base_dir, recipe=recipe,
-                              stream=stream, tty=tty)
+            ctx = StepContext(label=f"output {out.format}", base_dir=recipe.base_dir,
+                              location=recipe.location, stream=stream, tty=tty)
             t0 = time.perf_counter()
             tmp = stage(out.path)
             try:

@@ -14,6 +14,11 @@ import numpy as np
 
 from vcm_core.geo import GeoFrame
 
+#: Material IDs plugins share by convention, so that a later step (a shader, a
+#: texture keyed by ID in a recipe) finds walls and roofs whichever generator made them.
+WALL_MATERIAL = 1
+ROOF_MATERIAL = 2
+
 
 @dataclass
 class Material:

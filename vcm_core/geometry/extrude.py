@@ -36,13 +36,26 @@ class Footprints:
 
     @classmethod
     def from_rings(cls, polygons: list[list[np.ndarray]]) -> Footprints:
-        """From a list of polygons, each a list of (k, 2) rings (exterior first)."""
-        rings = [np.asarray(r, dtype=np.float64).reshape(-1, 2) for poly in polygons for r in poly]
+        """From a list of polygons, each a list of (k, 2) rings (exterior first).
+
+        Rings may run either way: each is turned to the winding :func:`extrude` needs
+        (exteriors counter-clockwise, holes clockwise), since a ring the wrong way round
+        would give a solid that does not close.
+        """
+        rings = [_wound(np.asarray(r, dtype=np.float64).reshape(-1, 2), exterior=k == 0)
+                 for poly in polygons for k, r in enumerate(poly)]
         ring_sizes = np.array([len(r) for r in rings], dtype=np.int64)
         poly_sizes = np.array([len(p) for p in polygons], dtype=np.int64)
         coords = np.concatenate(rings) if rings else np.zeros((0, 2))
         return cls(coords, np.concatenate([[0], np.cumsum(ring_sizes)]),
                    np.concatenate([[0], np.cumsum(poly_sizes)]))
+
+
+def _wound(ring: np.ndarray, *, exterior: bool) -> np.ndarray:
+    """``ring`` counter-clockwise for an exterior, clockwise for a hole (shoelace sign)."""
+    x, y = ring[:, 0], ring[:, 1]
+    twice_area = float(np.dot(x, np.roll(y, -1)) - np.dot(np.roll(x, -1), y))
+    return ring[::-1].copy() if (twice_area > 0) != exterior else ring
 
 
 @dataclass

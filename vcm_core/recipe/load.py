@@ -7,7 +7,8 @@ import json
 from pathlib import Path
 from typing import Any
 
-from vcm_core.components import STEP_KINDS
+from vcm_core.atomic import destination_problem
+from vcm_core.components import STEP_KINDS, Component
 from vcm_core.params import Issue, Param, Schema
 from vcm_core.recipe.errors import Mark, Problem, RecipeError
 from vcm_core.recipe.model import LocationQuery, Output, Recipe, Step
@@ -28,7 +29,7 @@ LOCATION = Schema(
                item=Param("float", min=-180, max=180)),
     postcode=Param("str", None, "a postcode to centre the scene on (looked up offline)"),
     gazetteer=Param("path", None, "a postcode table to look the postcode up in "
-                    "(OS Code-Point Open zip); default: the steps' own sources"),
+                    "(OS Code-Point Open zip); default: the steps' own sources", must_exist=True),
 )
 SUN = Schema(
     azimuth_deg=Param("float", 210.0, "sun azimuth, clockwise from north", unit="deg", min=0, max=360),
@@ -112,12 +113,15 @@ def load_recipe(path: str | Path, registry: Registry, overrides: list[str] | Non
             continue
         options, issues = info.cls.params.validate(checked.get("with") or {}, ("steps", i, "with"), base)
         found.extend(issues)
+        if not issues:
+            found.extend(_own_checks(info.cls, options, ("steps", i, "with")))
         label = checked.get("name") or use
         steps.append(Step(i, use, options, info.cls, label))
     if not steps and not found.problems and isinstance(top.get("steps"), list):
         found.add(("steps",), "a recipe needs at least one step")
 
     outputs: list[Output] = []
+    written: dict[Path, int] = {}
     for i, raw in enumerate(top.get("outputs") or []):
         if not isinstance(raw, dict):
             continue
@@ -133,11 +137,23 @@ def load_recipe(path: str | Path, registry: Registry, overrides: list[str] | Non
             continue
         options, issues = info.cls.params.validate(checked.get("with") or {}, ("outputs", i, "with"), base)
         found.extend(issues)
+        if not issues:
+            found.extend(_own_checks(info.cls, options, ("outputs", i, "with")))
         if Path(rel).is_absolute() or ".." in Path(rel).parts:
             found.add(("outputs", i, "path"), "output paths must be relative and stay below the "
                       "output folder")
             continue
-        outputs.append(Output(i, fmt, out_base / rel, options, info.cls))
+        destination = out_base / rel
+        if destination in written:
+            found.add(("outputs", i, "path"), f"{destination} is also outputs[{written[destination]}]; "
+                      "give each output its own file")
+            continue
+        written[destination] = i
+        problem = destination_problem(destination)
+        if problem is not None:
+            found.add(("outputs", i, "path"), f"cannot write this output: {problem}")
+            continue
+        outputs.append(Output(i, fmt, destination, options, info.cls))
 
     if found.problems:
         raise RecipeError(found.problems)
@@ -145,11 +161,30 @@ def load_recipe(path: str | Path, registry: Registry, overrides: list[str] | Non
     data = plain(root)
     digest = hashlib.sha256(json.dumps(data, sort_keys=True, separators=(",", ":"),
                                        ensure_ascii=True).encode()).hexdigest()
-    recipe = Recipe(path=path, base_dir=base, name=scene.get("name") or "scene", location=location,
-                    steps=steps, outputs=outputs, digest=digest, sun=scene.get("sun"), data=data)
     if location is not None:
-        location.recipe = recipe
-    return recipe
+        location.sources = tuple(_input_files(steps))
+    return Recipe(path=path, base_dir=base, name=scene.get("name") or "scene", location=location,
+                  steps=steps, outputs=outputs, digest=digest, sun=scene.get("sun"), data=data)
+
+
+def _own_checks(cls: type[Component], options: dict[str, Any], path: tuple[str | int, ...]) -> list[Issue]:
+    """The component's :meth:`~vcm_core.components.Component.check`, placed under ``path``."""
+    try:
+        issues = cls.check(options)
+    except Exception as exc:  # noqa: BLE001 - a plugin bug must name the plugin, not crash validation
+        return [Issue(path, f"{cls.name}.check() failed: {type(exc).__name__}: {exc}")]
+    return [Issue((*path, *issue.path), issue.message, issue.hints, issue.at_key) for issue in issues]
+
+
+def _input_files(steps: list[Step]) -> list[Path]:
+    """Every file the steps' ``path`` parameters name, in recipe order, once each."""
+    out: dict[Path, None] = {}
+    for step in steps:
+        for name, param in step.component.params.params.items():
+            value = step.options.get(name)
+            if param.type == "path" and isinstance(value, Path):
+                out[value] = None
+    return list(out)
 
 
 def _format_hints(fmt: str, registry: Registry) -> tuple[str, ...]:

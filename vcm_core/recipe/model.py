@@ -11,7 +11,12 @@ from vcm_core.components import Component, Exporter
 
 @dataclass
 class LocationQuery:
-    """``scene.location`` as written: a position, or a place name to geocode."""
+    """``scene.location`` as written: a position, or a place name to geocode.
+
+    ``sources`` are the input files the recipe's steps name (every ``path``
+    parameter), so a geocoder can look a postcode up in the scene's own data
+    without seeing the rest of the recipe.
+    """
 
     lat: float | None = None
     lon: float | None = None
@@ -20,7 +25,7 @@ class LocationQuery:
     bbox: tuple[float, float, float, float] | None = None  # west, south, east, north (degrees)
     postcode: str | None = None
     gazetteer: Path | None = None
-    recipe: Recipe | None = field(default=None, repr=False)
+    sources: tuple[Path, ...] = ()
 
     @property
     def has_position(self) -> bool:
@@ -65,6 +70,3 @@ class Recipe:
     digest: str
     sun: dict[str, float] | None = None
     data: dict[str, Any] = field(default_factory=dict, repr=False)
-
-    def steps_using(self, name: str) -> list[Step]:
-        return [s for s in self.steps if s.use == name]

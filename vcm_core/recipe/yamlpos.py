@@ -65,13 +65,38 @@ def load_yaml(text: str, file: str) -> Any:
     try:
         return yaml.load(text, Loader=_make_loader(file))  # noqa: S506 - a SafeLoader subclass
     except yaml.MarkedYAMLError as exc:
-        mark = exc.problem_mark or exc.context_mark
-        where = Mark(file, mark.line + 1, mark.column + 1) if mark else Mark(file, 1, 1)
-        what = exc.problem or "invalid YAML"
-        hints = (f"while {exc.context}",) if exc.context else ()
-        raise RecipeError([Problem(where, (), f"YAML syntax error: {what}", hints)]) from None
+        raise RecipeError([_syntax_problem(exc, file)]) from None
     except yaml.YAMLError as exc:
         raise RecipeError([Problem(Mark(file, 1, 1), (), f"YAML error: {exc}")]) from None
+
+
+def _syntax_problem(exc: yaml.MarkedYAMLError, file: str) -> Problem:
+    """Where a YAML syntax error really is, in plain words.
+
+    PyYAML notices an unclosed ``{`` or ``[`` only at the next token it cannot take,
+    often on a later line; the real problem is the line that opened it, so that is
+    the position given, with where the parser stopped as a hint.
+    """
+    problem, context = exc.problem_mark, exc.context_mark
+    what = (exc.problem or "invalid YAML").strip()
+
+    def at(mark: Any) -> Mark:
+        return Mark(file, mark.line + 1, mark.column + 1)
+
+    opened = (exc.context or "").removeprefix("while parsing ").strip()
+    if context is not None and opened.startswith("a flow ") and (problem is None or context.line < problem.line):
+        kind = "mapping" if "mapping" in opened else "list"
+        closer = "}" if kind == "mapping" else "]"
+        stopped = f" (the parser stopped at {at(problem)}: {what})" if problem is not None else ""
+        return Problem(at(context), (), f"YAML syntax error: this {kind} is not closed; "
+                       f"add the missing '{closer}'{stopped}")
+    where = at(problem) if problem is not None else at(context) if context is not None else Mark(file, 1, 1)
+    hints: tuple[str, ...] = ()
+    if exc.context and context is not None:
+        hints = (f"{exc.context} that starts at {at(context)}",)
+    if "'\\t'" in what:  # PyYAML shows a tab as its escape
+        hints += ("YAML indents with spaces, not tabs",)
+    return Problem(where, (), f"YAML syntax error: {what}", hints)
 
 
 def mark_at(root: Any, path: tuple[str | int, ...], at_key: bool, fallback: Mark) -> Mark:

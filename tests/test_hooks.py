@@ -103,7 +103,10 @@ def test_duplicate_component_names_are_refused(vcm_plugin_manager):
 
     pm = vcm_plugin_manager("core", extra=[EXAMPLE, ("again", Again())])
     with pytest.raises(PluginError, match="'example.boxes' is provided twice"):
-        Registry(pm)
+        Registry(pm, strict=True)
+    lenient = Registry(vcm_plugin_manager("core", extra=[EXAMPLE, ("again", Again())]))
+    assert lenient.components["example.boxes"].plugin == "example"
+    assert "provided twice (example and again)" in str(lenient.broken["again"])
 
 
 def test_malformed_components_are_refused(vcm_plugin_manager):
@@ -124,7 +127,9 @@ def test_malformed_components_are_refused(vcm_plugin_manager):
                 return [cls]
 
         with pytest.raises(PluginError, match=message):
-            Registry(vcm_plugin_manager("core", extra=[("bad", Plugin())]))
+            Registry(vcm_plugin_manager("core", extra=[("bad", Plugin())]), strict=True)
+        lenient = Registry(vcm_plugin_manager("core", extra=[("bad", Plugin())]))
+        assert message in lenient.broken["bad"].error and "core.glb" in lenient.components
 
 
 def test_unknown_hook_is_refused(vcm_plugin_manager):

@@ -9,4 +9,5 @@ FIRST_PARTY: dict[str, tuple[str, str]] = {
     "gis": ("vcm-gis", "./plugins/gis"),
     "emotion": ("vcm-emotion", "./plugins/emotion"),
     "building_creator": ("vcm-building-creator", "./plugins/building_creator"),
+    "face": ("vcm-face", "./plugins/face"),
 }

@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 import argparse
+import os
+import signal
 import sys
 
 from vcm_core import __version__
@@ -26,8 +28,14 @@ def build_parser(registry=None) -> argparse.ArgumentParser:
 
 
 def main(argv: list[str] | None = None) -> int:
+    from vcm_core.registry import Registry
+
     try:
-        parser = build_parser()
+        registry = Registry()
+        for broken in registry.broken.values():
+            print(f"vcm: warning: {broken}", file=sys.stderr)
+        parser = build_parser(registry)
+        parser.set_defaults(_registry=registry)
         args = parser.parse_args(argv)
         if not getattr(args, "_run", None):
             parser.print_help()
@@ -39,6 +47,12 @@ def main(argv: list[str] | None = None) -> int:
     except KeyboardInterrupt:
         print("vcm: interrupted", file=sys.stderr)
         return 130
+    except BrokenPipeError:
+        # The reader went away (``vcm ... | head``): stop quietly, as Unix tools do.
+        # Point stdout at /dev/null so the interpreter's final flush does not fail again.
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+        return 128 + signal.SIGPIPE
 
 
 if __name__ == "__main__":

@@ -5,6 +5,7 @@ from __future__ import annotations
 import difflib
 import re
 from dataclasses import dataclass
+from typing import Any
 
 import pluggy
 
@@ -12,7 +13,16 @@ from vcm_core.catalogue import FIRST_PARTY
 from vcm_core.components import KINDS, Component, Exporter
 from vcm_core.errors import PluginError
 from vcm_core.params import Schema
-from vcm_core.plugin.manager import Hooks, get_plugin_manager
+from vcm_core.plugin.manager import BrokenPlugin, Hooks, get_plugin_manager
+
+#: The :class:`Hooks` method that collects each component hook's results.
+_FETCH = {
+    "vcm_scene_generators": "scene_generators",
+    "vcm_shaders": "shaders",
+    "vcm_reducers": "reducers",
+    "vcm_text_analysers": "text_analysers",
+    "vcm_exporters": "exporters",
+}
 
 _NAME = re.compile(r"^[a-z][a-z0-9_]*\.[a-z][a-z0-9_]*$")
 
@@ -27,56 +37,105 @@ class ComponentInfo:
     plugin: str
 
 
-class Registry:
-    """Components of every kind, checked for well-formed, unique names."""
+def _precedence(plugin: str) -> int:
+    """0 for the core, 1 for the first-party plugins, 2 for the rest (a stable sort keeps their order)."""
+    return 0 if plugin == "core" else 1 if plugin in FIRST_PARTY else 2
 
-    def __init__(self, pm: pluggy.PluginManager | None = None) -> None:
+
+class Registry:
+    """Components of every kind, checked for well-formed, unique names.
+
+    A plugin that breaks the contract (a malformed component, a name another plugin
+    already gave) is left out whole and recorded in :attr:`broken`, with those that
+    failed to import or raised in a hook, so the other plugins keep working; with
+    ``strict`` (the test fixtures) the first such problem raises :class:`PluginError`.
+    """
+
+    def __init__(self, pm: pluggy.PluginManager | None = None, *, strict: bool = False) -> None:
         self.hooks = Hooks(pm if pm is not None else get_plugin_manager())
+        self.strict = strict
         self.components: dict[str, ComponentInfo] = {}
         self.formats: dict[str, ComponentInfo] = {}
-        fetch = {
-            "vcm_scene_generators": self.hooks.scene_generators,
-            "vcm_shaders": self.hooks.shaders,
-            "vcm_reducers": self.hooks.reducers,
-            "vcm_text_analysers": self.hooks.text_analysers,
-            "vcm_exporters": self.hooks.exporters,
-        }
-        for hook, get in fetch.items():
-            kind = KINDS[hook]
-            for provided in get():
-                self._add(ComponentInfo(getattr(provided.value, "name", ""), kind, provided.value,
-                                        provided.plugin), hook)
-        self.commands = {}
-        for provided in self.hooks.cli_commands():
+        if strict and self.hooks.broken:
+            raise PluginError(str(next(iter(self.hooks.broken.values()))))
+        offered: dict[str, list[tuple[ComponentInfo, str]]] = {}
+        for hook, kind in KINDS.items():
+            for provided in getattr(self.hooks, _FETCH[hook])():
+                info = ComponentInfo(getattr(provided.value, "name", ""), kind, provided.value, provided.plugin)
+                offered.setdefault(provided.plugin, []).append((info, hook))
+        commands = sorted(self.hooks.cli_commands(), key=lambda p: _precedence(p.plugin))
+        if strict and self.hooks.broken:
+            raise PluginError(str(next(iter(self.hooks.broken.values()))))
+        # On a name clash the core and first-party plugins keep their names and the
+        # newcomer is left out, whatever the install order.
+        for plugin in sorted(offered, key=_precedence):
+            if plugin not in self.broken:
+                self._add_plugin(plugin, offered[plugin])
+        self.commands: dict[str, tuple[str, Any]] = {}
+        for provided in commands:
+            if provided.plugin in self.broken:
+                continue
             cmd = provided.value
             if cmd.name in self.commands:
-                raise PluginError(f"command {cmd.name!r} is provided twice "
-                                  f"({self.commands[cmd.name][0]} and {provided.plugin})")
+                self._refuse(provided.plugin, f"command {cmd.name!r} is provided twice "
+                             f"({self.commands[cmd.name][0]} and {provided.plugin})")
+                continue
             self.commands[cmd.name] = (provided.plugin, cmd)
+        # a plugin set aside for its commands takes its components with it
+        for table in (self.components, self.formats):
+            for name in [n for n, info in table.items() if info.plugin in self.broken]:
+                del table[name]
 
-    def _add(self, info: ComponentInfo, hook: str) -> None:
+    @property
+    def broken(self) -> dict[str, BrokenPlugin]:
+        """Plugins left out, by name, with why."""
+        return self.hooks.broken
+
+    def _refuse(self, plugin: str, message: str) -> None:
+        if self.strict:
+            raise PluginError(message)
+        self.hooks.set_aside(plugin, message, "contract")
+
+    def _add_plugin(self, plugin: str, infos: list[tuple[ComponentInfo, str]]) -> None:
+        """Add all of one plugin's components, or none of them."""
+        names: set[str] = set()
+        formats: set[str] = set()
+        for info, hook in infos:
+            problem = self._problem(info, hook, names, formats)
+            if problem is not None:
+                self._refuse(plugin, problem)
+                return
+            names.add(info.name)
+            if issubclass(info.cls, Exporter):
+                formats.add(info.cls.format)
+        for info, _ in infos:
+            self.components[info.name] = info
+            if issubclass(info.cls, Exporter):
+                self.formats[info.cls.format] = info
+
+    def _problem(self, info: ComponentInfo, hook: str, names: set[str], formats: set[str]) -> str | None:
+        """What is wrong with one offered component, or None."""
         cls = info.cls
         where = f"plugin {info.plugin!r} ({hook})"
         if not isinstance(cls, type) or not issubclass(cls, Component):
-            raise PluginError(f"{where} returned {cls!r}, not a Component subclass")
+            return f"{where} returned {cls!r}, not a Component subclass"
         if cls.kind != info.kind:
-            raise PluginError(f"{where}: {cls.__name__} is a {cls.kind or 'component'}, not a {info.kind}")
+            return f"{where}: {cls.__name__} is a {cls.kind or 'component'}, not a {info.kind}"
         if not _NAME.match(info.name):
-            raise PluginError(f"{where}: component name {info.name!r} is not '<plugin>.<component>'")
+            return f"{where}: component name {info.name!r} is not '<plugin>.<component>'"
         if not isinstance(cls.params, Schema):
-            raise PluginError(f"{where}: {info.name}.params is not a Schema")
+            return f"{where}: {info.name}.params is not a Schema"
         if not (cls.__doc__ or "").strip():
-            raise PluginError(f"{where}: {info.name} has no docstring")
-        if info.name in self.components:
-            other = self.components[info.name].plugin
-            raise PluginError(f"component {info.name!r} is provided twice ({other} and {info.plugin})")
-        self.components[info.name] = info
+            return f"{where}: {info.name} has no docstring"
+        if info.name in self.components or info.name in names:
+            other = self.components[info.name].plugin if info.name in self.components else info.plugin
+            return f"component {info.name!r} is provided twice ({other} and {info.plugin})"
         if issubclass(cls, Exporter):
             if not cls.format:
-                raise PluginError(f"{where}: exporter {info.name} has no format")
-            if cls.format in self.formats:
-                raise PluginError(f"output format {cls.format!r} is provided twice")
-            self.formats[cls.format] = info
+                return f"{where}: exporter {info.name} has no format"
+            if cls.format in self.formats or cls.format in formats:
+                return f"output format {cls.format!r} is provided twice"
+        return None
 
     def of_kind(self, *kinds: str) -> list[ComponentInfo]:
         return [c for c in self.components.values() if c.kind in kinds]
@@ -89,8 +148,13 @@ class Registry:
         if close:
             hints.append(f"did you mean: {', '.join(close)}?")
         namespace = name.split(".", 1)[0]
+        if namespace in self.broken:
+            hints.insert(0, str(self.broken[namespace]))
+        elif self.broken and not close:
+            hints.append("left out: " + "; ".join(map(str, self.broken.values())))
         known = FIRST_PARTY.get(namespace)
-        if known and namespace not in {c.name.split('.', 1)[0] for c in self.components.values()}:
+        if known and namespace not in self.broken and \
+                namespace not in {c.name.split('.', 1)[0] for c in self.components.values()}:
             hints.append(f"'{namespace}.*' components come from the package {known[0]}, which is "
                          f"not installed: pip install {known[1]}")
         if not hints:

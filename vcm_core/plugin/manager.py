@@ -6,6 +6,7 @@ package) are found through the same ``vcm`` entry-point group as third-party one
 
 from __future__ import annotations
 
+import importlib.metadata
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
@@ -19,20 +20,84 @@ if TYPE_CHECKING:
     from vcm_core.recipe.model import LocationQuery
 
 
+@dataclass(frozen=True)
+class BrokenPlugin:
+    """A plugin left out because it failed: at import, in a hook, or against the contract."""
+
+    name: str
+    error: str
+    #: what failed: ``"import"``, a hook's name, or ``"contract"``
+    stage: str
+    distribution: str | None = None
+    version: str | None = None
+
+    def __str__(self) -> str:
+        dist = f" ({self.distribution} {self.version})" if self.distribution else ""
+        stage = "failed to load" if self.stage == "import" else (
+            "broke the plugin contract" if self.stage == "contract" else f"failed in {self.stage}")
+        return f"plugin {self.name!r}{dist} {stage} and is left out: {self.error}"
+
+
+class VcmPluginManager(pluggy.PluginManager):
+    """pluggy's manager, keeping a record of the entry-point plugins that failed to load.
+
+    One broken plugin must not take every ``vcm`` command down with it (pytest and
+    datasette work the same way): it is left out, named in :attr:`broken`, and
+    ``vcm plugins`` shows it with its error.
+    """
+
+    def __init__(self) -> None:
+        super().__init__(NAME)
+        self.broken: dict[str, BrokenPlugin] = {}
+
+
+def describe_exception(exc: BaseException) -> str:
+    """``Type: message`` with the innermost frame of the plugin's own code, on one line."""
+    tb = exc.__traceback__
+    where = ""
+    while tb is not None:
+        frame = tb.tb_frame
+        if "importlib" not in frame.f_code.co_filename and "pluggy" not in frame.f_code.co_filename:
+            where = f" (at {frame.f_code.co_filename}:{tb.tb_lineno})"
+        tb = tb.tb_next
+    message = " ".join(str(exc).split())
+    return f"{type(exc).__name__}: {message}{where}"
+
+
+def _entry_points() -> list[importlib.metadata.EntryPoint]:
+    seen: dict[str, importlib.metadata.EntryPoint] = {}
+    for ep in importlib.metadata.entry_points(group=ENTRY_POINT_GROUP):
+        seen.setdefault(ep.name, ep)
+    return [seen[name] for name in sorted(seen)]
+
+
 def get_plugin_manager(*, entry_points: bool = True, plugins: Iterable[tuple[str, object]] = (),
-                       only: Sequence[str] | None = None) -> pluggy.PluginManager:
+                       only: Sequence[str] | None = None) -> VcmPluginManager:
     """A manager with the hook specs, every installed plugin, and ``plugins`` (name, module).
 
-    ``only`` keeps just the entry-point plugins of those names (tests use it).
+    ``only`` keeps just the entry-point plugins of those names (tests use it). An
+    entry-point plugin that raises at import, or whose hooks pluggy refuses, is left
+    out and recorded in ``pm.broken``; the ``plugins`` given here are a caller's own
+    and their errors are raised.
     """
-    pm = pluggy.PluginManager(NAME)
+    pm = VcmPluginManager()
     pm.add_hookspecs(spec)
     if entry_points:
-        if only is None:
-            pm.load_setuptools_entrypoints(ENTRY_POINT_GROUP)
-        else:
-            for name in only:
-                pm.load_setuptools_entrypoints(ENTRY_POINT_GROUP, name=name)
+        for ep in _entry_points():
+            if only is not None and ep.name not in only:
+                continue
+            try:
+                pm.load_setuptools_entrypoints(ENTRY_POINT_GROUP, name=ep.name)
+                pm.check_pending()
+            except Exception as exc:  # noqa: BLE001 - any error in a plugin's import leaves it out
+                plugin = pm.get_plugin(ep.name)
+                if plugin is not None:
+                    pm.unregister(plugin)
+                dist = ep.dist
+                pm.broken[ep.name] = BrokenPlugin(
+                    ep.name, describe_exception(exc), "import",
+                    dist.metadata["name"] if dist is not None else None,
+                    dist.version if dist is not None else None)
     for name, plugin in plugins:
         pm.register(plugin, name=name)
     pm.check_pending()
@@ -48,21 +113,45 @@ class Provided:
 
 
 class Hooks:
-    """Typed access to ``pm.hook``; each call returns results with their plugin name."""
+    """Typed access to ``pm.hook``; each call returns results with their plugin name.
+
+    The collecting hooks (components and commands) are called once per plugin, through
+    ``pm.subset_hook_caller`` (so pluggy's tracing and call monitoring see each call),
+    rather than once for all: each result must carry the name of the plugin that gave
+    it, for name clashes and ``vcm plugins``, and a plugin whose hook raises is left
+    out alone (:attr:`broken`) instead of failing every command. Plugins are asked in
+    registration order, so listings read in install order.
+    """
 
     def __init__(self, pm: pluggy.PluginManager) -> None:
         pm.check_pending()
         self.pm = pm
+        self.broken: dict[str, BrokenPlugin] = dict(getattr(pm, "broken", {}))
 
     def _collect(self, hook_name: str) -> list[Provided]:
-        caller = getattr(self.pm.hook, hook_name)
+        impls = getattr(self.pm.hook, hook_name).get_hookimpls()
+        plugins = [impl.plugin for impl in impls]
         out: list[Provided] = []
-        # pluggy calls implementations last-registered first; keep registration order
-        # instead, so listings and name clashes read in install order.
-        for impl in caller.get_hookimpls():
-            for value in impl.function() or ():
-                out.append(Provided(impl.plugin_name, value))
+        for impl in impls:
+            if impl.plugin_name in self.broken:
+                continue
+            caller = self.pm.subset_hook_caller(hook_name, [p for p in plugins if p is not impl.plugin])
+            try:
+                results = caller()
+            except Exception as exc:  # noqa: BLE001 - a plugin's failure leaves that plugin out
+                self.set_aside(impl.plugin_name, describe_exception(exc), hook_name)
+                continue
+            for result in results:
+                out.extend(Provided(impl.plugin_name, value) for value in result or ())
         return out
+
+    def set_aside(self, plugin_name: str, error: str, stage: str) -> None:
+        """Leave a plugin out from here on: record why and unregister it."""
+        dist = self.distributions().get(plugin_name)
+        self.broken[plugin_name] = BrokenPlugin(plugin_name, error, stage, *(dist or (None, None)))
+        plugin = self.pm.get_plugin(plugin_name)
+        if plugin is not None:
+            self.pm.unregister(plugin)
 
     def scene_generators(self) -> list[Provided]:
         return self._collect("vcm_scene_generators")
@@ -80,10 +169,7 @@ class Hooks:
         return self._collect("vcm_exporters")
 
     def cli_commands(self) -> list[Provided]:
-        out: list[Provided] = []
-        for impl in self.pm.hook.vcm_cli_commands.get_hookimpls():
-            out.extend(Provided(impl.plugin_name, cmd) for cmd in impl.function() or ())
-        return out
+        return self._collect("vcm_cli_commands")
 
     def geocode(self, query: LocationQuery) -> GeoPoint | None:
         return self.pm.hook.vcm_geocode(query=query)

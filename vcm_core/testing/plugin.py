@@ -26,9 +26,13 @@ def vcm_plugin_manager() -> Callable:
 
 @pytest.fixture
 def vcm_registry(vcm_plugin_manager) -> Callable:
-    """A factory like ``vcm_plugin_manager`` that returns a :class:`~vcm_core.registry.Registry`."""
+    """A factory like ``vcm_plugin_manager`` that returns a :class:`~vcm_core.registry.Registry`.
 
-    def make(*names: str, extra=()):
-        return Registry(vcm_plugin_manager(*names, extra=extra))
+    The registry is strict: a plugin that breaks the contract raises
+    :class:`~vcm_core.errors.PluginError` instead of being left out quietly.
+    """
+
+    def make(*names: str, extra=(), strict: bool = True):
+        return Registry(vcm_plugin_manager(*names, extra=extra), strict=strict)
 
     return make

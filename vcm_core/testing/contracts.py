@@ -70,8 +70,9 @@ class ComponentContract:
 
     @pytest.fixture
     def info(self, registry):
+        broken = "".join(f"; {b}" for b in registry.broken.values())
         assert self.component in registry.components, (
-            f"{self.component!r} is not registered; installed: {sorted(registry.components)}")
+            f"{self.component!r} is not registered; installed: {sorted(registry.components)}{broken}")
         return registry.components[self.component]
 
     def test_registered_with_kind(self, info) -> None:
@@ -135,18 +136,45 @@ class _SceneStepContract(ComponentContract):
 
 
 class GeneratorContract(_SceneStepContract):
-    """Scene generators add geo-referenced nodes with geometry."""
+    """Scene generators add geo-referenced nodes with geometry, as closed solids.
+
+    Set ``location = (lat, lon)`` for a generator that builds around the recipe's
+    ``scene.location`` (the run gives the scene that origin before the first step);
+    leave it None for one that sets ``scene.frame`` from its data. Set
+    ``closed_solids = False`` for a generator of open surfaces (terrain, billboards,
+    heads); otherwise every node must close into an outward-facing solid.
+    """
 
     kind = "generator"
+    location: ClassVar[tuple[float, float] | None] = None
+    closed_solids: ClassVar[bool] = True
 
     def make_scene(self, tmp_path: Path) -> Scene:
-        return Scene(name="contract")
+        frame = GeoFrame(GeoPoint(*self.location)) if self.location is not None else None
+        return Scene(name="contract", frame=frame)
 
     def test_adds_nodes(self, info, tmp_path) -> None:
         scene, _ = self.run(info, tmp_path)
         assert scene.nodes, f"{info.name} added no nodes"
-        assert scene.frame is not None, "a generator must leave the scene geo-referenced"
+        assert scene.frame is not None, (
+            "a generator must leave the scene geo-referenced: one that builds around the recipe's "
+            "scene.location needs `location = (lat, lon)` on its contract class, as a run would give it")
         assert any(n.triangle_count for n in scene.nodes)
+
+    def test_solids_are_closed(self, info, tmp_path) -> None:
+        if not self.closed_solids:
+            pytest.skip(f"{info.name} makes open surfaces (closed_solids = False)")
+        from vcm_core.testing.meshes import is_closed, signed_volume
+
+        scene, _ = self.run(info, tmp_path)
+        for node in scene.nodes:
+            if not node.triangle_count:
+                continue
+            assert is_closed(node.primitives), (
+                f"{node.name}: its primitives do not close into a consistently wound solid once stored "
+                "as float32 (a ring wound the wrong way, a gap, a sliver); set closed_solids = False "
+                "for a generator of open surfaces")
+            assert signed_volume(node.primitives) > 0, f"{node.name}: the solid is inside out"
 
     def test_is_a_generator(self, info) -> None:
         assert issubclass(info.cls, SceneGenerator)

@@ -28,34 +28,60 @@ def read_glb(data: bytes) -> tuple[dict, bytes]:
     return doc, binary
 
 
-def _repo_root() -> Path | None:
+#: The npm packages the checks run, at the versions the project tests with (package.json).
+NODE_PACKAGES = {"gltf-validator": "2.0.0-dev.3.10", "three": "0.187.0"}
+
+#: Environment variable naming a ``node_modules`` folder to take the packages from.
+NODE_MODULES_ENV = "VCM_NODE_MODULES"
+
+_SCRIPTS = Path(__file__).resolve().parent / "node"
+
+
+def node_modules_with(package: str) -> Path | None:
+    """The ``node_modules`` folder holding ``package``: ``$VCM_NODE_MODULES``, else the
+    nearest one at or above the working folder, else the vcm checkout's own."""
+    named = os.environ.get(NODE_MODULES_ENV)
+    candidates = [Path(named)] if named else []
     for parent in (Path.cwd(), *Path.cwd().parents, *Path(__file__).resolve().parents):
-        if (parent / "tools" / "validate_gltf.mjs").exists():
-            return parent
+        candidates.append(parent / "node_modules")
+    for folder in candidates:
+        if (folder / package / "package.json").is_file():
+            return folder
+    return None
+
+
+def node_tool_problem(package: str) -> str | None:
+    """What is missing to run the checks that need ``package``, said as what to install."""
+    install = f"npm install {package}@{NODE_PACKAGES[package]}"
+    if shutil.which("node") is None:
+        return (f"Node.js is not installed (Debian: apt-get install nodejs npm), and then run "
+                f"`{install}` in your project folder")
+    if node_modules_with(package) is None:
+        return (f"the npm package {package} is not installed: run `{install}` in your project folder "
+                f"(or any folder above the tests), or set {NODE_MODULES_ENV} to a node_modules folder "
+                "that has it")
     return None
 
 
 def _node_tool(script: str, package: str, what: str, paths: tuple[Path, ...]) -> list[dict]:
-    """Run ``tools/<script>`` under node on ``paths``; one JSON report per file.
+    """Run the packaged ``node/<script>`` under node on ``paths``; one JSON report per file.
 
-    Skips the test when node or the npm package is not installed, except under CI
+    The script is fed to node on standard input from the folder holding
+    ``node_modules``, so its imports resolve there wherever vcm-core is installed.
+    Skips the test when node or the npm package is missing, except under CI
     (``CI=true``), where a missing tool is a failure.
     """
-    root = _repo_root()
-    node = shutil.which("node")
-    missing = None
-    if root is None or not (root / "tools" / script).exists():
-        missing = f"tools/{script} not found"
-    elif node is None:
-        missing = "node is not installed"
-    elif not (root / "node_modules" / package).exists():
-        missing = f"npm package {package} is not installed (run: npm install)"
+    missing = node_tool_problem(package)
     if missing:
         if os.environ.get("CI", "").lower() == "true":
             pytest.fail(f"{what} unavailable under CI: {missing}")
         pytest.skip(missing)
-    done = subprocess.run([node, str(root / "tools" / script), *map(str, paths)],
-                          capture_output=True, text=True, cwd=root, timeout=600, check=False)
+    modules = node_modules_with(package)
+    assert modules is not None
+    files = [str(Path(p).resolve()) for p in paths]
+    done = subprocess.run([shutil.which("node") or "node", "--input-type=module", "-", *files],
+                          input=(_SCRIPTS / script).read_text(encoding="utf-8"), capture_output=True,
+                          text=True, cwd=modules.parent, timeout=600, check=False)
     reports = [json.loads(line) for line in done.stdout.splitlines() if line.startswith("{")]
     if len(reports) != len(paths):
         pytest.fail(f"{what} gave {len(reports)} reports for {len(paths)} files: {done.stderr}")
@@ -77,7 +103,7 @@ def assert_valid_gltf(*paths: Path) -> list[dict]:
 
 
 def load_in_three(*paths: Path) -> list[dict]:
-    """What three.js's GLTFLoader builds from each file, run under node (``tools/load_three.mjs``).
+    """What three.js's GLTFLoader builds from each file, run under node (``node/load_three.mjs``).
 
     One dict per file: ``ok``, ``meshes`` (name, skinned, bones, morphTargets) and
     ``clips`` (name, duration, tracks, bound).

@@ -25,3 +25,12 @@ def is_closed(primitives: list[Primitive], *, float32: bool = True) -> bool:
     unique, inverse = np.unique(verts, axis=0, return_inverse=True)
     mesh = trimesh.Trimesh(unique.astype(np.float64), inverse.reshape(-1)[faces], process=False)
     return bool(mesh.is_watertight and mesh.is_winding_consistent)
+
+
+def signed_volume(primitives: list[Primitive]) -> float:
+    """The volume the primitives enclose, negative when their faces point inwards."""
+    total = 0.0
+    for p in primitives:
+        tri = np.asarray(p.vertices, dtype=np.float64)[np.asarray(p.faces, dtype=np.int64)]
+        total += float(np.einsum("ij,ij->i", tri[:, 0], np.cross(tri[:, 1], tri[:, 2])).sum()) / 6.0
+    return total

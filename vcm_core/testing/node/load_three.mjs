@@ -1,6 +1,7 @@
 // Load glTF/GLB files with three.js's GLTFLoader, as a browser player would, and
 // print what it built: meshes with their morph targets, skins, and animation clips.
-// Usage: node tools/load_three.mjs FILE...
+// Usage (as vcm_core.testing.gltf runs it, so that packages resolve from the folder
+// holding node_modules): node --input-type=module - FILE... < load_three.mjs
 import { readFile } from "node:fs/promises";
 import { GLTFLoader } from "three/examples/jsm/loaders/GLTFLoader.js";
 import { AnimationMixer } from "three";

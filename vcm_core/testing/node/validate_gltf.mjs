@@ -1,5 +1,6 @@
 // Validate glTF/GLB files with the Khronos glTF-Validator; print one JSON report per file.
-// Usage: node tools/validate_gltf.mjs FILE...
+// Usage (as vcm_core.testing.gltf runs it, so that packages resolve from the folder
+// holding node_modules): node --input-type=module - FILE... < validate_gltf.mjs
 import { readFile } from "node:fs/promises";
 import { createRequire } from "node:module";
 import path from "node:path";

@@ -25,7 +25,7 @@ def feature(ring, holes=(), **props):
             "geometry": {"type": "Polygon", "coordinates": [ring, *holes]}}
 
 
-def run_recipe_text(tmp_path: Path, text: str, overrides=(), name="r.yaml"):
+def run_recipe_text(tmp_path: Path, text: str, overrides=(), name="r.yaml", allow_empty=False):
     """Load and run a recipe; return (scene, report)."""
     from vcm_core.recipe import load_recipe
     from vcm_core.registry import Registry
@@ -34,7 +34,8 @@ def run_recipe_text(tmp_path: Path, text: str, overrides=(), name="r.yaml"):
     path = tmp_path / name
     path.write_text(text)
     registry = Registry()
-    return run_recipe(load_recipe(path, registry, list(overrides)), registry, stream=io.StringIO(), tty=False)
+    return run_recipe(load_recipe(path, registry, list(overrides)), registry, stream=io.StringIO(), tty=False,
+                      allow_empty=allow_empty)
 
 
 def counts_of(report) -> dict:

@@ -9,6 +9,8 @@ import shapefile
 from gis_helpers import counts_of, feature, geojson_recipe, run_recipe_text, square, to_lonlat
 
 from vcm_core.errors import InputError
+from vcm_core.recipe import RecipeError
+from vcm_core.run import EmptySceneError
 
 BASE = (530000.0, 180000.0)
 
@@ -110,7 +112,12 @@ def test_bad_heights_fall_back_and_are_counted(tmp_path, write_geojson, value, r
 
 
 def test_base_above_top_is_skipped(tmp_path, write_geojson):
-    scene, report = run(tmp_path, write_geojson, [feature(ll(square(*BASE, 10)), height=5, min_height=8)])
+    src = write_geojson([feature(ll(square(*BASE, 10)), height=5, min_height=8)])
+    with pytest.raises(EmptySceneError) as exc:  # every feature skipped: the run fails, saying why
+        run_recipe_text(tmp_path, geojson_recipe(src))
+    assert "gis.buildings: buildings 0, read.features 1, skipped.min_height_not_below_height 1" in str(exc.value)
+    assert "no buildings were kept of 1 read (skipped.min_height_not_below_height 1)" in str(exc.value)
+    scene, report = run_recipe_text(tmp_path, geojson_recipe(src), allow_empty=True)
     assert not scene.nodes and counts_of(report)["skipped.min_height_not_below_height"] == 1
 
 
@@ -158,5 +165,9 @@ def test_broken_json_is_a_clear_error(tmp_path):
 
 
 def test_missing_source_is_a_clear_error(tmp_path):
-    with pytest.raises(InputError, match=r"nowhere\.osm\.pbf: file not found"):
+    """Found by validation, at the recipe's line and key, before any step runs."""
+    with pytest.raises(RecipeError) as exc:
         run_recipe_text(tmp_path, geojson_recipe(tmp_path / "nowhere.osm.pbf"))
+    text = str(exc.value)
+    assert f"r.yaml:6:15: error: file not found: {tmp_path / 'nowhere.osm.pbf'}" in text
+    assert "==> At key: steps[0].with.source" in text

@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import collections
 import math
-from pathlib import Path
 from typing import ClassVar
 
 import numpy as np
@@ -21,7 +20,7 @@ from vcm_core.params import Param, Schema
 from vcm_core.scene import Node, Scene, merge_by_material
 
 PLAN = Schema(
-    path=Param("path", help="a DXF ground plan; closed polylines are footprints"),
+    path=Param("path", help="a DXF ground plan; closed polylines are footprints", must_exist=True),
     layer=Param("str", None, "the layer holding the footprints (default: every layer)"),
     height_m=Param("float", 9.0, "height of the roof's top", unit="m", min=1, max=1000),
     roof_shape=Param("choice", None, "roof shape (default: the step's)", choices=SHAPES + EXTRA_SHAPES,
@@ -81,7 +80,8 @@ class Roofs(SceneGenerator):
         terrace_m=Param("float", 0.0, "set the top storey (with the roof) back this far", unit="m",
                         min=0, max=20),
         textures=Param("mapping", {}, "images by material ID, e.g. {2: roof.png, 10: facade.png} "
-                       "(paths relative to the recipe); without them each ID has a plain colour"),
+                       "(paths relative to the recipe); without them each ID has a plain colour",
+                       item=Param("path", must_exist=True)),
     )
 
     def generate(self, scene: Scene, ctx: StepContext) -> None:
@@ -123,10 +123,7 @@ class Roofs(SceneGenerator):
         used = {p.material for n in scene.nodes for p in n.primitives}
         _materials(scene, used)
         if opt["textures"]:
-            base = ctx.base_dir
-            textures = {k: (base / v if not Path(str(v)).is_absolute() else Path(str(v)))
-                        for k, v in opt["textures"].items()}
-            counts["textures.materials"] += apply_textures(scene, textures, opt["storey_height_m"])
+            counts["textures.materials"] += apply_textures(scene, opt["textures"], opt["storey_height_m"])
 
     def _rebuild(self, node: Node, counts: collections.Counter, shape: str | None = None,
                  height: float | None = None) -> None:

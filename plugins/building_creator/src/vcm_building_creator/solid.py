@@ -25,13 +25,15 @@ from vcm_building_creator.shapes import (
 )
 from vcm_building_creator.skeleton import SkeletonError, clean_rings, edges_of
 from vcm_building_creator.texturing import metre_uvs, wall_uvs
-from vcm_core.scene import Primitive
+from vcm_core.scene import ROOF_MATERIAL, Primitive
 
 _F32: Final = np.dtype(np.float32)
 _P3 = tuple[float, float, float]
 
-#: Material IDs: the ground slab, the roof, and storey ``i`` (0 = ground floor) at FLOOR + i.
-SLAB, ROOF, INSET, FLOOR = 3, 2, 4, 10
+#: Material IDs: the ground slab, the roof (the core's shared ROOF_MATERIAL), and storey ``i``
+#: (0 = ground floor) at FLOOR + i.
+SLAB, INSET, FLOOR = 3, 4, 10
+ROOF = ROOF_MATERIAL
 MAX_FLOORS = 40
 ROOF_TILE_M = 3.0  # a roof image covers this many metres of slope
 

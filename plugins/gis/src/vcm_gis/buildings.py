@@ -14,18 +14,16 @@ from vcm_core.context import StepContext
 from vcm_core.errors import InputError
 from vcm_core.geo import GeoFrame, lonlat_centre
 from vcm_core.geometry.extrude import Footprints, extrude
-from vcm_core.params import Param, Schema
-from vcm_core.scene import Node, Scene, merge_by_material
+from vcm_core.params import Issue, Param, Schema
+from vcm_core.scene import ROOF_MATERIAL, WALL_MATERIAL, Node, Scene, merge_by_material
 from vcm_gis.attributes import join_table, land_use, year_built
 from vcm_gis.features import Feature, Layer
 from vcm_gis.heights import HeightRules, resolve
 from vcm_gis.readers import read_source
 from vcm_gis.repair import from_shapely, repair, to_shapely
 
-WALL_MATERIAL, ROOF_MATERIAL = 1, 2
-
 JOIN = Schema(
-    table=Param("path", help="a .dbf or .csv attribute table"),
+    table=Param("path", help="a .dbf or .csv attribute table", must_exist=True),
     field=Param("str", help="the source's field to join on"),
     table_field=Param("str", None, "the table's field to join on (default: the same name)"),
 )
@@ -41,7 +39,8 @@ class Buildings(SceneGenerator):
 
     name = "gis.buildings"
     params: ClassVar[Schema] = Schema(
-        source=Param("path", help="the GIS file: .shp, .gpkg, .geojson, .osm or .osm.pbf"),
+        source=Param("path", help="the GIS file: .shp, .gpkg, .geojson, .osm or .osm.pbf",
+                     must_exist=True),
         layer=Param("str", None, "GeoPackage table to read (default: the first building table)"),
         crs=Param("str", None, "the source's CRS when it has none (e.g. EPSG:27700)"),
         id_field=Param("str", None, "attribute naming each building (default: OSM id or record number)"),
@@ -56,6 +55,19 @@ class Buildings(SceneGenerator):
         building_parts=Param("bool", True, "let building:part volumes replace their outline"),
         join=Param("mapping", None, "join an attribute table on a key", fields=JOIN),
     )
+
+    @classmethod
+    def check(cls, options: dict) -> list[Issue]:
+        """The source's format from its name, and a shapefile's header and .dbf."""
+        from vcm_gis.readers import source_kind
+        from vcm_gis.readers.shapefile import check_parts
+
+        try:
+            if source_kind(options["source"]) == "shapefile":
+                check_parts(options["source"])
+        except InputError as exc:
+            return [Issue(("source",), str(exc))]
+        return []
 
     def generate(self, scene: Scene, ctx: StepContext) -> None:
         opt = self.options
@@ -118,6 +130,7 @@ def build_nodes(scene: Scene, layer: Layer, opt: dict, ctx: StepContext) -> None
     if not rings:
         progress.close()
         counts["buildings"] += 0
+        _warn_if_empty(layer, [], opt, ctx)
         return
     coords = np.concatenate(rings)
     with warnings.catch_warnings(record=True) as caught:
@@ -190,6 +203,22 @@ def build_nodes(scene: Scene, layer: Layer, opt: dict, ctx: StepContext) -> None
             progress.advance(1)
     counts["buildings"] += len(polys_of_feature)
     progress.close()
+    _warn_if_empty(layer, [heights[fi] for fi in polys_of_feature], opt, ctx)
+
+
+def _warn_if_empty(layer: Layer, kept: list, opt: dict, ctx: StepContext) -> None:
+    """Count where the kept buildings' heights came from; warn where that hides a problem."""
+    for h in kept:
+        source = h.height_source
+        ctx.count("height_source." + ("type_default" if source.startswith("type_default:") else source))
+    if not kept:
+        dropped = {k: v for k, v in ctx.counts.items() if k.startswith(("skipped.", "clipped.", "height_rejected."))}
+        why = ", ".join(f"{k} {v}" for k, v in sorted(dropped.items())) or "the source holds no footprints"
+        ctx.warn(f"{layer.path.name}: no buildings were kept of {len(layer.features)} read ({why})")
+    elif all(h.height_source == "default" for h in kept):
+        ctx.warn(f"{layer.path.name}: all {len(kept)} buildings got the default height "
+                 f"({opt['default_height_m']:g} m): the source has no height, levels or building type "
+                 "attribute the step knows; name one with height_field or levels_field")
 
 
 def _metadata(f: Feature, h, kind: str) -> dict:
@@ -212,7 +241,7 @@ def _metadata(f: Feature, h, kind: str) -> dict:
 
 def _selection(scene: Scene, ctx: StepContext):
     """The area to keep, in local metres: a circle, a box, both, or None."""
-    loc = ctx.recipe.location if ctx.recipe is not None else None
+    loc = ctx.location
     if loc is None:
         return None
     area = None

@@ -20,19 +20,24 @@ def vcm_scene_generators() -> Sequence[type[SceneGenerator]]:
 @hookimpl
 def vcm_geocode(query: LocationQuery) -> GeoPoint | None:
     """Postcodes: from a Code-Point Open zip, else from the recipe's GIS sources."""
+    from vcm_core.errors import InputError, LocationError
     from vcm_gis.postcodes import lookup_codepoint, lookup_in_source
+    from vcm_gis.readers import source_kind
 
     if query.postcode is None:
         return None
     if query.gazetteer is not None:
         return lookup_codepoint(query.gazetteer, query.postcode)
-    recipe = query.recipe
-    sources = [s.options["source"] for s in recipe.steps_using(Buildings.name)] if recipe else []
+    sources = []
+    for source in query.sources:
+        try:
+            source_kind(source)
+        except InputError:  # not a GIS file (a texture, a join table)
+            continue
+        sources.append(source)
     if not sources:
         return None
     error = None
-    from vcm_core.errors import LocationError
-
     for source in sources:
         try:
             return lookup_in_source(source, query.postcode)

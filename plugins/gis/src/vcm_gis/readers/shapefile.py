@@ -71,8 +71,32 @@ def read_dbf_table(path: Path) -> tuple[list[str], list[list]]:
         raise InputError(f"{path}: cannot read the attribute table: {exc}") from None
 
 
+#: Bytes in a .shp file's header: a shorter file is empty or cut off.
+SHP_HEADER_BYTES = 100
+
+
+def sidecar(path: Path, suffix: str) -> Path | None:
+    """The file beside ``path`` with ``suffix``, in either case (``.dbf`` or ``.DBF``)."""
+    for candidate in (path.with_suffix(suffix), path.with_suffix(suffix.upper())):
+        if candidate.exists():
+            return candidate
+    return None
+
+
+def check_parts(path: Path) -> None:
+    """A shapefile's own parts, before anything is read: a header, and the .dbf beside it."""
+    size = path.stat().st_size
+    if size < SHP_HEADER_BYTES:
+        raise InputError(f"{path}: empty or cut off ({size} bytes; a shapefile's header alone is "
+                         f"{SHP_HEADER_BYTES})")
+    if sidecar(path, ".dbf") is None:
+        raise InputError(f"{path}: no {path.with_suffix('.dbf').name} beside it; a shapefile is the "
+                         ".shp with its .dbf (attributes) and .shx, and buildings need the attributes")
+
+
 def read_shapefile(path: Path, *, id_field: str | None = None, crs: str | None = None) -> Layer:
     counts: collections.Counter = collections.Counter()
+    check_parts(path)
     layer_crs = read_crs(path, crs)
     encoding = read_encoding(path)
     try:

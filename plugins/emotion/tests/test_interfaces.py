@@ -103,3 +103,25 @@ def test_lexicon_has_categories_intensities_and_ambiguity():
     assert {e.intensity for e in lex.words.values() if e.source != "phrase"} == {1, 2, 3}
     assert any(e.ambiguous for e in lex.words.values()) and not all(e.ambiguous for e in lex.words.values())
     assert lex.words["furious"].category == "anger" and lex.words["terrified"].intensity == 3
+
+
+def test_cli_stops_quietly_when_the_reader_goes_away(tmp_path):
+    """``vcm emotion analyse --jsonl < chat.txt | head -1``: no BrokenPipeError traceback."""
+    chat = tmp_path / "chat.txt"
+    chat.write_text("I am so happy to see you. I hate waiting.\n" * 20_000)
+    with chat.open("rb") as stdin:
+        proc = subprocess.Popen([sys.executable, "-m", "vcm_core.cli", "emotion", "analyse", "--jsonl"],
+                                stdin=stdin, stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+    assert proc.stdout is not None and proc.stderr is not None
+    assert json.loads(proc.stdout.readline())["emotion"]
+    proc.stdout.close()  # as head does after its line
+    err = proc.stderr.read().decode()
+    assert proc.wait(timeout=120) == 141  # 128 + SIGPIPE, as a Unix tool killed by the signal reports
+    assert "Traceback" not in err and "BrokenPipeError" not in err
+
+
+def test_cli_text_mode_escapes_terminal_control_bytes():
+    done = vcm("analyse", "I am so \x1b[2Jhappy\x07 today!")
+    assert done.returncode == 0
+    assert "\x1b" not in done.stdout and "\x07" not in done.stdout
+    assert "I am so \\x1b[2Jhappy\\x07 today!" in done.stdout

@@ -17,6 +17,7 @@ ROOT = Path(__file__).resolve().parents[3]
 
 
 class TestHeads(GeneratorContract):
+    closed_solids = False  # a head is an open surface: the neck is cut off
     component = "face.heads"
 
     def valid_params(self, tmp_path):

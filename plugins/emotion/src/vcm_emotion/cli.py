@@ -6,7 +6,7 @@ import argparse
 import json
 import sys
 
-from vcm_core.cli_command import Command
+from vcm_core.cli_command import Command, printable
 from vcm_emotion.component import make_analyser
 
 MAX_LINE_CHARS = 10_000_000
@@ -29,10 +29,10 @@ def _human(result: dict) -> str:
     lines = [f"{result['emotion'] or 'neutral'} (intensity {result['intensity']}); mood "
              f"{result['mood']['emotion'] or 'neutral'} {result['mood']['intensity']}"]
     for s in result["sentences"]:
-        words = ", ".join(f"{w['word']}={w['category']}{'/' + '+'.join(w['rules']) if w['rules'] else ''}"
+        words = ", ".join(f"{printable(w['word'])}={w['category']}{'/' + '+'.join(w['rules']) if w['rules'] else ''}"
                           for w in s["words"])
         rules = f" [{', '.join(s['rules'])}]" if s["rules"] else ""
-        lines.append(f"  {s['emotion'] or 'neutral':<9} {s['intensity']}  {s['text'][:70]}{rules}"
+        lines.append(f"  {s['emotion'] or 'neutral':<9} {s['intensity']}  {printable(s['text'][:70])}{rules}"
                      + (f"\n            words: {words}" if words else ""))
     return "\n".join(lines)
 

@@ -6,7 +6,7 @@ import argparse
 import sys
 from pathlib import Path
 
-from vcm_core.atomic import staged_outputs
+from vcm_core.atomic import destination_problem, staged_outputs
 from vcm_core.cli_command import Command
 from vcm_core.errors import InputError, VcmError
 from vcm_face.controls import EMOTIONS
@@ -64,8 +64,21 @@ def _stage(outputs: list[tuple[Path, object]]) -> None:
             write(stage(path))
 
 
+def _check_outputs(args: argparse.Namespace) -> None:
+    """Every file the command will write can be written, before any work."""
+    named = [("-o", getattr(args, "output", None)), ("--sheet", getattr(args, "sheet", None)),
+             ("--video", getattr(args, "video", None))]
+    for flag, path in named:
+        if path is not None:
+            problem = destination_problem(path)
+            if problem is not None:
+                raise InputError(f"{flag} {path}: {problem}")
+
+
 def _run(args: argparse.Namespace) -> int:
     try:
+        if args.action != "fetch-assets":
+            _check_outputs(args)
         if args.action == "fetch-assets":
             from vcm_face.assets import asset_dir, fetch_assets
 

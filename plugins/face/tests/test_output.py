@@ -114,6 +114,16 @@ def test_errors_leave_no_partial_outputs(tmp_path):
     assert not (tmp_path / "x.glb").exists()
 
 
+def test_output_folders_are_refused_before_any_work(tmp_path):
+    (tmp_path / "clips").mkdir()
+    done = vcm("animate", "--text", "Hi", "-o", str(tmp_path / "clips"))
+    assert done.returncode == 2 and "Traceback" not in done.stderr
+    assert f"-o {tmp_path / 'clips'}: {tmp_path / 'clips'} is a folder; name a file in it" in done.stderr
+    done = vcm("animate", "--text", "Hi", "-o", str(tmp_path / "a.glb"), "--sheet", str(tmp_path / "clips"))
+    assert done.returncode == 2 and "--sheet" in done.stderr
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["clips"]
+
+
 def test_animate_a_user_head_mesh(tmp_path):
     import trimesh
 

@@ -49,6 +49,24 @@ def registry(vcm_registry):
     return vcm_registry("core", extra=[EXAMPLE])
 
 
+def generators(*classes: type) -> object:
+    """A plugin whose ``vcm_scene_generators`` gives ``classes``."""
+
+    class Plugin:
+        @hookimpl
+        def vcm_scene_generators(self):
+            return list(classes)
+
+    return Plugin()
+
+
+class Reads(Boxes):
+    """Boxes, and a file it must be given."""
+
+    name = "reads.file"
+    params: ClassVar[Schema] = Schema(source=Param("path", help="the input", must_exist=True), **Boxes.params.params)
+
+
 def write(tmp_path: Path, text: str, name: str = "r.yaml") -> Path:
     path = tmp_path / name
     path.write_text(textwrap.dedent(text))
@@ -133,7 +151,7 @@ def test_a_rename_failing_half_way_puts_every_file_back(tmp_path, monkeypatch):
     assert sorted(p.name for p in tmp_path.iterdir()) == ["a.glb"]
 
 
-def test_an_output_that_became_a_folder_during_the_run_writes_nothing(tmp_path, registry):
+def test_an_output_that_became_a_folder_during_the_run_writes_nothing(tmp_path, vcm_registry):
     class MakesAFolder(SceneGenerator):
         """Makes the second output's destination a folder while the run is going."""
 
@@ -143,15 +161,10 @@ def test_an_output_that_became_a_folder_during_the_run_writes_nothing(tmp_path, 
         def generate(self, scene, ctx):
             (ctx.base_dir / "out" / "t.gltf").mkdir(parents=True)
 
-    class Plugin:
-        @hookimpl
-        def vcm_scene_generators(self):
-            return [MakesAFolder]
-
     from vcm_core.plugin.manager import get_plugin_manager
     from vcm_core.registry import Registry
 
-    registry = Registry(get_plugin_manager(only=["core"], plugins=[EXAMPLE, ("folder", Plugin())]), strict=True)
+    registry = Registry(get_plugin_manager(only=["core"], plugins=[EXAMPLE, ("folder", generators(MakesAFolder))]), strict=True)
     (tmp_path / "out").mkdir()
     (tmp_path / "out" / "t.glb").write_bytes(b"the last good city")
     path = write(tmp_path, RECIPE.replace("    with: {count: 2}\n", "    with: {count: 2}\n  - use: folder.maker\n"))
@@ -176,17 +189,11 @@ class Nothing(SceneGenerator):
         ctx.count("skipped.outside_area", 12)
 
 
-class NothingPlugin:
-    @hookimpl
-    def vcm_scene_generators(self):
-        return [Nothing]
-
-
 EMPTY = RECIPE.replace("example.boxes", "nothing.here").replace("    with: {count: 2}\n", "")
 
 
 def test_an_empty_scene_fails_with_the_counts_that_explain_it(tmp_path, vcm_registry):
-    registry = vcm_registry("core", extra=[("nothing", NothingPlugin())])
+    registry = vcm_registry("core", extra=[("nothing", generators(Nothing))])
     recipe = load_recipe(write(tmp_path, EMPTY), registry)
     with pytest.raises(EmptySceneError) as exc:
         run_recipe(recipe, registry, stream=io.StringIO(), tty=False)
@@ -196,7 +203,7 @@ def test_an_empty_scene_fails_with_the_counts_that_explain_it(tmp_path, vcm_regi
 
 
 def test_allow_empty_writes_the_empty_scene_with_a_warning(tmp_path, vcm_registry):
-    registry = vcm_registry("core", extra=[("nothing", NothingPlugin())])
+    registry = vcm_registry("core", extra=[("nothing", generators(Nothing))])
     recipe = load_recipe(write(tmp_path, EMPTY), registry)
     stream = io.StringIO()
     _, report = run_recipe(recipe, registry, stream=stream, tty=False, allow_empty=True)
@@ -217,12 +224,7 @@ def test_a_recipe_without_a_place_warns_that_outputs_have_no_geo_reference(tmp_p
             box = trimesh.creation.box(extents=(1, 1, 1))
             scene.add(Node("box", [Primitive(box.vertices, box.faces, 1)]))
 
-    class Plugin:
-        @hookimpl
-        def vcm_scene_generators(self):
-            return [Unplaced]
-
-    registry = vcm_registry("core", extra=[("unplaced", Plugin())])
+    registry = vcm_registry("core", extra=[("unplaced", generators(Unplaced))])
     text = RECIPE.replace("  location: {lat: 51.5, lon: -0.12}\n", "").replace("example.boxes", "unplaced.boxes")
     recipe = load_recipe(write(tmp_path, text.replace("    with: {count: 2}\n", "")), registry)
     stream = io.StringIO()
@@ -234,22 +236,10 @@ def test_a_recipe_without_a_place_warns_that_outputs_have_no_geo_reference(tmp_p
 
 
 def test_a_missing_input_file_is_found_by_validation_at_its_line(tmp_path):
-    class Reads(Boxes):
-        """Reads a file."""
-
-        name = "reads.file"
-        params: ClassVar[Schema] = Schema(source=Param("path", help="the input", must_exist=True),
-                                          **Boxes.params.params)
-
-    class Plugin:
-        @hookimpl
-        def vcm_scene_generators(self):
-            return [Reads]
-
     from vcm_core.plugin.manager import get_plugin_manager
     from vcm_core.registry import Registry
 
-    registry = Registry(get_plugin_manager(only=["core"], plugins=[("reads", Plugin())]))
+    registry = Registry(get_plugin_manager(only=["core"], plugins=[("reads", generators(Reads))]))
     (tmp_path / "city.osm.pbf").write_bytes(b"x")
     text = RECIPE.replace("example.boxes", "reads.file").replace("{count: 2}", "{source: cty.osm.pbf}")
     message = problems(write(tmp_path, text), registry)
@@ -337,12 +327,7 @@ def test_a_step_sees_the_place_but_not_the_recipe(tmp_path, vcm_registry):
             seen["has_recipe"] = hasattr(ctx, "recipe")
             super().generate(scene, ctx)
 
-    class Plugin:
-        @hookimpl
-        def vcm_scene_generators(self):
-            return [Looks]
-
-    registry = vcm_registry("core", extra=[("looks", Plugin())])
+    registry = vcm_registry("core", extra=[("looks", generators(Looks))])
     text = RECIPE.replace("example.boxes", "looks.around").replace("{lat: 51.5, lon: -0.12}",
                                                                   "{lat: 51.5, lon: -0.12, radius_m: 300}")
     run_recipe(load_recipe(write(tmp_path, text), registry), registry, stream=io.StringIO(), tty=False)
@@ -352,13 +337,6 @@ def test_a_step_sees_the_place_but_not_the_recipe(tmp_path, vcm_registry):
 
 def test_a_geocoder_is_given_the_steps_input_files(tmp_path, vcm_registry):
     asked = []
-
-    class Reads(Boxes):
-        """Reads a file."""
-
-        name = "reads.file"
-        params: ClassVar[Schema] = Schema(source=Param("path", help="the input", must_exist=True),
-                                          **Boxes.params.params)
 
     class Plugin:
         @hookimpl
@@ -412,15 +390,10 @@ def test_the_generator_contract_notices_an_open_solid(tmp_path, vcm_registry):
                 prim = node.primitives[0]
                 node.primitives = [Primitive(prim.vertices, prim.faces[:-2], prim.material)]
 
-    class Plugin:
-        @hookimpl
-        def vcm_scene_generators(self):
-            return [Open]
-
     class Suite(GeneratorContract):
         component = "open.box"
 
-    registry = vcm_registry("core", extra=[("open", Plugin())])
+    registry = vcm_registry("core", extra=[("open", generators(Open))])
     info = registry.components["open.box"]
     with pytest.raises(AssertionError, match="do not close into a consistently wound solid"):
         Suite().test_solids_are_closed(info, tmp_path)
@@ -440,18 +413,13 @@ def test_the_generator_contract_gives_a_location_when_asked(tmp_path, vcm_regist
             super().generate(scene, ctx)
             scene.frame = frame
 
-    class Plugin:
-        @hookimpl
-        def vcm_scene_generators(self):
-            return [AroundOrigin]
-
     class Unplaced(GeneratorContract):
         component = "around.origin"
 
     class Placed(Unplaced):
         location = (51.5, -0.12)
 
-    info = vcm_registry("core", extra=[("around", Plugin())]).components["around.origin"]
+    info = vcm_registry("core", extra=[("around", generators(AroundOrigin))]).components["around.origin"]
     with pytest.raises(AssertionError, match=r"needs `location = \(lat, lon\)`"):
         Unplaced().test_adds_nodes(info, tmp_path)
     Placed().test_adds_nodes(info, tmp_path)

@@ -161,10 +161,7 @@ def test_an_output_that_became_a_folder_during_the_run_writes_nothing(tmp_path, 
         def generate(self, scene, ctx):
             (ctx.base_dir / "out" / "t.gltf").mkdir(parents=True)
 
-    from vcm_core.plugin.manager import get_plugin_manager
-    from vcm_core.registry import Registry
-
-    registry = Registry(get_plugin_manager(only=["core"], plugins=[EXAMPLE, ("folder", generators(MakesAFolder))]), strict=True)
+    registry = vcm_registry("core", extra=[EXAMPLE, ("folder", generators(MakesAFolder))])
     (tmp_path / "out").mkdir()
     (tmp_path / "out" / "t.glb").write_bytes(b"the last good city")
     path = write(tmp_path, RECIPE.replace("    with: {count: 2}\n", "    with: {count: 2}\n  - use: folder.maker\n"))

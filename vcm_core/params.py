@@ -185,7 +185,6 @@ class Param:
             issues.extend(found)
         return out_map, issues
 
-
     def _existence(self, file: Path, path: tuple[str | int, ...]) -> list[Issue]:
         """A missing input file, with the nearest names in its folder."""
         if not self.must_exist or file.is_file():

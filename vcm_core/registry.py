@@ -15,15 +15,6 @@ from vcm_core.errors import PluginError
 from vcm_core.params import Schema
 from vcm_core.plugin.manager import BrokenPlugin, Hooks, get_plugin_manager
 
-#: The :class:`Hooks` method that collects each component hook's results.
-_FETCH = {
-    "vcm_scene_generators": "scene_generators",
-    "vcm_shaders": "shaders",
-    "vcm_reducers": "reducers",
-    "vcm_text_analysers": "text_analysers",
-    "vcm_exporters": "exporters",
-}
-
 _NAME = re.compile(r"^[a-z][a-z0-9_]*\.[a-z][a-z0-9_]*$")
 
 
@@ -56,16 +47,14 @@ class Registry:
         self.strict = strict
         self.components: dict[str, ComponentInfo] = {}
         self.formats: dict[str, ComponentInfo] = {}
-        if strict and self.hooks.broken:
-            raise PluginError(str(next(iter(self.hooks.broken.values()))))
         offered: dict[str, list[tuple[ComponentInfo, str]]] = {}
         for hook, kind in KINDS.items():
-            for provided in getattr(self.hooks, _FETCH[hook])():
+            for provided in self.hooks.collect(hook):
                 info = ComponentInfo(getattr(provided.value, "name", ""), kind, provided.value, provided.plugin)
                 offered.setdefault(provided.plugin, []).append((info, hook))
         commands = sorted(self.hooks.cli_commands(), key=lambda p: _precedence(p.plugin))
-        if strict and self.hooks.broken:
-            raise PluginError(str(next(iter(self.hooks.broken.values()))))
+        if strict and self.broken:  # at import or in a hook
+            raise PluginError(str(next(iter(self.broken.values()))))
         # On a name clash the core and first-party plugins keep their names and the
         # newcomer is left out, whatever the install order.
         for plugin in sorted(offered, key=_precedence):

@@ -128,7 +128,8 @@ class Hooks:
         self.pm = pm
         self.broken: dict[str, BrokenPlugin] = dict(getattr(pm, "broken", {}))
 
-    def _collect(self, hook_name: str) -> list[Provided]:
+    def collect(self, hook_name: str) -> list[Provided]:
+        """Every plugin's results of one collecting hook, each with its plugin's name."""
         impls = getattr(self.pm.hook, hook_name).get_hookimpls()
         plugins = [impl.plugin for impl in impls]
         out: list[Provided] = []
@@ -154,22 +155,22 @@ class Hooks:
             self.pm.unregister(plugin)
 
     def scene_generators(self) -> list[Provided]:
-        return self._collect("vcm_scene_generators")
+        return self.collect("vcm_scene_generators")
 
     def shaders(self) -> list[Provided]:
-        return self._collect("vcm_shaders")
+        return self.collect("vcm_shaders")
 
     def reducers(self) -> list[Provided]:
-        return self._collect("vcm_reducers")
+        return self.collect("vcm_reducers")
 
     def text_analysers(self) -> list[Provided]:
-        return self._collect("vcm_text_analysers")
+        return self.collect("vcm_text_analysers")
 
     def exporters(self) -> list[Provided]:
-        return self._collect("vcm_exporters")
+        return self.collect("vcm_exporters")
 
     def cli_commands(self) -> list[Provided]:
-        return self._collect("vcm_cli_commands")
+        return self.collect("vcm_cli_commands")
 
     def geocode(self, query: LocationQuery) -> GeoPoint | None:
         return self.pm.hook.vcm_geocode(query=query)

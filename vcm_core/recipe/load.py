@@ -177,7 +177,8 @@ def _own_checks(cls: type[Component], options: dict[str, Any], path: tuple[str |
 
 
 def _input_files(steps: list[Step]) -> list[Path]:
-    """Every file the steps' ``path`` parameters name, in recipe order, once each."""
+    """Every file the steps' own ``path`` parameters name (not those nested in a list or
+    mapping, such as a joined table), in recipe order, once each."""
     out: dict[Path, None] = {}
     for step in steps:
         for name, param in step.component.params.params.items():

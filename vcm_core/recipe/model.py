@@ -13,8 +13,8 @@ from vcm_core.components import Component, Exporter
 class LocationQuery:
     """``scene.location`` as written: a position, or a place name to geocode.
 
-    ``sources`` are the input files the recipe's steps name (every ``path``
-    parameter), so a geocoder can look a postcode up in the scene's own data
+    ``sources`` are the input files the recipe's steps name (their own ``path``
+    parameters), so a geocoder can look a postcode up in the scene's own data
     without seeing the rest of the recipe.
     """
 

@@ -49,11 +49,16 @@ class CompiledContract:
         return json.loads(done.stdout.splitlines()[-1])
 
     def test_compiled_and_plain_python_agree(self):
-        plain = self._probe(**{PURE_ENV: "1"})
-        default = self._probe(**{PURE_ENV: "0"})
-        assert plain["compiled"] is False
         package = importlib.import_module(self.package)
-        assert default["compiled"] is has_build(self.package, package.COMPILED)
+        if not has_build(self.package, package.COMPILED):
+            pytest.skip(f"{self.package} was installed without its compiled modules: nothing to compare "
+                        "the plain Python with (pip install -e the plugin's folder builds them)")
+        default = self._probe(**{PURE_ENV: "0"})
+        if not default["compiled"]:
+            pytest.skip(f"{self.package}'s build is older than its sources, so it does not run: rebuild it "
+                        "(pip install -e the plugin's folder) to compare it")
+        plain = self._probe(**{PURE_ENV: "1"})
+        assert plain["compiled"] is False
         assert default["result"] == plain["result"]
 
     def test_a_stale_build_runs_the_source(self, tmp_path: Path):

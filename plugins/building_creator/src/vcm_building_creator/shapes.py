@@ -426,15 +426,18 @@ def _closed(roof: Roof) -> Roof:
 
 
 def _xyz(p: Any) -> P3:
-    """A corner's coordinates: a tuple of floats unboxed at once (the skeleton roofs'),
-    anything else (an array row) item by item."""
-    if type(p) is tuple:
-        try:
-            corner: P3 = p
-        except TypeError:
-            pass
-        else:
-            return corner
+    """A corner's coordinates as three floats: a tuple of floats (the skeleton roofs'
+    corners) is read as it is, anything else (an array row, ints) converted item by item.
+
+    The test is written out rather than left to a typed assignment, which only compiled
+    code checks: both builds take the same path for the same corner.
+    """
+    if type(p) is tuple and len(p) == 3:
+        x: Any = p[0]
+        y: Any = p[1]
+        z: Any = p[2]
+        if type(x) is float and type(y) is float and type(z) is float:
+            return x, y, z
     return float(p[0]), float(p[1]), float(p[2])
 
 

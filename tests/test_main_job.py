@@ -92,7 +92,18 @@ def test_merged_layout_of_a_city_validates(tmp_path):
     assert all(n["name"].startswith("tile_") for n in doc["nodes"] if "mesh" in n)
 
 
-def test_validate_command_on_the_shipped_recipes():
-    for recipe in ("default.yaml", "zug.yaml", "roof_gallery.yaml"):
-        done = vcm("validate", str(ROOT / "recipes" / recipe))
-        assert done.returncode == 0, done.stderr
+@pytest.mark.parametrize("recipe", ["default.yaml", "roof_gallery.yaml", "roof_gallery_s3db.yaml", "heads.yaml"])
+def test_validate_command_on_the_shipped_recipes(recipe):
+    if recipe == "default.yaml" and not (ROOT / "recipes" / "data" / "helsinki.osm.pbf").exists():
+        pytest.skip("the default recipe's extract is fetched by scripts/setup.sh (vcm gis fetch-sample)")
+    done = vcm("validate", str(ROOT / "recipes" / recipe))
+    assert done.returncode == 0, done.stderr
+
+
+def test_validate_command_on_the_zug_recipe():
+    """Its inputs are third-party data, which validation now requires to exist."""
+    zone = shared_file("shp/cea/zone.shp")
+    overrides = [f"steps[0].with.source={zone}", f"steps[0].with.join.table={zone.with_name('typology.dbf')}",
+                 f"steps[1].with.source={zone.with_name('surroundings.shp')}"]
+    done = vcm("validate", str(ROOT / "recipes" / "zug.yaml"), *(f"--set={o}" for o in overrides))
+    assert done.returncode == 0, done.stderr

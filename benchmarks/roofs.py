@@ -31,8 +31,11 @@ from pathlib import Path
 
 import numpy as np
 
-from vcm_building_creator.shapes import EXTRA_SHAPES, SHAPES
+from vcm_building_creator.roofs import SHAPES as REGISTRY
 from vcm_building_creator.solid import build
+
+#: The paper's eight shapes (the mixed figure is theirs); the others are timed too.
+PAPER = tuple(name for name, shape in REGISTRY.items() if shape.paper)
 
 BASE = [np.array(p, float) for p in (
     [[0, 0], [10, 0], [10, 6], [0, 6]],
@@ -158,17 +161,17 @@ def main() -> None:
     polys = footprints(args.count)
     total = 0.0
     print(f"{'shape':<14} {'roofs/s':>9} {'fallbacks':>10}")
-    for shape in SHAPES + EXTRA_SHAPES:
+    for shape in REGISTRY:
         t0 = time.perf_counter()
         fallbacks = 0
         for p in polys:
             # Without UVs, as the step builds an untextured city.
             fallbacks += build(p, 0.0, 9.0, shape, 3.0, [3.0, 6.0], uvs=False).shape != shape
         dt = time.perf_counter() - t0
-        if shape in SHAPES:
+        if shape in PAPER:
             total += dt
         print(f"{shape:<14} {len(polys) / dt:>9,.0f} {fallbacks:>10}")
-    mixed = len(polys) * len(SHAPES) / total
+    mixed = len(polys) * len(PAPER) / total
     print(f"the paper's eight shapes: {mixed:,.0f} roofs/s; 100,000 buildings would take {100_000 / mixed:.0f} s "
           f"on one core; peak RSS {resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024:.0f} MB")
     skeleton_vs_cgal(polys[: args.peer_count])

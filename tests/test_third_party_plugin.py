@@ -60,6 +60,7 @@ def test_guide_blocks_are_all_files_or_sessions():
         assert file is not None or lang == "console", f"a {lang or 'plain'} block with no file marker:\n{body}"
     files = {file for file, _, _ in blocks if file}
     assert {"vcm-pavilion/pyproject.toml", "vcm-pavilion/vcm_pavilion.py", "vcm-pavilion/test_pavilion.py",
+            "vcm-tent/vcm_tent.py", "tents.yaml",
             "pavilions.yaml"} <= files
 
 
@@ -79,7 +80,7 @@ def test_guide_runs_as_printed(tmp_path):
     site = tmp_path / "site"
     bin_dir = Path(sys.executable).parent
     env = {**os.environ, "PATH": f"{bin_dir}{os.pathsep}{os.environ.get('PATH', '')}",
-           "PYTHONPATH": str(site), "PIP_TARGET": str(site), "PIP_NO_DEPS": "1",
+           "PYTHONPATH": str(site), "PIP_TARGET": str(site), "PIP_UPGRADE": "1", "PIP_NO_DEPS": "1",
            "PIP_DISABLE_PIP_VERSION_CHECK": "1", "COLUMNS": "120"}
     env.pop("VCM_PURE", None)
     ran = []

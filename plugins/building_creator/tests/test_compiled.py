@@ -62,7 +62,7 @@ class TestCompiledSolids(CompiledContract):
     stale_module = "solid"
     probe = """
         import hashlib
-        from vcm_building_creator.shapes import EXTRA_SHAPES, SHAPES
+        from vcm_building_creator.roofs import SHAPES
         from vcm_building_creator.solid import Insets, Orientation, build
         options = [
             {},
@@ -73,7 +73,7 @@ class TestCompiledSolids(CompiledContract):
         ]
         result = {}
         for family, (outline, holes) in sorted(data.items()):
-            for shape in SHAPES + EXTRA_SHAPES:
+            for shape in SHAPES:
                 for k, extra in enumerate(options):
                     built = build(outline, 0.0, 9.0, shape, 3.5, holes=holes, **extra)
                     digest = hashlib.sha256()

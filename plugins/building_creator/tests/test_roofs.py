@@ -6,11 +6,12 @@ import numpy as np
 import pytest
 import trimesh
 
-from vcm_building_creator import skeleton
-from vcm_building_creator.shapes import SHAPES
+from vcm_building_creator import roofs, skeleton
 from vcm_building_creator.solid import FLOOR, ROOF, SLAB, FlatMesh, build
 from vcm_core.testing.meshes import is_closed
 
+#: The paper's eight shapes, as the registry marks them.
+SHAPES = tuple(name for name, shape in roofs.SHAPES.items() if shape.paper)
 RECT = np.array([[0, 0], [10, 0], [10, 6], [0, 6]], float)
 FOOTPRINTS = {
     "rectangle": RECT,

@@ -69,11 +69,11 @@ def test_osm_roof_tags_decide_the_shape(tmp_path):
         tag = n.metadata["attributes"].get("roof:shape")
         if tag and "roof_shape" in n.metadata:
             by_tag.setdefault(tag, set()).add(n.metadata["roof_shape_asked"])
-    from vcm_building_creator.tags import OSM_SHAPES
+    from vcm_building_creator.roofs import osm_shape
 
     assert {"gabled", "pyramidal", "dome"} <= set(by_tag)
     for tag, asked in by_tag.items():  # each tag asked for the shape it maps to (unknown: the default)
-        assert asked == {OSM_SHAPES[tag][0] if tag in OSM_SHAPES else "gabled"}, tag
+        assert asked == {osm_shape(tag)[0] if osm_shape(tag) else "gabled"}, tag
     assert c["roof.courtyards"] > 20 and c["roof.gabled"] > 100 and c["roof.unknown_shape"] >= 1
     for value in ("dome", "round"):  # built as their own forms now
         tagged = [n for n in scene.nodes if n.metadata["attributes"].get("roof:shape") == value]

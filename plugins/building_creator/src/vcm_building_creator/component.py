@@ -8,7 +8,7 @@ from typing import ClassVar
 
 import numpy as np
 
-from vcm_building_creator.shapes import EXTRA_SHAPES, SHAPES
+from vcm_building_creator import roofs
 from vcm_building_creator.solid import FLOOR, INSET, ROOF, SLAB, Insets, Orientation, build
 from vcm_building_creator.tags import roof_across, roof_direction, roof_from_attributes, roof_height
 from vcm_building_creator.texturing import apply_textures
@@ -16,15 +16,14 @@ from vcm_core.components import SceneGenerator
 from vcm_core.context import StepContext
 from vcm_core.errors import InputError
 from vcm_core.geo import GeoFrame, GeoPoint
-from vcm_core.params import Param, Schema
+from vcm_core.params import Issue, Param, Schema
 from vcm_core.scene import Node, Scene, merge_by_material
 
 PLAN = Schema(
     path=Param("path", help="a DXF ground plan; closed polylines are footprints", must_exist=True),
     layer=Param("str", None, "the layer holding the footprints (default: every layer)"),
     height_m=Param("float", 9.0, "height of the roof's top", unit="m", min=1, max=1000),
-    roof_shape=Param("choice", None, "roof shape (default: the step's)", choices=SHAPES + EXTRA_SHAPES,
-                     nullable=True),
+    roof_shape=Param("str", None, "a registered roof shape (default: the step's)", nullable=True),
     levels=Param("int", None, "storeys below the roof", min=1, max=200),
     offset=Param("list", [0.0, 0.0], "[east, north] metres added to the plan's coordinates",
                  item=Param("float")),
@@ -36,8 +35,7 @@ FOOTPRINT = Schema(
                  item=Param("list", item=Param("float"))),
     height_m=Param("float", help="height of the roof's top above the ground", unit="m", min=1, max=1000),
     min_height_m=Param("float", 0.0, "height of the building's base", unit="m", min=0, max=999),
-    roof_shape=Param("choice", None, "roof shape (default: the step's default_shape)",
-                     choices=SHAPES + EXTRA_SHAPES, nullable=True),
+    roof_shape=Param("str", None, "a registered roof shape (default: the step's default_shape)", nullable=True),
     roof_height_m=Param("float", None, "roof height (default: the step's)", unit="m", min=0, max=300),
     levels=Param("int", None, "storeys below the roof", min=1, max=200),
     roof_direction_deg=Param("float", None, "the way a shed roof faces, clockwise from north (OSM roof:direction)",
@@ -60,8 +58,10 @@ class Roofs(SceneGenerator):
     # Every building with a footprint is built anew, so gis.buildings need not extrude them.
     rebuilds: ClassVar[frozenset[str]] = frozenset({"building"})
     params: ClassVar[Schema] = Schema(
-        default_shape=Param("choice", "flat", "shape for buildings without roof:shape",
-                            choices=SHAPES + EXTRA_SHAPES),
+        default_shape=Param("str", "flat", "shape for buildings without roof:shape: a registered roof "
+                            "shape (vcm_building_creator.roofs; the built-in ones are flat, hipped, gabled, "
+                            "cross_gabled, cross_hipped, pyramidal, mansard, shed, dome, onion, round, gambrel, "
+                            "saltbox, half_hipped)"),
         roof_height_m=Param("float", 3.0, "roof height without roof:height or roof:levels", unit="m",
                             min=0, max=100),
         max_roof_share=Param("float", 0.5, "the roof takes at most this share of a building's height",
@@ -83,6 +83,16 @@ class Roofs(SceneGenerator):
                        "(paths relative to the recipe); without them each ID has a plain colour",
                        item=Param("path", must_exist=True)),
     )
+
+    @classmethod
+    def check(cls, options: dict) -> list[Issue]:
+        """Every roof shape named is registered (shapes can come from other plugins, so the
+        schema cannot list them)."""
+        named: list[tuple[tuple[str | int, ...], str | None]] = [(("default_shape",), options["default_shape"])]
+        named += [(("footprints", i, "roof_shape"), f["roof_shape"]) for i, f in enumerate(options["footprints"])]
+        named += [(("plans", i, "roof_shape"), p["roof_shape"]) for i, p in enumerate(options["plans"])]
+        return [Issue(path, roofs.unknown(name)) for path, name in named
+                if name is not None and name not in roofs.SHAPES]
 
     def generate(self, scene: Scene, ctx: StepContext) -> None:
         opt = self.options

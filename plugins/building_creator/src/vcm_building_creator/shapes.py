@@ -1,4 +1,5 @@
-"""Roof shapes on a simple footprint (no holes), as 3D triangles and wall tops.
+"""Roof shapes on a footprint, as 3D triangles and wall tops: the builders the roof
+registry (:mod:`vcm_building_creator.roofs`) names.
 
 Every builder takes a counter-clockwise outline (k, 2), the eave height and the
 roof height, and returns a :class:`Roof`: the roof's triangles, and for each
@@ -32,10 +33,6 @@ from vcm_building_creator.skeleton import (
 
 P3 = tuple[float, float, float]
 Tri = tuple[P3, P3, P3]
-
-SHAPES = ("flat", "gabled", "cross_gabled", "hipped", "cross_hipped", "pyramidal", "mansard", "shed")
-#: Simple 3D Buildings shapes beyond the paper's eight that are built as their own forms.
-EXTRA_SHAPES = ("dome", "onion", "round", "gambrel", "saltbox", "half_hipped")
 
 
 class ShapeError(ValueError):
@@ -212,11 +209,6 @@ def _flat_tops(outline: Any, z: float, holes: Any = ()) -> list[list[Any]]:
             bx, by = ring[(i + 1) % m]
             tops.append([(ax, ay, z), (bx, by, z)])
     return tops
-
-
-def _no_holes(holes, shape: str) -> None:
-    if len(holes):
-        raise ShapeError(f"{shape} roofs are not built over courtyards")
 
 
 def flat(outline: Any, eave: float, height: float, holes: Any = ()) -> Roof:
@@ -662,7 +654,6 @@ def _profiled(outline: Any, eave: float, height: float, holes, profile, clean: b
 
 def pyramidal(outline: Any, eave: float, height: float, holes=()) -> Roof:
     """All faces meet at one apex above the centroid (the footprint must be star-shaped around it)."""
-    _no_holes(holes, "pyramidal")
     cx, cy = _star_centre(outline)
     ring = _ring(outline)
     n = len(ring)
@@ -702,7 +693,6 @@ def _lofted(outline: Any, eave: float, height: float, holes, profile, shape: str
     ``profile`` lists (height share, scale) from the eaves (0, 1) to the top (1, 0);
     the footprint must be star-shaped around its centroid.
     """
-    _no_holes(holes, shape)
     cx, cy = _star_centre(outline)
     ring = _ring(outline)
     n = len(ring)
@@ -748,8 +738,7 @@ def _upward(tris: list[Any]) -> list[Any]:
 def _rectangle(outline: Any, holes: Any, shape: str, across: bool = False) -> tuple[int, list[Point]]:
     """Corners a, b, c, d with a-b a short side (a long one when ``across``), counter-clockwise,
     for rectangle-only shapes: their ridge runs from a-b to c-d."""
-    _no_holes(holes, shape)
-    if not _rectangular(outline, ()):
+    if not _rectangular(outline, holes):
         raise ShapeError(f"{shape} roofs need a rectangular footprint")
     ring = _ring(outline)
     k = 0 if _length(ring[0], ring[1]) <= _length(ring[1], ring[2]) else 1
@@ -902,13 +891,11 @@ def _cross(outline: Any, eave: float, height: float, hips: bool) -> Roof:
 
 
 def cross_gabled(outline: Any, eave: float, height: float, holes=(), clean: bool = False) -> Roof:
-    _no_holes(holes, "cross-gabled")
     return _cross(outline, eave, height, hips=False) if _is_convex(outline) else \
         gabled(outline, eave, height, clean=clean)
 
 
 def cross_hipped(outline: Any, eave: float, height: float, holes=(), clean: bool = False) -> Roof:
-    _no_holes(holes, "cross-hipped")
     return _cross(outline, eave, height, hips=True) if _is_convex(outline) else \
         hipped(outline, eave, height, clean=clean)
 
@@ -916,7 +903,6 @@ def cross_hipped(outline: Any, eave: float, height: float, holes=(), clean: bool
 def mansard(outline: Any, eave: float, height: float, holes=(), lower_share: float = 0.7,
             clean: bool = False) -> Roof:
     """A steep lower slope up to a break line set in from the walls, then a low hipped top."""
-    _no_holes(holes, "mansard")
     rings, faces, slope = _skeleton(outline, eave, height, clean=clean)
     pts = rings[0]
     first_event = min(t for ring in faces for _, t in ring if t > 0)
@@ -943,18 +929,3 @@ def mansard(outline: Any, eave: float, height: float, holes=(), lower_share: flo
     upper = hipped(inner, z_break, height * (1 - lower_share))
     return Roof(tris + upper.triangles, _flat_tops(pts, eave), eave + height)
 
-
-BUILDERS = {"flat": flat, "gabled": gabled, "cross_gabled": cross_gabled, "hipped": hipped,
-            "cross_hipped": cross_hipped, "pyramidal": pyramidal, "mansard": mansard, "shed": shed,
-            "dome": dome, "onion": onion, "round": round_roof, "gambrel": gambrel, "saltbox": saltbox,
-            "half_hipped": half_hipped}
-#: Shapes built from the straight skeleton: build() tells them its rings are clean already.
-CLEAN_RINGS = frozenset({"gabled", "cross_gabled", "hipped", "cross_hipped", "mansard", "round", "gambrel",
-                         "half_hipped"})
-#: Shapes whose ridge can be turned across a rectangle (OSM roof:orientation=across).
-ACROSS = frozenset({"gabled", "round", "gambrel", "saltbox", "half_hipped"})
-#: What to try when a shape cannot be built on a footprint.
-FALLBACK = {"dome": "pyramidal", "onion": "dome", "round": "gabled", "gambrel": "gabled", "saltbox": "gabled",
-            "half_hipped": "hipped",
-            "pyramidal": "hipped", "gabled": "hipped", "cross_gabled": "gabled", "cross_hipped": "hipped",
-            "mansard": "hipped", "hipped": "flat", "shed": "flat"}

@@ -11,11 +11,8 @@ from librt.strings import BytesWriter, write_f32_le
 from librt.vecs import append, vec
 from mypy_extensions import i64
 
+from vcm_building_creator.roofs import LAST_RESORT, SHAPES
 from vcm_building_creator.shapes import (
-    ACROSS,
-    BUILDERS,
-    CLEAN_RINGS,
-    FALLBACK,
     Roof,
     ShapeError,
     _flat_triangles,
@@ -97,29 +94,27 @@ class Orientation:
 
 def roof_for(shape: str, outline: Any, eave: float, height: float,
              holes=(), orientation: Orientation | None = None, clean: bool = False) -> tuple[Roof, str, str | None]:
-    """Build ``shape``, falling back to simpler shapes when it cannot be built here.
-    ``clean``: the rings are as :func:`clean_rings` gives them (the skeleton shapes then
-    do not clean them again)."""
+    """Build ``shape``, or where it cannot be built here the shapes of its fallback chain
+    (:mod:`vcm_building_creator.roofs`); return the roof, the shape built and why the
+    asked one fell back. ``clean``: the rings are as :func:`clean_rings` gives them (the
+    skeleton shapes then do not clean them again)."""
     reason = None
     current = shape
     orientation = orientation or Orientation()
     while True:
+        entry = SHAPES[current]
         try:
-            if height <= 1e-6 and current != "flat":
+            if height <= 1e-6 and current != LAST_RESORT:
                 raise ShapeError("no roof height")
-            extra: dict = {}
-            if current == "shed" and orientation.direction_deg is not None:
-                extra["direction_deg"] = orientation.direction_deg
-            if orientation.across and current in ACROSS:
-                extra["across"] = True
-            if clean and current in CLEAN_RINGS:
-                extra["clean"] = True
-            return BUILDERS[current](outline, eave, height, holes, **extra), current, reason
+            if len(holes) and not entry.holes:
+                raise ShapeError(f"{current.replace('_', '-')} roofs are not built over courtyards")
+            options = entry.options(across=orientation.across, direction_deg=orientation.direction_deg, clean=clean)
+            return entry.build(outline, eave, height, holes, **options), current, reason
         except ShapeError as exc:
             reason = reason or f"{current}: {exc}"
-            current = FALLBACK.get(current, "flat")
-            if current == "flat":
-                return BUILDERS["flat"](outline, eave, 0.0, holes), "flat", reason
+            current = entry.fallback
+            if current == LAST_RESORT:
+                return SHAPES[LAST_RESORT].build(outline, eave, 0.0, holes), LAST_RESORT, reason
 
 
 def _triangles(tris: Any) -> list[Any]:

@@ -5,17 +5,8 @@ from __future__ import annotations
 import math
 from typing import Any
 
+from vcm_building_creator import roofs
 from vcm_gis.heights import parse_length
-
-#: OSM roof:shape values (Simple 3D Buildings) -> the shape built, and whether that is exact.
-OSM_SHAPES = {
-    "flat": ("flat", True), "gabled": ("gabled", True), "hipped": ("hipped", True),
-    "pyramidal": ("pyramidal", True), "skillion": ("shed", True), "mansard": ("mansard", True),
-    "cross_gabled": ("cross_gabled", True), "crosspitched": ("cross_gabled", True),
-    "cross_hipped": ("cross_hipped", True), "half-hipped": ("half_hipped", True), "gambrel": ("gambrel", True),
-    "saltbox": ("saltbox", True), "side_hipped": ("hipped", False), "dome": ("dome", True),
-    "onion": ("onion", True), "round": ("round", True),
-}
 
 
 def roof_from_attributes(attrs: dict[str, Any], default_shape: str) -> tuple[str, str | None]:
@@ -24,10 +15,11 @@ def roof_from_attributes(attrs: dict[str, Any], default_shape: str) -> tuple[str
     if raw in (None, ""):
         return default_shape, None
     value = str(raw).strip().lower().replace(" ", "_")
-    if value in OSM_SHAPES:
-        shape, exact = OSM_SHAPES[value]
-        return shape, None if exact else f"roof.approximated.{value}->{shape}"
-    return default_shape, "roof.unknown_shape"
+    found = roofs.osm_shape(value)
+    if found is None:
+        return default_shape, "roof.unknown_shape"
+    shape, exact = found
+    return shape, None if exact else f"roof.approximated.{value}->{shape}"
 
 
 _COMPASS = {name: i * 22.5 for i, name in enumerate(

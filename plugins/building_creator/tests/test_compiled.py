@@ -17,8 +17,7 @@ def _star(k: int, seed: int) -> list[list[float]]:
 class TestCompiledSkeleton(CompiledContract):
     package = "vcm_building_creator"
     stale_module = "skeleton"
-    # Footprints with reflex corners, a courtyard (merge events) and one large enough for
-    # the vectorised event search.
+    # Footprints with reflex corners, a courtyard (merge events) and stars up to 120 corners.
     probe = """
         from vcm_building_creator.skeleton import SkeletonError, hipped_faces
         result = []

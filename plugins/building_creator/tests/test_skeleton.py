@@ -7,7 +7,9 @@ import pytest
 import shapely
 import trimesh
 
-from vcm_building_creator.skeleton import SkeletonError, edges_of, hipped_faces, hipped_roof
+from vcm_building_creator.skeleton import SkeletonError, edges_of, hipped_faces
+from vcm_building_creator.solid import ROOF, build
+from vcm_core.testing.meshes import is_closed
 
 SHAPES = {
     "rectangle": [[0, 0], [10, 0], [10, 6], [0, 6]],
@@ -66,47 +68,41 @@ def test_skeleton_partitions_random_star_polygons():
         done += 1
 
 
-def closed_volume(points, eave, **roof):
-    verts, tris, outline = hipped_roof(np.array(points, float), eave, **roof)
-    k = len(outline)
-    base = len(verts)
-    floor = np.column_stack([outline, np.zeros(k)])
-    allv = np.vstack([verts, floor])
-    walls = [(base + i, base + (i + 1) % k, (i + 1) % k) for i in range(k)] + \
-            [(base + i, (i + 1) % k, i) for i in range(k)]
-    # The floor: the outline triangulated, facing down.
-    import mapbox_earcut
-
-    ft = mapbox_earcut.triangulate_float64(outline, np.array([k], np.uint32)).reshape(-1, 3)
-    floor_tris = [(base + a, base + c, base + b) for a, b, c in ft]
-    mesh = trimesh.Trimesh(allv, np.vstack([tris, walls, floor_tris]), process=False)
+def closed_volume(points, eave, height):
+    """The hipped roof of ``height`` on walls ``eave`` high, as the solid builder closes it."""
+    built = build(np.array(points, float), 0.0, eave, "hipped", height)
+    assert built.shape == "hipped", built.reason
+    verts = np.concatenate([p.vertices for p in built.primitives])
+    faces = np.concatenate([p.faces + off for p, off in zip(
+        built.primitives, np.cumsum([0] + [len(p.vertices) for p in built.primitives[:-1]]))])
+    mesh = trimesh.Trimesh(verts, faces, process=False)
     mesh.merge_vertices()
-    return mesh, verts
+    return mesh, verts, built
 
 
 def test_hipped_rectangle_volume_and_ridge_height():
     pitch = 30.0
-    mesh, verts = closed_volume(SHAPES["rectangle"], 3.0, pitch_deg=pitch)
-    assert mesh.is_watertight and mesh.is_winding_consistent
     h = 3.0 * np.tan(np.radians(pitch))  # half the 6 m width, at the pitch
+    mesh, verts, built = closed_volume(SHAPES["rectangle"], 3.0, h)
+    assert is_closed(built.primitives) and mesh.is_winding_consistent
     assert verts[:, 2].max() == pytest.approx(3.0 + h, abs=0.01)
     roof_volume = h * 6.0 / 6.0 * (3 * 10.0 - 6.0)  # hip roof: h W (3L - W) / 6
     assert mesh.volume == pytest.approx(10 * 6 * 3.0 + roof_volume, rel=1e-9)
 
 
 def test_pyramid_on_a_square_reaches_the_height_asked():
-    mesh, verts = closed_volume(SHAPES["square"], 0.0, height=5.0)
-    assert verts[:, 2].max() == pytest.approx(5.0, abs=1e-9)
-    assert mesh.volume == pytest.approx(64 * 5.0 / 3.0, rel=1e-9)
+    mesh, verts, _ = closed_volume(SHAPES["square"], 3.0, 5.0)
+    assert verts[:, 2].max() == pytest.approx(8.0, abs=1e-9)
+    assert mesh.volume == pytest.approx(64 * 3.0 + 64 * 5.0 / 3.0, rel=1e-9)
 
 
 @pytest.mark.parametrize("name", ["L", "T", "U", "E", "H", "cross"])
 def test_hipped_roofs_on_complex_footprints_close_their_walls(name):
-    mesh, verts = closed_volume(SHAPES[name], 4.0, pitch_deg=35.0)
-    assert mesh.is_watertight and mesh.is_winding_consistent and mesh.volume > 0
-    # Every roof triangle faces up.
-    roof = trimesh.Trimesh(*hipped_roof(np.array(SHAPES[name], float), 4.0, pitch_deg=35.0)[:2], process=False)
-    assert (roof.face_normals[:, 2] > 0).all()
+    mesh, _, built = closed_volume(SHAPES[name], 4.0, 2.0)
+    assert is_closed(built.primitives) and mesh.volume > 0
+    roof = next(p for p in built.primitives if p.material == ROOF)  # every roof triangle faces up
+    tri = roof.vertices[roof.faces]
+    assert (np.cross(tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0])[:, 2] > 0).all()
 
 
 def test_degenerate_input_is_refused():
@@ -139,21 +135,13 @@ def test_skeleton_with_random_holes():
         done += 1
 
 
-@pytest.fixture(params=["scalar", "vectorised"])
-def event_search(request, monkeypatch):
-    from vcm_building_creator import skeleton
-
-    monkeypatch.setattr(skeleton, "VECTOR_FROM", 10_000 if request.param == "scalar" else 0)
-    return request.param
-
-
 @pytest.mark.parametrize("name", list(SHAPES))
-def test_both_event_searches_agree(name, event_search):
+def test_every_footprint_partitions_into_faces(name):
     rings, faces = hipped_faces(np.array(SHAPES[name], float))
     check_partition(SHAPES[name], rings, faces)
 
 
-def test_both_event_searches_on_random_polygons_and_courtyards(event_search):
+def test_random_polygons_and_courtyards_partition_into_faces():
     rng = np.random.default_rng(11)
     done = 0
     while done < 40:

@@ -1,4 +1,4 @@
-"""The straight skeleton of a simple polygon, and the hipped roof it defines.
+"""The straight skeleton of a simple polygon: the faces a hipped roof is made of.
 
 Each edge of the footprint moves inward at unit speed; the polygon's vertices
 slide along the angle bisectors. Two kinds of events change the wavefront: an edge
@@ -386,32 +386,15 @@ def _finish_small(lav: list[_Vertex], now: float, arcs: list[Arc]) -> bool:
     return False
 
 
-#: Wavefronts with more vertices than this use the vectorised event search: numpy's
-#: per-call cost pays off only on large footprints, and far later once this module is
-#: compiled. Per skeleton of a random star polygon, loop against numpy, compiled: 40
-#: vertices 1.2 against 7.7 ms, 150 33 against 81 ms, 300 225 against 486 ms, 600 2.1
-#: against 3.5 s (plain Python: 28 vertices 2.3 against 4.2 ms, 100 46 against 38 ms).
-#: One threshold for both, so that the build and the source give the same bits.
-VECTOR_FROM = 1000
-
-
-def _next_event(lavs: list[list[_Vertex]], poly: _Polygon, now: float) -> Event | None:
-    total = 0
-    for lav in lavs:
-        total += len(lav)
-    if total > VECTOR_FROM:
-        return _next_event_vectorised(lavs, poly, now)
-    return _next_event_scalar(lavs, poly, now)
-
-
 #: Per wavefront edge (from vertex k to k + 1), _ROW numbers: its normal, the offset of
 #: its line at t = 0, and both end vertices' paths (position at t = 0 and velocity).
 _ROW: Final = 11
 
 
-def _next_event_scalar(lavs: list[list[_Vertex]], poly: _Polygon, now: float) -> Event | None:
-    """The earliest event: for the few vertices of a building footprint a loop over
-    floats is several times faster than numpy calls."""
+def _next_event(lavs: list[list[_Vertex]], poly: _Polygon, now: float) -> Event | None:
+    """The earliest event: the first edge to shrink to nothing or reflex vertex to reach
+    an edge, over every wavefront (a loop over floats: numpy calls on a footprint's few
+    vertices cost more than they save, at every size measured)."""
     nrm, pts = poly.normals, poly.pts
     # Each wavefront's edge rows, unboxed: every event makes them afresh, and as tuples
     # of floats they were most of a footprint's allocations.
@@ -462,7 +445,7 @@ def _next_event_scalar(lavs: list[list[_Vertex]], poly: _Polygon, now: float) ->
                 if t >= now - 1e-9 and (best is None or t < best_t - 1e-12):
                     best_t = max(t, now)
                     best = (best_t, EDGE, li, i, -1, -1)
-        # Then this wavefront's splits (in this order, ties go as the vectorised search sends them).
+        # Then this wavefront's splits (after its edge events, so an edge event wins a tie).
         for i in range(m):
             r = lav[i]
             nax, nay = nrm[r.left]
@@ -495,79 +478,6 @@ def _next_event_scalar(lavs: list[list[_Vertex]], poly: _Polygon, now: float) ->
                         best_t = max(t, now)
                         best = (best_t, SPLIT if own else MERGE, li, i, k, lj)
     return best
-
-
-def _next_event_vectorised(lavs: list[list[_Vertex]], poly: _Polygon, now: float) -> Event | None:
-    """:func:`_next_event_scalar` in numpy: the same events, in the same order of preference."""
-    pts = np.array(poly.pts, dtype=np.float64)
-    normals = np.array(poly.normals, dtype=np.float64)
-    verts = [v for lav in lavs for v in lav]
-    n = len(verts)
-    lav_of = np.concatenate([np.full(len(lav), li) for li, lav in enumerate(lavs)])
-    pos_in = np.concatenate([np.arange(len(lav)) for lav in lavs])
-    starts = np.concatenate([[0], np.cumsum([len(lav) for lav in lavs])])
-    nxt = np.arange(1, n + 1)
-    nxt[starts[1:] - 1] = starts[:-1]
-    base = np.array([(v.base_x(), v.base_y()) for v in verts], dtype=np.float64)
-    vel = np.array([(v.vx, v.vy) for v in verts], dtype=np.float64)
-    right = np.array([v.right for v in verts])
-    left = np.array([v.left for v in verts])
-    candidates = []  # (t, order key, event)
-    # Edge events: each vertex with the next one.
-    dirv = np.column_stack([normals[right, 1], -normals[right, 0]])
-    c = base[nxt] - base
-    w = vel[nxt] - vel
-    wd = np.einsum("ij,ij->i", w, dirv)
-    now_len = np.einsum("ij,ij->i", c + w * now, dirv)
-    gone = now_len <= 1e-9
-    with np.errstate(divide="ignore", invalid="ignore"):
-        t_edge = np.where(wd < -EPS, -np.einsum("ij,ij->i", c, dirv) / wd, np.inf)
-    t_edge = np.where(gone, now, t_edge)
-    ok = gone | ((wd < -EPS) & (t_edge >= now - 1e-9))
-    t_edge = np.where(ok, np.maximum(t_edge, now), np.inf)
-    t_split = None
-    # Split and merge events: each reflex vertex against every edge not its own.
-    na, nb = normals[left], normals[right]
-    reflex = np.flatnonzero(na[:, 0] * nb[:, 1] - na[:, 1] * nb[:, 0] < -EPS)
-    if len(reflex):
-        ne = normals[right]  # edge k starts at vertex k
-        denom = 1.0 - vel[reflex] @ ne.T  # (R, E)
-        num = np.einsum("rd,ed->re", base[reflex], ne) - np.einsum("ed,ed->e", pts[right], ne)[None, :]
-        with np.errstate(divide="ignore", invalid="ignore"):
-            t = np.where(denom > EPS, num / denom, np.inf)
-        with np.errstate(invalid="ignore"):  # rows with no hit (t = inf) give NaN, filtered below
-            hit = base[reflex][:, None, :] + vel[reflex][:, None, :] * t[:, :, None]
-            xa = base[None, :, :] + vel[None, :, :] * t[:, :, None]
-            ya = base[nxt][None, :, :] + vel[nxt][None, :, :] * t[:, :, None]
-            edge_dir = np.column_stack([ne[:, 1], -ne[:, 0]])[None, :, :]
-            length = np.einsum("red,red->re", ya - xa, np.broadcast_to(edge_dir, xa.shape))
-            along = np.einsum("red,red->re", hit - xa, np.broadcast_to(edge_dir, xa.shape))
-        own = (np.arange(n)[None, :] == reflex[:, None]) | (nxt[None, :] == reflex[:, None])
-        with np.errstate(invalid="ignore"):
-            valid = (np.isfinite(t) & (t >= now - 1e-9) & ~own & (along >= -1e-9) & (along <= length + 1e-9)
-                     & (length > 1e-9))
-        t_split = np.where(valid, np.maximum(t, now), np.inf)
-    # Only the events at the earliest time compete on the order of preference.
-    tmin = float(t_edge.min()) if n else math.inf
-    if t_split is not None and t_split.size:
-        tmin = min(tmin, float(t_split.min()))
-    if not math.isfinite(tmin):
-        return None
-    for i in np.flatnonzero(t_edge <= tmin + 1e-12).tolist():
-        candidates.append((float(t_edge[i]), (int(lav_of[i]), 0, int(pos_in[i]), 0, 0),
-                           (EDGE, int(lav_of[i]), int(pos_in[i]), -1, -1)))
-    if t_split is not None:
-        for ri, k in zip(*(ix.tolist() for ix in np.nonzero(t_split <= tmin + 1e-12))):
-            r = int(reflex[ri])
-            li, lj = int(lav_of[r]), int(lav_of[k])
-            candidates.append((float(t_split[ri, k]), (li, 1, int(pos_in[r]), lj, int(pos_in[k])),
-                               (SPLIT if li == lj else MERGE, li, int(pos_in[r]), int(pos_in[k]), lj)))
-    if not candidates:
-        return None
-    tmin = min(cand[0] for cand in candidates)
-    t_best, _, (kind, li, i, j, lj) = min((cand for cand in candidates if cand[0] <= tmin + 1e-12),
-                                          key=lambda cand: cand[1])
-    return (t_best, kind, li, i, j, lj)
 
 
 def edges_of(rings: Any) -> list[tuple[Any, Any]]:
@@ -774,51 +684,3 @@ def _has(values: vec[i64], value: i64) -> bool:
         if values[i] == value:
             return True
     return False
-
-
-def hipped_roof(points: np.ndarray, eave_z: float, *, pitch_deg: float | None = None,
-                height: float | None = None) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """A hipped roof on a simple footprint: (vertices, triangles, outline).
-
-    Give the roof's ``pitch_deg`` or its ``height`` above the eaves (the highest
-    ridge). Vertices are shared between faces, and the outline (counter-clockwise)
-    sits at ``eave_z``, so the roof closes a wall prism of the same outline.
-    """
-    import mapbox_earcut
-
-    rings, faces = hipped_faces(points)
-    pts = rings[0]
-    top = max(t for ring in faces for _, t in ring)
-    if height is not None:
-        slope = height / top if top > 0 else 0.0
-    elif pitch_deg is not None:
-        slope = float(np.tan(np.radians(pitch_deg)))
-    else:
-        raise ValueError("give pitch_deg or height")
-    index: dict[tuple[int, int], int] = {}
-    verts: list[tuple[float, float, float]] = []
-
-    def vid(p: Point, t: float) -> int:
-        key = (round(p[0] * 1e6), round(p[1] * 1e6))
-        found = index.get(key)
-        if found is None:
-            found = index[key] = len(verts)
-            verts.append((p[0], p[1], eave_z + t * slope))
-        return found
-
-    for i in range(len(pts)):  # the outline first, in order
-        vid((float(pts[i][0]), float(pts[i][1])), 0.0)
-    tris: list[tuple[int, int, int]] = []
-    for ring in faces:
-        if len(ring) < 3:
-            continue
-        xy = np.array([p for p, _ in ring], dtype=np.float64)
-        ids = [vid(p, t) for p, t in ring]
-        local = mapbox_earcut.triangulate_float64(xy - xy[0], np.array([len(xy)], dtype=np.uint32)).reshape(-1, 3)
-        for a, b, c in local.tolist():
-            pa, pb, pc = xy[a], xy[b], xy[c]
-            cross = (pb[0] - pa[0]) * (pc[1] - pa[1]) - (pb[1] - pa[1]) * (pc[0] - pa[0])
-            if abs(cross) < 1e-14:
-                continue
-            tris.append((ids[a], ids[b], ids[c]) if cross > 0 else (ids[a], ids[c], ids[b]))
-    return np.array(verts, dtype=np.float64), np.array(tris, dtype=np.int64), pts

@@ -69,19 +69,21 @@ def test_a_shape_from_outside_the_plugin_builds_and_falls_back(tent_shape):
     assert tags.roof_from_attributes({"roof:shape": "tent"}, "flat") == ("tent", None)
 
 
-def test_a_shape_from_outside_reports_like_the_built_in_ones_in_a_run(tmp_path, tent_shape):
+def roofs_recipe(tmp_path, with_lines: str):
+    """A recipe of one building_creator.roofs step whose ``with:`` holds ``with_lines``."""
     recipe = tmp_path / "r.yaml"
-    recipe.write_text(textwrap.dedent(f"""\
-        vcm: 1
-        scene: {{name: t, location: {{lat: 47.17, lon: 8.51}}}}
-        steps:
-          - use: building_creator.roofs
-            with:
-              footprints:
-                - {{name: a, points: {RECT}, height_m: 9, roof_shape: tent}}
-                - {{name: b, points: {(np.array(ELL) + 40).tolist()}, height_m: 9, roof_shape: tent}}
-        outputs: []
-        """))
+    recipe.write_text("vcm: 1\nscene: {name: t, location: {lat: 47.17, lon: 8.51}}\nsteps:\n"
+                      "  - use: building_creator.roofs\n    with:\n"
+                      + textwrap.indent(textwrap.dedent(with_lines), " " * 6) + "outputs: []\n")
+    return recipe
+
+
+def test_a_shape_from_outside_reports_like_the_built_in_ones_in_a_run(tmp_path, tent_shape):
+    recipe = roofs_recipe(tmp_path, f"""\
+        footprints:
+          - {{name: a, points: {RECT}, height_m: 9, roof_shape: tent}}
+          - {{name: b, points: {(np.array(ELL) + 40).tolist()}, height_m: 9, roof_shape: tent}}
+        """)
     registry = Registry()
     scene, report = run_recipe(load_recipe(recipe, registry), registry, stream=io.StringIO(), tty=False)
     counts = report.entries[0][2]
@@ -91,18 +93,11 @@ def test_a_shape_from_outside_reports_like_the_built_in_ones_in_a_run(tmp_path, 
 
 
 def test_an_unknown_shape_is_a_recipe_problem_with_close_matches(tmp_path, tent_shape):
-    recipe = tmp_path / "r.yaml"
-    recipe.write_text(textwrap.dedent(f"""\
-        vcm: 1
-        scene: {{name: t, location: {{lat: 47.17, lon: 8.51}}}}
-        steps:
-          - use: building_creator.roofs
-            with:
-              default_shape: gabeld
-              footprints:
-                - {{name: a, points: {RECT}, height_m: 9, roof_shape: tnet}}
-        outputs: []
-        """))
+    recipe = roofs_recipe(tmp_path, f"""\
+        default_shape: gabeld
+        footprints:
+          - {{name: a, points: {RECT}, height_m: 9, roof_shape: tnet}}
+        """)
     with pytest.raises(RecipeError) as exc:
         load_recipe(recipe, Registry())
     text = str(exc.value)

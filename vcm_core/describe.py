@@ -57,15 +57,17 @@ def _value(value: Any) -> str:
     return repr(value) if not isinstance(value, str) else value
 
 
-def schema_rows(schema: Schema, depth: int = 0) -> list[tuple[int, str, Param]]:
-    """``(depth, name, param)`` for every parameter, nested mappings' fields after their key."""
+def schema_rows(schema: Schema, parents: tuple[str, ...] = ()) -> list[tuple[tuple[str, ...], Param]]:
+    """``(key path, param)`` for every parameter, a nested mapping's fields after its key
+    (``("join",)``, then ``("join", "table")``, ...)."""
     rows = []
     for name, param in schema.params.items():
-        rows.append((depth, name, param))
+        path = (*parents, name)
+        rows.append((path, param))
         fields = param.fields if param.fields is not None else (
             param.item.fields if param.item is not None and param.item.fields is not None else None)
         if fields is not None:
-            rows.extend(schema_rows(fields, depth + 1))
+            rows.extend(schema_rows(fields, path))
     return rows
 
 
@@ -87,9 +89,9 @@ def describe_component(info: ComponentInfo, registry: Registry | None = None) ->
         lines.append("  no parameters")
         return "\n".join(lines)
     lines.append(f"  parameters, in {WHERE.get(info.kind, 'its options')}:")
-    width = max(2 * depth + len(name) for depth, name, _ in rows) + 2
-    for depth, name, param in rows:
-        label = "  " * depth + name
+    width = max(2 * (len(path) - 1) + len(path[-1]) for path, _ in rows) + 2
+    for path, param in rows:
+        label = "  " * (len(path) - 1) + path[-1]
         lines.append(f"    {label:<{width}}{param_type(param)}; {param_facts(param)}")
         if param.help:
             lines.append(f"    {'':<{width}}{param.help}")

@@ -126,26 +126,11 @@ def reference_markdown(registry: Registry | None = None) -> str:
             continue
         lines += [f"Parameters, in {WHERE.get(info.kind, 'its options')}:", "",
                   "| key | type | default, range | what |", "| --- | --- | --- | --- |"]
-        for depth, name, param in rows:
-            key = ".".join([*_parents(rows, depth, name), name]) if depth else name
-            lines.append(f"| `{key}` | {_cell(param_type(param))} | {_cell(param_facts(param))} | "
+        for path, param in rows:
+            lines.append(f"| `{'.'.join(path)}` | {_cell(param_type(param))} | {_cell(param_facts(param))} | "
                          f"{_cell(param.help)} |")
         lines.append("")
     return "\n".join(lines).rstrip() + "\n"
-
-
-def _parents(rows: list[tuple[int, str, Param]], depth: int, name: str) -> list[str]:
-    """The enclosing keys of the nested row ``name`` at ``depth``."""
-    index = next(i for i, (d, n, _) in enumerate(rows) if d == depth and n == name)
-    out: list[str] = []
-    want = depth - 1
-    for d, n, _ in reversed(rows[:index]):
-        if d == want:
-            out.insert(0, n)
-            want -= 1
-            if want < 0:
-                break
-    return out
 
 
 def documents() -> dict[Path, str]:

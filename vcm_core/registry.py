@@ -52,7 +52,7 @@ class Registry:
             for provided in self.hooks.collect(hook):
                 info = ComponentInfo(getattr(provided.value, "name", ""), kind, provided.value, provided.plugin)
                 offered.setdefault(provided.plugin, []).append((info, hook))
-        commands = sorted(self.hooks.cli_commands(), key=lambda p: _precedence(p.plugin))
+        commands = sorted(self.hooks.collect("vcm_cli_commands"), key=lambda p: _precedence(p.plugin))
         if strict and self.broken:  # at import or in a hook
             raise PluginError(str(next(iter(self.broken.values()))))
         # On a name clash the core and first-party plugins keep their names and the

@@ -154,24 +154,6 @@ class Hooks:
         if plugin is not None:
             self.pm.unregister(plugin)
 
-    def scene_generators(self) -> list[Provided]:
-        return self.collect("vcm_scene_generators")
-
-    def shaders(self) -> list[Provided]:
-        return self.collect("vcm_shaders")
-
-    def reducers(self) -> list[Provided]:
-        return self.collect("vcm_reducers")
-
-    def text_analysers(self) -> list[Provided]:
-        return self.collect("vcm_text_analysers")
-
-    def exporters(self) -> list[Provided]:
-        return self.collect("vcm_exporters")
-
-    def cli_commands(self) -> list[Provided]:
-        return self.collect("vcm_cli_commands")
-
     def geocode(self, query: LocationQuery) -> GeoPoint | None:
         return self.pm.hook.vcm_geocode(query=query)
 

@@ -99,14 +99,6 @@ def unregister(name: str) -> None:
     del SHAPES[name]
 
 
-def get(name: str) -> RoofShape:
-    """The shape of this name; a KeyError that lists the closest names otherwise."""
-    try:
-        return SHAPES[name]
-    except KeyError:
-        raise KeyError(unknown(name)) from None
-
-
 def unknown(name: str) -> str:
     """What to say of a name no shape has."""
     close = difflib.get_close_matches(name, list(SHAPES), n=3, cutoff=0.5)

@@ -19,6 +19,7 @@ import numpy as np
 from librt.vecs import append, vec
 from mypy_extensions import i64
 
+from vcm_building_creator.kernel import same_place_xy
 from vcm_building_creator.skeleton import (
     Face,
     Point,
@@ -153,7 +154,7 @@ def _earcut(xy: list[Point], ends: list[int] | None = None) -> list[tuple[int, i
     # join the corner in the middle to the rest: they stay, or the floor has a crack;
     # those with two corners in one place (to a nanometre) join nothing and go.
     if slivers:
-        keep = [q for q in range(len(tris)) if not _coincident([xy[k] for k in tris[q]])]
+        keep = [q for q in range(len(tris)) if not _has_two_corners_in_one_place(xy, tris[q])]
         tris = [tris[q] for q in keep]
         crosses = [crosses[q] for q in keep]
     # Earcut winds all its triangles one way, so the total area says which.
@@ -162,21 +163,15 @@ def _earcut(xy: list[Point], ends: list[int] | None = None) -> list[tuple[int, i
     return tris
 
 
-def _coincident(corners: Any) -> bool:
-    """Whether two of a triangle's three corners (2D or 3D points) are in one place (see
-    :func:`_same_place`): such a triangle joins nothing up."""
+def _has_two_corners_in_one_place(xy: list[Point], tri: tuple[int, int, int]) -> bool:
+    """Whether two of the triangle's corners (indices into ``xy``) are one place
+    (:func:`kernel.same_place_xy`): such a triangle joins nothing up."""
     for i in range(3):
-        if _same_place(corners[i], corners[(i + 1) % 3]):
+        ax, ay = xy[tri[i]]
+        bx, by = xy[tri[(i + 1) % 3]]
+        if same_place_xy(ax, ay, bx, by):
             return True
     return False
-
-
-def _same_place(p: Any, q: Any) -> bool:
-    """Whether two points (2D or 3D) are in one place, to a nanometre so that rounding counts."""
-    for k in range(len(p)):  # (a loop: a generator's max costs more than the test)
-        if abs(float(p[k]) - float(q[k])) >= 1e-9:
-            return False
-    return True
 
 
 def _with_holes(outline: Any, holes: Any) -> tuple[list[Point], list[int]]:

@@ -11,6 +11,7 @@ from librt.strings import BytesWriter, write_f32_le
 from librt.vecs import append, vec
 from mypy_extensions import i64
 
+from vcm_building_creator.kernel import same_place
 from vcm_building_creator.roofs import LAST_RESORT, SHAPES
 from vcm_building_creator.shapes import (
     Roof,
@@ -25,7 +26,6 @@ from vcm_building_creator.texturing import metre_uvs, wall_uvs
 from vcm_core.scene import ROOF_MATERIAL, Primitive
 
 _F32: Final = np.dtype(np.float32)
-_P3 = tuple[float, float, float]
 
 #: Material IDs: the ground slab, the roof (the core's shared ROOF_MATERIAL), and storey ``i``
 #: (0 = ground floor) at FLOOR + i.
@@ -204,7 +204,7 @@ class FlatMesh:
 
     def _drop_coincident(self) -> None:
         """Drop the triangles with two corners in one place (to a nanometre): they join
-        nothing up (see :func:`shapes._coincident`). Quads never have such corners."""
+        nothing up (see :func:`_coincident_at`). Quads never have such corners."""
         c, n, lengths, corners = self.coords, self.normals, self.lengths, self.corners
         keep: vec[i64] = vec[i64]()
         starts: vec[i64] = vec[i64]()
@@ -289,38 +289,34 @@ class FlatMesh:
 
 
 def _coincident_at(c: vec[float], at: i64) -> bool:
-    """:func:`shapes._coincident` for the triangle whose nine coordinates start at ``at``."""
+    """Whether two corners of the triangle whose nine coordinates start at ``at`` are one
+    place (:func:`kernel.same_place`)."""
     for i in range(3):
         p, q = at + 3 * i, at + 3 * ((i + 1) % 3)
-        if max(abs(c[p] - c[q]), abs(c[p + 1] - c[q + 1]), abs(c[p + 2] - c[q + 2])) < 1e-9:
+        if same_place(c[p], c[p + 1], c[p + 2], c[q], c[q + 1], c[q + 2]):
             return True
     return False
 
 
 def _distinct(loop: list[Any]) -> list[Any]:
-    """A fan's outline without repeated points (:func:`shapes._same_place`), so the fan
+    """A fan's outline without repeated points (:func:`kernel.same_place`), so the fan
     from its first point has no triangles to drop: of two in a row the later stays, as
     the fan's kept triangle would have it; one like the first goes."""
-    # (each point unboxed once: _same_place, for any sequence, indexes and converts each
-    # coordinate through Python)
     out = [loop[0]]
-    last = _xyz(loop[0])
+    lx, ly, lz = _xyz(loop[0])
     for p in loop[1:]:
-        here = _xyz(p)
-        if not _near(here, last):
+        x, y, z = _xyz(p)
+        if not same_place(x, y, z, lx, ly, lz):
             out.append(p)
-            last = here
         elif len(out) > 1:
             out[-1] = p
-            last = here
-    if len(out) > 1 and _near(_xyz(out[0]), last):
+        else:
+            continue  # a repeat of the first point: dropped, and the first stays the last
+        lx, ly, lz = x, y, z
+    fx, fy, fz = _xyz(out[0])
+    if len(out) > 1 and same_place(fx, fy, fz, lx, ly, lz):
         out.pop()
     return out
-
-
-def _near(p: _P3, q: _P3) -> bool:
-    """:func:`shapes._same_place` for two unboxed 3D points."""
-    return not (abs(p[0] - q[0]) >= 1e-9 or abs(p[1] - q[1]) >= 1e-9 or abs(p[2] - q[2]) >= 1e-9)
 
 
 def _flat_primitive(tris: Any, material: int) -> Primitive:

@@ -45,16 +45,6 @@ def destination_problem(path: Path) -> str | None:
     return None
 
 
-def check_destinations(paths: list[Path]) -> list[tuple[Path, str]]:
-    """``(path, problem)`` for every path in ``paths`` that cannot be written."""
-    out = []
-    for path in paths:
-        problem = destination_problem(path)
-        if problem is not None:
-            out.append((path, problem))
-    return out
-
-
 def temp_path_for(path: Path) -> Path:
     """A fresh temporary name beside ``path`` (same file system, so rename is atomic)."""
     path.parent.mkdir(parents=True, exist_ok=True)

@@ -79,13 +79,8 @@ def hooks_markdown() -> str:
         first = bool(getattr(fn, "vcm_spec", {}).get("firstresult"))
         parts += [f"## {name}", "",
                   f"`{_hook_signature(name)}` — since {since.group(1) if since else '?'}, "
-                  f"{'**firstresult**' if first else 'not firstresult'}.", "", _unwrap(body), ""]
+                  f"{'**firstresult**' if first else 'not firstresult'}.", "", body, ""]
     return "\n".join(parts).rstrip() + "\n"
-
-
-def _unwrap(text: str) -> str:
-    """Docstring paragraphs as Markdown: each paragraph's lines kept, blank lines between."""
-    return "\n".join(line.rstrip() for line in text.splitlines())
 
 
 def _cell(text: str) -> str:

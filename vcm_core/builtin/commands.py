@@ -58,9 +58,8 @@ def _plugins_run(args: argparse.Namespace) -> int:
         print(json.dumps(listing, indent=2))
         return 0
     for plugin in listing:
-        print(f"{plugin['name']}  {plugin['distribution'] or '(not installed)'} {plugin['version'] or ''}".rstrip())
+        print(_heading(plugin))
         if "broken" in plugin:
-            print(f"  BROKEN ({plugin['broken']['stage']}): {plugin['broken']['error']}")
             continue
         print(f"  hooks: {', '.join(plugin['hooks'])}")
         for comp in plugin["components"]:
@@ -68,6 +67,14 @@ def _plugins_run(args: argparse.Namespace) -> int:
         if plugin["commands"]:
             print(f"  commands: {', '.join(plugin['commands'])}")
     return 0
+
+
+def _heading(plugin: dict) -> str:
+    """A plugin's first line in the listing (and its error on a second one, when it is broken)."""
+    line = f"{plugin['name']}  {plugin['distribution'] or '(not installed)'} {plugin['version'] or ''}".rstrip()
+    if "broken" in plugin:
+        line += f"\n  BROKEN ({plugin['broken']['stage']}): {plugin['broken']['error']}"
+    return line
 
 
 def _show_one(registry, listing: list[dict], name: str, *, as_json: bool) -> int:
@@ -94,9 +101,8 @@ def _show_one(registry, listing: list[dict], name: str, *, as_json: bool) -> int
     if as_json:
         print(json.dumps(plugin, indent=2))
         return 0
-    print(f"{plugin['name']}  {plugin['distribution'] or '(not installed)'} {plugin['version'] or ''}".rstrip())
+    print(_heading(plugin))
     if "broken" in plugin:
-        print(f"  BROKEN ({plugin['broken']['stage']}): {plugin['broken']['error']}")
         return 1
     if plugin["commands"]:
         print(f"  commands: {', '.join(plugin['commands'])}")

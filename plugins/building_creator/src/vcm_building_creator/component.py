@@ -59,9 +59,7 @@ class Roofs(SceneGenerator):
     rebuilds: ClassVar[frozenset[str]] = frozenset({"building"})
     params: ClassVar[Schema] = Schema(
         default_shape=Param("str", "flat", "shape for buildings without roof:shape: a registered roof "
-                            "shape (vcm_building_creator.roofs; the built-in ones are flat, hipped, gabled, "
-                            "cross_gabled, cross_hipped, pyramidal, mansard, shed, dome, onion, round, gambrel, "
-                            "saltbox, half_hipped)"),
+                            f"shape (vcm_building_creator.roofs; the built-in ones are {', '.join(roofs.SHAPES)})"),
         roof_height_m=Param("float", 3.0, "roof height without roof:height or roof:levels", unit="m",
                             min=0, max=100),
         max_roof_share=Param("float", 0.5, "the roof takes at most this share of a building's height",

@@ -8,7 +8,8 @@ import pytest
 from example_plugins import EXAMPLE, Boxes, Keywords
 
 from vcm_core.errors import PluginError
-from vcm_core.plugin import hookimpl
+from vcm_core.plugin import hookimpl, hookspec
+from vcm_core.plugin.manager import Hooks
 from vcm_core.recipe import load_recipe
 from vcm_core.registry import Registry
 from vcm_core.run import run_recipe
@@ -93,6 +94,50 @@ def test_hook_vcm_cli_commands(registry, capsys):
     assert cmd.run(parser.parse_args(["hello"])) == 0
     assert capsys.readouterr().out == "HELLO\n"
     assert {"plugins", "validate", "run"} <= set(registry.commands)
+
+
+class _GreetingSpecs:
+    """A hook one plugin defines for others (a hookspec class, as pluggy allows)."""
+
+    @hookspec
+    def vcm_greetings(self):
+        """Return greetings."""
+
+
+def test_hook_vcm_configure(vcm_plugin_manager):
+    # One plugin adds a hook of its own and gathers what the others give through it; a
+    # plugin implementing that hook marks it optional, since its spec comes only now.
+    gathered = []
+
+    class Host:
+        @hookimpl
+        def vcm_configure(self, pluginmanager):
+            pluginmanager.add_hookspecs(_GreetingSpecs)
+            gathered.extend((p.plugin, p.value) for p in Hooks(pluginmanager).collect("vcm_greetings"))
+
+    class Guest:
+        @hookimpl(optionalhook=True)
+        def vcm_greetings(self):
+            return ["hello"]
+
+    class Broken:
+        @hookimpl
+        def vcm_configure(self, pluginmanager):
+            raise RuntimeError("no configuration today")
+
+        @hookimpl
+        def vcm_scene_generators(self):
+            return [Boxes]
+
+    registry = Registry(vcm_plugin_manager("core", extra=[("guest", Guest()), ("host", Host()),
+                                                          ("broken", Broken())]))
+    assert gathered == [("guest", "hello")]
+    # the plugin that raised is left out, its components with it, and named with its error
+    assert registry.broken["broken"].stage == "vcm_configure"
+    assert "no configuration today" in registry.broken["broken"].error
+    assert "example.boxes" not in registry.components and "core.glb" in registry.components
+    with pytest.raises(PluginError, match="failed in vcm_configure"):
+        Registry(vcm_plugin_manager("core", extra=[("broken", Broken())]), strict=True)
 
 
 def test_duplicate_component_names_are_refused(vcm_plugin_manager):

@@ -36,7 +36,9 @@ def test_every_hook_is_documented(hook):
 def test_every_hook_spec_is_typed_and_says_what_it_returns(hook):
     fn = getattr(spec, hook)
     doc = inspect.getdoc(fn) or ""
-    assert doc.startswith(("Return", "Resolve")), f"{hook}: the docstring should say what it returns"
+    returns = inspect.signature(fn).return_annotation
+    if returns != "None":
+        assert doc.startswith(("Return", "Resolve")), f"{hook}: the docstring should say what it returns"
     assert "firstresult" in doc, f"{hook}: say whether the first result wins"
     assert ".. versionadded::" in doc
     assert inspect.signature(fn).return_annotation is not inspect.Signature.empty

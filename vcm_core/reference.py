@@ -9,9 +9,11 @@ exits 1 when either file differs from what the code says (a test runs it).
 from __future__ import annotations
 
 import argparse
+import importlib.metadata
 import inspect
 import re
 import sys
+from collections.abc import Callable
 from pathlib import Path
 
 from vcm_core.catalogue import FIRST_PARTY
@@ -61,25 +63,54 @@ Components are instantiated with their validated options through their own
 """
 
 
-def _hook_signature(name: str) -> str:
-    fn = getattr(spec, name)
+def _hook_signature(name: str, fn: Callable) -> str:
     sig = inspect.signature(fn)
-    params = ", ".join(f"{p.name}: {p.annotation}" for p in sig.parameters.values())
+    params = ", ".join(f"{p.name}: {p.annotation}" for p in sig.parameters.values() if p.name != "self")
     return f"{name}({params}) -> {sig.return_annotation}"
 
 
-def hooks_markdown() -> str:
+def _hook_section(heading: str, name: str, fn: Callable, firstresult: bool) -> list[str]:
+    """A hook's section: ``heading`` (the Markdown heading, with the hook's name), its
+    signature, and its docstring."""
+    doc = inspect.getdoc(fn) or ""
+    since = re.search(r"\.\. versionadded:: (\S+)", doc)
+    body = re.sub(r"\n*\.\. versionadded:: \S+\s*", "", doc).strip()
+    return [heading, "",
+            f"`{_hook_signature(name, fn)}` — since {since.group(1) if since else '?'}, "
+            f"{'**firstresult**' if firstresult else 'not firstresult'}.", "", body, ""]
+
+
+def plugin_hooks(registry: Registry) -> list[tuple[str, str, Callable, bool]]:
+    """The hooks first-party plugins add in ``vcm_configure``: (distribution, name,
+    specification, firstresult), by name."""
+    first_party = {dist for dist, _ in FIRST_PARTY.values()}
+    core = set(hook_spec_names())
+    packages = importlib.metadata.packages_distributions()
+    out = []
+    for name, caller in sorted(vars(registry.hooks.pm.hook).items()):
+        hook_spec = getattr(caller, "spec", None)
+        if name in core or hook_spec is None:
+            continue
+        top = hook_spec.namespace.__name__.split(".")[0]
+        owner = next((d for d in packages.get(top, []) if d in first_party), None)
+        if owner is not None:
+            out.append((owner, name, hook_spec.function, bool(hook_spec.opts.get("firstresult"))))
+    return out
+
+
+def hooks_markdown(registry: Registry | None = None) -> str:
     """``docs/hooks.md``."""
     parts = [GENERATED, "", HOOKS_INTRO]
     for name in hook_spec_names():
         fn = getattr(spec, name)
-        doc = inspect.getdoc(fn) or ""
-        since = re.search(r"\.\. versionadded:: (\S+)", doc)
-        body = re.sub(r"\n*\.\. versionadded:: \S+\s*", "", doc).strip()
-        first = bool(getattr(fn, "vcm_spec", {}).get("firstresult"))
-        parts += [f"## {name}", "",
-                  f"`{_hook_signature(name)}` — since {since.group(1) if since else '?'}, "
-                  f"{'**firstresult**' if first else 'not firstresult'}.", "", body, ""]
+        parts += _hook_section(f"## {name}", name, fn, bool(getattr(fn, "vcm_spec", {}).get("firstresult")))
+    added = plugin_hooks(registry if registry is not None else Registry())
+    if added:
+        parts += ["# Hooks the first-party plugins add", "",
+                  "Each is added to the plugin manager in its plugin's `vcm_configure`; implement it with",
+                  "`hookimpl(optionalhook=True)`, and name the plugin in your distribution's dependencies.", ""]
+        for dist, name, fn, firstresult in added:
+            parts += _hook_section(f"### {name} ({dist})", name, fn, firstresult)
     return "\n".join(parts).rstrip() + "\n"
 
 
@@ -130,7 +161,8 @@ def reference_markdown(registry: Registry | None = None) -> str:
 
 def documents() -> dict[Path, str]:
     """Each generated file and what it must hold."""
-    return {DOCS / "hooks.md": hooks_markdown(), DOCS / "reference.md": reference_markdown()}
+    registry = Registry()
+    return {DOCS / "hooks.md": hooks_markdown(registry), DOCS / "reference.md": reference_markdown(registry)}
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -45,6 +45,7 @@ class Registry:
     def __init__(self, pm: pluggy.PluginManager | None = None, *, strict: bool = False) -> None:
         self.hooks = Hooks(pm if pm is not None else get_plugin_manager())
         self.strict = strict
+        self.hooks.configure()
         self.components: dict[str, ComponentInfo] = {}
         self.formats: dict[str, ComponentInfo] = {}
         offered: dict[str, list[tuple[ComponentInfo, str]]] = {}

@@ -126,7 +126,21 @@ class Hooks:
     def __init__(self, pm: pluggy.PluginManager) -> None:
         pm.check_pending()
         self.pm = pm
-        self.broken: dict[str, BrokenPlugin] = dict(getattr(pm, "broken", {}))
+        # the manager's own record where it keeps one, so that every facade over it agrees
+        self.broken: dict[str, BrokenPlugin] = pm.broken if isinstance(pm, VcmPluginManager) else {}
+
+    def configure(self) -> None:
+        """Call ``vcm_configure`` of each plugin on its own; one that raises is left out."""
+        impls = self.pm.hook.vcm_configure.get_hookimpls()
+        plugins = [impl.plugin for impl in impls]
+        for impl in impls:
+            if impl.plugin_name in self.broken:
+                continue
+            caller = self.pm.subset_hook_caller("vcm_configure", [p for p in plugins if p is not impl.plugin])
+            try:
+                caller(pluginmanager=self.pm)
+            except Exception as exc:  # noqa: BLE001 - a plugin's failure leaves that plugin out
+                self.set_aside(impl.plugin_name, describe_exception(exc), "vcm_configure")
 
     def collect(self, hook_name: str) -> list[Provided]:
         """Every plugin's results of one collecting hook, each with its plugin's name."""

@@ -13,6 +13,8 @@ from typing import TYPE_CHECKING
 from vcm_core.plugin import hookspec
 
 if TYPE_CHECKING:
+    import pluggy
+
     from vcm_core.cli_command import Command
     from vcm_core.components import Exporter, Reducer, SceneGenerator, Shader, TextAnalyser
     from vcm_core.geo import GeoPoint
@@ -123,4 +125,21 @@ def vcm_cli_commands() -> Sequence[Command]:
     Contract: `CommandContract`.
 
     .. versionadded:: 0.1
+    """
+
+
+@hookspec
+def vcm_configure(pluginmanager: pluggy.PluginManager) -> None:
+    """Called once every plugin is loaded, before any component is collected.
+
+    A plugin that defines hooks of its own for other plugins adds their specifications
+    here (`pluginmanager.add_hookspecs(module)`, as pytest plugins do in
+    `pytest_addhooks`) and gathers what the other plugins give through them, with
+    `vcm_core.plugin.manager.Hooks(pluginmanager).collect(name)`. vcm-building-creator
+    adds `vcm_roof_shapes` this way. A plugin implementing a hook that another plugin
+    defines marks its implementation `hookimpl(optionalhook=True)`, since the
+    specification arrives only now. Each plugin is called on its own; one that raises
+    is left out. Not firstresult.
+
+    .. versionadded:: 0.2
     """

@@ -77,6 +77,8 @@ def skeleton_vs_cgal(polys: list[np.ndarray]) -> None:
     from vcm_building_creator.skeleton import SkeletonError, straight_skeleton
 
     rings = [_ccw(p) for p in polys]
+    if not rings:
+        return
     for r in rings[:200]:
         straight_skeleton(r)
     t0 = time.perf_counter()

@@ -11,19 +11,21 @@ import pytest
 
 from vcm_building_creator import roofs, shapes, tags
 from vcm_building_creator.roofs import RoofShape, register, unregister
-from vcm_building_creator.shapes import ShapeError
+from vcm_building_creator.shapes import RoofSite, ShapeError
 from vcm_building_creator.solid import build
+from vcm_core.errors import PluginError
+from vcm_core.plugin import hookimpl
 from vcm_core.recipe import RecipeError, load_recipe
 from vcm_core.registry import Registry
 from vcm_core.run import run_recipe
 from vcm_core.testing.meshes import is_closed
 
 
-def tent(outline, eave, height, holes):
+def tent(site):
     """A steep pyramid, on four-cornered footprints only (a shape as a third party writes it)."""
-    if len(outline) != 4:
+    if len(site.outline) != 4:
         raise ShapeError("tents need four corners")
-    return shapes.pyramidal(outline, eave, height * 1.5, holes)
+    return shapes.pyramidal(RoofSite(site.outline, site.eave, site.height * 1.5, site.holes))
 
 
 @pytest.fixture
@@ -116,3 +118,51 @@ def test_the_registry_refuses_a_taken_name_an_unknown_fallback_and_a_taken_tag(t
     with pytest.raises(ValueError, match="'hipped' is the fallback of"):
         unregister("hipped")
     assert "tipi" not in roofs.SHAPES
+
+
+class TentPlugin:
+    """A third party's plugin giving the tent through the Building Creator's hook."""
+
+    @hookimpl(optionalhook=True)
+    def vcm_roof_shapes(self):
+        return [RoofShape("tent", tent, fallback="hipped", osm=("tent",))]
+
+
+class ClashingPlugin:
+    """A plugin whose second shape takes the name of a built-in one."""
+
+    @hookimpl(optionalhook=True)
+    def vcm_roof_shapes(self):
+        return [RoofShape("tipi", tent), RoofShape("gabled", tent)]
+
+
+def test_hook_vcm_roof_shapes_registers_a_plugins_shapes_for_as_long_as_it_is_loaded(tmp_path, vcm_registry):
+    recipe = roofs_recipe(tmp_path, f"""\
+        footprints:
+          - {{name: a, points: {RECT}, height_m: 9, roof_shape: tent}}
+        """)
+    try:
+        registry = vcm_registry("core", "gis", "building_creator", extra=[("tent", TentPlugin())])
+        assert roofs.FROM_PLUGINS == {"tent": "tent"}
+        scene, report = run_recipe(load_recipe(recipe, registry), registry, stream=io.StringIO(), tty=False)
+        assert report.entries[0][2]["roof.tent"] == 1
+        # a registry without the plugin has no tent
+        without = vcm_registry("core", "gis", "building_creator")
+        assert "tent" not in roofs.SHAPES and roofs.FROM_PLUGINS == {}
+        with pytest.raises(RecipeError, match="unknown roof shape 'tent'"):
+            load_recipe(recipe, without)
+    finally:
+        vcm_registry("core", "gis", "building_creator")  # leaves the registry as built in
+
+
+def test_a_plugin_whose_shape_is_refused_is_left_out_whole(vcm_registry):
+    try:
+        registry = vcm_registry("core", "gis", "building_creator", extra=[("clash", ClashingPlugin())],
+                                strict=False)
+        assert "tipi" not in roofs.SHAPES and roofs.SHAPES["gabled"].build is shapes.gabled
+        broken = registry.broken["clash"]
+        assert broken.stage == "vcm_roof_shapes" and "'gabled' is registered already" in broken.error
+        with pytest.raises(PluginError, match="failed in vcm_roof_shapes"):
+            vcm_registry("core", "gis", "building_creator", extra=[("clash", ClashingPlugin())])
+    finally:
+        vcm_registry("core", "gis", "building_creator")

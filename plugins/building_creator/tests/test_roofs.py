@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 import trimesh
 
-from vcm_building_creator import roofs, skeleton
+from vcm_building_creator import kernel, roofs
 from vcm_building_creator.solid import FLOOR, ROOF, SLAB, FlatMesh, build
 from vcm_core.testing.meshes import is_closed
 
@@ -251,10 +251,11 @@ def _near_rect() -> np.ndarray:
     """RECT with one corner 0.1 mm off square: the skeleton's way, not the closed form's
     (its area, and so its volume, is 8.3e-6 larger)."""
     from vcm_building_creator import shapes
+    from vcm_building_creator.skeleton import points_of
 
     near = RECT.copy()
     near[2] = [10.0, 6.0 + 1e-4]
-    assert shapes._rectangular(RECT, ()) and not shapes._rectangular(near, ())
+    assert shapes._rectangular(points_of(RECT), []) and not shapes._rectangular(points_of(near), [])
     return near
 
 
@@ -337,8 +338,9 @@ EVEN_T = np.array([[1480.7651224254341, -582.4558162167282], [1498.3243177431534
 
 @pytest.mark.parametrize("shape", ["hipped", "gabled"])
 def test_a_t_whose_arms_collapse_at_once_gets_its_roof(shape):
-    # The wavefront corner between near-antiparallel edges used to shoot off along the
-    # ridge (its speed 2 / det, some 1e8) and leave the roof open.
+    # Unless it stays put (kernel.ANTIPARALLEL_SINE), the wavefront corner between
+    # near-antiparallel edges shoots off along the ridge (its speed 2 / det, some 1e8)
+    # and leaves the roof open.
     built = build(EVEN_T, 0.0, 21.32 - 3.0, shape, 3.0, [3.0 * k for k in range(1, 7)], uvs=False)
     assert built.shape == shape
     assert is_closed(built.primitives)
@@ -349,7 +351,7 @@ def test_a_t_whose_arms_collapse_at_once_gets_its_roof(shape):
 def test_a_hipped_roof_that_does_not_close_falls_back(monkeypatch):
     # With the skeleton's antiparallel tolerance back at rounding level, the T's hipped
     # roof does not close: the closure check catches it and the building takes a flat top.
-    monkeypatch.setattr(skeleton, "ANTIPARALLEL", 1e-12)
+    monkeypatch.setattr(kernel, "ANTIPARALLEL_SINE", 1e-12)
     built = build(EVEN_T, 0.0, 21.32 - 3.0, "hipped", 3.0, [3.0 * k for k in range(1, 7)], uvs=False)
     assert is_closed(built.primitives)
     assert built.shape == "flat"

@@ -13,7 +13,7 @@ __version__ = "0.1.0"
 
 #: The modules setup.py compiles; they are loaded all compiled or all from source,
 #: since compiled modules call each other directly.
-COMPILED = ("kernel", "skeleton", "shapes", "solid")
+COMPILED = ("kernel", "speed", "skeleton", "shapes", "solid")
 
 
 def compiled() -> bool:

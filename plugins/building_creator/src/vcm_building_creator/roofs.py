@@ -2,19 +2,19 @@
 build instead where it cannot be.
 
 The step's parameters, the OSM ``roof:shape`` tags, the fallbacks and the solid builder
-all read this registry, so adding a shape is one :func:`register` call with its
-builder. A third-party plugin registers its shapes when its module is imported (vcm
-imports every plugin's entry-point module at start, before recipes are checked)::
+all read this registry, so adding a shape is one :class:`RoofShape` entry with its
+builder. The built-in shapes are registered below with :func:`register`; a third-party
+plugin returns its entries from the ``vcm_roof_shapes`` hook
+(:mod:`vcm_building_creator.hookspecs`), and they are registered (:func:`gather`)
+before any recipe is checked::
 
-    from vcm_building_creator.roofs import RoofShape, register
+    @hookimpl(optionalhook=True)
+    def vcm_roof_shapes():
+        return [RoofShape("tent", build_tent, fallback="pyramidal", osm=("tent",))]
 
-    register(RoofShape("tent", build_tent, fallback="pyramidal", osm=("tent",)))
-
-A builder is called as ``build(outline, eave, height, holes, **options)``: the
-counter-clockwise outline as a list of (x, y), the heights of the eaves and of the roof
-above them, the courtyard rings (clockwise), and only the options its entry declares
-(``across`` where it is ``orientable``, ``direction_deg`` where it is ``directed``,
-``clean`` where it takes ``clean_rings``). It returns a
+Every builder is called as ``build(site)`` with a
+:class:`~vcm_building_creator.shapes.RoofSite` (the outline, the courtyards, the eave
+and roof heights, and the orientation its entry's flags let through). It returns a
 :class:`~vcm_building_creator.shapes.Roof`, or raises
 :class:`~vcm_building_creator.shapes.ShapeError` where this footprint does not take the
 shape; the solid builder then tries the entry's ``fallback``, and so on down to
@@ -26,10 +26,13 @@ from __future__ import annotations
 import difflib
 from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Any
+from typing import TYPE_CHECKING
 
 from vcm_building_creator import shapes
-from vcm_building_creator.shapes import Roof
+from vcm_building_creator.shapes import Roof, RoofSite
+
+if TYPE_CHECKING:
+    from vcm_core.plugin.manager import Hooks
 
 #: The shape every fallback chain ends in; it is built on any footprint.
 LAST_RESORT = "flat"
@@ -41,18 +44,16 @@ class RoofShape:
 
     #: the name recipes give (``default_shape``, ``roof_shape``) and the report counts
     name: str
-    #: ``build(outline, eave, height, holes, **options) -> Roof`` (see the module's docstring)
-    build: Callable[..., Roof]
+    #: ``build(site) -> Roof`` (see the module's docstring)
+    build: Callable[[RoofSite], Roof]
     #: the shape to build where this one cannot be; chains end in :data:`LAST_RESORT`
     fallback: str = LAST_RESORT
     #: built over courtyards; without it a footprint with holes falls back at once
     holes: bool = False
-    #: roof:orientation=across turns its ridge to the short side (the builder takes ``across``)
+    #: roof:orientation=across turns its ridge to the short side (the site's ``across``)
     orientable: bool = False
-    #: roof:direction turns it (the builder takes ``direction_deg``)
+    #: roof:direction turns it (the site's ``direction_deg``)
     directed: bool = False
-    #: built from the straight skeleton on the solid builder's cleaned rings (takes ``clean``)
-    clean_rings: bool = False
     #: OSM roof:shape values built exactly as this shape
     osm: tuple[str, ...] = ()
     #: OSM roof:shape values built as this shape for want of their own (counted as approximated)
@@ -60,20 +61,12 @@ class RoofShape:
     #: one of the paper's eight shapes (the others are Simple 3D Buildings' and plugins')
     paper: bool = False
 
-    def options(self, *, across: bool, direction_deg: float | None, clean: bool) -> dict[str, Any]:
-        """The keyword arguments this shape's builder takes, from a building's orientation."""
-        out: dict[str, Any] = {}
-        if self.directed and direction_deg is not None:
-            out["direction_deg"] = direction_deg
-        if self.orientable and across:
-            out["across"] = True
-        if self.clean_rings and clean:
-            out["clean"] = True
-        return out
-
 
 #: Every shape by name, in registration order (the built-in ones first).
 SHAPES: dict[str, RoofShape] = {}
+
+#: The shapes :func:`gather` registered, by name, with the plugin that gave each.
+FROM_PLUGINS: dict[str, str] = {}
 
 
 def register(shape: RoofShape) -> RoofShape:
@@ -89,6 +82,29 @@ def register(shape: RoofShape) -> RoofShape:
             raise ValueError(f"roof shape {shape.name!r}: OSM roof:shape={value} is built as {taken[value]!r} already")
     SHAPES[shape.name] = shape
     return shape
+
+
+def gather(hooks: Hooks) -> None:
+    """Register the shapes every plugin gives through ``vcm_roof_shapes``, in place of
+    those an earlier call registered. A plugin whose shape is refused is left out,
+    with the registry's reason, and none of its shapes stay."""
+    for name in reversed(list(FROM_PLUGINS)):  # later ones may fall back to earlier ones
+        del SHAPES[name]
+    FROM_PLUGINS.clear()
+    for provided in hooks.collect("vcm_roof_shapes"):
+        if provided.plugin in hooks.broken:
+            continue
+        shape = provided.value
+        try:
+            if not isinstance(shape, RoofShape):
+                raise ValueError(f"vcm_roof_shapes returned {shape!r}, not a RoofShape")
+            register(shape)
+        except ValueError as exc:
+            for name in [n for n, plugin in FROM_PLUGINS.items() if plugin == provided.plugin]:
+                del SHAPES[name], FROM_PLUGINS[name]
+            hooks.set_aside(provided.plugin, str(exc), "vcm_roof_shapes")
+            continue
+        FROM_PLUGINS[shape.name] = provided.plugin
 
 
 def unregister(name: str) -> None:
@@ -118,23 +134,19 @@ def osm_shape(value: str) -> tuple[str, bool] | None:
 
 # The built-in shapes: the paper's eight, then Simple 3D Buildings' others.
 register(RoofShape("flat", shapes.flat, holes=True, osm=("flat",), paper=True))
-register(RoofShape("hipped", shapes.hipped, holes=True, clean_rings=True, osm=("hipped",), osm_near=("side_hipped",),
+register(RoofShape("hipped", shapes.hipped, holes=True, osm=("hipped",), osm_near=("side_hipped",), paper=True))
+register(RoofShape("gabled", shapes.gabled, fallback="hipped", holes=True, orientable=True, osm=("gabled",),
                    paper=True))
-register(RoofShape("gabled", shapes.gabled, fallback="hipped", holes=True, orientable=True, clean_rings=True,
-                   osm=("gabled",), paper=True))
-register(RoofShape("cross_gabled", shapes.cross_gabled, fallback="gabled", clean_rings=True,
-                   osm=("cross_gabled", "crosspitched"), paper=True))
-register(RoofShape("cross_hipped", shapes.cross_hipped, fallback="hipped", clean_rings=True, osm=("cross_hipped",),
+register(RoofShape("cross_gabled", shapes.cross_gabled, fallback="gabled", osm=("cross_gabled", "crosspitched"),
                    paper=True))
+register(RoofShape("cross_hipped", shapes.cross_hipped, fallback="hipped", osm=("cross_hipped",), paper=True))
 register(RoofShape("pyramidal", shapes.pyramidal, fallback="hipped", osm=("pyramidal",), paper=True))
-register(RoofShape("mansard", shapes.mansard, fallback="hipped", clean_rings=True, osm=("mansard",), paper=True))
+register(RoofShape("mansard", shapes.mansard, fallback="hipped", osm=("mansard",), paper=True))
 register(RoofShape("shed", shapes.shed, holes=True, directed=True, osm=("skillion",), paper=True))
 register(RoofShape("dome", shapes.dome, fallback="pyramidal", osm=("dome",)))
 register(RoofShape("onion", shapes.onion, fallback="dome", osm=("onion",)))
-register(RoofShape("round", shapes.round_roof, fallback="gabled", holes=True, orientable=True, clean_rings=True,
-                   osm=("round",)))
-register(RoofShape("gambrel", shapes.gambrel, fallback="gabled", holes=True, orientable=True, clean_rings=True,
-                   osm=("gambrel",)))
+register(RoofShape("round", shapes.round_roof, fallback="gabled", holes=True, orientable=True, osm=("round",)))
+register(RoofShape("gambrel", shapes.gambrel, fallback="gabled", holes=True, orientable=True, osm=("gambrel",)))
 register(RoofShape("saltbox", shapes.saltbox, fallback="gabled", orientable=True, osm=("saltbox",)))
 register(RoofShape("half_hipped", shapes.half_hipped, fallback="hipped", holes=True, orientable=True,
-                   clean_rings=True, osm=("half-hipped",)))
+                   osm=("half-hipped",)))

@@ -1,16 +1,21 @@
 """Roof shapes on a footprint, as 3D triangles and wall tops: the builders the roof
 registry (:mod:`vcm_building_creator.roofs`) names.
 
-Every builder takes a counter-clockwise outline (k, 2), the eave height and the
-roof height, and returns a :class:`Roof`: the roof's triangles, and for each
-outline edge the polyline its wall's top follows (more than two points where a
-gable rises above the eaves). Walls built to those tops, a floor and the roof
-close a watertight solid.
+Every builder takes a :class:`RoofSite` (the counter-clockwise outline, its
+courtyards, the eave height, the roof's height and its orientation) and returns a
+:class:`Roof`: the roof's triangles, and for each outline edge the polyline its
+wall's top follows (more than two points where a gable rises above the eaves).
+Walls built to those tops, a floor and the roof close a watertight solid. A builder
+raises :class:`ShapeError` where the footprint does not take its shape.
+
+Tolerances come from :mod:`vcm_building_creator.kernel`; comments marked "speed:"
+name a trick that ``docs/speed.md`` explains.
 """
 
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 from typing import Any, Final
 
@@ -19,7 +24,17 @@ import numpy as np
 from librt.vecs import append, vec
 from mypy_extensions import i64
 
-from vcm_building_creator.kernel import same_place_xy
+from vcm_building_creator.kernel import (
+    FLAT_CORNER_M2,
+    NEGLIGIBLE,
+    NO_AREA_M2,
+    PARALLEL_SINE,
+    RIGHT_ANGLE_COS,
+    SAME_PLACE_M,
+    SLIVER_M2,
+    same_place_xy,
+    twice_area,
+)
 from vcm_building_creator.skeleton import (
     Face,
     Point,
@@ -29,8 +44,8 @@ from vcm_building_creator.skeleton import (
     edges_of,
     points_of,
     ring_faces,
-    zeros,
 )
+from vcm_building_creator.speed import lexical_order, zeros
 
 P3 = tuple[float, float, float]
 Tri = tuple[P3, P3, P3]
@@ -40,20 +55,41 @@ class ShapeError(ValueError):
     """This shape cannot be built on this footprint (the caller falls back)."""
 
 
+@dataclass(frozen=True)
+class RoofSite:
+    """What a roof builder is given: where the roof goes and which way it looks."""
+
+    #: the outline, counter-clockwise, as (x, y) pairs
+    outline: Ring
+    #: the height of the eaves, where the walls end
+    eave: float
+    #: the roof's height above the eaves
+    height: float
+    #: the courtyards' rings, clockwise
+    holes: list[Ring] = field(default_factory=list)
+    #: OSM roof:orientation=across: a ridge along the short side (orientable shapes)
+    across: bool = False
+    #: OSM roof:direction: the way the roof faces, clockwise from north (directed shapes)
+    direction_deg: float | None = None
+    #: the rings are cleaned already (as ``skeleton.clean_rings`` gives them)
+    clean: bool = False
+
+
 @dataclass
 class Roof:
-    # Points are (x, y, z) tuples or arrays: the skeleton roofs, most of a city, are built
-    # in plain floats; the rarer shapes in numpy.
-    triangles: list[Any] = field(default_factory=list)  # each three points, counter-clockwise from above
-    tops: list[list[Any]] = field(default_factory=list)  # per edge: points from its start to its end
+    """A built roof. Points are (x, y, z) tuples or arrays: the skeleton roofs, most of a
+    city, are built in plain floats; the rarer shapes in numpy."""
+
+    #: each three points, counter-clockwise from above
+    triangles: list[Any] = field(default_factory=list)
+    #: per outline edge (then per hole edge): the points of its wall's top, start to end
+    tops: list[list[Any]] = field(default_factory=list)
+    #: the height of the roof's top
     ridge_z: float = 0.0
 
 
 #: Polygons up to this many corners (without holes) are ear-clipped here, not by mapbox.
 _EAR_CLIP_MAX: Final = 24
-#: Twice a triangle's area (m²) below which a corner is flat (no ear, and a point this
-#: close to an ear's side counts as on it).
-_EAR_TOL: Final = 1e-9
 
 
 def _ear_clip(xy: list[Point]) -> list[tuple[int, int, int]] | None:
@@ -61,9 +97,10 @@ def _ear_clip(xy: list[Point]) -> list[tuple[int, int, int]] | None:
     clipping; None where a corner is flat or repeated, or no ear is found (mapbox earcut
     then takes the polygon).
 
-    Every building's floor is one such polygon: here it costs a fraction of a call
-    into earcut through numpy arrays. An ear is a convex corner whose triangle holds no
-    other corner, not even on its sides, so no cut runs through a corner.
+    Every building's floor is one such polygon (speed: ear clipping small floors). An
+    ear is a convex corner whose triangle holds no other corner, not even on its sides
+    (to :data:`~vcm_building_creator.kernel.FLAT_CORNER_M2`), so no cut runs through a
+    corner.
     """
     n = len(xy)
     x0, y0 = xy[0]
@@ -78,7 +115,7 @@ def _ear_clip(xy: list[Point]) -> list[tuple[int, int, int]] | None:
     sign = 1.0 if area > 0 else -1.0
     for i in range(n):
         a, c = (i - 1) % n, (i + 1) % n
-        if abs((xs[i] - xs[a]) * (ys[c] - ys[a]) - (ys[i] - ys[a]) * (xs[c] - xs[a])) <= _EAR_TOL:
+        if abs((xs[i] - xs[a]) * (ys[c] - ys[a]) - (ys[i] - ys[a]) * (xs[c] - xs[a])) <= FLAT_CORNER_M2:
             return None
     left = list(range(n))
     out: list[tuple[int, int, int]] = []
@@ -89,15 +126,15 @@ def _ear_clip(xy: list[Point]) -> list[tuple[int, int, int]] | None:
         for _turn in range(m):
             ia, ib, ic = left[(at - 1) % m], left[at % m], left[(at + 1) % m]
             ax, ay, bx, by, cx, cy = xs[ia], ys[ia], xs[ib], ys[ib], xs[ic], ys[ic]
-            if sign * ((bx - ax) * (cy - ay) - (by - ay) * (cx - ax)) > _EAR_TOL:
+            if sign * ((bx - ax) * (cy - ay) - (by - ay) * (cx - ax)) > FLAT_CORNER_M2:
                 inside = False
                 for q in left:
                     if q == ia or q == ib or q == ic:
                         continue
                     px, py = xs[q], ys[q]
-                    if sign * ((bx - ax) * (py - ay) - (by - ay) * (px - ax)) >= -_EAR_TOL and \
-                            sign * ((cx - bx) * (py - by) - (cy - by) * (px - bx)) >= -_EAR_TOL and \
-                            sign * ((ax - cx) * (py - cy) - (ay - cy) * (px - cx)) >= -_EAR_TOL:
+                    if sign * ((bx - ax) * (py - ay) - (by - ay) * (px - ax)) >= -FLAT_CORNER_M2 and \
+                            sign * ((cx - bx) * (py - by) - (cy - by) * (px - bx)) >= -FLAT_CORNER_M2 and \
+                            sign * ((ax - cx) * (py - cy) - (ay - cy) * (px - cx)) >= -FLAT_CORNER_M2:
                         inside = True
                         break
                 if not inside:
@@ -110,7 +147,7 @@ def _ear_clip(xy: list[Point]) -> list[tuple[int, int, int]] | None:
         if not clipped:
             return None
     ia, ib, ic = left[0], left[1], left[2]
-    if sign * ((xs[ib] - xs[ia]) * (ys[ic] - ys[ia]) - (ys[ib] - ys[ia]) * (xs[ic] - xs[ia])) <= _EAR_TOL:
+    if sign * ((xs[ib] - xs[ia]) * (ys[ic] - ys[ia]) - (ys[ib] - ys[ia]) * (xs[ic] - xs[ia])) <= FLAT_CORNER_M2:
         return None
     out.append((ia, ib, ic) if sign > 0 else (ic, ib, ia))
     return out
@@ -130,8 +167,7 @@ def _flat_triangles(xy: list[Point], ends: list[int] | None = None) -> list[tupl
 def _earcut(xy: list[Point], ends: list[int] | None = None) -> list[tuple[int, int, int]]:
     """Triangles (indices into ``xy``) counter-clockwise; ``ends`` closes rings (holes after the first)."""
     x0, y0 = xy[0]
-    # Unboxed, then one copy (earcut wants a writable array): on a footprint's few
-    # corners, making the array from tuples cost as much as the triangulation.
+    # speed: an unboxed vector, then one copy (earcut wants a writable array)
     shifted: vec[float] = vec[float]()
     for x, y in xy:
         shifted = append(shifted, x - x0)
@@ -146,8 +182,8 @@ def _earcut(xy: list[Point], ends: list[int] | None = None) -> list[tuple[int, i
         ax, ay = xy[a]
         bx, by = xy[b]
         cx, cy = xy[c]
-        cross = (bx - ax) * (cy - ay) - (by - ay) * (cx - ax)
-        slivers = slivers or abs(cross) <= 1e-12
+        cross = twice_area(ax, ay, bx, by, cx, cy)
+        slivers = slivers or abs(cross) <= SLIVER_M2
         tris.append((a, b, c))
         crosses.append(cross)
     # Slivers over collinear outline corners (a T's straight side) have no area but
@@ -174,7 +210,7 @@ def _has_two_corners_in_one_place(xy: list[Point], tri: tuple[int, int, int]) ->
     return False
 
 
-def _with_holes(outline: Any, holes: Any) -> tuple[list[Point], list[int]]:
+def _with_holes(outline: Ring, holes: Sequence[Ring]) -> tuple[list[Point], list[int]]:
     rings = [_ring(outline), *(_ring(h) for h in holes)]
     ends = []
     total = 0
@@ -182,7 +218,7 @@ def _with_holes(outline: Any, holes: Any) -> tuple[list[Point], list[int]]:
     for ring in rings:
         total += len(ring)
         ends.append(total)
-        joined.extend(ring)  # (the very point objects: a comprehension, compiled, would box each afresh)
+        joined.extend(ring)  # speed: the points as held, not boxed afresh
     return joined, ends
 
 
@@ -193,28 +229,31 @@ def _ring(points: Any) -> Ring:
     return points_of(points)
 
 
-def _flat_tops(outline: Any, z: float, holes: Any = ()) -> list[list[Any]]:
+def _flat_tops(outline: Ring, z: float, holes: Sequence[Ring] = ()) -> list[list[Any]]:
     """Wall tops at ``z`` for every edge, outline first, then each hole."""
     tops: list[list[Any]] = []
     for ring in [_ring(outline), *(_ring(h) for h in holes)]:
         m = len(ring)
         for i in range(m):
-            # (a pair at a time: compiled, nested unpacking goes through iterators)
-            ax, ay = ring[i]
+            ax, ay = ring[i]  # speed: a pair at a time
             bx, by = ring[(i + 1) % m]
             tops.append([(ax, ay, z), (bx, by, z)])
     return tops
 
 
-def flat(outline: Any, eave: float, height: float, holes: Any = ()) -> Roof:
+def flat(site: RoofSite) -> Roof:
+    """A flat top at the eaves, over courtyards too."""
+    outline, eave, holes = site.outline, site.eave, site.holes
     xy, ends = _with_holes(outline, holes)
     pts = [(x, y, eave) for x, y in xy]
     return Roof([(pts[a], pts[b], pts[c]) for a, b, c in _flat_triangles(xy, ends)], _flat_tops(outline, eave, holes),
                 eave)
 
 
-def shed(outline: Any, eave: float, height: float, holes=(), direction_deg: float | None = None) -> Roof:
-    """A single sloped plane, lowest along the longest edge (or falling towards ``direction_deg``)."""
+def shed(site: RoofSite) -> Roof:
+    """A single sloped plane, lowest along the longest edge (or falling towards the site's
+    ``direction_deg``)."""
+    outline, eave, height, holes, direction_deg = site.outline, site.eave, site.height, site.holes, site.direction_deg
     ring = _ring(outline)
     n = len(ring)
     if direction_deg is None:
@@ -233,7 +272,7 @@ def shed(outline: Any, eave: float, height: float, holes=(), direction_deg: floa
     # Height follows the distance up the slope, -down . p, from the lowest corner.
     up = [-x * down[0] - y * down[1] for x, y in ring]
     lo = min(up)
-    span = max(max(up) - lo, 1e-9)
+    span = max(max(up) - lo, SAME_PLACE_M)
     xy, ends = _with_holes(outline, holes)
     pts = [(x, y, eave + height * ((-x * down[0] - y * down[1]) - lo) / span) for x, y in xy]
     tops: list[list[Any]] = []
@@ -245,7 +284,7 @@ def shed(outline: Any, eave: float, height: float, holes=(), direction_deg: floa
     return Roof([(pts[a], pts[b], pts[c]) for a, b, c in _flat_triangles(xy, ends)], tops, max(p[2] for p in pts))
 
 
-def _faces(outline: Any, holes: Any = (), clean: bool = False) -> tuple[list[Ring], list[Face], float]:
+def _faces(outline: Ring, holes: Sequence[Ring], clean: bool) -> tuple[list[Ring], list[Face], float]:
     """The skeleton's cleaned rings, roof faces and highest t (ShapeError where there is no
     skeleton, or it has no height). ``clean`` says the rings already are (as
     :func:`clean_rings` gives them: lists, holes clockwise), as build() passes them."""
@@ -260,7 +299,7 @@ def _faces(outline: Any, holes: Any = (), clean: bool = False) -> tuple[list[Rin
     return rings, faces, top
 
 
-def _skeleton(outline: Any, eave: float, height: float, holes: Any = (),
+def _skeleton(outline: Ring, eave: float, height: float, holes: Sequence[Ring],
               clean: bool = False) -> tuple[list[Ring], list[Face], float]:
     rings, faces, top = _faces(outline, holes, clean)
     return rings, faces, height / top
@@ -268,8 +307,7 @@ def _skeleton(outline: Any, eave: float, height: float, holes: Any = (),
 
 def _face_triangles(xy: list[Point], ring_z: list[float]) -> list[Any]:
     """Triangles (counter-clockwise from above) of one roof face, three (x, y, z) corners
-    each: the face's corner objects, shared (compiled, a typed corner would be boxed
-    afresh in every triangle that has it)."""
+    each: the face's corner objects, shared (speed: not boxed afresh)."""
     n = len(xy)
     xs: vec[float] = vec[float]()
     ys: vec[float] = vec[float]()
@@ -279,7 +317,7 @@ def _face_triangles(xy: list[Point], ring_z: list[float]) -> list[Any]:
         xs, ys = append(xs, x), append(ys, y)
         pts.append((x, y, ring_z[i]))
     # Most skeleton faces are convex (hip ends, the slopes of rectangles and L shapes):
-    # a fan does for them what earcut does, several times faster.
+    # a fan does for them what earcut does (speed: fans before earcut).
     crosses: vec[float] = vec[float]()
     lowest, highest = math.inf, -math.inf
     for i in range(n):
@@ -290,13 +328,13 @@ def _face_triangles(xy: list[Point], ring_z: list[float]) -> list[Any]:
             lowest = cross
         if cross > highest:
             highest = cross
-    if lowest >= -1e-12 and highest > 1e-14:
+    if lowest >= -SLIVER_M2 and highest > NO_AREA_M2:
         # Fanned from a corner where the ring runs straight on (if there is one), no fan
         # triangle lies along a side; fanned from beside it, one would, with no area,
         # and the face would need it to close.
         apex = 0
         for i in range(n):
-            if abs(crosses[i]) <= 1e-14:
+            if abs(crosses[i]) <= NO_AREA_M2:
                 apex = (i + 1) % n
                 break
         fan: list[Any] = []
@@ -306,21 +344,22 @@ def _face_triangles(xy: list[Point], ring_z: list[float]) -> list[Any]:
     return [(pts[a], pts[b], pts[c]) for a, b, c in _earcut(xy)]
 
 
-def hipped(outline: Any, eave: float, height: float, holes=(), clean: bool = False) -> Roof:
-    rings, faces, slope = _skeleton(outline, eave, height, holes, clean)
+def hipped(site: RoofSite) -> Roof:
+    """A slope up from every edge, along the straight skeleton's faces."""
+    eave, height = site.eave, site.height
+    rings, faces, slope = _skeleton(site.outline, eave, height, site.holes, site.clean)
     tris: list[Tri] = []
     for ring in faces:
         if len(ring) >= 3:
-            nodes: list[Any] = ring  # (the nodes' points as they are: typed, each is boxed afresh)
+            nodes: list[Any] = ring  # speed: the nodes' points as held, not boxed afresh
             tris += _face_triangles([node[0] for node in nodes], [eave + slope * t for _, t in ring])
     # Checked as the gabled roofs are: where near-antiparallel edges meet in one event
     # (a T whose stem is as wide as its bar is deep), a wavefront corner can shoot off
-    # along the ridge and leave it open (3 of the benchmark city's 10,000; the building
-    # falls back to a flat top, counted).
+    # along the ridge and leave it open; the building then falls back, counted.
     return _closed(Roof(tris, _flat_tops(rings[0], eave, rings[1:]), eave + height))
 
 
-def gabled(outline: Any, eave: float, height: float, holes=(), across: bool = False, clean: bool = False) -> Roof:
+def gabled(site: RoofSite) -> Roof:
     """Hipped, with each hip-end triangle turned into a vertical gable above its edge.
 
     A hip end is an edge whose skeleton face is a triangle; its apex moves out onto
@@ -329,14 +368,15 @@ def gabled(outline: Any, eave: float, height: float, holes=(), across: bool = Fa
     cross-gabled one. ``across`` (OSM ``roof:orientation=across``) turns the ridge of
     a rectangle's roof to run along its short side.
     """
+    outline, eave, height, holes = site.outline, site.eave, site.height, site.holes
     if _rectangular(outline, holes):
-        # A rectangle's gabled roof in closed form (the skeleton would give the same
-        # ridge along the long side, at several times the cost); across turns it.
-        return _vault(outline, eave, height, holes, "gabled", [(0.0, 0.0), (0.5, 1.0), (1.0, 0.0)], across)
-    return _skeleton_gabled(outline, eave, height, holes, 1.0, clean)
+        # The skeleton's roof in closed form, which ``across`` can turn (speed: closed forms).
+        return _vault(outline, eave, height, holes, "gabled", [(0.0, 0.0), (0.5, 1.0), (1.0, 0.0)], site.across)
+    return _skeleton_gabled(outline, eave, height, holes, 1.0, site.clean)
 
 
-def _skeleton_gabled(outline: Any, eave: float, height: float, holes, share: float, clean: bool = False) -> Roof:
+def _skeleton_gabled(outline: Ring, eave: float, height: float, holes: list[Ring], share: float,
+                     clean: bool = False) -> Roof:
     """The gabled (``share`` 1) or half-hipped roof of any footprint from its skeleton."""
     rings, polygons, gables, top = _gabled_faces(outline, holes, share, clean)
     slope = height / top
@@ -347,7 +387,7 @@ def _skeleton_gabled(outline: Any, eave: float, height: float, holes, share: flo
     for k, points in gables.items():
         wall_top = [tops[k][0]]
         for point, t_point in points:
-            x, y = point  # (a pair at a time: compiled, nested unpacking goes through iterators)
+            x, y = point  # speed: a pair at a time
             wall_top.append((x, y, eave + slope * t_point))
         tops[k] = [*wall_top, tops[k][1]]
     return _closed(Roof(tris, tops, eave + height))
@@ -358,12 +398,10 @@ def _closed(roof: Roof) -> Roof:
     ShapeError. Moving hip apexes out to gables can leave a face short of a corner where
     skeleton events coincide; the building then falls back to hipped, checked the same
     way, and to a flat top where that does not close either."""
-    # Every corner of every triangle and wall top, unboxed; corners are then numbered by
-    # their exact values (ties, not a tolerance; -0.0 == 0.0) through one sort of them,
-    # rather than a dict keyed by value, whose tuple hashing cost a thousand instructions
-    # a corner. Each edge becomes one number a * count + b from its corners' numbers
-    # (a < b), all in a list that is then sorted: every number must come exactly twice.
-    # (Sorting small ints costs less than counting them in a dict, which boxes every count.)
+    # Every corner of every triangle and wall top, numbered by its exact value (ties, not
+    # a tolerance; -0.0 == 0.0). Each edge becomes one number a * count + b from its
+    # corners' numbers (a < b); sorted, every number must come exactly twice (speed:
+    # sort, don't hash).
     xs: vec[float] = vec[float]()
     ys: vec[float] = vec[float]()
     zs: vec[float] = vec[float]()
@@ -384,7 +422,7 @@ def _closed(roof: Roof) -> Roof:
             if q:
                 ends = append(append(ends, n - 1), n)
             n += 1
-    order = _lexical_order(xs, ys, zs)
+    order = lexical_order(xs, ys, zs)
     number = zeros(n)
     count: i64 = 0
     for r in range(n):
@@ -428,43 +466,6 @@ def _xyz(p: Any) -> P3:
     return float(p[0]), float(p[1]), float(p[2])
 
 
-def _lexical_order(xs: vec[float], ys: vec[float], zs: vec[float]) -> vec[i64]:
-    """The indices of the points (``xs[i]``, ``ys[i]``, ``zs[i]``) sorted by x, then y,
-    then z: a merge sort, bottom up, on unboxed values."""
-    n = len(xs)
-    a: vec[i64] = vec[i64]()
-    b: vec[i64] = vec[i64]()
-    for i in range(n):
-        a, b = append(a, i), append(b, i)
-    width: i64 = 1
-    while width < n:
-        lo: i64 = 0
-        while lo < n:
-            mid, hi = min(lo + width, n), min(lo + 2 * width, n)
-            i, j, k = lo, mid, lo
-            while i < mid and j < hi:
-                p, q = a[i], a[j]
-                if xs[q] < xs[p] or (xs[q] == xs[p] and (ys[q] < ys[p] or (ys[q] == ys[p] and zs[q] < zs[p]))):
-                    b[k] = q
-                    j += 1
-                else:
-                    b[k] = p
-                    i += 1
-                k += 1
-            while i < mid:
-                b[k] = a[i]
-                i += 1
-                k += 1
-            while j < hi:
-                b[k] = a[j]
-                j += 1
-                k += 1
-            lo = hi
-        a, b = b, a
-        width *= 2
-    return a
-
-
 #: A gabled face: its corners and their wavefront times.
 Polygon = tuple[list[Point], list[float]]
 
@@ -474,7 +475,7 @@ def _length(a: Point, b: Point) -> float:
     return math.sqrt(dx * dx + dy * dy)
 
 
-def _gabled_faces(outline: Any, holes: Any = (), share: float = 1.0, clean: bool = False) \
+def _gabled_faces(outline: Ring, holes: list[Ring], share: float = 1.0, clean: bool = False) \
         -> tuple[list[Ring], list[Polygon], dict[int, list[tuple[Point, float]]], float]:
     """The faces of a gabled roof on any footprint, before heights are given.
 
@@ -491,64 +492,93 @@ def _gabled_faces(outline: Any, holes: Any = (), share: float = 1.0, clean: bool
     """
     rings, faces, top = _faces(outline, holes, clean)
     edges = edges_of(rings)
-    ends = [k for k in range(len(faces)) if len(faces[k]) == 3]
-    # Each corner's two edges (within its own ring, holes included), for half-hips.
-    ending_at: dict[Any, int] = {}
-    starting_at: dict[Any, int] = {}
-    if share < 1.0:
-        ending_at = {e[1]: j for j, e in enumerate(edges)}
-        starting_at = {e[0]: j for j, e in enumerate(edges)}
-    # Corners are keyed by their exact values: the skeleton gives every face of a node
-    # the same point. (Held as objects, not typed pairs: compiled, a typed pair would be
-    # boxed afresh for every look-up and every list it goes into.)
-    apex_users: dict[Any, list[int]] = {}
-    for k in ends:
-        apex_node: Any = faces[k][2]
-        apex_users.setdefault(apex_node[0], []).append(k)
-    moved: dict[Any, Any] = {}
-    gables: dict[int, list[tuple[Point, float]]] = {}
-    hips: list[Polygon] = []
-    inserts: dict[tuple[Point, Point], tuple[Point, float]] = {}
-    for apex, users in apex_users.items():
+    gabled_end = _GabledEnds(edges, share)
+    for k in _hip_ends(faces, edges):
+        gabled_end.add(k, faces[k][2])
+    return rings, _moved_faces(faces, gabled_end) + gabled_end.hips, gabled_end.gables, top
+
+
+def _hip_ends(faces: list[Face], edges: list[tuple[Point, Point]]) -> list[int]:
+    """The edges to gable: those whose face is a triangle, one a ridge end (the shorter
+    where two share an apex), none where more meet at one (a pyramid: no ridge)."""
+    # Apexes are keyed by their exact values: the skeleton gives every face of a node the
+    # same point (speed: held as objects, not boxed afresh).
+    by_apex: dict[Any, list[int]] = {}
+    for k in range(len(faces)):
+        if len(faces[k]) == 3:
+            apex_node: Any = faces[k][2]
+            by_apex.setdefault(apex_node[0], []).append(k)
+    ends: list[int] = []
+    for users in by_apex.values():
         if len(users) > 2:
             raise ShapeError("hip ends meet at one point (a pyramid): no ridge to gable")
-        if len(users) == 2:  # a square-ish end: gable only one of the two, the shorter edge
-            users = [min(users, key=lambda q: _length(edges[q][0], edges[q][1]))]
-        k = users[0]
-        a, b = edges[k]
-        p, t_apex = faces[k][2]
+        ends.append(min(users, key=lambda q: _length(edges[q][0], edges[q][1])))
+    return ends
+
+
+class _GabledEnds:
+    """The hip ends turned into gables (or half-hips): where each apex moves, the points
+    each gable wall's top passes, and a half-hip's small hip faces."""
+
+    def __init__(self, edges: list[tuple[Point, Point]], share: float) -> None:
+        self.edges = edges
+        self.share = share
+        self.moved: dict[Any, Any] = {}  # apex -> where it moves
+        self.gables: dict[int, list[tuple[Point, float]]] = {}  # edge -> its wall top's points, with t
+        self.hips: list[Polygon] = []  # a half-hip's small hip faces
+        self.inserts: dict[tuple[Any, Any], tuple[Point, float]] = {}  # (corner, apex) -> the point between
+        self.ending_at: dict[Any, int] = {}  # corner -> the edge that ends there (half-hips only)
+        self.starting_at: dict[Any, int] = {}
+        if share < 1.0:
+            self.ending_at = {e[1]: j for j, e in enumerate(edges)}
+            self.starting_at = {e[0]: j for j, e in enumerate(edges)}
+
+    def add(self, k: int, apex_node: Any) -> None:
+        """Gable edge ``k``, whose face's apex is ``apex_node`` (point, t)."""
+        a, b = self.edges[k]
+        apex, t_apex = apex_node
         length = _length(a, b)
         dx, dy = (b[0] - a[0]) / length, (b[1] - a[1]) / length
-        along = (p[0] - a[0]) * dx + (p[1] - a[1]) * dy
-        foot = (a[0] + dx * along, a[1] + dy * along)
-        if share >= 1.0:
-            moved[apex] = foot
-            gables[k] = [(foot, t_apex)]
-            continue
-        moved[apex] = (p[0] + (foot[0] - p[0]) * share, p[1] + (foot[1] - p[1]) * share)
+        along = (apex[0] - a[0]) * dx + (apex[1] - a[1]) * dy
+        foot = (a[0] + dx * along, a[1] + dy * along)  # the apex seen square onto the edge
+        if self.share >= 1.0:
+            self.moved[apex] = foot
+            self.gables[k] = [(foot, t_apex)]
+            return
+        share = self.share
+        moved = (apex[0] + (foot[0] - apex[0]) * share, apex[1] + (foot[1] - apex[1]) * share)
+        self.moved[apex] = moved
         # Where the wall's top meets the slopes either side: on the edge's line, at the
         # height the slope reaches there (t = share of the apex's).
         t_wall = share * t_apex
-        side: list[Point] = []
-        for neighbour, corner, sign in ((ending_at[a], a, 1.0), (starting_at[b], b, -1.0)):
-            na, nb = edges[neighbour]
-            nx, ny = nb[0] - na[0], nb[1] - na[1]
-            sine = abs(dx * ny - dy * nx) / _length(na, nb)
-            if sine < 1e-9:
-                raise ShapeError("half-hip beside a straight corner")
-            reach = sign * (t_wall / sine)  # t_wall from the neighbour's edge
-            side.append((corner[0] + dx * reach, corner[1] + dy * reach))
-        g_a, g_b = side
-        if (g_b[0] - g_a[0]) * dx + (g_b[1] - g_a[1]) * dy <= 1e-9:
+        g_a = self._wall_corner(self.ending_at[a], a, dx, dy, t_wall)
+        g_b = self._wall_corner(self.starting_at[b], b, -dx, -dy, t_wall)
+        if (g_b[0] - g_a[0]) * dx + (g_b[1] - g_a[1]) * dy <= SAME_PLACE_M:
             raise ShapeError("the end is too narrow for a half-hip")
-        gables[k] = [(g_a, t_wall), (g_b, t_wall)]
-        hips.append(([g_a, g_b, moved[apex]], [t_wall, t_wall, t_apex]))
-        inserts[(a, apex)] = (g_a, t_wall)
-        inserts[(apex, b)] = (g_b, t_wall)
+        self.gables[k] = [(g_a, t_wall), (g_b, t_wall)]
+        self.hips.append(([g_a, g_b, moved], [t_wall, t_wall, t_apex]))
+        self.inserts[(a, apex)] = (g_a, t_wall)
+        self.inserts[(apex, b)] = (g_b, t_wall)
+
+    def _wall_corner(self, neighbour: int, corner: Point, dx: float, dy: float, t_wall: float) -> Point:
+        """The point from ``corner`` along (dx, dy) that is ``t_wall`` from the neighbouring
+        edge's line: where a half-hip's wall top meets that slope."""
+        na, nb = self.edges[neighbour]
+        nx, ny = nb[0] - na[0], nb[1] - na[1]
+        sine = abs(dx * ny - dy * nx) / _length(na, nb)
+        if sine < NEGLIGIBLE:
+            raise ShapeError("half-hip beside a straight corner")
+        reach = t_wall / sine
+        return (corner[0] + dx * reach, corner[1] + dy * reach)
+
+
+def _moved_faces(faces: list[Face], ends: _GabledEnds) -> list[Polygon]:
+    """The faces that are not gabled away, with their apexes moved (and a half-hip's wall
+    top points put in between a corner and a moved apex)."""
     polygons: list[Polygon] = []
     for k in range(len(faces)):
         ring: list[Any] = faces[k]
-        if k in gables or len(ring) < 3:
+        if k in ends.gables or len(ring) < 3:
             continue
         xy: list[Any] = []
         ts: list[Any] = []
@@ -556,15 +586,15 @@ def _gabled_faces(outline: Any, holes: Any = (), share: float = 1.0, clean: bool
         for i in range(n):
             node = ring[i]
             p = node[0]
-            xy.append(moved.get(p, p))
+            xy.append(ends.moved.get(p, p))
             ts.append(node[1])
-            if inserts:  # (half-hips only)
-                extra = inserts.get((p, ring[(i + 1) % n][0]))
-                if extra is not None:  # the wall's top point between a corner and a moved apex
+            if ends.inserts:
+                extra = ends.inserts.get((p, ring[(i + 1) % n][0]))
+                if extra is not None:
                     xy.append(extra[0])
                     ts.append(extra[1])
         polygons.append((xy, ts))
-    return rings, polygons + hips, gables, top
+    return polygons
 
 
 def _split_at(a: Any, ta: float, b: Any, tb: float, level: float) -> Point:
@@ -593,7 +623,8 @@ def _interp(x: float, xs: list[float], ys: list[float]) -> float:
     return slope * (x - xs[j]) + ys[j]
 
 
-def _profiled(outline: Any, eave: float, height: float, holes, profile, clean: bool = False) -> Roof:
+def _profiled(outline: Ring, eave: float, height: float, holes: list[Ring], profile: list[tuple[float, float]],
+              clean: bool = False) -> Roof:
     """A gabled roof on any footprint whose slopes follow ``profile``: (share of the way
     in to the highest ridge, share of the height) pairs from (0, 0) to (1, 1).
 
@@ -601,7 +632,7 @@ def _profiled(outline: Any, eave: float, height: float, holes, profile, clean: b
     to their eaves), each band a plane; gables follow the profile too. Wings narrower
     than the widest stop lower on the profile, as their gabled ridges stop lower.
     """
-    rings, polygons, gables, top = _gabled_faces(outline, holes, clean=clean)
+    rings, polygons, gables, top = _gabled_faces(outline, holes, 1.0, clean)
     shares = [float(s) for s, _ in profile]
     heights = [float(z) for _, z in profile]
     levels = [s * top for s in shares[1:-1]]
@@ -633,7 +664,7 @@ def _profiled(outline: Any, eave: float, height: float, holes, profile, clean: b
                     pts = [(p[0], p[1], z_of(pt)) for p, pt in piece]
                     for k in range(1, len(pts) - 1):
                         a, b, c = pts[0], pts[k], pts[k + 1]
-                        if abs((b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0])) > 1e-14:
+                        if abs(twice_area(a[0], a[1], b[0], b[1], c[0], c[1])) > NO_AREA_M2:
                             tris.append((a, b, c))
     tops = _flat_tops(rings[0], eave, rings[1:])
     for k, ((foot, t_foot),) in gables.items():
@@ -647,8 +678,9 @@ def _profiled(outline: Any, eave: float, height: float, holes, profile, clean: b
     return _closed(Roof(tris, tops, eave + height))
 
 
-def pyramidal(outline: Any, eave: float, height: float, holes=()) -> Roof:
+def pyramidal(site: RoofSite) -> Roof:
     """All faces meet at one apex above the centroid (the footprint must be star-shaped around it)."""
+    outline, eave, height = site.outline, site.eave, site.height
     cx, cy = _star_centre(outline)
     ring = _ring(outline)
     n = len(ring)
@@ -657,7 +689,7 @@ def pyramidal(outline: Any, eave: float, height: float, holes=()) -> Roof:
     return Roof(tris, _flat_tops(ring, eave), eave + height)
 
 
-def _centroid(outline: Any) -> Point:
+def _centroid(outline: Ring) -> Point:
     ring = _ring(outline)
     n = len(ring)
     twice_area = sx = sy = 0.0
@@ -670,19 +702,19 @@ def _centroid(outline: Any) -> Point:
     return (sx / (3 * twice_area), sy / (3 * twice_area))
 
 
-def _star_centre(outline: Any) -> Point:
+def _star_centre(outline: Ring) -> Point:
     """The centroid, when every edge sees it on its inner side (else ShapeError)."""
     cx, cy = _centroid(outline)
     ring = _ring(outline)
     n = len(ring)
     for i in range(n):
         (ax, ay), (bx, by) = ring[i], ring[(i + 1) % n]
-        if (bx - ax) * (cy - ay) - (by - ay) * (cx - ax) <= 1e-9:
+        if twice_area(ax, ay, bx, by, cx, cy) <= FLAT_CORNER_M2:
             raise ShapeError("the footprint is not star-shaped around its centroid")
     return (cx, cy)
 
 
-def _lofted(outline: Any, eave: float, height: float, holes, profile, shape: str) -> Roof:
+def _lofted(outline: Ring, eave: float, height: float, profile: list[tuple[float, float]]) -> Roof:
     """Rings of the outline scaled about its centroid, stacked up to an apex.
 
     ``profile`` lists (height share, scale) from the eaves (0, 1) to the top (1, 0);
@@ -707,17 +739,19 @@ def _lofted(outline: Any, eave: float, height: float, holes, profile, shape: str
     return Roof(tris, _flat_tops(ring, eave), eave + height)
 
 
-def dome(outline: Any, eave: float, height: float, holes=()) -> Roof:
+def dome(site: RoofSite) -> Roof:
     """A dome: a quarter circle in profile."""
     angles = np.linspace(0, np.pi / 2, 9)
-    return _lofted(outline, eave, height, holes, list(zip(np.sin(angles), np.cos(angles))), "dome")
+    return _lofted(site.outline, site.eave, site.height, list(zip(np.sin(angles), np.cos(angles))))
 
 
-def onion(outline: Any, eave: float, height: float, holes=()) -> Roof:
+#: The onion dome's profile: (height share, scale) pairs.
+_ONION = [(0.0, 1.0), (0.12, 1.16), (0.3, 1.24), (0.48, 1.12), (0.63, 0.82), (0.78, 0.45), (0.9, 0.18), (1.0, 0.0)]
+
+
+def onion(site: RoofSite) -> Roof:
     """An onion dome: it swells past the walls, then draws to a point."""
-    profile = [(0.0, 1.0), (0.12, 1.16), (0.3, 1.24), (0.48, 1.12), (0.63, 0.82), (0.78, 0.45), (0.9, 0.18),
-               (1.0, 0.0)]
-    return _lofted(outline, eave, height, holes, profile, "onion")
+    return _lofted(site.outline, site.eave, site.height, _ONION)
 
 
 def _upward(tris: list[Any]) -> list[Any]:
@@ -730,7 +764,7 @@ def _upward(tris: list[Any]) -> list[Any]:
     return out
 
 
-def _rectangle(outline: Any, holes: Any, shape: str, across: bool = False) -> tuple[int, list[Point]]:
+def _rectangle(outline: Ring, holes: Sequence[Ring], shape: str, across: bool = False) -> tuple[int, list[Point]]:
     """Corners a, b, c, d with a-b a short side (a long one when ``across``), counter-clockwise,
     for rectangle-only shapes: their ridge runs from a-b to c-d."""
     if not _rectangular(outline, holes):
@@ -752,8 +786,8 @@ def _along(p: Point, q: Point, s: float) -> Point:
     return (p[0] + (q[0] - p[0]) * s, p[1] + (q[1] - p[1]) * s)
 
 
-def _vault(outline: Any, eave: float, height: float, holes: Any, shape: str, profile: list[tuple[float, float]],
-           across: bool = False) -> Roof:
+def _vault(outline: Ring, eave: float, height: float, holes: Sequence[Ring], shape: str,
+           profile: list[tuple[float, float]], across: bool = False) -> Roof:
     """A roof whose cross-section ``profile`` (share across the short side, share of the
     height) runs the length of a rectangle (its width when ``across``), with gable walls at both ends."""
     k, (a, b, c, d) = _rectangle(outline, holes, shape, across)
@@ -769,7 +803,7 @@ def _vault(outline: Any, eave: float, height: float, holes: Any, shape: str, pro
     return Roof(_upward(tris), tops, eave + height * max(z for _, z in profile))
 
 
-def _rectangular(outline: Any, holes: Any) -> bool:
+def _rectangular(outline: Ring, holes: Sequence[Ring]) -> bool:
     """Whether the footprint is a rectangle without courtyards (closed-form roofs)."""
     if len(holes) or len(outline) != 4:
         return False
@@ -777,49 +811,60 @@ def _rectangular(outline: Any, holes: Any) -> bool:
     sides = [(ring[(i + 1) % 4][0] - ring[i][0], ring[(i + 1) % 4][1] - ring[i][1]) for i in range(4)]
     for i in range(4):
         (ux, uy), (vx, vy) = sides[i], sides[(i + 1) % 4]
-        if abs(ux * vx + uy * vy) > 1e-6 * (ux * ux + uy * uy):
+        if abs(ux * vx + uy * vy) > RIGHT_ANGLE_COS * (ux * ux + uy * uy):
             return False
     return True
 
 
-def round_roof(outline: Any, eave: float, height: float, holes=(), segments: int = 10,
-               across: bool = False, clean: bool = False) -> Roof:
+#: Straight pieces a round roof's cross-section is made of.
+ROUND_SEGMENTS: Final = 10
+
+
+def round_roof(site: RoofSite) -> Roof:
     """A barrel vault (OSM roof:shape=round): along the longer side of a rectangle, and on
     other footprints over each wing of their gabled roof."""
-    angles = np.linspace(0.0, np.pi, segments + 1)
+    outline, eave, height, holes = site.outline, site.eave, site.height, site.holes
+    angles = np.linspace(0.0, np.pi, ROUND_SEGMENTS + 1)
     if _rectangular(outline, holes):
         return _vault(outline, eave, height, holes, "round", list(zip((1 - np.cos(angles)) / 2, np.sin(angles))),
-                      across)
-    half = angles[: segments // 2 + 1]
-    return _profiled(outline, eave, height, holes, list(zip(1 - np.cos(half), np.sin(half))), clean)
+                      site.across)
+    half = angles[: ROUND_SEGMENTS // 2 + 1]
+    return _profiled(outline, eave, height, holes, list(zip(1 - np.cos(half), np.sin(half))), site.clean)
 
 
 #: The gambrel's cross-section: the lower slope takes 68% of the height in 36% of the run.
 _GAMBREL = [(0.0, 0.0), (0.36, 0.68), (1.0, 1.0)]
 
 
-def gambrel(outline: Any, eave: float, height: float, holes=(), across: bool = False, clean: bool = False) -> Roof:
+def gambrel(site: RoofSite) -> Roof:
     """Two slopes a side, the lower steep: a barn roof along the longer side of a rectangle,
     and on other footprints over each wing of their gabled roof."""
+    outline, eave, height, holes = site.outline, site.eave, site.height, site.holes
     if _rectangular(outline, holes):
         half = [(s / 2, z) for s, z in _GAMBREL]
-        return _vault(outline, eave, height, holes, "gambrel", half + [(1 - s, z) for s, z in half[-2::-1]], across)
-    return _profiled(outline, eave, height, holes, _GAMBREL, clean)
+        return _vault(outline, eave, height, holes, "gambrel", half + [(1 - s, z) for s, z in half[-2::-1]],
+                      site.across)
+    return _profiled(outline, eave, height, holes, _GAMBREL, site.clean)
 
 
-def saltbox(outline: Any, eave: float, height: float, holes=(), across: bool = False) -> Roof:
+def saltbox(site: RoofSite) -> Roof:
     """A gabled roof whose ridge stands off-centre: one slope short and steep, one long."""
-    return _vault(outline, eave, height, holes, "saltbox", [(0.0, 0.0), (0.35, 1.0), (1.0, 0.0)], across)
+    return _vault(site.outline, site.eave, site.height, site.holes, "saltbox", [(0.0, 0.0), (0.35, 1.0), (1.0, 0.0)],
+                  site.across)
 
 
-def half_hipped(outline: Any, eave: float, height: float, holes=(), gable_share: float = 0.5,
-                across: bool = False, clean: bool = False) -> Roof:
-    """A gabled roof whose gables stop at ``gable_share`` of the height, with small hips
-    above at the slopes' pitch: in closed form on a rectangle, and from the skeleton on
-    other footprints (each wing's end half-hipped)."""
+#: The share of the roof's height a half-hipped roof's gables rise to.
+HALF_HIP_GABLE_SHARE: Final = 0.5
+
+
+def half_hipped(site: RoofSite) -> Roof:
+    """A gabled roof whose gables stop at :data:`HALF_HIP_GABLE_SHARE` of the height, with
+    small hips above at the slopes' pitch: in closed form on a rectangle, and from the
+    skeleton on other footprints (each wing's end half-hipped)."""
+    outline, eave, height, holes, gable_share = site.outline, site.eave, site.height, site.holes, HALF_HIP_GABLE_SHARE
     if not _rectangular(outline, holes):
-        return _skeleton_gabled(outline, eave, height, holes, gable_share, clean)
-    k, corners = _rectangle(outline, holes, "half-hipped", across)
+        return _skeleton_gabled(outline, eave, height, holes, gable_share, site.clean)
+    k, corners = _rectangle(outline, holes, "half-hipped", site.across)
     a, b, c, d = (np.array(p, dtype=np.float64) for p in corners)
     width, length = float(np.linalg.norm(b - a)), float(np.linalg.norm(c - b))
     ey, ex = (b - a) / width, (c - b) / length
@@ -845,19 +890,19 @@ def half_hipped(outline: Any, eave: float, height: float, holes=(), gable_share:
     return Roof(_upward(tris), tops, eave + height)
 
 
-def _is_convex(outline: Any) -> bool:
+def _is_convex(outline: Ring) -> bool:
     d = np.roll(outline, -1, axis=0) - outline
     cross = d[:, 0] * np.roll(d[:, 1], -1) - d[:, 1] * np.roll(d[:, 0], -1)
-    return bool((cross > -1e-12).all())
+    return bool((cross > -SLIVER_M2).all())
 
 
-def _cross(outline: Any, eave: float, height: float, hips: bool) -> Roof:
+def _cross(ring: Ring, eave: float, height: float, hips: bool) -> Roof:
     """Ridges from the centre to every edge, with a gable (or a hip) at each end.
 
     For convex footprints; on footprints with inner corners the skeleton roofs
     already cross (``gabled`` and ``hipped`` give the cross forms there).
     """
-    outline = np.asarray(outline, dtype=np.float64)
+    outline = np.asarray(ring, dtype=np.float64)
     n = len(outline)
     c = outline.mean(axis=0)
     centre = np.array([*c, eave + height])
@@ -869,7 +914,7 @@ def _cross(outline: Any, eave: float, height: float, hips: bool) -> Roof:
             normal = np.array([-e[1], e[0]]) / np.linalg.norm(e)
             gaps.append(abs(float(np.dot(c - outline[i], normal))))
         inset = 0.35 * min(gaps)
-    tris, tops = [], _flat_tops(outline, eave)
+    tris, tops = [], _flat_tops(ring, eave)
     for i in range(n):
         a, b = outline[i], outline[(i + 1) % n]
         m = (a + b) / 2
@@ -885,20 +930,26 @@ def _cross(outline: Any, eave: float, height: float, hips: bool) -> Roof:
     return Roof(tris, tops, eave + height)
 
 
-def cross_gabled(outline: Any, eave: float, height: float, holes=(), clean: bool = False) -> Roof:
-    return _cross(outline, eave, height, hips=False) if _is_convex(outline) else \
-        gabled(outline, eave, height, clean=clean)
+def cross_gabled(site: RoofSite) -> Roof:
+    """Gabled ridges from the centre to every side of a convex footprint; the gabled roof
+    on others (whose inner corners already cross its ridges)."""
+    return _cross(site.outline, site.eave, site.height, hips=False) if _is_convex(site.outline) else gabled(site)
 
 
-def cross_hipped(outline: Any, eave: float, height: float, holes=(), clean: bool = False) -> Roof:
-    return _cross(outline, eave, height, hips=True) if _is_convex(outline) else \
-        hipped(outline, eave, height, clean=clean)
+def cross_hipped(site: RoofSite) -> Roof:
+    """Hipped ridges from the centre to every side of a convex footprint; the hipped roof
+    on others."""
+    return _cross(site.outline, site.eave, site.height, hips=True) if _is_convex(site.outline) else hipped(site)
 
 
-def mansard(outline: Any, eave: float, height: float, holes=(), lower_share: float = 0.7,
-            clean: bool = False) -> Roof:
+#: The share of a mansard roof's height its steep lower slopes take.
+MANSARD_LOWER_SHARE: Final = 0.7
+
+
+def mansard(site: RoofSite) -> Roof:
     """A steep lower slope up to a break line set in from the walls, then a low hipped top."""
-    rings, faces, slope = _skeleton(outline, eave, height, clean=clean)
+    outline, eave, height, lower_share = site.outline, site.eave, site.height, MANSARD_LOWER_SHARE
+    rings, faces, slope = _skeleton(outline, eave, height, [], site.clean)
     pts = rings[0]
     first_event = min(t for ring in faces for _, t in ring if t > 0)
     inset = min(0.6 * first_event, 0.25 * max(t for ring in faces for _, t in ring))
@@ -912,7 +963,7 @@ def mansard(outline: Any, eave: float, height: float, holes=(), lower_share: flo
     for i in range(n):  # the wavefront at time ``inset``: each vertex along its bisector
         (nax, nay), (nbx, nby) = normals[i - 1], normals[i]
         det = nax * nby - nay * nbx
-        vx, vy = ((nby - nay) / det, (nax - nbx) / det) if abs(det) > 1e-12 else (nax, nay)
+        vx, vy = ((nby - nay) / det, (nax - nbx) / det) if abs(det) > PARALLEL_SINE else (nax, nay)
         inner.append((pts[i][0] + vx * inset, pts[i][1] + vy * inset))
     z_break = eave + lower_share * height
     tris: list[Any] = []
@@ -921,6 +972,6 @@ def mansard(outline: Any, eave: float, height: float, holes=(), lower_share: flo
         A, B = (*pts[i], eave), (*pts[j], eave)
         C, D = (*inner[j], z_break), (*inner[i], z_break)
         tris += [(A, B, C), (A, C, D)]
-    upper = hipped(inner, z_break, height * (1 - lower_share))
+    upper = hipped(RoofSite(inner, z_break, height * (1 - lower_share)))
     return Roof(tris + upper.triangles, _flat_tops(pts, eave), eave + height)
 

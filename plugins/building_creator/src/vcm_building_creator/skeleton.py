@@ -11,8 +11,8 @@ is the time the wavefront reached it, so a roof of pitch ``p`` has height
 Event-driven, after Felkel and Obdrzalek (1998), recomputing all candidate events
 after each one: O(n^3) for n vertices, a fraction of a millisecond for a building
 footprint. Plain floats and lists throughout, typed for mypyc, which compiles this
-module when the plugin is installed (numpy calls on 2-vectors cost more than the
-arithmetic they do).
+module when the plugin is installed (speed: loops, not numpy, on a footprint's few
+corners; ``docs/speed.md``). Tolerances come from :mod:`vcm_building_creator.kernel`.
 """
 
 from __future__ import annotations
@@ -24,7 +24,21 @@ import numpy as np
 from librt.vecs import append, vec
 from mypy_extensions import i64
 
-EPS: Final = 1e-9
+from vcm_building_creator import kernel
+from vcm_building_creator.kernel import (
+    COLLAPSED_M,
+    NEGLIGIBLE,
+    PARALLEL_SINE,
+    SAME_PLACE_DIGITS,
+    SAME_PLACE_M,
+    SKELETON_SNAP_M,
+    TIE_M,
+    collinear,
+    longer_than,
+    repeats_first,
+    shorter_than,
+)
+from vcm_building_creator.speed import has, identity, order_by, root, zeros
 
 Point = tuple[float, float]
 Ring = list[Point]
@@ -77,12 +91,6 @@ class Arc:
         self.right = right
 
 
-#: Edges this close to antiparallel (the sine of the angle between their normals) meet
-#: at a ridge's end: a vertex between them stays put (see :meth:`_Polygon.steer`). A
-#: wedge this thin is 0.01 mm wide 100 m from its tip.
-ANTIPARALLEL = 1e-7
-
-
 class _Polygon:
     """The cleaned rings' corners and edge normals, edges numbered ring after ring."""
 
@@ -106,13 +114,13 @@ class _Polygon:
         nbx, nby = self.normals[v.right]
         det = nax * nby - nay * nbx
         dot = nax * nbx + nay * nby
-        if abs(det) < 1e-12 and dot > 0:
+        if abs(det) < PARALLEL_SINE and dot > 0:
             v.vx, v.vy = nax, nay  # collinear edges: the vertex moves with them
             return
-        if abs(det) < ANTIPARALLEL and dot < 0:
+        if abs(det) < kernel.ANTIPARALLEL_SINE and dot < 0:
             # Antiparallel edges whose wavefronts have met: the region between them has
             # no width left, so the vertex stays where it is while the rest of its
-            # wavefront collapses onto it (a ridge's end). Within ANTIPARALLEL of it, too:
+            # wavefront collapses onto it (a ridge's end). Nearly antiparallel, too:
             # the bisector's speed, 2 / det, would carry the vertex metres in the
             # rounding of the next event's time (a T whose arms are equally wide meets
             # such edges where they all collapse at once).
@@ -125,8 +133,7 @@ class _Polygon:
 def _clean(points: list[Point]) -> Ring:
     """Counter-clockwise, without repeated or collinear vertices."""
     pts = list(points)
-    if len(pts) > 1 and math.isclose(pts[0][0], pts[-1][0], rel_tol=1e-5, abs_tol=1e-8) and \
-            math.isclose(pts[0][1], pts[-1][1], rel_tol=1e-5, abs_tol=1e-8):
+    if len(pts) > 1 and repeats_first(pts[0], pts[-1]):
         pts = pts[:-1]
     n = len(pts)
     area = 0.0
@@ -138,29 +145,16 @@ def _clean(points: list[Point]) -> Ring:
     while changed and len(pts) >= 3:
         changed = False
         keep: list[Any] = []
-        given: list[Any] = pts  # (kept as the very objects: typed, each would be boxed afresh)
+        given: list[Any] = pts  # speed: the points as held, not boxed afresh (docs/speed.md)
         n = len(pts)
         for i in range(n):
             ax, ay = pts[i - 1]
             bx, by = pts[i]
             cx, cy = pts[(i + 1) % n]
-            # math.hypot's answers, asked of it only where squared lengths cannot tell
-            # (compiled, it is a call through Python; most corners are far from both limits).
             abx, aby, bcx, bcy = bx - ax, by - ay, cx - bx, cy - by
-            ab2, bc2 = abx * abx + aby * aby, bcx * bcx + bcy * bcy
-            if ab2 < 0.999999e-18 or (ab2 <= 1.000001e-18 and math.hypot(abx, aby) < 1e-9):
-                changed = True
-                continue
-            cross = abx * bcy - aby * bcx
-            # the corner is straight where |cross| < 1e-12 * max(1, |ab| |bc|)
-            rough = 1e-12 * max(1.0, math.sqrt(ab2 * bc2))
-            if abs(cross) > rough * (1.0 + 1e-9):
-                straight = False
-            elif abs(cross) < rough * (1.0 - 1e-9):
-                straight = True
-            else:
-                straight = abs(cross) < 1e-12 * max(1.0, math.hypot(abx, aby) * math.hypot(bcx, bcy))
-            if straight and abx * bcx + aby * bcy > 0:
+            repeated = shorter_than(abx, aby, SAME_PLACE_M)
+            straight_on = collinear(abx, aby, bcx, bcy) and abx * bcx + aby * bcy > 0
+            if repeated or straight_on:
                 changed = True
                 continue
             keep.append(given[i])
@@ -287,11 +281,9 @@ Event = tuple[float, int, int, int, int, int]
 
 
 def _arc(arcs: list[Arc], v: _Vertex, px: float, py: float, t: float) -> None:
-    dx, dy = px - v.ox, py - v.oy
-    d2 = dx * dx + dy * dy
-    # math.hypot(dx, dy) > 1e-9, asked of math.hypot only where the squared distance is
-    # too close to tell (compiled, math.hypot is a call through Python).
-    if t - v.t0 > 1e-9 or d2 > 1.000001e-18 or (d2 >= 0.999999e-18 and math.hypot(dx, dy) > 1e-9):
+    """Add the arc ``v`` traced from where it set out to (px, py) at time ``t``, unless it
+    has neither length nor duration."""
+    if t - v.t0 > SAME_PLACE_M or longer_than(px - v.ox, py - v.oy, SAME_PLACE_M):
         arcs.append(Arc((v.ox, v.oy), v.t0, (px, py), t, v.left, v.right))
 
 
@@ -306,8 +298,8 @@ def _finish_small(lav: list[_Vertex], now: float, arcs: list[Arc]) -> bool:
     if m < 2:
         return False
     if m >= 3:
-        # Cheap test first: a wavefront that still encloses area moves on. Every event
-        # asks it of every wavefront, so it walks the corners without making lists.
+        # A wavefront that still encloses area moves on (every event asks this of every
+        # wavefront, so it walks the corners without making lists).
         first = lav[0]
         x0, y0 = first.base_x() + first.vx * now, first.base_y() + first.vy * now
         px, py = x0, y0
@@ -323,62 +315,57 @@ def _finish_small(lav: list[_Vertex], now: float, arcs: list[Arc]) -> bool:
         area += px * y0 - py * x0
         area *= 0.5
         extent = max(hi_x - lo_x, hi_y - lo_y)
-        if abs(area) > 1e-7 * max(extent, 1.0):
+        if abs(area) > COLLAPSED_M * max(extent, 1.0):
             return True
     xs = [v.base_x() + v.vx * now for v in lav]
     ys = [v.base_y() + v.vy * now for v in lav]
     i, j = 0, 1
     if m >= 3:
-        far = -1.0
+        far = -1.0  # the two corners farthest apart give the ridge's line
         for qa in range(m):
             for qb in range(m):
                 dx, dy = xs[qa] - xs[qb], ys[qa] - ys[qb]
-                # math.hypot only where it could beat the farthest so far (compiled, it
-                # is a call through Python): a squared distance this far below cannot.
-                if far > 0.0 and dx * dx + dy * dy < far * far * (1.0 - 1e-9):
-                    continue
-                d = math.hypot(dx, dy)
-                if d > far:
-                    far, i, j = d, qa, qb
+                if far < 0.0 or longer_than(dx, dy, far):
+                    far, i, j = math.hypot(dx, dy), qa, qb
         sx, sy = xs[i] - xs[j], ys[i] - ys[j]
     else:
         sx, sy = xs[1] - xs[0], ys[1] - ys[0]
     length = math.hypot(sx, sy)
-    ux, uy = (sx / length, sy / length) if length > 1e-12 else (1.0, 0.0)
+    ux, uy = (sx / length, sy / length) if length > TIE_M else (1.0, 0.0)
     bx, by = xs[0], ys[0]
     if m >= 3:
         off = 0.0
         for q in range(m):
             off = max(off, abs((xs[q] - bx) * uy - (ys[q] - by) * ux))
-        if off > 1e-7:
+        if off > COLLAPSED_M:
             return True
     for q in range(m):  # vertices created at ``now`` are already where they stop
-        if now - lav[q].t0 > 1e-12:
+        if now - lav[q].t0 > TIE_M:
             _arc(arcs, lav[q], xs[q], ys[q], now)
     coord = [(xs[q] - bx) * ux + (ys[q] - by) * uy for q in range(m)]
     forward: list[tuple[float, float, int]] = []
     backward: list[tuple[float, float, int]] = []
     for q in range(m):
         ca, cb, e = coord[q], coord[(q + 1) % m], lav[q].right
-        if cb > ca + 1e-9:
+        if cb > ca + SAME_PLACE_M:
             forward.append((ca, cb, e))
-        elif ca > cb + 1e-9:
+        elif ca > cb + SAME_PLACE_M:
             backward.append((cb, ca, e))
     exact: dict[float, Point] = {}
     for q in range(m):  # the last corner at a cut gives its position, as ever
-        exact[round(coord[q], 9)] = (xs[q], ys[q])
+        exact[round(coord[q], SAME_PLACE_DIGITS)] = (xs[q], ys[q])
     cuts = sorted(exact)
     for k in range(len(cuts) - 1):
         c0, c1 = cuts[k], cuts[k + 1]
         mid = (c0 + c1) / 2
         f = -1
         for lo, hi, e in forward:
-            if lo - 1e-9 <= mid <= hi + 1e-9:
+            if lo - SAME_PLACE_M <= mid <= hi + SAME_PLACE_M:
                 f = e
                 break
         g = -1
         for lo, hi, e in backward:
-            if lo - 1e-9 <= mid <= hi + 1e-9:
+            if lo - SAME_PLACE_M <= mid <= hi + SAME_PLACE_M:
                 g = e
                 break
         if f >= 0 and g >= 0:
@@ -386,63 +373,52 @@ def _finish_small(lav: list[_Vertex], now: float, arcs: list[Arc]) -> bool:
     return False
 
 
-#: Per wavefront edge (from vertex k to k + 1), _ROW numbers: its normal, the offset of
-#: its line at t = 0, and both end vertices' paths (position at t = 0 and velocity).
+#: A wavefront edge (from vertex k to k + 1) as a row of _ROW numbers in an event
+#: search's table: its normal, the offset of its line at t = 0, and its end vertices'
+#: paths (where each was at t = 0, and its velocity). The names are offsets in the row.
+_NX: Final = 0
+_NY: Final = 1
+_OFFSET: Final = 2
+_AX: Final = 3
+_AY: Final = 4
+_AVX: Final = 5
+_AVY: Final = 6
+_BX: Final = 7
+_BY: Final = 8
+_BVX: Final = 9
+_BVY: Final = 10
 _ROW: Final = 11
 
 
 def _next_event(lavs: list[list[_Vertex]], poly: _Polygon, now: float) -> Event | None:
     """The earliest event: the first edge to shrink to nothing or reflex vertex to reach
-    an edge, over every wavefront (a loop over floats: numpy calls on a footprint's few
-    vertices cost more than they save, at every size measured)."""
+    an edge, over every wavefront."""
     nrm, pts = poly.normals, poly.pts
-    # Each wavefront's edge rows, unboxed: every event makes them afresh, and as tuples
-    # of floats they were most of a footprint's allocations.
-    tables: list[vec[float]] = []
-    for lav in lavs:
-        m = len(lav)
-        table: vec[float] = vec[float]()
-        for k in range(m):
-            x, y = lav[k], lav[(k + 1) % m]
-            e = x.right
-            nex, ney = nrm[e]
-            px, py = pts[e]
-            table = append(table, nex)
-            table = append(table, ney)
-            table = append(table, px * nex + py * ney)
-            table = append(table, x.base_x())
-            table = append(table, x.base_y())
-            table = append(table, x.vx)
-            table = append(table, x.vy)
-            table = append(table, y.base_x())
-            table = append(table, y.base_y())
-            table = append(table, y.vx)
-            table = append(table, y.vy)
-        tables.append(table)
+    tables = [_edge_table(lav, nrm, pts) for lav in lavs]
     best: Event | None = None
     best_t = math.inf
-    low = now - 1e-9
+    low = now - SAME_PLACE_M
     for li in range(len(lavs)):
         lav = lavs[li]
         m = len(lav)
         table = tables[li]
         for i in range(m):
             at = _ROW * i
-            nex, ney = table[at], table[at + 1]
-            ax, ay, avx, avy = table[at + 3], table[at + 4], table[at + 5], table[at + 6]
-            bx, by, bvx, bvy = table[at + 7], table[at + 8], table[at + 9], table[at + 10]
+            nex, ney = table[at + _NX], table[at + _NY]
+            ax, ay, avx, avy = table[at + _AX], table[at + _AY], table[at + _AVX], table[at + _AVY]
+            bx, by, bvx, bvy = table[at + _BX], table[at + _BY], table[at + _BVX], table[at + _BVY]
             dx, dy = ney, -nex  # the edge's direction
             cx, cy = bx - ax, by - ay
             wx, wy = bvx - avx, bvy - avy
-            if (cx + wx * now) * dx + (cy + wy * now) * dy <= 1e-9:
+            if (cx + wx * now) * dx + (cy + wy * now) * dy <= SAME_PLACE_M:
                 # Already of no length (several events at one instant): collapse it now.
-                if best is None or now < best_t - 1e-12:
+                if best is None or now < best_t - TIE_M:
                     best, best_t = (now, EDGE, li, i, -1, -1), now
                 continue
-            wd = wx * dx + wy * dy
-            if wd < -EPS:
+            wd = wx * dx + wy * dy  # how fast it grows
+            if wd < -NEGLIGIBLE:
                 t = -(cx * dx + cy * dy) / wd
-                if t >= now - 1e-9 and (best is None or t < best_t - 1e-12):
+                if t >= low and (best is None or t < best_t - TIE_M):
                     best_t = max(t, now)
                     best = (best_t, EDGE, li, i, -1, -1)
         # Then this wavefront's splits (after its edge events, so an edge event wins a tie).
@@ -450,7 +426,7 @@ def _next_event(lavs: list[list[_Vertex]], poly: _Polygon, now: float) -> Event 
             r = lav[i]
             nax, nay = nrm[r.left]
             nbx, nby = nrm[r.right]
-            if nax * nby - nay * nbx >= -EPS:
+            if nax * nby - nay * nbx >= -NEGLIGIBLE:
                 continue  # not a reflex vertex
             rx, ry, rvx, rvy = r.base_x(), r.base_y(), r.vx, r.vy
             for lj in range(len(tables)):
@@ -461,23 +437,39 @@ def _next_event(lavs: list[list[_Vertex]], poly: _Polygon, now: float) -> Event 
                     if own and (k == i or (k + 1) % mt == i):
                         continue
                     at = _ROW * k
-                    nex, ney, pd = target[at], target[at + 1], target[at + 2]
-                    xx, xy, xvx, xvy = target[at + 3], target[at + 4], target[at + 5], target[at + 6]
-                    yx, yy, yvx, yvy = target[at + 7], target[at + 8], target[at + 9], target[at + 10]
-                    denom = 1.0 - (rvx * nex + rvy * ney)
-                    if denom <= EPS:
+                    nex, ney, pd = target[at + _NX], target[at + _NY], target[at + _OFFSET]
+                    xx, xy, xvx, xvy = target[at + _AX], target[at + _AY], target[at + _AVX], target[at + _AVY]
+                    yx, yy, yvx, yvy = target[at + _BX], target[at + _BY], target[at + _BVX], target[at + _BVY]
+                    denom = 1.0 - (rvx * nex + rvy * ney)  # how fast the vertex nears the edge's line
+                    if denom <= NEGLIGIBLE:
                         continue
                     t = (rx * nex + ry * ney - pd) / denom
-                    if t < low or (best is not None and t >= best_t - 1e-12):
+                    if t < low or (best is not None and t >= best_t - TIE_M):
                         continue
                     hx, hy = rx + rvx * t, ry + rvy * t
                     sx, sy = xx + xvx * t, xy + xvy * t
                     length = (yx + yvx * t - sx) * ney - (yy + yvy * t - sy) * nex
                     along = (hx - sx) * ney - (hy - sy) * nex
-                    if -1e-9 <= along <= length + 1e-9 and length > 1e-9:
+                    if -SAME_PLACE_M <= along <= length + SAME_PLACE_M and length > SAME_PLACE_M:
                         best_t = max(t, now)
                         best = (best_t, SPLIT if own else MERGE, li, i, k, lj)
     return best
+
+
+def _edge_table(lav: list[_Vertex], normals: list[Point], pts: list[Point]) -> vec[float]:
+    """The wavefront's edges as rows of :data:`_ROW` unboxed numbers (speed: an unboxed
+    vector, not a tuple per edge; every event makes them afresh)."""
+    m = len(lav)
+    table: vec[float] = vec[float]()
+    for k in range(m):
+        a, b = lav[k], lav[(k + 1) % m]
+        e = a.right
+        nex, ney = normals[e]
+        px, py = pts[e]
+        table = append(append(append(table, nex), ney), px * nex + py * ney)  # _NX, _NY, _OFFSET
+        table = append(append(append(append(table, a.base_x()), a.base_y()), a.vx), a.vy)  # _AX .. _AVY
+        table = append(append(append(append(table, b.base_x()), b.base_y()), b.vx), b.vy)  # _BX .. _BVY
+    return table
 
 
 def edges_of(rings: Any) -> list[tuple[Any, Any]]:
@@ -489,23 +481,17 @@ def edges_of(rings: Any) -> list[tuple[Any, Any]]:
 Face = list[tuple[Point, float]]  # a ring of (point, time)
 
 
-#: Skeleton nodes closer than this are one node (metres, for footprints in metres).
-SNAP: Final = 1e-3
-
-
 def _clusters(xs: vec[float], ys: vec[float], tol: float) -> vec[i64]:
     """For each point (``xs[i]``, ``ys[i]``), the index of the first point of its cluster:
-    points closer than ``tol`` (in x and in y) are one, transitively."""
-    # No dict: keying points by value hashed a tuple per point (boxed afresh, compiled),
-    # most of the time this took. Exact repeats (arcs share their ends) are simply
-    # pairs at distance 0 in the sweep.
+    points closer than ``tol`` (in x and in y) are one, transitively.
+
+    A sweep over x finds the close pairs and a union-find joins them; a cluster's root
+    is its lowest index, whatever the order the pairs are found in. Exact repeats (arcs
+    share their ends) are pairs at distance 0 (speed: no dict keyed by points).
+    """
     n = len(xs)
-    order = _order_by(xs)
-    # Neighbours in a sweep over x; a cluster's root is its lowest index, whatever the
-    # order the pairs are found in.
-    roots: vec[i64] = vec[i64]()
-    for i in range(n):
-        roots = append(roots, i)
+    order = order_by(xs)
+    roots = identity(n)
     for a in range(n):
         i = order[a]
         xi, yi = xs[i], ys[i]
@@ -514,43 +500,12 @@ def _clusters(xs: vec[float], ys: vec[float], tol: float) -> vec[i64]:
             if xs[j] - xi >= tol:
                 break
             if abs(ys[j] - yi) < tol:
-                ri, rj = _root(roots, i), _root(roots, j)
+                ri, rj = root(roots, i), root(roots, j)
                 if ri != rj:
                     roots[max(ri, rj)] = min(ri, rj)
     for i in range(n):
-        roots[i] = _root(roots, i)
+        roots[i] = root(roots, i)
     return roots
-
-
-#: Up to this many values, :func:`_order_by` sorts by insertion (no Python calls).
-_INSERTION_SORT_MAX: Final = 64
-
-
-def _order_by(values: vec[float]) -> vec[i64]:
-    """The indices of ``values`` in ascending order of value (ties in index order)."""
-    n = len(values)
-    order: vec[i64] = vec[i64]()
-    if n > _INSERTION_SORT_MAX:
-        listed = [values[i] for i in range(n)]
-        for i in sorted(range(n), key=listed.__getitem__):
-            order = append(order, i)
-        return order
-    for i in range(n):
-        order = append(order, i)
-        v = values[i]
-        k = i
-        while k > 0 and values[order[k - 1]] > v:
-            order[k] = order[k - 1]
-            k -= 1
-        order[k] = i
-    return order
-
-
-def _root(roots: vec[i64], i: i64) -> i64:
-    while roots[i] != i:
-        roots[i] = roots[roots[i]]
-        i = roots[i]
-    return i
 
 
 def hipped_faces(points: Any, holes: Any = ()) -> tuple[list[np.ndarray], list[Face]]:
@@ -562,18 +517,17 @@ def hipped_faces(points: Any, holes: Any = ()) -> tuple[list[np.ndarray], list[F
 def ring_faces(rings: list[Ring]) -> list[Face]:
     """Per edge of cleaned rings (:func:`clean_rings`), its roof face as a ring of (point, time).
 
-    Nodes are matched by position. Near-simultaneous events may end arcs up to about
-    a millimetre apart where one node is meant, so positions closer than :data:`SNAP`
-    count as one node and take its first position and time (measured on Helsinki's
-    buildings: without it 16 of 410 roofs had a face missing a corner its neighbour
-    had, and did not close).
+    Nodes are matched by position: positions closer than
+    :data:`~vcm_building_creator.kernel.SKELETON_SNAP_M` count as one node and take its
+    first position and time, or a face could miss a corner its neighbour has, and the
+    roof would not close.
     """
     arcs = skeleton_arcs(rings)
     # Every node position: the rings' corners first (so they stay exactly as given),
     # then each arc's start and end, as unboxed coordinates for the clustering.
     xs: vec[float] = vec[float]()
     ys: vec[float] = vec[float]()
-    corners: list[Any] = []  # the rings' own point objects
+    corners: list[Any] = []  # the rings' own point objects (speed: not boxed afresh)
     for ring in rings:
         given: list[Any] = ring
         for q in range(len(ring)):
@@ -582,12 +536,12 @@ def ring_faces(rings: list[Ring]) -> list[Face]:
             corners.append(given[q])
     base = len(xs)
     for arc in arcs:
-        sx, sy = arc.start  # (one pair at a time: a nested unpacking goes through iterators)
+        sx, sy = arc.start  # speed: a pair at a time
         ex, ey = arc.end
         xs, ys = append(append(xs, sx), ex), append(append(ys, sy), ey)
-    rep = _clusters(xs, ys, SNAP)
+    rep = _clusters(xs, ys, SKELETON_SNAP_M)
     # Each edge's arcs as their ends' node ids, in the arcs' order, packed edge after
-    # edge (the face walk below scans them many times; no tuple per arc).
+    # edge: slots[k] to slots[k + 1] are edge k's (speed: unboxed vectors).
     lefts: vec[i64] = vec[i64]()
     rights: vec[i64] = vec[i64]()
     slots = zeros(base + 1)
@@ -595,7 +549,7 @@ def ring_faces(rings: list[Ring]) -> list[Face]:
         arc = arcs[q]
         left, right = arc.left, arc.right
         lefts, rights = append(lefts, left), append(rights, right)
-        if rep[base + 2 * q] != rep[base + 2 * q + 1]:  # else an arc shorter than SNAP: a node to itself
+        if rep[base + 2 * q] != rep[base + 2 * q + 1]:  # else an arc shorter than the snap: a node to itself
             slots[left + 1] += 1
             if right != left:
                 slots[right + 1] += 1
@@ -616,9 +570,8 @@ def ring_faces(rings: list[Ring]) -> list[Face]:
             firsts[fill[right]], seconds[fill[right]] = ks, ke
             fill[right] += 1
     # Each node's (point, time), made once and shared by every face that has it: the
-    # same values, so the roof builders can key corners by value, and no fresh tuples
-    # per face corner. (Held as objects: typed, mypyc would unbox the pair and box it
-    # afresh wherever it went into a list.)
+    # same values, so the roof builders can key corners by value (speed: held as
+    # objects, not boxed afresh).
     nodes: list[Any] = [None] * len(xs)
     faces: list[Face] = []
     start = 0
@@ -637,15 +590,14 @@ def ring_faces(rings: list[Ring]) -> list[Face]:
             seen: vec[i64] = append(append(vec[i64](), rep[k]), current)
             for _turn in range(len(arcs) + 2):
                 # The next node: the first unseen one that an arc of this face joins to
-                # the current one, in the arcs' order (a face has a handful: a scan
-                # costs less than a table of links).
+                # the current one, in the arcs' order (a face has a handful to scan).
                 step: i64 = -1
                 for slot in range(slots[k], slots[k + 1]):
                     ks, ke = firsts[slot], seconds[slot]
-                    if ks == current and not _has(seen, ke):
+                    if ks == current and not has(seen, ke):
                         step = ke
                         break
-                    if ke == current and not _has(seen, ks):
+                    if ke == current and not has(seen, ks):
                         step = ks
                         break
                 if step < 0:
@@ -669,18 +621,3 @@ def _node(corners: list[Any], arcs: list[Arc], k: i64, base: i64) -> tuple[Any, 
     if (k - base) % 2 == 0:
         return arc.start, arc.t_start
     return arc.end, arc.t_end
-
-
-def zeros(n: i64) -> vec[i64]:
-    """``n`` zeros, to fill in by index."""
-    out: vec[i64] = vec[i64]()
-    for _turn in range(n):
-        out = append(out, 0)
-    return out
-
-
-def _has(values: vec[i64], value: i64) -> bool:
-    for i in range(len(values)):
-        if values[i] == value:
-            return True
-    return False

@@ -11,17 +11,28 @@ from librt.strings import BytesWriter, write_f32_le
 from librt.vecs import append, vec
 from mypy_extensions import i64
 
-from vcm_building_creator.kernel import same_place
+from vcm_building_creator.kernel import (
+    NO_AREA_M2,
+    NO_HEIGHT_M,
+    SAME_PLACE_DIGITS,
+    SAME_PLACE_M,
+    SLIVER_M2,
+    cross3,
+    same_place,
+    twice_area,
+)
 from vcm_building_creator.roofs import LAST_RESORT, SHAPES
 from vcm_building_creator.shapes import (
     Roof,
+    RoofSite,
     ShapeError,
     _flat_triangles,
     _ring,
     _with_holes,
     _xyz,
 )
-from vcm_building_creator.skeleton import SkeletonError, clean_rings, edges_of
+from vcm_building_creator.skeleton import Ring, SkeletonError, clean_rings, edges_of
+from vcm_building_creator.speed import with_point
 from vcm_building_creator.texturing import metre_uvs, wall_uvs
 from vcm_core.scene import ROOF_MATERIAL, Primitive
 
@@ -33,6 +44,7 @@ SLAB, INSET, FLOOR = 3, 4, 10
 ROOF = ROOF_MATERIAL
 MAX_FLOORS = 40
 ROOF_TILE_M = 3.0  # a roof image covers this many metres of slope
+BAND_EMBED_M = 0.001  # how far cornice and plinth bands reach into the wall
 
 
 @dataclass(frozen=True)
@@ -65,8 +77,8 @@ def _band(mesh: FlatMesh, inner: np.ndarray, outer: np.ndarray, z0: float, z1: f
     t = mapbox_earcut.triangulate_float64(xy, np.array([len(outer), len(xy)], dtype=np.uint32)).reshape(-1, 3)
     for a, b, c in t:
         pa, pb, pc = xy[a], xy[b], xy[c]
-        cross = (pb[0] - pa[0]) * (pc[1] - pa[1]) - (pb[1] - pa[1]) * (pc[0] - pa[0])
-        if abs(cross) < 1e-14:
+        cross = twice_area(pa[0], pa[1], pb[0], pb[1], pc[0], pc[1])
+        if abs(cross) < NO_AREA_M2:
             continue
         p, q, r = (pa, pb, pc) if cross > 0 else (pa, pc, pb)
         mesh.add(float(p[0]), float(p[1]), z1, float(q[0]), float(q[1]), z1, float(r[0]), float(r[1]), z1)
@@ -92,29 +104,31 @@ class Orientation:
     across: bool = False
 
 
-def roof_for(shape: str, outline: Any, eave: float, height: float,
-             holes=(), orientation: Orientation | None = None, clean: bool = False) -> tuple[Roof, str, str | None]:
+def roof_for(shape: str, outline: Ring, eave: float, height: float, holes: list[Ring] | None = None,
+             orientation: Orientation | None = None, clean: bool = False) -> tuple[Roof, str, str | None]:
     """Build ``shape``, or where it cannot be built here the shapes of its fallback chain
     (:mod:`vcm_building_creator.roofs`); return the roof, the shape built and why the
     asked one fell back. ``clean``: the rings are as :func:`clean_rings` gives them (the
     skeleton shapes then do not clean them again)."""
     reason = None
     current = shape
+    holes = holes or []
     orientation = orientation or Orientation()
     while True:
         entry = SHAPES[current]
         try:
-            if height <= 1e-6 and current != LAST_RESORT:
+            if height <= NO_HEIGHT_M and current != LAST_RESORT:
                 raise ShapeError("no roof height")
-            if len(holes) and not entry.holes:
+            if holes and not entry.holes:
                 raise ShapeError(f"{current.replace('_', '-')} roofs are not built over courtyards")
-            options = entry.options(across=orientation.across, direction_deg=orientation.direction_deg, clean=clean)
-            return entry.build(outline, eave, height, holes, **options), current, reason
+            site = RoofSite(outline, eave, height, holes, across=orientation.across and entry.orientable,
+                            direction_deg=orientation.direction_deg if entry.directed else None, clean=clean)
+            return entry.build(site), current, reason
         except ShapeError as exc:
             reason = reason or f"{current}: {exc}"
             current = entry.fallback
             if current == LAST_RESORT:
-                return SHAPES[LAST_RESORT].build(outline, eave, 0.0, holes), LAST_RESORT, reason
+                return SHAPES[LAST_RESORT].build(RoofSite(outline, eave, 0.0, holes, clean=clean)), LAST_RESORT, reason
 
 
 def _triangles(tris: Any) -> list[Any]:
@@ -125,21 +139,12 @@ def _triangles(tris: Any) -> list[Any]:
     return np.asarray(tris, dtype=np.float64).reshape(-1, 3, 3).tolist()
 
 
-def _point(c: vec[float], x: float, y: float, z: float) -> vec[float]:
-    """``c`` with one more point (a vec grows in place where it has room, as a list does)."""
-    c = append(c, x)
-    c = append(c, y)
-    return append(c, z)
-
-
 class FlatMesh:
     """Faces gathered into one flat-shaded primitive: triangles, and quads (walls) as two
     triangles on four vertices; each face has vertices of its own, so it keeps its normal.
 
     Coordinates and normals go straight into unboxed buffers (``librt.vecs``, mypyc's
-    native vectors), which numpy then reads without a copy: a building's few hundred
-    coordinates as Python floats in lists cost more to make, and to convert, than all
-    the arithmetic on them.
+    native vectors), which numpy then reads without a copy (speed: unboxed vectors).
     """
 
     def __init__(self, material: int) -> None:
@@ -153,7 +158,7 @@ class FlatMesh:
 
     def _face(self, nx: float, ny: float, nz: float, corners: i64) -> None:
         length = math.sqrt(nx * nx + ny * ny + nz * nz)
-        if length <= 1e-12:
+        if length <= SLIVER_M2:
             self.any_flat = True
         n = self.normals
         n = append(n, nx)
@@ -166,29 +171,29 @@ class FlatMesh:
     def add(self, ax: float, ay: float, az: float, bx: float, by: float, bz: float,
             cx: float, cy: float, cz: float) -> None:
         """One triangle, counter-clockwise seen from outside."""
-        e1x, e1y, e1z = bx - ax, by - ay, bz - az
-        e2x, e2y, e2z = cx - ax, cy - ay, cz - az
-        self.coords = _point(_point(_point(self.coords, ax, ay, az), bx, by, bz), cx, cy, cz)
-        self._face(e1y * e2z - e1z * e2y, e1z * e2x - e1x * e2z, e1x * e2y - e1y * e2x, 3)
+        self.coords = with_point(with_point(with_point(self.coords, ax, ay, az), bx, by, bz), cx, cy, cz)
+        nx, ny, nz = cross3(bx - ax, by - ay, bz - az, cx - ax, cy - ay, cz - az)
+        self._face(nx, ny, nz, 3)
 
     def wall(self, ax: float, ay: float, bx: float, by: float, z0: float, z1: float) -> None:
         """The upright quad from (a, z0) to (b, z1), facing right of a -> b; none where it
         has no width or height (to a nanometre: both its triangles would be dropped)."""
-        if max(abs(bx - ax), abs(by - ay)) < 1e-9 or abs(z1 - z0) < 1e-9:
+        if max(abs(bx - ax), abs(by - ay)) < SAME_PLACE_M or abs(z1 - z0) < SAME_PLACE_M:
             return
-        c = _point(_point(self.coords, ax, ay, z0), bx, by, z0)
-        self.coords = _point(_point(c, bx, by, z1), ax, ay, z1)
-        # the first triangle's normal, (b - a, 0) x (b - a, dz), in add()'s very steps
-        ex, ey, dz = bx - ax, by - ay, z1 - z0
-        self._face(ey * dz - 0.0 * ey, 0.0 * ex - ex * dz, ex * ey - ey * ex, 4)
+        c = with_point(with_point(self.coords, ax, ay, z0), bx, by, z0)
+        self.coords = with_point(with_point(c, bx, by, z1), ax, ay, z1)
+        # its first triangle's normal, as add() finds it: (b - a) x (b' - a), where b' is
+        # b at z1 (so a face's normal has the same bits, signed zeros too, either way)
+        ex, ey = bx - ax, by - ay
+        nx, ny, nz = cross3(ex, ey, 0.0, ex, ey, z1 - z0)
+        self._face(nx, ny, nz, 4)
         self.quads += 1
 
     def extend(self, tris: Any) -> None:
         """Triangles of three points each: tuples as the skeleton roofs give them, or an
         array (the numpy builders' (3, 3) arrays, or one (n, 3, 3) array)."""
         for tri in _triangles(tris):
-            # (each corner unboxed at once where it is a tuple of floats: item by item, a
-            # coordinate is a look-up and a float() call through Python)
+            # speed: each corner unboxed at once
             a, b, c = _xyz(tri[0]), _xyz(tri[1]), _xyz(tri[2])
             self.add(a[0], a[1], a[2], b[0], b[1], b[2], c[0], c[1], c[2])
 
@@ -197,14 +202,13 @@ class FlatMesh:
         for ring in rings:
             m = len(ring)
             for i in range(m):
-                # (a pair at a time: compiled, nested unpacking goes through iterators)
-                ax, ay = ring[i]
+                ax, ay = ring[i]  # speed: a pair at a time
                 bx, by = ring[(i + 1) % m]
                 self.wall(ax, ay, bx, by, z0, z1)
 
     def _drop_coincident(self) -> None:
         """Drop the triangles with two corners in one place (to a nanometre): they join
-        nothing up (see :func:`_coincident_at`). Quads never have such corners."""
+        nothing up (:func:`_coincident_at`). Quads never have such corners."""
         c, n, lengths, corners = self.coords, self.normals, self.lengths, self.corners
         keep: vec[i64] = vec[i64]()
         starts: vec[i64] = vec[i64]()
@@ -244,12 +248,12 @@ class FlatMesh:
             for q in range(count):
                 mx, my, mz = mx + n[3 * q], my + n[3 * q + 1], mz + n[3 * q + 2]
             size = math.sqrt(mx * mx + my * my + mz * mz)
-            if size > 1e-12:
+            if size > SLIVER_M2:
                 mx, my, mz = mx / size, my / size, mz / size
             else:
                 mx, my, mz = 0.0, 0.0, 1.0
             for q in range(count):
-                if lengths[q] <= 1e-12:
+                if lengths[q] <= SLIVER_M2:
                     n[3 * q], n[3 * q + 1], n[3 * q + 2] = mx, my, mz
                     lengths[q] = 1.0
         per_vertex = BytesWriter()
@@ -260,7 +264,7 @@ class FlatMesh:
                 write_f32_le(per_vertex, ux)
                 write_f32_le(per_vertex, uy)
                 write_f32_le(per_vertex, uz)
-        # (arrays straight over the buffers: frombuffer and reshape are two calls each)
+        # speed: arrays straight over the buffers
         rows = len(self.coords) // 3
         vertices = np.ndarray((rows, 3), np.float64, self.coords)  # type: ignore[arg-type]
         normals = np.ndarray((rows, 3), np.float32, per_vertex.getvalue())
@@ -389,7 +393,7 @@ def build(outline: Any, base: float, eave: float, shape: str, roof_height: float
     # in plain floats, and each would turn an array back into one.
     ring, hole_rings = cleaned[0], cleaned[1:]
     insets = insets or Insets()
-    levels = sorted({float(h) for h in (floor_heights or []) if 0 < h < eave - base - 1e-6})
+    levels = sorted({float(h) for h in (floor_heights or []) if 0 < h < eave - base - NO_HEIGHT_M})
     cuts = [base] + [base + h for h in levels][: MAX_FLOORS - 1] + [eave]
     if insets.terrace_m > 0 and len(cuts) >= 3 and not hole_rings:
         inner = _offset(np.array(ring, dtype=np.float64), -insets.terrace_m)
@@ -419,8 +423,7 @@ def build(outline: Any, base: float, eave: float, shape: str, roof_height: float
     for e in range(min(len(edges), len(tops))):
         start, end = edges[e]
         top = tops[e]
-        # (the heights unboxed: indexing a corner of Any type goes through Python)
-        if len(top) > 2 or abs(_xyz(top[0])[2] - eave) > 1e-9 or abs(_xyz(top[-1])[2] - eave) > 1e-9:
+        if len(top) > 2 or abs(_xyz(top[0])[2] - eave) > SAME_PLACE_M or abs(_xyz(top[-1])[2] - eave) > SAME_PLACE_M:
             # A gable or a sloped wall top above the eaves: a fan over the eave line
             # (convex for gables and sheds).
             upper = _distinct([(*start, eave), (*end, eave), *reversed(top)])
@@ -443,14 +446,14 @@ def build(outline: Any, base: float, eave: float, shape: str, roof_height: float
     # storey's very heights, so storeys and the roof meet on the same bits; the top
     # storey is not in it where it is built with its gables (the block outlives the step).
     plain = storeys[:-1] if gable_tris else storeys
-    block = unit.vertices[None].repeat(len(plain), axis=0)  # (the method: np.repeat wraps it in Python)
+    block = unit.vertices[None].repeat(len(plain), axis=0)  # speed: the method, not np.repeat
     block[:, :, 2] = np.where(unit.vertices[None, :, 2] > 0.5, np.array([z1 for _, z1 in plain])[:, None],
                               np.array([z0 for z0, _ in plain])[:, None])
-    # (rounded at once: one conversion for all storeys, not one each)
+    # rounded at once: one conversion for all storeys
     kept = block.astype(np.float32) if float32 else block
     uvs_by_height: dict[float, np.ndarray] = {}
     for k in range(len(storeys)):
-        z0, z1 = storeys[k]  # (not unpacked in the loop header: compiled, that goes through iterators)
+        z0, z1 = storeys[k]  # speed: a pair at a time
         if gable_tris and k == len(storeys) - 1:
             # The top storey and the gables above it: one primitive, built at once.
             crown = FlatMesh(FLOOR + k)
@@ -463,8 +466,7 @@ def build(outline: Any, base: float, eave: float, shape: str, roof_height: float
             continue
         storey_uvs = None
         if uvs:
-            # (round(x, 9) formats a string: only for a textured run)
-            height = round(z1 - z0, 9)
+            height = round(z1 - z0, SAME_PLACE_DIGITS)
             if height not in uvs_by_height:
                 # A facade image tiles once per storey: v runs 0..1 up each storey (on into
                 # a gable above the eaves), u the same metres along the wall.
@@ -473,10 +475,10 @@ def build(outline: Any, base: float, eave: float, shape: str, roof_height: float
             storey_uvs = uvs_by_height[height]
         prims.append(Primitive.of_arrays(kept[k], unit.faces, FLOOR + k, unit.normals, storey_uvs))
     bands = FlatMesh(INSET)
-    # Bands reach 1 mm into the wall, so they are shells of their own rather than
-    # sharing (and doubling) the wall's edges.
+    # Bands reach BAND_EMBED_M into the wall, so they are shells of their own rather
+    # than sharing (and doubling) the wall's edges.
     drawn = np.array(ring, dtype=np.float64) if (insets.cornice_m > 0 or insets.plinth_m > 0) else None
-    embedded = _offset(drawn, -0.001) if drawn is not None else None
+    embedded = _offset(drawn, -BAND_EMBED_M) if drawn is not None else None
     if insets.cornice_m > 0 and drawn is not None and embedded is not None:
         outer = _offset(drawn, insets.cornice_m)
         if outer is not None:
@@ -494,10 +496,10 @@ def build(outline: Any, base: float, eave: float, shape: str, roof_height: float
         for part in prims[-2:] if has_bands else prims[-1:]:
             part.uvs = metre_uvs(part, ROOF_TILE_M)
         prims[0].uvs = (prims[0].vertices[:, :2] * np.array([1.0, -1.0]) / ROOF_TILE_M).astype(np.float32)
-    out = [p for p in prims if len(p.faces)]  # (len, not the triangle_count property: a Python call each)
+    out = [p for p in prims if len(p.faces)]
     if float32:
         for p in out:
             kind = p.vertices.dtype
-            if kind is not _F32 and kind != _F32:  # (identity first: a dtype comparison costs more)
+            if kind is not _F32 and kind != _F32:  # speed: identity first
                 p.vertices = p.vertices.astype(np.float32)
     return Built(out, built_shape, reason, roof.ridge_z)

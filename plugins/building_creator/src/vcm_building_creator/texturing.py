@@ -11,6 +11,7 @@ from pathlib import Path
 
 import numpy as np
 
+from vcm_building_creator.kernel import NEGLIGIBLE
 from vcm_core.errors import InputError
 from vcm_core.scene import Primitive, Scene
 
@@ -31,10 +32,10 @@ def metre_uvs(prim: Primitive, storey_m: float, base_z: float = 0.0) -> np.ndarr
     # Roofs: u across the slope (horizontal in the plane), v up the slope, both in metres.
     horiz = np.column_stack([n[:, 1], -n[:, 0], np.zeros(len(n))])
     hl = np.linalg.norm(horiz, axis=1)
-    flat = hl < 1e-9
+    flat = hl < NEGLIGIBLE  # a level face: no way up its slope
     horiz[flat] = (1.0, 0.0, 0.0)
     horiz /= np.linalg.norm(horiz, axis=1)[:, None]
-    # upslope = n x horiz, written out: np.cross costs more than the rest on small arrays
+    # upslope = n x horiz, written out (speed: loops and arithmetic over numpy calls)
     upslope = np.column_stack([n[:, 1] * horiz[:, 2] - n[:, 2] * horiz[:, 1],
                                n[:, 2] * horiz[:, 0] - n[:, 0] * horiz[:, 2],
                                n[:, 0] * horiz[:, 1] - n[:, 1] * horiz[:, 0]])

@@ -45,7 +45,7 @@ from vcm_building_creator.skeleton import (
     points_of,
     ring_faces,
 )
-from vcm_building_creator.speed import lexical_order, zeros
+from vcm_building_creator.speed import each_twice, number_points
 
 P3 = tuple[float, float, float]
 Tri = tuple[P3, P3, P3]
@@ -398,10 +398,16 @@ def _closed(roof: Roof) -> Roof:
     ShapeError. Moving hip apexes out to gables can leave a face short of a corner where
     skeleton events coincide; the building then falls back to hipped, checked the same
     way, and to a flat top where that does not close either."""
-    # Every corner of every triangle and wall top, numbered by its exact value (ties, not
-    # a tolerance; -0.0 == 0.0). Each edge becomes one number a * count + b from its
-    # corners' numbers (a < b); sorted, every number must come exactly twice (speed:
-    # sort, don't hash).
+    if not each_twice(_edge_keys(roof)):
+        raise ShapeError("the roof does not close over this footprint's skeleton")  # the fallback names the shape
+    return roof
+
+
+def _edge_keys(roof: Roof) -> list[int]:
+    """One number per edge of the roof's triangles and wall tops, equal for edges between
+    the same two corners: corners are the same where their coordinates are (ties, not a
+    tolerance; -0.0 == 0.0), and an edge between corners a < b is a * count + b
+    (speed: sort, don't hash)."""
     xs: vec[float] = vec[float]()
     ys: vec[float] = vec[float]()
     zs: vec[float] = vec[float]()
@@ -422,32 +428,12 @@ def _closed(roof: Roof) -> Roof:
             if q:
                 ends = append(append(ends, n - 1), n)
             n += 1
-    order = lexical_order(xs, ys, zs)
-    number = zeros(n)
-    count: i64 = 0
-    for r in range(n):
-        i = order[r]
-        if r:
-            j = order[r - 1]
-            if xs[i] != xs[j] or ys[i] != ys[j] or zs[i] != zs[j]:
-                count += 1
-        number[i] = count
-    count += 1
-    edges: list[int] = []
+    number = number_points(xs, ys, zs)
+    keys: list[int] = []
     for e in range(0, len(ends), 2):
         a, b = number[ends[e]], number[ends[e + 1]]
-        edges.append(a * count + b if a < b else b * count + a)
-    edges.sort()
-    n_edges = len(edges)
-    closes = n_edges % 2 == 0
-    i = 0
-    while closes and i < n_edges:
-        closes = edges[i] == edges[i + 1] and (i + 2 == n_edges or edges[i + 2] != edges[i])
-        i += 2
-    if not closes:
-        # (the caller's fallback names the shape)
-        raise ShapeError("the roof does not close over this footprint's skeleton")
-    return roof
+        keys.append(a * n + b if a < b else b * n + a)
+    return keys
 
 
 def _xyz(p: Any) -> P3:

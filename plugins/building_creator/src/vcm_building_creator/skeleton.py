@@ -186,19 +186,7 @@ def straight_skeleton(points: Any, holes: Any = ()) -> tuple[list[np.ndarray], l
 def skeleton_arcs(rings: list[Ring]) -> list[Arc]:
     """The skeleton arcs of cleaned rings (:func:`clean_rings`)."""
     poly = _Polygon(rings)
-    lavs: list[list[_Vertex]] = []
-    a = 0
-    for ring in rings:
-        b = a + len(ring)
-        ring_lav: list[_Vertex] = []
-        for i in range(a, b):
-            prev = i - 1 if i > a else b - 1
-            x, y = poly.pts[i]
-            v = _Vertex(x, y, 0.0, prev, i)
-            poly.steer(v)
-            ring_lav.append(v)
-        lavs.append(ring_lav)
-        a = b
+    lavs = _wavefronts(rings, poly)
     n = len(poly.pts)
     arcs: list[Arc] = []
     now = 0.0
@@ -212,65 +200,100 @@ def skeleton_arcs(rings: list[Ring]) -> list[Arc]:
             raise SkeletonError("no next event: the polygon may self-intersect")
         t, kind, li, i, j, lj = event
         now = max(now, t)
-        lav = lavs[li]
         if kind == MERGE:
-            # A reflex vertex of one wavefront meets an edge of another (a hole's):
-            # the two become one.
-            other = lavs[lj]
-            r = lav[i]
-            hx, hy = r.x_at(now), r.y_at(now)
-            _arc(arcs, r, hx, hy, now)
-            e = other[j].right
-            n2 = _Vertex(hx, hy, now, r.left, e)
-            n1 = _Vertex(hx, hy, now, e, r.right)
-            m = len(other)
-            merged = [n2] + [other[(j + 1 + q) % m] for q in range(m)] + [n1] + \
-                [lav[(i + 1 + q) % len(lav)] for q in range(len(lav) - 1)]
-            poly.steer(n1)
-            poly.steer(n2)
-            lavs[li] = merged
-            del lavs[lj]
+            _merge(lavs, li, i, j, lj, poly, now, arcs)
         elif kind == EDGE:
-            va, vb = lav[i], lav[(i + 1) % len(lav)]
-            px = (va.x_at(now) + vb.x_at(now)) / 2.0
-            py = (va.y_at(now) + vb.y_at(now)) / 2.0
-            _arc(arcs, va, px, py, now)
-            _arc(arcs, vb, px, py, now)
-            joined = _Vertex(px, py, now, va.left, vb.right)
-            if len(lav) > 3:
-                poly.steer(joined)
-            if (i + 1) % len(lav) == 0:  # vb is lav[0]
-                lav = [joined] + lav[1:i]
-            else:
-                lav = lav[:i] + [joined] + lav[i + 2:]
-            lavs[li] = lav
+            _collapse_edge(lavs, li, i, poly, now, arcs)
         else:
-            r = lav[i]
-            hx, hy = r.x_at(now), r.y_at(now)
-            _arc(arcs, r, hx, hy, now)
-            e = lav[j].right
-            n1 = _Vertex(hx, hy, now, e, r.right)
-            n2 = _Vertex(hx, hy, now, r.left, e)
-            m = len(lav)
-            # LAV 1: n1, the vertices after r up to j; LAV 2: n2, those after j up to before r.
-            first, second = [n1], [n2]
-            k = (i + 1) % m
-            while True:
-                first.append(lav[k])
-                if k == j:
-                    break
-                k = (k + 1) % m
-            k = (j + 1) % m
-            while k != i:
-                second.append(lav[k])
-                k = (k + 1) % m
-            if len(first) > 2:
-                poly.steer(n1)
-            if len(second) > 2:
-                poly.steer(n2)
-            lavs[li] = first
-            lavs.append(second)
+            _split(lavs, li, i, j, poly, now, arcs)
     raise SkeletonError("too many events")
+
+
+def _wavefronts(rings: list[Ring], poly: _Polygon) -> list[list[_Vertex]]:
+    """The starting wavefronts (lists of active vertices): one per ring, at its corners."""
+    lavs: list[list[_Vertex]] = []
+    a = 0
+    for ring in rings:
+        b = a + len(ring)
+        ring_lav: list[_Vertex] = []
+        for i in range(a, b):
+            prev = i - 1 if i > a else b - 1
+            x, y = poly.pts[i]
+            v = _Vertex(x, y, 0.0, prev, i)
+            poly.steer(v)
+            ring_lav.append(v)
+        lavs.append(ring_lav)
+        a = b
+    return lavs
+
+
+def _merge(lavs: list[list[_Vertex]], li: int, i: int, j: int, lj: int, poly: _Polygon, now: float,
+           arcs: list[Arc]) -> None:
+    """A reflex vertex of one wavefront meets an edge of another (a hole's): the two
+    become one."""
+    lav, other = lavs[li], lavs[lj]
+    r = lav[i]
+    hx, hy = r.x_at(now), r.y_at(now)
+    _arc(arcs, r, hx, hy, now)
+    e = other[j].right
+    n2 = _Vertex(hx, hy, now, r.left, e)
+    n1 = _Vertex(hx, hy, now, e, r.right)
+    m = len(other)
+    merged = [n2] + [other[(j + 1 + q) % m] for q in range(m)] + [n1] + \
+        [lav[(i + 1 + q) % len(lav)] for q in range(len(lav) - 1)]
+    poly.steer(n1)
+    poly.steer(n2)
+    lavs[li] = merged
+    del lavs[lj]
+
+
+def _collapse_edge(lavs: list[list[_Vertex]], li: int, i: int, poly: _Polygon, now: float, arcs: list[Arc]) -> None:
+    """The edge from vertex ``i`` of wavefront ``li`` shrinks to nothing: its two vertices
+    meet at its midpoint and go on as one."""
+    lav = lavs[li]
+    va, vb = lav[i], lav[(i + 1) % len(lav)]
+    px = (va.x_at(now) + vb.x_at(now)) / 2.0
+    py = (va.y_at(now) + vb.y_at(now)) / 2.0
+    _arc(arcs, va, px, py, now)
+    _arc(arcs, vb, px, py, now)
+    joined = _Vertex(px, py, now, va.left, vb.right)
+    if len(lav) > 3:
+        poly.steer(joined)
+    if (i + 1) % len(lav) == 0:  # vb is lav[0]
+        lavs[li] = [joined] + lav[1:i]
+    else:
+        lavs[li] = lav[:i] + [joined] + lav[i + 2:]
+
+
+def _split(lavs: list[list[_Vertex]], li: int, i: int, j: int, poly: _Polygon, now: float, arcs: list[Arc]) -> None:
+    """Reflex vertex ``i`` of wavefront ``li`` reaches the edge from its vertex ``j``: the
+    wavefront splits in two, each with a copy of the vertex."""
+    lav = lavs[li]
+    r = lav[i]
+    hx, hy = r.x_at(now), r.y_at(now)
+    _arc(arcs, r, hx, hy, now)
+    e = lav[j].right
+    n1 = _Vertex(hx, hy, now, e, r.right)
+    n2 = _Vertex(hx, hy, now, r.left, e)
+    m = len(lav)
+    # The first: n1, the vertices after r up to j; the second: n2, those after j up to before r.
+    first, second = [n1], [n2]
+    k = (i + 1) % m
+    while True:
+        first.append(lav[k])
+        if k == j:
+            break
+        k = (k + 1) % m
+    k = (j + 1) % m
+    while k != i:
+        second.append(lav[k])
+        k = (k + 1) % m
+    if len(first) > 2:
+        poly.steer(n1)
+    if len(second) > 2:
+        poly.steer(n2)
+    lavs[li] = first
+    lavs.append(second)
 
 
 EDGE: Final = 0
@@ -297,31 +320,53 @@ def _finish_small(lav: list[_Vertex], now: float, arcs: list[Arc]) -> bool:
     m = len(lav)
     if m < 2:
         return False
-    if m >= 3:
-        # A wavefront that still encloses area moves on (every event asks this of every
-        # wavefront, so it walks the corners without making lists).
-        first = lav[0]
-        x0, y0 = first.base_x() + first.vx * now, first.base_y() + first.vy * now
-        px, py = x0, y0
-        lo_x = hi_x = x0
-        lo_y = hi_y = y0
-        area = 0.0
-        for q in range(1, m):
-            v = lav[q]
-            x, y = v.base_x() + v.vx * now, v.base_y() + v.vy * now
-            area += px * y - py * x
-            lo_x, hi_x, lo_y, hi_y = min(lo_x, x), max(hi_x, x), min(lo_y, y), max(hi_y, y)
-            px, py = x, y
-        area += px * y0 - py * x0
-        area *= 0.5
-        extent = max(hi_x - lo_x, hi_y - lo_y)
-        if abs(area) > COLLAPSED_M * max(extent, 1.0):
-            return True
+    if m >= 3 and _encloses_area(lav, now):
+        return True
     xs = [v.base_x() + v.vx * now for v in lav]
     ys = [v.base_y() + v.vy * now for v in lav]
+    ux, uy = _ridge_direction(xs, ys)
+    bx, by = xs[0], ys[0]
+    if m >= 3:
+        off = 0.0  # how far the corners spread off the ridge's line
+        for q in range(m):
+            off = max(off, abs((xs[q] - bx) * uy - (ys[q] - by) * ux))
+        if off > COLLAPSED_M:
+            return True
+    for q in range(m):  # vertices created at ``now`` are already where they stop
+        if now - lav[q].t0 > TIE_M:
+            _arc(arcs, lav[q], xs[q], ys[q], now)
+    _ridge_arcs(lav, xs, ys, ux, uy, now, arcs)
+    return False
+
+
+def _encloses_area(lav: list[_Vertex], now: float) -> bool:
+    """Whether the wavefront still encloses area at ``now`` (relative to its extent).
+    Every event asks this of every wavefront, so it walks the corners without making
+    lists."""
+    first = lav[0]
+    x0, y0 = first.base_x() + first.vx * now, first.base_y() + first.vy * now
+    px, py = x0, y0
+    lo_x = hi_x = x0
+    lo_y = hi_y = y0
+    area = 0.0
+    for q in range(1, len(lav)):
+        v = lav[q]
+        x, y = v.base_x() + v.vx * now, v.base_y() + v.vy * now
+        area += px * y - py * x
+        lo_x, hi_x, lo_y, hi_y = min(lo_x, x), max(hi_x, x), min(lo_y, y), max(hi_y, y)
+        px, py = x, y
+    area += px * y0 - py * x0
+    area *= 0.5
+    extent = max(hi_x - lo_x, hi_y - lo_y)
+    return abs(area) > COLLAPSED_M * max(extent, 1.0)
+
+
+def _ridge_direction(xs: list[float], ys: list[float]) -> Point:
+    """The unit direction of a flat wavefront's line: from its two corners farthest apart."""
+    m = len(xs)
     i, j = 0, 1
     if m >= 3:
-        far = -1.0  # the two corners farthest apart give the ridge's line
+        far = -1.0
         for qa in range(m):
             for qb in range(m):
                 dx, dy = xs[qa] - xs[qb], ys[qa] - ys[qb]
@@ -331,17 +376,16 @@ def _finish_small(lav: list[_Vertex], now: float, arcs: list[Arc]) -> bool:
     else:
         sx, sy = xs[1] - xs[0], ys[1] - ys[0]
     length = math.hypot(sx, sy)
-    ux, uy = (sx / length, sy / length) if length > TIE_M else (1.0, 0.0)
+    return (sx / length, sy / length) if length > TIE_M else (1.0, 0.0)
+
+
+def _ridge_arcs(lav: list[_Vertex], xs: list[float], ys: list[float], ux: float, uy: float, now: float,
+                arcs: list[Arc]) -> None:
+    """The arcs of a flat wavefront: cut at every corner along its line (direction ux,
+    uy), each stretch between the edge passing it one way and the edge passing it the
+    other."""
+    m = len(lav)
     bx, by = xs[0], ys[0]
-    if m >= 3:
-        off = 0.0
-        for q in range(m):
-            off = max(off, abs((xs[q] - bx) * uy - (ys[q] - by) * ux))
-        if off > COLLAPSED_M:
-            return True
-    for q in range(m):  # vertices created at ``now`` are already where they stop
-        if now - lav[q].t0 > TIE_M:
-            _arc(arcs, lav[q], xs[q], ys[q], now)
     coord = [(xs[q] - bx) * ux + (ys[q] - by) * uy for q in range(m)]
     forward: list[tuple[float, float, int]] = []
     backward: list[tuple[float, float, int]] = []
@@ -352,25 +396,23 @@ def _finish_small(lav: list[_Vertex], now: float, arcs: list[Arc]) -> bool:
         elif ca > cb + SAME_PLACE_M:
             backward.append((cb, ca, e))
     exact: dict[float, Point] = {}
-    for q in range(m):  # the last corner at a cut gives its position, as ever
+    for q in range(m):  # the last corner at a cut gives its position
         exact[round(coord[q], SAME_PLACE_DIGITS)] = (xs[q], ys[q])
     cuts = sorted(exact)
     for k in range(len(cuts) - 1):
         c0, c1 = cuts[k], cuts[k + 1]
         mid = (c0 + c1) / 2
-        f = -1
-        for lo, hi, e in forward:
-            if lo - SAME_PLACE_M <= mid <= hi + SAME_PLACE_M:
-                f = e
-                break
-        g = -1
-        for lo, hi, e in backward:
-            if lo - SAME_PLACE_M <= mid <= hi + SAME_PLACE_M:
-                g = e
-                break
+        f, g = _edge_over(forward, mid), _edge_over(backward, mid)
         if f >= 0 and g >= 0:
             arcs.append(Arc(exact[c0], now, exact[c1], now, f, g))
-    return False
+
+
+def _edge_over(spans: list[tuple[float, float, int]], at: float) -> int:
+    """The edge of the first (low, high, edge) span that covers ``at``; -1 if none does."""
+    for lo, hi, e in spans:
+        if lo - SAME_PLACE_M <= at <= hi + SAME_PLACE_M:
+            return e
+    return -1
 
 
 #: A wavefront edge (from vertex k to k + 1) as a row of _ROW numbers in an event
@@ -523,94 +565,108 @@ def ring_faces(rings: list[Ring]) -> list[Face]:
     roof would not close.
     """
     arcs = skeleton_arcs(rings)
-    # Every node position: the rings' corners first (so they stay exactly as given),
-    # then each arc's start and end, as unboxed coordinates for the clustering.
-    xs: vec[float] = vec[float]()
-    ys: vec[float] = vec[float]()
-    corners: list[Any] = []  # the rings' own point objects (speed: not boxed afresh)
-    for ring in rings:
-        given: list[Any] = ring
-        for q in range(len(ring)):
-            x, y = ring[q]
-            xs, ys = append(xs, x), append(ys, y)
-            corners.append(given[q])
-    base = len(xs)
-    for arc in arcs:
-        sx, sy = arc.start  # speed: a pair at a time
-        ex, ey = arc.end
-        xs, ys = append(append(xs, sx), ex), append(append(ys, sy), ey)
-    rep = _clusters(xs, ys, SKELETON_SNAP_M)
-    # Each edge's arcs as their ends' node ids, in the arcs' order, packed edge after
-    # edge: slots[k] to slots[k + 1] are edge k's (speed: unboxed vectors).
-    lefts: vec[i64] = vec[i64]()
-    rights: vec[i64] = vec[i64]()
-    slots = zeros(base + 1)
-    for q in range(len(arcs)):
-        arc = arcs[q]
-        left, right = arc.left, arc.right
-        lefts, rights = append(lefts, left), append(rights, right)
-        if rep[base + 2 * q] != rep[base + 2 * q + 1]:  # else an arc shorter than the snap: a node to itself
-            slots[left + 1] += 1
-            if right != left:
-                slots[right + 1] += 1
-    for k in range(base):
-        slots[k + 1] += slots[k]
-    fill: vec[i64] = vec[i64]()
-    for k in range(base):
-        fill = append(fill, slots[k])
-    firsts, seconds = zeros(slots[base]), zeros(slots[base])
-    for q in range(len(arcs)):
-        ks, ke = rep[base + 2 * q], rep[base + 2 * q + 1]
-        if ks == ke:
-            continue
-        left, right = lefts[q], rights[q]
-        firsts[fill[left]], seconds[fill[left]] = ks, ke
-        fill[left] += 1
-        if right != left:
-            firsts[fill[right]], seconds[fill[right]] = ks, ke
-            fill[right] += 1
-    # Each node's (point, time), made once and shared by every face that has it: the
-    # same values, so the roof builders can key corners by value (speed: held as
-    # objects, not boxed afresh).
-    nodes: list[Any] = [None] * len(xs)
+    graph = _SkeletonGraph(rings, arcs)
     faces: list[Face] = []
     start = 0
     for ring in rings:
         m = len(ring)
         for i in range(m):
-            k = start + i
-            k_next = start + (i + 1) % m
-            a_node, b_node = nodes[k], nodes[k_next]
-            if a_node is None:
-                a_node = nodes[k] = (corners[k], 0.0)
-            if b_node is None:
-                b_node = nodes[k_next] = (corners[k_next], 0.0)
-            face: list[Any] = [a_node, b_node]
-            current = rep[k_next]
-            seen: vec[i64] = append(append(vec[i64](), rep[k]), current)
-            for _turn in range(len(arcs) + 2):
-                # The next node: the first unseen one that an arc of this face joins to
-                # the current one, in the arcs' order (a face has a handful to scan).
-                step: i64 = -1
-                for slot in range(slots[k], slots[k + 1]):
-                    ks, ke = firsts[slot], seconds[slot]
-                    if ks == current and not has(seen, ke):
-                        step = ke
-                        break
-                    if ke == current and not has(seen, ks):
-                        step = ks
-                        break
-                if step < 0:
-                    break
-                node = nodes[step]
-                if node is None:
-                    node = nodes[step] = _node(corners, arcs, step, base)
-                face.append(node)
-                seen = append(seen, step)
-                current = step
-            faces.append(face)
+            faces.append(graph.face(start + i, start + (i + 1) % m))
         start += m
     return faces
+
+
+class _SkeletonGraph:
+    """The skeleton's nodes (the rings' corners, then every arc's two ends, merged where
+    closer than the snap) and, per edge, the arcs bounding its face."""
+
+    def __init__(self, rings: list[Ring], arcs: list[Arc]) -> None:
+        self.arcs = arcs
+        # Every node position, the rings' corners first (so they stay exactly as given),
+        # as unboxed coordinates for the clustering.
+        xs: vec[float] = vec[float]()
+        ys: vec[float] = vec[float]()
+        self.corners: list[Any] = []  # the rings' own point objects (speed: not boxed afresh)
+        for ring in rings:
+            given: list[Any] = ring
+            for q in range(len(ring)):
+                x, y = ring[q]
+                xs, ys = append(xs, x), append(ys, y)
+                self.corners.append(given[q])
+        self.base: i64 = len(xs)
+        for arc in arcs:
+            sx, sy = arc.start  # speed: a pair at a time
+            ex, ey = arc.end
+            xs, ys = append(append(xs, sx), ex), append(append(ys, sy), ey)
+        self.rep = _clusters(xs, ys, SKELETON_SNAP_M)
+        # Each node's (point, time), made once and shared by every face that has it: the
+        # same values, so the roof builders can key corners by value (speed: held as
+        # objects, not boxed afresh).
+        self.nodes: list[Any] = [None] * len(xs)
+        self._index_arcs()
+
+    def _index_arcs(self) -> None:
+        """Each edge's arcs as their ends' node ids, in the arcs' order, packed edge after
+        edge: slots[k] to slots[k + 1] are edge k's (speed: unboxed vectors)."""
+        arcs, rep, base = self.arcs, self.rep, self.base
+        slots = zeros(base + 1)
+        for q in range(len(arcs)):
+            arc = arcs[q]
+            if rep[base + 2 * q] != rep[base + 2 * q + 1]:  # else an arc shorter than the snap: a node to itself
+                slots[arc.left + 1] += 1
+                if arc.right != arc.left:
+                    slots[arc.right + 1] += 1
+        for k in range(base):
+            slots[k + 1] += slots[k]
+        fill: vec[i64] = vec[i64]()
+        for k in range(base):
+            fill = append(fill, slots[k])
+        firsts, seconds = zeros(slots[base]), zeros(slots[base])
+        for q in range(len(arcs)):
+            ks, ke = rep[base + 2 * q], rep[base + 2 * q + 1]
+            if ks == ke:
+                continue
+            left, right = arcs[q].left, arcs[q].right
+            firsts[fill[left]], seconds[fill[left]] = ks, ke
+            fill[left] += 1
+            if right != left:
+                firsts[fill[right]], seconds[fill[right]] = ks, ke
+                fill[right] += 1
+        self.slots, self.firsts, self.seconds = slots, firsts, seconds
+
+    def node(self, k: i64) -> Any:
+        """Node ``k``'s (point, time), made once."""
+        found = self.nodes[k]
+        if found is None:
+            found = self.nodes[k] = _node(self.corners, self.arcs, k, self.base)
+        return found
+
+    def face(self, k: i64, k_next: i64) -> Face:
+        """The face of edge ``k`` (from corner ``k`` to ``k_next``): its two corners, then
+        the nodes its arcs lead through, back to the first."""
+        rep = self.rep
+        face: list[Any] = [self.node(k), self.node(k_next)]
+        current = rep[k_next]
+        seen: vec[i64] = append(append(vec[i64](), rep[k]), current)
+        for _turn in range(len(self.arcs) + 2):
+            step = self._next_node(k, current, seen)
+            if step < 0:
+                break
+            face.append(self.node(step))
+            seen = append(seen, step)
+            current = step
+        return face
+
+    def _next_node(self, k: i64, current: i64, seen: vec[i64]) -> i64:
+        """The first unseen node that an arc of edge ``k``'s face joins to ``current``, in
+        the arcs' order (a face has a handful to scan); -1 where there is none."""
+        for slot in range(self.slots[k], self.slots[k + 1]):
+            ks, ke = self.firsts[slot], self.seconds[slot]
+            if ks == current and not has(seen, ke):
+                return ke
+            if ke == current and not has(seen, ks):
+                return ks
+        return -1
 
 
 def _node(corners: list[Any], arcs: list[Arc], k: i64, base: i64) -> tuple[Any, float]:

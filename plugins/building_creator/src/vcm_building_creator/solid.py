@@ -371,7 +371,7 @@ def _quad_faces(count: int) -> np.ndarray:
 def build(outline: Any, base: float, eave: float, shape: str, roof_height: float,
           floor_heights: list[float] | None = None, insets: Insets | None = None, holes=(),
           orientation: Orientation | None = None, uvs: bool = True, float32: bool = False) -> Built:
-    """The solid for one outline (counter-clockwise, no holes).
+    """The solid for one outline (counter-clockwise) and its courtyards (``holes``).
 
     ``floor_heights`` are the heights above ``base`` where storeys end (the last
     one at the eaves); each storey's walls get their own material ID. ``insets``
@@ -380,54 +380,97 @@ def build(outline: Any, base: float, eave: float, shape: str, roof_height: float
     coordinates (facades tile per storey, roofs along their slope). ``float32`` gives
     the vertices as float32, each the float64 one rounded (as a scene keeps a city).
     """
-    try:
-        # Walls, floor and roof all follow the cleaned rings: a skeleton roof's wall tops
-        # are per edge of them, so a corner on a straight side (common in OSM, where
-        # neighbours share nodes) would otherwise leave the walls one edge out of step.
-        cleaned = clean_rings(outline, holes)
-        cleaned_ok = True
-    except SkeletonError:
-        cleaned = [_ring(outline), *(_ring(h) for h in holes)]  # degenerate: the flat fallback takes it
-        cleaned_ok = False
-    # The roof builders take the cleaned rings as they are (lists of points): most work
-    # in plain floats, and each would turn an array back into one.
-    ring, hole_rings = cleaned[0], cleaned[1:]
+    rings, cleaned = _cleaned(outline, holes)
+    ring, hole_rings = rings[0], rings[1:]
     insets = insets or Insets()
-    levels = sorted({float(h) for h in (floor_heights or []) if 0 < h < eave - base - NO_HEIGHT_M})
-    cuts = [base] + [base + h for h in levels][: MAX_FLOORS - 1] + [eave]
+    cuts = _storey_cuts(base, eave, floor_heights)
     if insets.terrace_m > 0 and len(cuts) >= 3 and not hole_rings:
-        inner = _offset(np.array(ring, dtype=np.float64), -insets.terrace_m)
-        if inner is not None:
-            below = build(ring, base, cuts[-2], "flat", 0.0, [c - base for c in cuts[1:-2]],
-                          Insets(insets.cornice_m, insets.cornice_height_m, insets.plinth_m, insets.plinth_height_m),
-                          uvs=uvs, float32=float32)
-            above = build(inner, cuts[-2], eave, shape, roof_height, None,
-                          Insets(insets.cornice_m, insets.cornice_height_m), orientation=orientation, uvs=uvs,
-                          float32=float32)
-            last = len(cuts) - 2
-            for p in above.primitives:  # the set-back storey keeps its own storey material
-                if p.material == FLOOR:
-                    p.material = FLOOR + last
-            return Built(below.primitives + above.primitives, above.shape, above.reason, above.ridge_z)
-    roof, built_shape, reason = roof_for(shape, ring, eave, roof_height, hole_rings, orientation,
-                                         clean=cleaned_ok)
+        terraced = _terraced(ring, cuts, shape, roof_height, insets, orientation, uvs, float32)
+        if terraced is not None:
+            return terraced
+    roof, built_shape, reason = roof_for(shape, ring, eave, roof_height, hole_rings, orientation, clean=cleaned)
     if built_shape == "flat" and shape != "flat" and roof_height > 0:
         # Fell back all the way: a flat top at the building's full height, not at the eaves.
         flat_top = build(ring, base, eave + roof_height, "flat", 0.0, floor_heights, insets, hole_rings, uvs=uvs,
                          float32=float32)
         return Built(flat_top.primitives, "flat", reason, flat_top.ridge_z)
-    rings = cleaned
-    storeys = list(zip(cuts[:-1], cuts[1:]))
-    gable_tris: list[Any] = []
-    edges, tops = edges_of(rings), roof.tops
+    gables = _gable_fans(rings, roof.tops, eave)
+    prims = [_slab(rings, base)]
+    prims += _storeys(rings, cuts, gables, uvs, float32)
+    bands = _bands(ring, cuts, insets, base, eave)
+    if bands is not None:
+        prims.append(bands)
+    prims.append(_flat_primitive(roof.triangles, ROOF))
+    if uvs:
+        for part in prims[-2:] if bands is not None else prims[-1:]:
+            part.uvs = metre_uvs(part, ROOF_TILE_M)
+        prims[0].uvs = (prims[0].vertices[:, :2] * np.array([1.0, -1.0]) / ROOF_TILE_M).astype(np.float32)
+    out = [p for p in prims if len(p.faces)]
+    if float32:
+        for p in out:
+            kind = p.vertices.dtype
+            if kind is not _F32 and kind != _F32:  # speed: identity first
+                p.vertices = p.vertices.astype(np.float32)
+    return Built(out, built_shape, reason, roof.ridge_z)
+
+
+def _cleaned(outline: Any, holes: Any) -> tuple[list[Ring], bool]:
+    """The rings every part follows, and whether they are cleaned (:func:`clean_rings`).
+
+    Walls, floor and roof all follow the cleaned rings: a skeleton roof's wall tops are
+    per edge of them, so a corner on a straight side (common in OSM, where neighbours
+    share nodes) would otherwise leave the walls one edge out of step. Rings too
+    degenerate to clean are kept as given, for the flat fallback.
+    """
+    try:
+        return clean_rings(outline, holes), True
+    except SkeletonError:
+        return [_ring(outline), *(_ring(h) for h in holes)], False
+
+
+def _storey_cuts(base: float, eave: float, floor_heights: list[float] | None) -> list[float]:
+    """The heights where storeys meet, from the base to the eaves (at most MAX_FLOORS storeys)."""
+    levels = sorted({float(h) for h in (floor_heights or []) if 0 < h < eave - base - NO_HEIGHT_M})
+    return [base] + [base + h for h in levels][: MAX_FLOORS - 1] + [eave]
+
+
+def _terraced(ring: Ring, cuts: list[float], shape: str, roof_height: float, insets: Insets,
+              orientation: Orientation | None, uvs: bool, float32: bool) -> Built | None:
+    """The building with its top storey (and the roof) set back by ``insets.terrace_m``:
+    two solids, the lower storeys with a flat top and the set-back one on it; None
+    where the outline has no room for the set-back."""
+    inner = _offset(np.array(ring, dtype=np.float64), -insets.terrace_m)
+    if inner is None:
+        return None
+    base, top_floor, eave = cuts[0], cuts[-2], cuts[-1]
+    below = build(ring, base, top_floor, "flat", 0.0, [c - base for c in cuts[1:-2]],
+                  Insets(insets.cornice_m, insets.cornice_height_m, insets.plinth_m, insets.plinth_height_m),
+                  uvs=uvs, float32=float32)
+    above = build(inner, top_floor, eave, shape, roof_height, None, Insets(insets.cornice_m, insets.cornice_height_m),
+                  orientation=orientation, uvs=uvs, float32=float32)
+    last = len(cuts) - 2
+    for p in above.primitives:  # the set-back storey keeps its own storey material
+        if p.material == FLOOR:
+            p.material = FLOOR + last
+    return Built(below.primitives + above.primitives, above.shape, above.reason, above.ridge_z)
+
+
+def _gable_fans(rings: list[Ring], tops: list[list[Any]], eave: float) -> list[Any]:
+    """The triangles of the walls above the eaves (gables, a shed roof's high side): a fan
+    over each edge whose wall top leaves the eave line (convex for gables and sheds)."""
+    fans: list[Any] = []
+    edges = edges_of(rings)
     for e in range(min(len(edges), len(tops))):
         start, end = edges[e]
         top = tops[e]
         if len(top) > 2 or abs(_xyz(top[0])[2] - eave) > SAME_PLACE_M or abs(_xyz(top[-1])[2] - eave) > SAME_PLACE_M:
-            # A gable or a sloped wall top above the eaves: a fan over the eave line
-            # (convex for gables and sheds).
             upper = _distinct([(*start, eave), (*end, eave), *reversed(top)])
-            gable_tris += [(upper[0], upper[j], upper[j + 1]) for j in range(1, len(upper) - 1)]
+            fans += [(upper[0], upper[j], upper[j + 1]) for j in range(1, len(upper) - 1)]
+    return fans
+
+
+def _slab(rings: list[Ring], base: float) -> Primitive:
+    """The ground slab: the floor polygon at ``base``, facing down."""
     corners, ends = _with_holes(rings[0], rings[1:])
     slab = FlatMesh(SLAB)
     for i, j, k in _flat_triangles(corners, ends):  # facing down: the triangles' order reversed
@@ -435,34 +478,41 @@ def build(outline: Any, base: float, eave: float, shape: str, roof_height: float
         ux, uy = corners[j]
         xx, xy = corners[k]
         slab.add(xx, xy, base, ux, uy, base, px, py, base)
-    prims = [slab.primitive()]
-    # Every storey's walls are the same triangles at another height: build them once at
-    # unit height and reuse the faces, normals and (for equal storey heights) UVs, which
-    # the glTF writer then stores once for all storeys.
+    return slab.primitive()
+
+
+def _storeys(rings: list[Ring], cuts: list[float], gables: list[Any], uvs: bool, float32: bool) -> list[Primitive]:
+    """Each storey's walls, storey ``k`` of material FLOOR + k; the top storey with the
+    gables above it where there are any.
+
+    Every storey's walls are the same triangles at another height: they are built
+    once at unit height, and every storey reuses the faces, normals and (for equal
+    storey heights) UVs, which the glTF writer then stores once for all storeys.
+    """
+    storeys = list(zip(cuts[:-1], cuts[1:]))
     walls = FlatMesh(FLOOR)
     walls.walls(rings, 0.0, 1.0)
     unit = walls.primitive()
     # All storeys' vertices in one block (each storey's rows a view of it), each at its
     # storey's very heights, so storeys and the roof meet on the same bits; the top
     # storey is not in it where it is built with its gables (the block outlives the step).
-    plain = storeys[:-1] if gable_tris else storeys
+    plain = storeys[:-1] if gables else storeys
     block = unit.vertices[None].repeat(len(plain), axis=0)  # speed: the method, not np.repeat
     block[:, :, 2] = np.where(unit.vertices[None, :, 2] > 0.5, np.array([z1 for _, z1 in plain])[:, None],
                               np.array([z0 for z0, _ in plain])[:, None])
-    # rounded at once: one conversion for all storeys
-    kept = block.astype(np.float32) if float32 else block
+    kept = block.astype(np.float32) if float32 else block  # rounded at once, for all storeys
+    out: list[Primitive] = []
     uvs_by_height: dict[float, np.ndarray] = {}
     for k in range(len(storeys)):
         z0, z1 = storeys[k]  # speed: a pair at a time
-        if gable_tris and k == len(storeys) - 1:
-            # The top storey and the gables above it: one primitive, built at once.
-            crown = FlatMesh(FLOOR + k)
+        if gables and k == len(storeys) - 1:
+            crown = FlatMesh(FLOOR + k)  # the top storey and the gables above it, as one
             crown.walls(rings, z0, z1)
-            crown.extend(gable_tris)
+            crown.extend(gables)
             crowned = crown.primitive()
             if uvs:
                 crowned.uvs = wall_uvs(crowned, z1 - z0, base_z=z0)
-            prims.append(crowned)
+            out.append(crowned)
             continue
         storey_uvs = None
         if uvs:
@@ -473,33 +523,31 @@ def build(outline: Any, base: float, eave: float, shape: str, roof_height: float
                 uvs_by_height[height] = wall_uvs(Primitive(block[k], unit.faces, FLOOR, normals=unit.normals,
                                                            check=False), z1 - z0, base_z=z0)
             storey_uvs = uvs_by_height[height]
-        prims.append(Primitive.of_arrays(kept[k], unit.faces, FLOOR + k, unit.normals, storey_uvs))
+        out.append(Primitive.of_arrays(kept[k], unit.faces, FLOOR + k, unit.normals, storey_uvs))
+    return out
+
+
+def _bands(ring: Ring, cuts: list[float], insets: Insets, base: float, eave: float) -> Primitive | None:
+    """The cornice bands (at every storey line and the eaves) and the plinth, as one
+    primitive; None without either.
+
+    Bands reach BAND_EMBED_M into the wall, so they are shells of their own rather than
+    sharing (and doubling) the wall's edges.
+    """
+    if not (insets.cornice_m > 0 or insets.plinth_m > 0):
+        return None
+    drawn = np.array(ring, dtype=np.float64)
+    embedded = _offset(drawn, -BAND_EMBED_M)
+    if embedded is None:
+        return None
     bands = FlatMesh(INSET)
-    # Bands reach BAND_EMBED_M into the wall, so they are shells of their own rather
-    # than sharing (and doubling) the wall's edges.
-    drawn = np.array(ring, dtype=np.float64) if (insets.cornice_m > 0 or insets.plinth_m > 0) else None
-    embedded = _offset(drawn, -BAND_EMBED_M) if drawn is not None else None
-    if insets.cornice_m > 0 and drawn is not None and embedded is not None:
+    if insets.cornice_m > 0:
         outer = _offset(drawn, insets.cornice_m)
         if outer is not None:
             for z in cuts[1:]:
                 _band(bands, embedded, outer, z - insets.cornice_height_m, z)
-    if insets.plinth_m > 0 and drawn is not None and embedded is not None:
+    if insets.plinth_m > 0:
         outer = _offset(drawn, insets.plinth_m)
         if outer is not None:
             _band(bands, embedded, outer, base, base + min(insets.plinth_height_m, eave - base))
-    has_bands = len(bands.lengths) > 0
-    if has_bands:
-        prims.append(bands.primitive())
-    prims.append(_flat_primitive(roof.triangles, ROOF))
-    if uvs:
-        for part in prims[-2:] if has_bands else prims[-1:]:
-            part.uvs = metre_uvs(part, ROOF_TILE_M)
-        prims[0].uvs = (prims[0].vertices[:, :2] * np.array([1.0, -1.0]) / ROOF_TILE_M).astype(np.float32)
-    out = [p for p in prims if len(p.faces)]
-    if float32:
-        for p in out:
-            kind = p.vertices.dtype
-            if kind is not _F32 and kind != _F32:  # speed: identity first
-                p.vertices = p.vertices.astype(np.float32)
-    return Built(out, built_shape, reason, roof.ridge_z)
+    return bands.primitive() if len(bands.lengths) > 0 else None

@@ -90,6 +90,36 @@ def lexical_order(xs: vec[float], ys: vec[float], zs: vec[float]) -> vec[i64]:
     return a
 
 
+def number_points(xs: vec[float], ys: vec[float], zs: vec[float]) -> vec[i64]:
+    """For each point (``xs[i]``, ``ys[i]``, ``zs[i]``), a number shared by exactly the
+    points of the same coordinates (0, 1, ... in lexical order)."""
+    n = len(xs)
+    order = lexical_order(xs, ys, zs)
+    number = zeros(n)
+    count: i64 = 0
+    for r in range(n):
+        i = order[r]
+        if r:
+            j = order[r - 1]
+            if xs[i] != xs[j] or ys[i] != ys[j] or zs[i] != zs[j]:
+                count += 1
+        number[i] = count
+    return number
+
+
+def each_twice(keys: list[int]) -> bool:
+    """Whether every value in ``keys`` comes exactly twice (sorts ``keys``: a sort of small
+    ints costs less than counting them in a dict, which boxes every count)."""
+    keys.sort()
+    n = len(keys)
+    if n % 2:
+        return False
+    for i in range(0, n, 2):
+        if keys[i] != keys[i + 1] or (i + 2 < n and keys[i + 2] == keys[i]):
+            return False
+    return True
+
+
 def identity(n: i64) -> vec[i64]:
     """0, 1, ..., n - 1: a union-find forest in which every item is its own root."""
     out: vec[i64] = vec[i64]()

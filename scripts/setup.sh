@@ -22,8 +22,10 @@ echo "installing vcm-core and $plugins plugin(s) into .venv" >&2
 if command -v npm >/dev/null 2>&1; then
   echo "installing the Node test tools (npm gltf-validator, three)" >&2
   npm install --silent
+  # The chat's web page loads three.js from the chat server itself, copied in here.
+  .venv/bin/python -m vcm_chat.vendor
 else
-  echo "npm not found: glTF validation tests will be skipped" >&2
+  echo "npm not found: glTF validation tests will be skipped, and the chat page has no three.js" >&2
 fi
 
 .venv/bin/vcm gis fetch-sample

@@ -10,4 +10,5 @@ FIRST_PARTY: dict[str, tuple[str, str]] = {
     "emotion": ("vcm-emotion", "./plugins/emotion"),
     "building_creator": ("vcm-building-creator", "./plugins/building_creator"),
     "face": ("vcm-face", "./plugins/face"),
+    "chat": ("vcm-chat", "./plugins/chat"),
 }

@@ -1,0 +1,95 @@
+"""``vcm chat serve RECIPE``: build the recipe's world once, then serve the chat."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import logging
+import os
+import sys
+from dataclasses import replace
+from pathlib import Path
+
+from vcm_core.cli_command import Command
+from vcm_core.errors import InputError
+
+
+def _configure(p: argparse.ArgumentParser) -> None:
+    sub = p.add_subparsers(dest="action", required=True, metavar="ACTION")
+    s = sub.add_parser("serve", help="build a recipe's world and serve the chat in it")
+    s.add_argument("recipe", type=Path, help="a city recipe; its chat.rooms step names the rooms (else one "
+                   "room, lobby, at the scene origin)")
+    s.add_argument("--host", default="127.0.0.1", help="the address to listen on (default 127.0.0.1)")
+    s.add_argument("--port", type=int, default=8000, help="the port (default 8000)")
+    s.add_argument("--db", type=Path, default=None,
+                   help="the SQLite file of the chat history (default: chat.sqlite in the work folder)")
+    s.add_argument("--redis", default=None, metavar="URL",
+                   help="share rooms with other processes through this Redis server (redis://host:port/0)")
+    s.add_argument("--work", type=Path, default=None,
+                   help="where the world's GLB and the heads are kept (default: a folder per recipe under "
+                        "$VCM_CACHE or ~/.cache/vcm/chat)")
+    s.add_argument("--rebuild", action="store_true", help="build the world again even if it is kept")
+    s.add_argument("--allow-origin", action="append", default=[], metavar="ORIGIN",
+                   help="a web origin besides the server's own whose pages may open the chat (repeatable)")
+
+
+def _cache_root() -> Path:
+    root = os.environ.get("VCM_CACHE")
+    return Path(root) / "chat" if root else Path.home() / ".cache" / "vcm" / "chat"
+
+
+def build_world(recipe_path: Path, work: Path | None, rebuild: bool, stream=sys.stderr):
+    """Run the recipe (once per recipe digest) and keep its GLB and rooms; return
+    (the work folder, the world GLB, the rooms)."""
+    from vcm_chat.rooms import Room, rooms_of
+    from vcm_core.builtin.exporters import GlbExporter
+    from vcm_core.context import StepContext
+    from vcm_core.recipe import load_recipe
+    from vcm_core.registry import Registry
+    from vcm_core.run import run_recipe
+
+    registry = Registry()
+    recipe = load_recipe(recipe_path, registry)
+    work = work or _cache_root() / recipe.digest[:16]
+    world, rooms_file = work / "world.glb", work / "rooms.json"
+    if rebuild or not world.exists() or not rooms_file.exists():
+        work.mkdir(parents=True, exist_ok=True)
+        stream.write(f"vcm chat: building the world of {recipe_path}\n")
+        scene, _ = run_recipe(replace(recipe, outputs=[]), registry, stream=stream)
+        partial = world.with_suffix(".part")
+        GlbExporter.configured({"layout": "nodes", "tile_size_m": 250.0}).write(
+            scene, partial, StepContext(label="world", base_dir=work))
+        partial.replace(world)
+        rooms_file.write_text(json.dumps([r.as_dict() for r in rooms_of(scene)], indent=1))
+    rooms = [Room.from_dict(r) for r in json.loads(rooms_file.read_text())]
+    return work, world, rooms
+
+
+def _run(args: argparse.Namespace) -> int:
+    from aiohttp import web
+
+    from vcm_chat.heads import HeadShop
+    from vcm_chat.server import ChatServer
+    from vcm_chat.store import History
+
+    if args.action != "serve":
+        raise InputError(f"unknown action {args.action!r}")
+    if not args.recipe.exists():
+        raise InputError(f"{args.recipe}: no such recipe")
+    logging.basicConfig(level=logging.INFO, format="vcm chat: %(message)s", stream=sys.stderr)
+    logging.getLogger("aiohttp.access").setLevel(logging.WARNING)
+    work, world, rooms = build_world(args.recipe, args.work, args.rebuild)
+    history = History(args.db or work / "chat.sqlite")
+    try:
+        server = ChatServer(rooms, world=world, history=history, heads=HeadShop(work / "heads"),
+                            redis_url=args.redis, allowed_origins=tuple(args.allow_origin))
+    except FileNotFoundError as exc:
+        raise InputError(str(exc)) from None
+    names = ", ".join(f"{r.name} ({r.layout}, {len(r.seats)} seats)" for r in rooms)
+    print(f"vcm chat: serving {args.recipe} at http://{args.host}:{args.port}/ ; rooms: {names}", file=sys.stderr,
+          flush=True)
+    web.run_app(server.app(), host=args.host, port=args.port, print=None, handle_signals=True)
+    return 0
+
+
+COMMAND = Command("chat", "the chat world: serve a recipe's city with rooms where faces speak", _configure, _run)

@@ -1,0 +1,61 @@
+"""Chat history in SQLite: every message frame of every room, by sequence number.
+
+SQLite is embedded (no set-up) and, in WAL mode, shared by several server processes on
+one machine (the Redis set-up): each process writes the messages it accepted, and any
+process reads them all back for a joining or reconnecting client.
+"""
+
+from __future__ import annotations
+
+import json
+import sqlite3
+import threading
+from pathlib import Path
+from typing import Any
+
+SCHEMA = """
+CREATE TABLE IF NOT EXISTS messages (
+    room TEXT NOT NULL,
+    seq INTEGER NOT NULL,
+    audience TEXT,            -- JSON list of the names that heard it; NULL: the whole room
+    frame TEXT NOT NULL,      -- the message frame as clients got it
+    PRIMARY KEY (room, seq)
+);
+"""
+
+
+class History:
+    """The messages of every room, in one SQLite file (``:memory:`` for none kept)."""
+
+    def __init__(self, path: Path | str) -> None:
+        self.path = str(path)
+        self._db = sqlite3.connect(self.path, check_same_thread=False, timeout=10.0, isolation_level=None)
+        self._lock = threading.Lock()
+        if self.path != ":memory:":
+            self._db.execute("PRAGMA journal_mode=WAL")
+        self._db.execute("PRAGMA busy_timeout=10000")
+        self._db.executescript(SCHEMA)
+
+    def last_seq(self, room: str) -> int:
+        with self._lock:
+            row = self._db.execute("SELECT MAX(seq) FROM messages WHERE room = ?", (room,)).fetchone()
+        return int(row[0] or 0)
+
+    def add(self, room: str, seq: int, frame: dict[str, Any], audience: list[str] | None) -> None:
+        with self._lock:
+            self._db.execute("INSERT INTO messages (room, seq, audience, frame) VALUES (?, ?, ?, ?)",
+                             (room, seq, None if audience is None else json.dumps(sorted(audience)),
+                              json.dumps(frame, separators=(",", ":"))))
+
+    def since(self, room: str, seq: int, member: str, limit: int | None = None) -> list[dict[str, Any]]:
+        """The messages after ``seq`` that ``member`` heard (or may read: the whole room's),
+        oldest first; with ``limit``, only the latest that many."""
+        with self._lock:
+            rows = self._db.execute("SELECT audience, frame FROM messages WHERE room = ? AND seq > ? ORDER BY seq",
+                                    (room, seq)).fetchall()
+        out = [json.loads(frame) for audience, frame in rows if audience is None or member in json.loads(audience)]
+        return out[-limit:] if limit else out
+
+    def close(self) -> None:
+        with self._lock:
+            self._db.close()

@@ -96,6 +96,17 @@ class Load:
         self.latency: list[float] = []
         self.seqs: dict[int, list[int]] = {}  # receiver -> sequence numbers (per room, one room each)
 
+    async def warm_up(self, session: aiohttp.ClientSession) -> None:
+        """One user per server joins and speaks first, so that the head and the pronouncing
+        dictionary are loaded before anything is timed (they load once per process)."""
+        for k, url in enumerate(self.urls):
+            async with session.ws_connect(url) as ws:
+                await ws.send_str(json.dumps({"type": "join", "v": 1, "room": "r0", "name": f"warm{k}"}))
+                await ws.receive()
+                await ws.send_str(json.dumps({"type": "say", "text": "Hello there, warming up!", "id": f"w{k}"}))
+                while json.loads((await ws.receive()).data).get("type") != "message":
+                    pass
+
     async def join_all(self, session: aiohttp.ClientSession) -> float:
         t0 = time.perf_counter()
         for k in range(self.users):
@@ -156,8 +167,10 @@ class Load:
 
 async def run_load(urls: list[str], users: int, room_size: int, rate: float, seconds: float,
                    pids: list[int]) -> dict:
-    async with aiohttp.ClientSession() as session:
+    # (no limit on connections: aiohttp's default of 100 would hold the 101st join back)
+    async with aiohttp.ClientSession(connector=aiohttp.TCPConnector(limit=0)) as session:
         load = Load(urls, users, room_size)
+        await load.warm_up(session)
         before = sum(rss_mb(p) for p in pids)
         join_s = await load.join_all(session)
         after = sum(rss_mb(p) for p in pids)

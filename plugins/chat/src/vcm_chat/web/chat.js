@@ -27,10 +27,14 @@ const renderer = new THREE.WebGLRenderer({ canvas, antialias: true, preserveDraw
 renderer.setPixelRatio(Math.min(2, window.devicePixelRatio || 1));
 const scene = new THREE.Scene();
 scene.background = new THREE.Color(0xcfdde6);
-scene.add(new THREE.HemisphereLight(0xffffff, 0x8d8070, 1.6));
-const sun = new THREE.DirectionalLight(0xffffff, 2.2);
+scene.add(new THREE.HemisphereLight(0xffffff, 0x8d8070, 1.0));
+const sun = new THREE.DirectionalLight(0xffffff, 1.5);
 sun.position.set(-60, 120, 80);
 scene.add(sun);
+const ground = new THREE.Mesh(new THREE.CircleGeometry(1500, 64), new THREE.MeshLambertMaterial({ color: 0xa9aca5 }));
+ground.rotation.x = -Math.PI / 2;
+ground.position.y = -0.02;  // just under the streets, so that nothing flickers with it
+scene.add(ground);
 const camera = new THREE.PerspectiveCamera(50, 1, 0.05, 4000);
 const controls = new OrbitControls(camera, canvas);
 controls.enableDamping = true;
@@ -86,6 +90,11 @@ async function addMember(info) {
   const at = gl(seat.position);
   object.position.set(at.x, at.y - info.head.eye_m, at.z);
   object.rotation.y = THREE.MathUtils.degToRad(180 - seat.facing_deg);  // the head looks south as built
+  // A body under the head, in a colour of its own, so that a head reads as a person.
+  const shirt = new THREE.Color().setHSL(((info.look.seed ?? hashName(info.name)) * 0.618) % 1, 0.45, 0.45);
+  const body = new THREE.Mesh(new THREE.CapsuleGeometry(0.16, 0.32, 4, 12), new THREE.MeshLambertMaterial({ color: shirt }));
+  body.position.set(0, info.head.eye_m - 0.5, 0);
+  object.add(body);
   object.traverse((o) => {
     if (o.isMesh && o.morphTargetDictionary) { o.frustumCulled = false; m.meshes.push(o); }
     if (o.isBone && o.name === "head" && !m.headBone) m.headBone = o;
@@ -93,6 +102,12 @@ async function addMember(info) {
   if (m.headBone) m.rest = m.headBone.quaternion.clone();
   m.object = object;
   scene.add(object);
+}
+
+function hashName(name) {
+  let h = 0;
+  for (const c of name) h = (h * 31 + c.codePointAt(0)) >>> 0;
+  return h % 1000;
 }
 
 function removeMember(name) {
@@ -363,12 +378,14 @@ async function onWelcome(w) {
   for (const name of [...state.members.keys()]) if (!present.has(name)) removeMember(name);
   const loads = [addMember(w.you), ...w.members.map(addMember)];
   if (!again) {
-    const c = gl(w.room.centre);
-    controls.target.set(c.x, c.y + 1.1, c.z);
-    const mine = gl(w.room.seats[w.you.seat].position), away = new THREE.Vector3().subVectors(mine, c).setY(0);
+    // Over the shoulder of one's own seat, looking across the room at eye height.
+    const c = gl(w.room.centre), mine = gl(w.room.seats[w.you.seat].position);
+    controls.target.set(c.x, mine.y - 0.1, c.z);
+    const away = new THREE.Vector3().subVectors(mine, c).setY(0);
     if (away.lengthSq() < 1e-6) away.set(0, 0, 1);
-    away.normalize().multiplyScalar(3.2);
-    camera.position.set(mine.x + away.x, mine.y + 1.3, mine.z + away.z);
+    away.normalize().multiplyScalar(1.6);
+    camera.position.set(mine.x + away.x, mine.y + 0.45, mine.z + away.z);
+    ground.position.y = c.y - 0.02;
     loads.push(loadGlb(w.world).then((g) => scene.add(g.scene)).catch(() => logLine("the world did not load", "notice")));
   }
   for (const h of w.history) onMessage(h, false);

@@ -266,25 +266,17 @@ def main() -> None:
         print(f"{args.users} users in {rooms} rooms of {args.room_size}, {args.rate:g} messages/s for "
               f"{args.seconds:g} s, loopback")
 
-        port = free_port()
-        peer = start([sys.executable, __file__, "--peer", str(port)], port, folder / "peer.log")
-        try:
-            r = asyncio.run(run_load([f"ws://127.0.0.1:{port}/ws"], args.users, args.room_size, args.rate,
-                                     args.seconds, [peer.pid]))
-            report("peer: bare aiohttp broadcast", r)
-        finally:
-            peer.terminate()
-            peer.wait(10)
-
-        port = free_port()
-        one = start([*base, "--port", str(port)], port, folder / "one.log")
-        try:
-            r = asyncio.run(run_load([f"ws://127.0.0.1:{port}/ws"], args.users, args.room_size, args.rate,
-                                     args.seconds, [one.pid]))
-            report("vcm chat, one process", r)
-        finally:
-            one.terminate()
-            one.wait(10)
+        for label, argv in (("peer: bare aiohttp broadcast", [sys.executable, __file__, "--peer"]),
+                            ("vcm chat, one process", [*base, "--port"])):
+            port = free_port()
+            proc = start([*argv, str(port)], port, folder / f"{label.split(':')[0].replace(' ', '-')}.log")
+            try:
+                r = asyncio.run(run_load([f"ws://127.0.0.1:{port}/ws"], args.users, args.room_size, args.rate,
+                                         args.seconds, [proc.pid]))
+                report(label, r)
+            finally:
+                proc.terminate()
+                proc.wait(10)
 
         redis = shutil.which("redis-server")
         if redis is None:

@@ -183,9 +183,11 @@ class ChatServer:
         if not await self.bus.claim(member):
             raise ProtocolError("name_taken", f"{join.name!r} is in {room.name} already; choose another name")
         members[member.name] = member
-        since = join.since if join.since is not None else None
-        history = self.history.since(room.name, since or 0, member.name, None if since is not None
-                                     else protocol.HISTORY)
+        # A reconnection gets everything after what it had; a first join the latest few.
+        if join.since is not None:
+            history = self.history.since(room.name, join.since, member.name)
+        else:
+            history = self.history.since(room.name, 0, member.name, protocol.HISTORY)
         await self._send(ws, {
             "type": "welcome", "v": protocol.VERSION,
             "room": {"name": room.name, "layout": room.layout, "hearing": room.hearing, "radius_m": room.radius_m,

@@ -173,6 +173,7 @@ def main() -> None:
     if not sets:
         sys.exit(f"no TSV files in {args.data}")
     print(f"{'set':<28} {'n':>6} {'vcm':>6} {'NRCLex':>7} {'t2e':>6} {'r(int)':>7} {'vcm s/s':>9}")
+    emoji_rows = []
     for path in sets:
         texts, gold, intensity = read_set(path)
         perspective = next((v for k, v in PERSPECTIVE.items() if path.name.startswith(k)), "any")
@@ -191,6 +192,32 @@ def main() -> None:
         print(" ".join(row))
         if args.per_class:
             print("   " + "  ".join(f"{k} {v:.2f}" for k, v in per.items() if k in gold))
+        emoji_rows.append((path.stem, *emoji_effect(texts, gold, pred, perspective)))
+    print("\nemoji: the texts of each set with an emoji the analyser knows, read with it and with every")
+    print("symbol character taken out (correct labels of those texts)")
+    print(f"{'set':<28} {'texts':>6} {'with':>6} {'without':>8}")
+    for name, n, with_emoji, without in emoji_rows:
+        print(f"{name:<28} {n:>6} {with_emoji:>6} {without:>8}")
+
+
+def emoji_effect(texts: list[str], gold: list[str], pred: list[str], perspective: str) -> tuple[int, int, int]:
+    """(texts with a known emoji, correct as read, correct with the symbols taken out)."""
+    from vcm_emotion.component import make_analyser
+
+    known = {line.split("\t", 1)[0] for line in
+             (Path(__file__).resolve().parents[1] / "plugins" / "emotion" / "src" / "vcm_emotion" / "data"
+              / "emoji.tsv").read_text(encoding="utf-8").splitlines() if line and not line.startswith("#")}
+    analyser = make_analyser(perspective)
+    n = right = right_without = 0
+    for text, label, got in zip(texts, gold, pred):
+        if text.isascii() or not any(e in text for e in known):
+            continue
+        n += 1
+        right += got == label
+        analyser.reset()
+        plain = "".join(c for c in text if ord(c) < 0x2190)
+        right_without += (analyser.analyse(plain, "user")["emotion"] or "neutral") == label
+    return n, right, right_without
 
 
 if __name__ == "__main__":

@@ -261,6 +261,18 @@ class Analyser:
         return out
 
     # -- the rules -------------------------------------------------------------
+    @staticmethod
+    def _by_symbols(out: dict[str, Any], sentence: Sentence, symbols: list[Entry], deciding: list[Entry],
+                    rule: str) -> dict[str, Any]:
+        """The sentence as its strongest deciding emoticon says, an exclamation adding one."""
+        strongest = max(deciding, key=lambda e: e.intensity)
+        level = min(3, strongest.intensity + (1 if sentence.exclamations else 0))
+        out["rules"].append(rule)
+        out.update(emotion=strongest.category, intensity=level, emotions={strongest.category: level},
+                   words=[{"word": e.word, "category": e.category, "intensity": e.intensity, "rules": []}
+                          for e in symbols])
+        return out
+
     def _sentence(self, sentence: Sentence, mood: Mood) -> dict[str, Any]:
         lex, cfg = self.lexicon, self.settings
         tokenize(sentence, lex.emoticon_set)
@@ -272,15 +284,10 @@ class Analyser:
         lead_at, fresh, acronym = self._scan(tokens)
         if acronym:
             symbols += [lex.acronyms[t] for t in tokens if t in lex.acronyms]
-        if symbols:
-            # Emoticons and acronyms override the words ("I hate you :-)" is happy).
-            strongest = max(symbols, key=lambda e: e.intensity)
-            level = min(3, strongest.intensity + (1 if sentence.exclamations else 0))
-            rules.append("emoticon-override")
-            out.update(emotion=strongest.category, intensity=level, emotions={strongest.category: level},
-                       words=[{"word": e.word, "category": e.category, "intensity": e.intensity, "rules": []}
-                              for e in symbols])
-            return out
+        clear = [e for e in symbols if not e.ambiguous]
+        if clear:
+            # Emoticons, emoji and acronyms override the words ("I hate you :-)" is happy).
+            return self._by_symbols(out, sentence, symbols, clear, "emoticon-override")
         if sentence.question and 0 < len(tokens) <= 5 and any(t in SURPRISE_CUES for t in tokens) \
                 and all(t in SURPRISE_CUES or t in ECHO_WORDS for t in tokens):
             # "Really?", "What?!", "Is that so?": a question that only echoes is surprise.
@@ -298,6 +305,8 @@ class Analyser:
                 out.update(emotion="surprise", intensity=1, emotions={"surprise": 1})
                 return out
         elif not hits:
+            if symbols:  # only ambiguous emoji (🙂, 😂): they speak where the words say nothing
+                return self._by_symbols(out, sentence, symbols, symbols, "ambiguous-emoticon")
             return out  # only sentences with an emotional word are analysed further
         elif sentence.question:
             out["words"] = [self._word(h) for h in hits]

@@ -202,4 +202,9 @@ def _base() -> Lexicon:
             acronyms[token.lower()] = Entry(token.lower(), category, int(intensity), False, "acronym", "acronym")
         else:
             emoticons[token] = Entry(token, category, int(intensity), False, "emoticon", "emoticon")
+    # Emoji in base form (no presentation selectors or skin tones: text.py drops them too),
+    # from scripts/build_emoji.py; they are emoticons to the rules, the ambiguous ones
+    # deciding only a sentence whose words say nothing.
+    for token, _name, category, intensity, ambiguous in _rows("emoji.tsv"):
+        emoticons[token] = Entry(token, category, int(intensity), ambiguous == "1", "emoji", "emoji")
     return Lexicon(words, phrases, emoticons, acronyms)

@@ -170,7 +170,50 @@ def _symbolic(text: str) -> bool:
     for c in _EMOTICON_CHARS:
         if c in text:
             return True
+    return not text.isascii() and _has_symbols(text)
+
+
+#: Code points from here up are symbols (arrows, dingbats, emoji), never letters of a word.
+_SYMBOLS_FROM: Final = 0x2190
+#: Dropped before an emoji is looked up: the presentation selectors and the five skin
+#: tones (an emoji means the same in each), as scripts/build_emoji.py drops them.
+_EMOJI_DROPPED: Final = frozenset("\ufe0e\ufe0f" + "".join(chr(c) for c in range(0x1F3FB, 0x1F400)))
+_ZWJ: Final = "\u200d"
+#: The longest emoji sequence looked up, in code points (zero-width-joined ones included).
+_EMOJI_MAX: Final = 8
+
+
+def _has_symbols(text: str) -> bool:
+    for c in text:
+        if ord(c) >= _SYMBOLS_FROM:
+            return True
     return False
+
+
+def _emoji(chunk: str, table: AbstractSet[str], out: list[str]) -> str:
+    """Append to ``out`` the emoji of ``chunk`` that ``table`` knows, longest sequence
+    first and in base form, and return the chunk's other characters (its word part; other
+    symbols and the joiners between emoji are left out)."""
+    base = "".join([c for c in chunk if c not in _EMOJI_DROPPED])
+    rest: list[str] = []
+    i, n = 0, len(base)
+    while i < n:
+        c = base[i]
+        if c == _ZWJ:
+            i += 1
+            continue
+        if ord(c) < _SYMBOLS_FROM:
+            rest.append(c)
+            i += 1
+            continue
+        step = 1  # a symbol the table does not know: not part of a word either
+        for size in range(min(_EMOJI_MAX, n - i), 0, -1):
+            if base[i:i + size] in table:
+                out.append(base[i:i + size])
+                step = size
+                break
+        i += step
+    return "".join(rest)
 
 
 def _contracted(body: str) -> bool:
@@ -237,6 +280,10 @@ def tokenize(sentence: Sentence, emoticons: frozenset[str]) -> None:
         if chunk in emoticons:
             emos.append(chunk)
             continue
+        if not chunk.isascii() and _has_symbols(chunk):
+            chunk = _emoji(chunk, emoticons, emos)
+            if not chunk:
+                continue
         stripped = chunk.rstrip(".,!?;:")
         if stripped in emoticons:
             emos.append(stripped)

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import statistics
 import subprocess
 import sys
@@ -32,6 +33,55 @@ for t in texts:
     a.polarity_scores(t)
 print(len(texts) / (time.perf_counter() - t0))
 '''
+
+#: VADER as a whole process over lines of stdin, as ``vcm emotion analyse --jsonl`` runs.
+VADER_LINES = r'''
+import json, sys
+from vaderSentiment.vaderSentiment import SentimentIntensityAnalyzer
+a = SentimentIntensityAnalyzer()
+out = sys.stdout
+for line in sys.stdin:
+    out.write(json.dumps(a.polarity_scores(line.rstrip("\\n"))) + "\\n")
+'''
+
+
+def whole_processes(texts: list[str], peers: str | None, rounds: int = 3) -> None:
+    """Start-up (one short message) and whole-process throughput (every line through
+    ``--jsonl --independent``), each as separate processes in turn with VADER's."""
+    import tempfile
+
+    vcm = [str(Path(sys.executable).with_name("vcm")), "emotion", "analyse"]
+    with tempfile.NamedTemporaryFile("w", suffix=".txt", delete=False, encoding="utf-8") as f:
+        f.write("\n".join(t.replace("\n", " ") for t in texts) + "\n")
+        lines = Path(f.name)
+
+    def timed(argv: list[str], stdin: Path | None = None) -> float:
+        t0 = time.perf_counter()
+        with (stdin.open("rb") if stdin else open(os.devnull, "rb")) as src:
+            subprocess.run(argv, stdin=src, stdout=subprocess.DEVNULL, check=True)
+        return time.perf_counter() - t0
+
+    starts = {"vcm": [], "VADER": []}
+    runs = {"vcm": [], "VADER": []}
+    for _ in range(rounds * 3):
+        starts["vcm"].append(timed([*vcm, "I am so happy to see you!"]))
+        if peers:
+            starts["VADER"].append(timed([peers, "-c", VADER_LINES.replace("for line in sys.stdin", "for line in "
+                                                                          "['I am so happy to see you!']")]))
+    for _ in range(rounds):
+        runs["vcm"].append(timed([*vcm, "--jsonl", "--independent"], lines))
+        if peers:
+            runs["VADER"].append(timed([peers, "-c", VADER_LINES], lines))
+    lines.unlink()
+    print(f"start-up, one message as a whole process: vcm {1000 * statistics.median(starts['vcm']):.0f} ms"
+          + (f", VADER {1000 * statistics.median(starts['VADER']):.0f} ms" if peers else "")
+          + " (median; goal for vcm: 150 ms)")
+    ours = len(texts) / statistics.median(runs["vcm"])
+    line = f"whole process, {len(texts):,} lines through --jsonl --independent: vcm {ours:,.0f} lines/s"
+    if peers:
+        theirs = len(texts) / statistics.median(runs["VADER"])
+        line += f", VADER {theirs:,.0f} lines/s, ratio {ours / theirs:.2f}x (goal 2.5x)"
+    print(line)
 
 
 def main() -> None:
@@ -104,6 +154,7 @@ def main() -> None:
     t0 = time.perf_counter()
     doc = Analyser().analyse_document(article)
     print(f"100,000-word article: {time.perf_counter() - t0:.2f} s, {len(doc['sentences']):,} sentences")
+    whole_processes(texts, args.peers)
 
 
 if __name__ == "__main__":

@@ -12,9 +12,10 @@ from vcm_core.errors import VcmError
 
 
 def build_parser(registry=None) -> argparse.ArgumentParser:
-    from vcm_core.registry import Registry
+    """The ``vcm`` parser over ``registry``'s commands (a Registry or the commands alone)."""
+    from vcm_core.registry import Commands
 
-    registry = registry if registry is not None else Registry()
+    registry = registry if registry is not None else Commands()
     parser = argparse.ArgumentParser(prog="vcm", description="Virtual City Maker: 3D cities and "
                                      "expressive heads from GIS data, recipes and text.")
     parser.add_argument("--version", action="version", version=f"vcm {__version__}")
@@ -28,14 +29,17 @@ def build_parser(registry=None) -> argparse.ArgumentParser:
 
 
 def main(argv: list[str] | None = None) -> int:
-    from vcm_core.registry import Registry
+    from vcm_core.registry import Commands
 
     try:
-        registry = Registry()
-        for broken in registry.broken.values():
+        # The commands alone: a command that needs the components builds the registry
+        # (vcm_core.builtin.commands), so that, say, the Emotion Analyser starts without
+        # loading any geometry.
+        commands = Commands()
+        for broken in commands.broken.values():
             print(f"vcm: warning: {broken}", file=sys.stderr)
-        parser = build_parser(registry)
-        parser.set_defaults(_registry=registry)
+        parser = build_parser(commands)
+        parser.set_defaults(_registry=None, _warned=set(commands.broken))
         args = parser.parse_args(argv)
         if not getattr(args, "_run", None):
             parser.print_help()

@@ -29,6 +29,9 @@ KINDS = {
 #: Kinds that can stand in a recipe's ``steps``.
 STEP_KINDS = ("generator", "shader", "reducer")
 
+#: The emotions a text analyser names and a face shows (the paper's six).
+EMOTIONS = ("happy", "sad", "anger", "fear", "disgust", "surprise")
+
 
 class Component(ABC):  # noqa: B024 - the kinds below declare the abstract methods
     """Base of every component; subclasses set ``name``, ``params`` and a docstring."""

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import difflib
 import re
+from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
 
@@ -13,7 +14,7 @@ from vcm_core.catalogue import FIRST_PARTY
 from vcm_core.components import KINDS, Component, Exporter
 from vcm_core.errors import PluginError
 from vcm_core.params import Schema
-from vcm_core.plugin.manager import BrokenPlugin, Hooks, get_plugin_manager
+from vcm_core.plugin.manager import BrokenPlugin, Hooks, Provided, get_plugin_manager
 
 _NAME = re.compile(r"^[a-z][a-z0-9_]*\.[a-z][a-z0-9_]*$")
 
@@ -31,6 +32,42 @@ class ComponentInfo:
 def _precedence(plugin: str) -> int:
     """0 for the core, 1 for the first-party plugins, 2 for the rest (a stable sort keeps their order)."""
     return 0 if plugin == "core" else 1 if plugin in FIRST_PARTY else 2
+
+
+def command_table(offered: list[Provided], broken: dict[str, BrokenPlugin],
+                  refuse: Callable[[str, str], None]) -> dict[str, tuple[str, Any]]:
+    """Command name -> (plugin, command), from the collected ``vcm_cli_commands`` in order of
+    precedence; a plugin offering a name already taken is refused."""
+    commands: dict[str, tuple[str, Any]] = {}
+    for provided in offered:
+        if provided.plugin in broken:
+            continue
+        cmd = provided.value
+        if cmd.name in commands:
+            refuse(provided.plugin, f"command {cmd.name!r} is provided twice ({commands[cmd.name][0]} and "
+                   f"{provided.plugin})")
+            continue
+        commands[cmd.name] = (provided.plugin, cmd)
+    return commands
+
+
+class Commands:
+    """Only the installed plugins' commands: what ``vcm`` needs to read its command line.
+
+    No component is collected, so a command's start-up imports only the plugins' hook
+    modules and that command's own code (``vcm emotion analyse`` loads no geometry); the
+    commands that need components build a :class:`Registry`.
+    """
+
+    def __init__(self, pm: pluggy.PluginManager | None = None) -> None:
+        self.hooks = Hooks(pm if pm is not None else get_plugin_manager())
+        offered = sorted(self.hooks.collect("vcm_cli_commands"), key=lambda p: _precedence(p.plugin))
+        self.commands = command_table(offered, self.broken,
+                                      lambda plugin, message: self.hooks.set_aside(plugin, message, "contract"))
+
+    @property
+    def broken(self) -> dict[str, BrokenPlugin]:
+        return self.hooks.broken
 
 
 class Registry:
@@ -61,16 +98,7 @@ class Registry:
         for plugin in sorted(offered, key=_precedence):
             if plugin not in self.broken:
                 self._add_plugin(plugin, offered[plugin])
-        self.commands: dict[str, tuple[str, Any]] = {}
-        for provided in commands:
-            if provided.plugin in self.broken:
-                continue
-            cmd = provided.value
-            if cmd.name in self.commands:
-                self._refuse(provided.plugin, f"command {cmd.name!r} is provided twice "
-                             f"({self.commands[cmd.name][0]} and {provided.plugin})")
-                continue
-            self.commands[cmd.name] = (provided.plugin, cmd)
+        self.commands = command_table(commands, self.broken, self._refuse)
         # a plugin set aside for its commands takes its components with it
         for table in (self.components, self.formats):
             for name in [n for n, info in table.items() if info.plugin in self.broken]:

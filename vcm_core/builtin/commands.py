@@ -11,11 +11,22 @@ from vcm_core.cli_command import Command
 
 
 def _registry(args: argparse.Namespace | None = None):
-    """The registry ``vcm`` loaded at start-up, or a fresh one."""
+    """The registry of every component, built on first use; a plugin it leaves out that
+    ``vcm`` has not warned of yet is warned of here."""
     from vcm_core.registry import Registry
 
     registry = getattr(args, "_registry", None)
-    return registry if registry is not None else Registry()
+    if registry is None:
+        registry = Registry()
+        warned = getattr(args, "_warned", None)
+        if warned is not None:
+            for name, broken in registry.broken.items():
+                if name not in warned:
+                    print(f"vcm: warning: {broken}", file=sys.stderr)
+                    warned.add(name)
+        if args is not None:
+            args._registry = registry
+    return registry
 
 
 def plugins_listing(registry) -> list[dict]:

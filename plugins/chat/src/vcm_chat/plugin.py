@@ -3,10 +3,13 @@
 from __future__ import annotations
 
 from collections.abc import Sequence
+from typing import TYPE_CHECKING
 
-from vcm_core.cli_command import Command
-from vcm_core.components import SceneGenerator
 from vcm_core.plugin import hookimpl
+
+if TYPE_CHECKING:
+    from vcm_core.cli_command import Command
+    from vcm_core.components import SceneGenerator
 
 
 @hookimpl

@@ -7,7 +7,6 @@ import json
 import sys
 
 from vcm_core.cli_command import Command, printable
-from vcm_emotion.component import make_analyser
 
 MAX_LINE_CHARS = 10_000_000
 
@@ -38,6 +37,8 @@ def _human(result: dict) -> str:
 
 
 def _run(args: argparse.Namespace) -> int:
+    from vcm_emotion.component import make_analyser
+
     analyser = make_analyser(args.perspective, dictionary=args.dictionary)
     if args.jsonl:
         import orjson

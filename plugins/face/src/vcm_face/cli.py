@@ -8,8 +8,8 @@ from pathlib import Path
 
 from vcm_core.atomic import destination_problem, staged_outputs
 from vcm_core.cli_command import Command
+from vcm_core.components import EMOTIONS
 from vcm_core.errors import InputError, VcmError
-from vcm_face.controls import EMOTIONS
 
 
 def _configure(p: argparse.ArgumentParser) -> None:

@@ -12,9 +12,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from vcm_core.components import EMOTIONS
 from vcm_face.arkit import ACTION_UNITS, ARKIT_NAMES
-
-EMOTIONS = ("happy", "sad", "anger", "fear", "disgust", "surprise")
 
 #: expression -> {action unit: intensity at control 10}
 EXPRESSION_UNITS: dict[str, dict[int, float]] = {

@@ -1,17 +1,21 @@
-"""vcm-face's hook implementations."""
+"""vcm-face's hook implementations (each imports what it needs when called)."""
 
 from __future__ import annotations
 
 from collections.abc import Sequence
+from typing import TYPE_CHECKING
 
-from vcm_core.cli_command import Command
-from vcm_core.components import SceneGenerator
 from vcm_core.plugin import hookimpl
-from vcm_face.component import Heads
+
+if TYPE_CHECKING:
+    from vcm_core.cli_command import Command
+    from vcm_core.components import SceneGenerator
 
 
 @hookimpl
 def vcm_scene_generators() -> Sequence[type[SceneGenerator]]:
+    from vcm_face.component import Heads
+
     return [Heads]
 
 

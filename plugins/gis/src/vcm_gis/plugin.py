@@ -1,19 +1,23 @@
-"""vcm-gis's hook implementations."""
+"""vcm-gis's hook implementations (each imports what it needs when called)."""
 
 from __future__ import annotations
 
 from collections.abc import Sequence
+from typing import TYPE_CHECKING
 
-from vcm_core.cli_command import Command
-from vcm_core.components import SceneGenerator
-from vcm_core.geo import GeoPoint
 from vcm_core.plugin import hookimpl
-from vcm_core.recipe.model import LocationQuery
-from vcm_gis.buildings import Buildings
+
+if TYPE_CHECKING:
+    from vcm_core.cli_command import Command
+    from vcm_core.components import SceneGenerator
+    from vcm_core.geo import GeoPoint
+    from vcm_core.recipe.model import LocationQuery
 
 
 @hookimpl
 def vcm_scene_generators() -> Sequence[type[SceneGenerator]]:
+    from vcm_gis.buildings import Buildings
+
     return [Buildings]
 
 

@@ -1,0 +1,25 @@
+"""``vcm emotion analyse`` loads only what text analysis needs: the commands of the
+installed plugins and the analyser, no geometry, numerics or web stack (what start-up
+costs is measured in benchmarks/, not here)."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+
+#: Modules a text analysis has no use for.
+HEAVY = ("numpy", "pyproj", "pyvista", "trimesh", "shapely", "aiohttp", "scipy", "PIL", "mapbox_earcut",
+         "vcm_building_creator.shapes", "vcm_gis.buildings", "vcm_face.head", "vcm_chat.server", "vcm_core.scene")
+
+
+def test_the_analyse_command_imports_no_geometry_numerics_or_web_stack():
+    code = ("import sys, json, contextlib, io\n"
+            "from vcm_core.cli import main\n"
+            "with contextlib.redirect_stdout(io.StringIO()) as out:\n"
+            "    status = main(['emotion', 'analyse', '--json', 'I am so happy to see you!'])\n"
+            f"print(json.dumps({{'status': status, 'emotion': json.loads(out.getvalue())['emotion'], "
+            f"'loaded': [m for m in {HEAVY!r} if m in sys.modules]}}))\n")
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True, timeout=120)
+    result = json.loads(done.stdout.strip().splitlines()[-1])
+    assert result == {"status": 0, "emotion": "happy", "loaded": []}

@@ -4,7 +4,8 @@
 
 For each TSV (columns text, label, intensity, ...; labels happy, sad, fear,
 surprise, anger, disgust, neutral) it prints macro-F1 over the seven labels,
-per-label F1, and the Pearson correlation of intensity where the set has one.
+per-label F1, and the Pearson correlation of intensity where the set has one (the graded
+score of the gold emotion against the gold intensity; for EmoInt also its official measure).
 The peers run in the Python given by ``--peers`` (a virtual environment with
 ``pip install nrclex text2emotion``), since their dependencies (TextBlob, NLTK)
 are not the project's.
@@ -105,18 +106,35 @@ def pearson(xs: list[float], ys: list[float]) -> float:
     return sum((x - mx) * (y - my) for x, y in zip(xs, ys)) / (sx * sy) if sx and sy else float("nan")
 
 
-def ours(texts: list[str], perspective: str) -> tuple[list[str], list[int], float]:
+def ours(texts: list[str], perspective: str) -> tuple[list[str], list[int], float, list[dict[str, float]]]:
     from vcm_emotion.analyser import Analyser, Settings
 
     analyser = Analyser(settings=Settings(perspective=perspective))
     t0 = time.perf_counter()
-    preds, levels = [], []
+    preds, levels, scores = [], [], []
     for text in texts:
         analyser.reset()  # each item stands alone
         r = analyser.analyse(text)
         preds.append(r["emotion"] or "neutral")
         levels.append(r["intensity"])
-    return preds, levels, time.perf_counter() - t0
+        scores.append(r["scores"])
+    return preds, levels, time.perf_counter() - t0, scores
+
+
+#: WASSA-2017 EmoInt's emotions, as this project names them (its joy is happy).
+EMOINT = ("anger", "fear", "happy", "sad")
+
+
+def emoint_pearson(gold: list[str], intensity: list[float | None], scores: list[dict[str, float]]) \
+        -> tuple[float, dict[str, float]]:
+    """EmoInt's official measure: per emotion, Pearson r between the predicted and the gold
+    intensity of that emotion's items; then their mean over anger, fear, joy and sadness."""
+    per = {}
+    for e in EMOINT:
+        pairs = [(s[e], i) for g, i, s in zip(gold, intensity, scores) if g == e and i is not None]
+        if len(pairs) >= 3:
+            per[e] = pearson([a for a, _ in pairs], [b for _, b in pairs])
+    return (sum(per.values()) / len(per) if len(per) == len(EMOINT) else float("nan")), per
 
 
 LEXNAMES = ["adj.all", "adj.pert", "adv.all", "noun.Tops", "noun.act", "noun.animal", "noun.artifact",
@@ -173,11 +191,13 @@ def main() -> None:
     if not sets:
         sys.exit(f"no TSV files in {args.data}")
     print(f"{'set':<28} {'n':>6} {'vcm':>6} {'NRCLex':>7} {'t2e':>6} {'r(int)':>7} {'vcm s/s':>9}")
-    emoji_rows = []
+    emoji_rows, emoint_rows = [], []
     for path in sets:
         texts, gold, intensity = read_set(path)
         perspective = next((v for k, v in PERSPECTIVE.items() if path.name.startswith(k)), "any")
-        pred, levels, seconds = ours(texts, perspective)
+        pred, levels, seconds, scores = ours(texts, perspective)
+        if path.stem.startswith("emoint"):
+            emoint_rows.append((path.stem, *emoint_pearson(gold, intensity, scores)))
         macro, per = f1_scores(gold, pred)
         row = [f"{path.stem:<28}", f"{len(texts):>6}", f"{macro:>6.3f}"]
         peers = {}
@@ -185,7 +205,7 @@ def main() -> None:
             got = peer(args.peers, name, texts) if args.peers else None
             peers[name] = f1_scores(gold, got)[0] if got else None
             row.append(f"{peers[name]:>7.3f}" if peers[name] is not None else f"{'-':>7}")
-        pairs = [(lv, i) for lv, i, g in zip(levels, intensity, gold) if i is not None and g != "neutral"]
+        pairs = [(sc[g], i) for sc, i, g in zip(scores, intensity, gold) if i is not None and g in sc]
         r = pearson([float(a) for a, _ in pairs], [b for _, b in pairs]) if pairs else float("nan")
         row.append(f"{r:>7.3f}" if not math.isnan(r) else f"{'-':>7}")
         row.append(f"{len(texts) / seconds:>9,.0f}")
@@ -193,6 +213,9 @@ def main() -> None:
         if args.per_class:
             print("   " + "  ".join(f"{k} {v:.2f}" for k, v in per.items() if k in gold))
         emoji_rows.append((path.stem, *emoji_effect(texts, gold, pred, perspective)))
+    for name, mean, per in emoint_rows:
+        print(f"\n{name}: graded intensity (scores), EmoInt's official Pearson r: {mean:.3f} (" +
+              ", ".join(f"{e} {r:.3f}" for e, r in per.items()) + "); the organisers' baseline 0.65, best 0.747")
     print("\nemoji: the texts of each set with an emoji the analyser knows, read with it and with every")
     print("symbol character taken out (correct labels of those texts)")
     print(f"{'set':<28} {'texts':>6} {'with':>6} {'without':>8}")

@@ -63,10 +63,17 @@ def analysis_json(analysis: dict[str, Any]) -> dict[str, Any]:
         for w in s.get("words", []):
             rules += [f"{w['word']}:{r}" for r in w.get("rules", [])]
         sentences.append({"text": s.get("text"), "emotion": s.get("emotion"), "intensity": s.get("intensity", 0),
-                          "words": [w["word"] for w in s.get("words", [])], "rules": rules})
+                          "scores": _found(s.get("scores")), "words": [w["word"] for w in s.get("words", [])],
+                          "rules": rules})
     return {"emotion": analysis.get("emotion"), "intensity": analysis.get("intensity", 0),
+            "scores": _found(analysis.get("scores")),
             "mood": {"emotion": mood.get("emotion"), "intensity": _r(mood.get("intensity") or 0.0)},
             "rules": sorted({r for s in sentences for r in s["rules"]}), "sentences": sentences}
+
+
+def _found(scores: dict[str, float] | None) -> dict[str, float]:
+    """The graded intensities (0-1) of the emotions found; the others are 0 and left out."""
+    return {k: v for k, v in (scores or {}).items() if v > 0}
 
 
 @dataclass

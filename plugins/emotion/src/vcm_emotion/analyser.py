@@ -205,6 +205,38 @@ def _strength(result: dict[str, Any]) -> tuple[int, int]:
     return result["intensity"], result["start"]
 
 
+
+#: The negative emotions, whose words lend each other half their strength in the graded scores.
+NEGATIVE: Final = ("sad", "anger", "fear", "disgust")
+KINDRED_SHARE: Final = 0.5
+#: What an exclamation mark adds to its sentence's emotion in the graded scores.
+EXCLAMATION_STEP: Final = 0.5
+#: The strength at which a graded score reaches one half (scores approach 1 as strength grows).
+HALF_SCORE_AT: Final = 3.0
+
+
+def _rule_step(rule: str) -> float:
+    """The step a rule's name carries ("intensifier+2" -> 2, "condition-1" -> -1; 0 if none)."""
+    for sign in ("+", "-"):
+        head, found, tail = rule.rpartition(sign)
+        if found and head and tail.isdigit():
+            return float(tail) if sign == "+" else -float(tail)
+    return 0.0
+
+
+def graded(raw: dict[str, float]) -> dict[str, float]:
+    """Every emotion's graded intensity in [0, 1) from its strength: strength / (strength +
+    HALF_SCORE_AT), so more and stronger words, intensifiers and exclamations always
+    raise it; 0 for emotions not found."""
+    out = dict(_NO_SCORES)
+    for category, strength in raw.items():
+        if strength > 0:
+            out[category] = round(strength / (strength + HALF_SCORE_AT), 4)
+    return out
+
+
+_NO_SCORES: Final = {c: 0.0 for c in CATEGORIES}
+
 class Analyser:
     """Emotion markup for messages; keeps a mood per speaker."""
 
@@ -230,8 +262,14 @@ class Analyser:
             raise ValueError(f"text of {len(text):,} characters is over the {MAX_TEXT_CHARS:,} limit")
         mood = self.moods[speaker]
         results = []
+        totals: dict[str, float] = {}
         for sentence in split_sentences(text, self.lexicon.emoticon_set):
             result = self._sentence(sentence, mood)
+            raw = self._strengths(result)
+            result["scores"] = graded(raw)
+            if raw:
+                for category, value in raw.items():
+                    totals[category] = totals.get(category, 0.0) + value
             mood.push(result["emotion"], result["intensity"])
             emotion, intensity, _ = mood._state.brief
             result["mood"] = {"emotion": emotion, "intensity": intensity}
@@ -241,7 +279,7 @@ class Analyser:
         return {"text": text, "speaker": speaker,
                 "emotion": strongest["emotion"] if strongest and strongest["emotion"] else None,
                 "intensity": strongest["intensity"] if strongest else 0,
-                "sentences": results,
+                "scores": graded(totals), "sentences": results,
                 "mood": {"emotion": state["emotion"], "intensity": state["intensity"], "awemi": state["awemi"],
                          "E": dict(state["E"])}}
 
@@ -259,6 +297,46 @@ class Analyser:
         out["intensity_weighted"] = {k: weight.get(k, 0) for k in CATEGORIES}
         self.reset("document")
         return out
+
+    # -- graded intensity ------------------------------------------------------
+    def _strengths(self, result: dict[str, Any]) -> dict[str, float]:
+        """Each emotion's strength in a sentence, unbounded, for the emotions that have words
+        of their own there: every such word (its lexicon intensity, raised by its
+        intensifiers and lowered by conditions; negated words not at all), half of every
+        word of a kindred emotion (the negative ones share their force), and half a point
+        an exclamation mark (up to three) for the sentence's emotion."""
+        words = result["words"]
+        if not words:  # most sentences: nothing to score
+            return {}
+        raw: dict[str, float] = {}
+        own: set[str] = set()  # the emotions with words of their own: only they are scored
+        for w in words:
+            rules = w["rules"]
+            if not rules:  # most words: their intensity as it stands
+                value = float(w["intensity"])
+            else:
+                if "negated" in rules:
+                    continue
+                # the lexicon's intensity with every step, unclamped ("very very happy" > "very happy")
+                entry = self.lexicon.words.get(w["word"])
+                value = float(entry.intensity if entry is not None else w["intensity"])
+                for rule in rules:
+                    value += _rule_step(rule)
+                if value <= 0:
+                    continue
+            category = w["category"]
+            own.add(category)
+            raw[category] = raw.get(category, 0.0) + value
+            if category in NEGATIVE:
+                for kin in NEGATIVE:
+                    if kin != category:
+                        raw[kin] = raw.get(kin, 0.0) + KINDRED_SHARE * value
+        emotion = result["emotion"]
+        if emotion:
+            for rule in result["rules"]:
+                if rule.startswith("exclamation+"):
+                    raw[emotion] = raw.get(emotion, 0.0) + EXCLAMATION_STEP * min(3, _rule_step(rule))
+        return {c: v for c, v in raw.items() if c in own}
 
     # -- the rules -------------------------------------------------------------
     @staticmethod

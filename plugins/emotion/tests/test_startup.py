@@ -23,3 +23,15 @@ def test_the_analyse_command_imports_no_geometry_numerics_or_web_stack():
     done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True, timeout=120)
     result = json.loads(done.stdout.strip().splitlines()[-1])
     assert result == {"status": 0, "emotion": "happy", "loaded": []}
+
+
+def test_document_mode_reads_every_clause_unless_told_otherwise(capsys):
+    from vcm_core.cli import main
+
+    assert main(["emotion", "analyse", "--document", "--json", "Investors were terrified."]) == 0
+    assert json.loads(capsys.readouterr().out)["emotion"] == "fear"  # any: the investors' fear counts
+    assert main(["emotion", "analyse", "--document", "--perspective", "speaker", "--json",
+                 "Investors were terrified."]) == 0
+    assert json.loads(capsys.readouterr().out)["emotion"] is None  # speaker: not the writer's own
+    assert main(["emotion", "analyse", "--json", "Investors were terrified."]) == 0
+    assert json.loads(capsys.readouterr().out)["emotion"] is None  # chat messages: the speaker's

@@ -15,12 +15,18 @@ def _configure(p: argparse.ArgumentParser) -> None:
     sub = p.add_subparsers(dest="action", required=True, metavar="ACTION")
     a = sub.add_parser("analyse", help="analyse text: an argument, or one message per stdin line with --jsonl")
     a.add_argument("text", nargs="?", help="the text (omit with --jsonl, or to read all of stdin)")
-    a.add_argument("--json", action="store_true", help="print the full result as JSON")
+    a.add_argument("--json", action="store_true",
+                   help="print the full result as JSON (an emotion of null is what the text output calls neutral: "
+                        "no emotion found)")
     a.add_argument("--jsonl", action="store_true", help="one message per stdin line, one JSON object per line")
     a.add_argument("--independent", action="store_true", help="with --jsonl: reset the mood for each line")
-    a.add_argument("--document", action="store_true", help="document mode: per-sentence results and distribution")
+    a.add_argument("--document", action="store_true",
+                   help="document mode: per-sentence results and the distribution of emotions (read with "
+                        "--perspective any unless given)")
     a.add_argument("--speaker", default="user", help="whose mood the messages feed (default: user)")
-    a.add_argument("--perspective", choices=("speaker", "any"), default="speaker")
+    a.add_argument("--perspective", choices=("speaker", "any"), default=None,
+                   help="speaker: only the speaker's own emotions count (first person, present tense: chat; the "
+                        "default); any: every clause counts (articles, posts, headlines; the default with --document)")
     a.add_argument("--dictionary", default=None, help="a domain dictionary: stock_market, or a YAML/CSV path")
 
 
@@ -39,7 +45,8 @@ def _human(result: dict) -> str:
 def _run(args: argparse.Namespace) -> int:
     from vcm_emotion.component import make_analyser
 
-    analyser = make_analyser(args.perspective, dictionary=args.dictionary)
+    perspective = args.perspective or ("any" if args.document else "speaker")
+    analyser = make_analyser(perspective, dictionary=args.dictionary)
     if args.jsonl:
         import orjson
 

@@ -105,3 +105,21 @@ def test_a_question_does_not_change_the_face_and_text_is_never_html(browser, ser
     assert attack in cy.evaluate("window.vcmChat.state().members.Ann.bubble")
     assert attack in cy.locator("#log").inner_text()
     assert not ann.errors and not cy.errors
+
+
+def test_the_page_reconnects_after_a_server_restart_without_repeating_a_message(browser, server):
+    ann = open_page(browser, server, "Ann", 3)
+    bob = open_page(browser, server, "Bob", 4)
+    all_loaded(bob, 2)
+    say(ann, "Before the restart.")
+    bob.wait_for_function("window.vcmChat.state().lastSeq === 1", timeout=10_000)
+    server.restart()
+    for page in (ann, bob):  # each page rejoins on its own, with its token and last sequence number
+        page.wait_for_function("document.querySelector('#status').textContent.indexOf('reconnecting') < 0 && "
+                               "[...document.querySelectorAll('#log .notice')].some(li => li.textContent === "
+                               "'reconnected')", timeout=60_000)
+    all_loaded(bob, 2)
+    say(ann, "After it.")
+    bob.wait_for_function("window.vcmChat.state().lastSeq === 2", timeout=20_000)
+    lines = bob.locator("#log li:not(.notice)").all_inner_texts()
+    assert [line.splitlines()[0] for line in lines] == ["Ann: Before the restart.", "Ann: After it."]

@@ -90,16 +90,22 @@ def test_same_message_same_bytes(tmp_path):
 
 
 def test_contact_sheet(tmp_path):
-    done = vcm("sheet", "-o", str(tmp_path / "sheet.png"), "--seed", "4")
+    done = vcm("sheet", "-o", str(tmp_path / "sheet.png"), "--seed", "4", "--size", "200")
     assert done.returncode == 0, done.stderr
     image = np.asarray(Image.open(tmp_path / "sheet.png").convert("RGB"), dtype=np.int16)
-    assert image.shape == (3 * 380 + 2 * 240, 1920, 3)
-    tiles = [image[r * 380:(r + 1) * 380, c * 320:(c + 1) * 320] for r in range(3) for c in range(6)]
-    tiles += [image[1140 + r * 240:1140 + (r + 1) * 240, c * 240:(c + 1) * 240] for r in range(2) for c in range(8)]
+    w, h, m = 200, 238, 150  # expression tiles 200 x 238, viseme tiles three quarters as wide
+    assert image.shape == (3 * h + 2 * m, 7 * w, 3)
+    rows = [[image[r * h:(r + 1) * h, c * w:(c + 1) * w] for c in range(7)] for r in range(3)]
+    # a neutral face leads every row; every expression tile differs from it and from the others
+    assert all(np.array_equal(rows[0][0], row[0]) for row in rows)
+    tiles = [rows[0][0]] + [t for row in rows for t in row[1:]]
+    tiles += [image[3 * h + r * m:3 * h + (r + 1) * m, c * m:(c + 1) * m] for r in range(2) for c in range(8)]
     for i in range(len(tiles)):
         for j in range(i + 1, len(tiles)):
             if tiles[i].shape == tiles[j].shape:
                 assert np.abs(tiles[i] - tiles[j]).mean() > 0.05, (i, j)
+    refused = vcm("sheet", "-o", str(tmp_path / "tiny.png"), "--size", "40")
+    assert refused.returncode == 2 and "160 to 1024" in refused.stderr and not (tmp_path / "tiny.png").exists()
 
 
 def test_errors_leave_no_partial_outputs(tmp_path):

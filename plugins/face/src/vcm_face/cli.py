@@ -34,9 +34,13 @@ def _configure(p: argparse.ArgumentParser) -> None:
     a.add_argument("--phonemes", choices=("cmudict", "espeak"), default="cmudict",
                    help="cmudict: the CMU dictionary and a duration model (default); espeak: espeak-ng's "
                         "phonemes and timings (needs espeak-ng installed)")
-    s = sub.add_parser("sheet", help="the contact sheet: six expressions at 3, 6, 10 and the 16 visemes")
+    s = sub.add_parser("sheet", help="the contact sheet: the neutral face and six expressions at 3, 6 and 10, "
+                       "and the 16 visemes")
     s.add_argument("-o", "--output", type=Path, required=True)
     s.add_argument("--seed", type=int, default=None, help="a per-user head from a seed")
+    s.add_argument("--size", type=int, default=320, metavar="PX",
+                   help="the width of each expression tile in pixels, 160 to 1024 (default 320; the visemes' "
+                        "tiles are three quarters of it)")
     f = sub.add_parser("fetch-assets", help="download the CC0 head and the CMU dictionary (done by set-up)")
     f.add_argument("--dest", type=Path, default=None, help="where (default: $VCM_FACE_ASSETS or the user cache)")
 
@@ -90,7 +94,7 @@ def _run(args: argparse.Namespace) -> int:
             from vcm_face.render import write_png
             from vcm_face.talk import sheet_image
 
-            image = sheet_image(_head(args.seed))
+            image = sheet_image(_head(args.seed), tile_px=args.size)
             _stage([(args.output, lambda tmp: write_png(tmp, image))])
             print(f"{args.output}: {image.shape[1]}x{image.shape[0]} contact sheet")
             return 0

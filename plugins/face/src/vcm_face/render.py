@@ -79,14 +79,19 @@ class HeadRenderer:
 
 
 def label(image: np.ndarray, text: str) -> np.ndarray:
-    """``image`` with ``text`` written along its bottom edge."""
-    from PIL import Image, ImageDraw
+    """``image`` with ``text`` along its bottom edge, on a light band, in a font that scales
+    with the image (a 14th of its height, at least 12 px) so a sheet reads at any size."""
+    from PIL import Image, ImageDraw, ImageFont
 
     pic = Image.fromarray(image)
     draw = ImageDraw.Draw(pic)
     w, h = pic.size
-    box = draw.textbbox((0, 0), text)
-    draw.text(((w - (box[2] - box[0])) / 2, h - (box[3] - box[1]) - 10), text, fill=(40, 40, 40))
+    font = ImageFont.load_default(size=max(12, h // 14))
+    ascent, descent = font.getmetrics()  # one baseline for every label, whatever its letters
+    pad = max(6, h // 40)
+    top = h - ascent - descent - 2 * pad
+    draw.rectangle((0, top, w, h), fill=(250, 248, 244))
+    draw.text((w / 2, top + pad + ascent), text, fill=(30, 30, 30), font=font, anchor="ms")
     return np.asarray(pic)
 
 

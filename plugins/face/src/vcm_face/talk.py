@@ -87,23 +87,36 @@ def talking_scene(head: HeadModel, messages: list[Message], name: str = "talk") 
     return scene
 
 
-def sheet_image(head: HeadModel, progress: Callable[[int], None] | None = None) -> np.ndarray:
-    """The contact sheet: the six expressions at intensities 3, 6 and 10, then the 16 visemes."""
+#: The contact sheet's tile width in pixels, by default, and the range it may take.
+SHEET_TILE_PX = 320
+SHEET_TILE_RANGE = (160, 1024)
+
+
+def sheet_image(head: HeadModel, progress: Callable[[int], None] | None = None,
+                tile_px: int = SHEET_TILE_PX) -> np.ndarray:
+    """The contact sheet: a row per intensity (3, 6 and 10), each the neutral face and the
+    six expressions, then the 16 visemes; expression tiles are ``tile_px`` wide."""
     from vcm_face.render import HeadRenderer, contact_sheet, label
 
+    lo, hi = SHEET_TILE_RANGE
+    if not lo <= tile_px <= hi:
+        raise ValueError(f"the sheet's tile size is {lo} to {hi} pixels, not {tile_px}")
     tiles = []
-    r = HeadRenderer(head, size=(320, 380))
+    r = HeadRenderer(head, size=(tile_px, round(tile_px * 1.1875)))
     try:
+        neutral = label(r.frame(pose(head, {})), "neutral")
         for level in SHEET_LEVELS:
+            tiles.append(neutral)  # beside each row, the face each expression starts from
             for e in EMOTIONS:
                 tiles.append(label(r.frame(pose(head, control_weights({e: level}))), f"{e} {level}"))
                 if progress:
                     progress(len(tiles))
     finally:
         r.close()
-    upper = contact_sheet(tiles, len(EMOTIONS))
+    upper = contact_sheet(tiles, 1 + len(EMOTIONS))
     visemes = viseme_targets(head)
-    r = HeadRenderer(head, size=(240, 240), focus="mouth")
+    mouth = round(tile_px * 0.75)
+    r = HeadRenderer(head, size=(mouth, mouth), focus="mouth")
     tiles = []
     try:
         for v in VISEMES:
@@ -113,7 +126,18 @@ def sheet_image(head: HeadModel, progress: Callable[[int], None] | None = None) 
     finally:
         r.close()
     lower = contact_sheet(tiles, 8)
-    return np.concatenate([upper, lower], axis=0)
+    width = max(upper.shape[1], lower.shape[1])
+    return np.concatenate([_padded(upper, width), _padded(lower, width)], axis=0)
+
+
+def _padded(image: np.ndarray, width: int, background=(244, 241, 236)) -> np.ndarray:
+    """``image`` widened to ``width`` with the sheet's background on the right."""
+    if image.shape[1] == width:
+        return image
+    out = np.empty((image.shape[0], width, 3), dtype=np.uint8)
+    out[:] = background
+    out[:, :image.shape[1]] = image
+    return out
 
 
 def video_frames(head: HeadModel, messages: list[Message], fps: float = 15.0):

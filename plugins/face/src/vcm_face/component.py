@@ -86,17 +86,11 @@ class Heads(SceneGenerator):
 
 def _looked(base, spec: dict):
     """The default head, or the variant the seed and the explicit look options ask for."""
-    from dataclasses import replace
+    from vcm_face.variation import look_for, vary
 
-    from vcm_face.variation import SKIN_TONES, Look, vary
-
-    given = {k: spec[k] for k in ("width", "height", "jaw_width") if spec.get(k) is not None}
-    if spec["seed"] is None and not given and spec.get("skin_tone") is None:
-        return base
-    look = replace(Look.from_seed(spec["seed"]) if spec["seed"] is not None else Look(), **given)
-    if spec.get("skin_tone") is not None:
-        look = replace(look, skin_rgb=SKIN_TONES[spec["skin_tone"]])
-    return vary(base, look)
+    look = look_for(spec["seed"], spec.get("skin_tone"), width=spec.get("width"), height=spec.get("height"),
+                    jaw_width=spec.get("jaw_width"))
+    return base if look is None else vary(base, look)
 
 
 def _turned(head, facing_deg: float):

@@ -50,6 +50,19 @@ class Look:
                    iris_rgb=jitter(rng.choice(IRIS_COLOURS), 0.03))
 
 
+def look_for(seed: int | None = None, skin_tone: int | None = None, **proportions: float | None) -> Look | None:
+    """The look a user's options ask for: the seed's (or the default's), with the skin tone
+    (0 light to 5 deep) and the proportions given (``width``, ``height``, ``jaw_width``,
+    ...) over it; None when nothing is asked (the default head as it is)."""
+    from dataclasses import replace
+
+    given = {k: v for k, v in proportions.items() if v is not None}
+    if seed is None and skin_tone is None and not given:
+        return None
+    look = replace(Look.from_seed(seed) if seed is not None else Look(), **given)
+    return look if skin_tone is None else replace(look, skin_rgb=SKIN_TONES[int(skin_tone)])
+
+
 def vary(head: HeadModel, look: Look, name: str | None = None) -> HeadModel:
     """``head`` with ``look``'s proportions and colours; the rig and blendshapes follow."""
     for value in (look.width, look.height, look.depth, look.jaw_width, look.nose):

@@ -9,6 +9,7 @@ from __future__ import annotations
 import asyncio
 import json
 import logging
+from collections.abc import Awaitable, Callable
 from typing import TYPE_CHECKING, Any
 
 if TYPE_CHECKING:
@@ -108,9 +109,7 @@ class RedisBus(Bus):
             record = json.loads(raw)
             if record["process"] != self.server.process and await self.redis.exists(
                     f"vcm:chat:proc:{record['process']}"):
-                self.server.members[room][name] = Member(name, room, record["seat"], record["look"],
-                                                         record["head_file"], record["head"]["eye_m"],
-                                                         process=record["process"])
+                self.server.members[room][name] = Member.remote(room, record, record["process"])
 
     async def stop(self) -> None:
         for task in self._tasks:
@@ -154,17 +153,17 @@ class RedisBus(Bus):
                 del members[name]
                 await self.server.deliver(room, {"type": "presence", "event": "leave", "name": name}, None)
 
-    async def _try(self, name: str, *args: Any) -> Any:
-        """Redis's answer to ``name(*args)``, or None once Redis is lost."""
+    async def _try(self, call: Callable[..., Awaitable[Any]], *args: Any) -> Any:
+        """``await call(*args)`` on Redis, or None once Redis is lost (this call losing it too)."""
         if self.lost:
             return None
         try:
-            return await getattr(self, f"_redis_{name}")(*args)
+            return await call(*args)
         except Exception as exc:  # noqa: BLE001 - any failure of Redis means going it alone
             await self._lose(exc)
             return None
 
-    async def _redis_claim(self, member: Member) -> bool:
+    async def _claim(self, member: Member) -> bool:
         key = f"vcm:chat:members:{member.room}"
         if await self.redis.hsetnx(key, member.name, json.dumps(member.record())):
             return True
@@ -175,44 +174,26 @@ class RedisBus(Bus):
         return False
 
     async def claim(self, member: Member) -> bool:
-        found = await self._try("claim", member)
+        found = await self._try(self._claim, member)
         return True if found is None else bool(found)
 
-    async def _redis_release(self, member: Member) -> bool:
-        await self.redis.hdel(f"vcm:chat:members:{member.room}", member.name)
-        return True
-
     async def release(self, member: Member) -> None:
-        await self._try("release", member)
-
-    async def _redis_update(self, member: Member) -> bool:
-        await self.redis.hset(f"vcm:chat:members:{member.room}", member.name, json.dumps(member.record()))
-        return True
+        await self._try(self.redis.hdel, f"vcm:chat:members:{member.room}", member.name)
 
     async def update(self, member: Member) -> None:
-        await self._try("update", member)
-
-    async def _redis_next_seq(self, room: str) -> int:
-        return int(await self.redis.incr(f"vcm:chat:seq:{room}"))
+        await self._try(self.redis.hset, f"vcm:chat:members:{member.room}", member.name, json.dumps(member.record()))
 
     async def next_seq(self, room: str) -> int:
-        found = await self._try("next_seq", room)
-        return await self.local.next_seq(room) if found is None else found
-
-    async def _redis_last_seq(self, room: str) -> int:
-        return int(await self.redis.get(f"vcm:chat:seq:{room}") or 0)
+        found = await self._try(self.redis.incr, f"vcm:chat:seq:{room}")
+        return await self.local.next_seq(room) if found is None else int(found)
 
     async def last_seq(self, room: str) -> int:
-        found = await self._try("last_seq", room)
-        return await self.local.last_seq(room) if found is None else found
-
-    async def _redis_publish(self, room: str, frame: dict[str, Any], audience: list[str] | None,
-                             exclude: str | None) -> bool:
-        await self.redis.publish(CHANNEL, json.dumps({"room": room, "frame": frame, "audience": audience,
-                                                      "exclude": exclude}, separators=(",", ":")))
-        return True
+        found = await self._try(self.redis.get, f"vcm:chat:seq:{room}")
+        return await self.local.last_seq(room) if self.lost else int(found or 0)
 
     async def publish(self, room: str, frame: dict[str, Any], audience: list[str] | None,
                       exclude: str | None = None) -> None:
-        if await self._try("publish", room, frame, audience, exclude) is None:
+        event = json.dumps({"room": room, "frame": frame, "audience": audience, "exclude": exclude},
+                           separators=(",", ":"))
+        if await self._try(self.redis.publish, CHANNEL, event) is None:
             await self.local.publish(room, frame, audience, exclude)

@@ -27,23 +27,22 @@ def _configure(p: argparse.ArgumentParser) -> None:
                    help="share rooms with other processes through this Redis server (redis://host:port/0)")
     s.add_argument("--work", type=Path, default=None,
                    help="where the world's GLB and the heads are kept (default: a folder per recipe under "
-                        "$VCM_CACHE or ~/.cache/vcm/chat)")
+                        "$XDG_CACHE_HOME/vcm/chat, ~/.cache by default)")
     s.add_argument("--rebuild", action="store_true", help="build the world again even if it is kept")
     s.add_argument("--allow-origin", action="append", default=[], metavar="ORIGIN",
                    help="a web origin besides the server's own whose pages may open the chat (repeatable)")
 
 
 def _cache_root() -> Path:
-    root = os.environ.get("VCM_CACHE")
-    return Path(root) / "chat" if root else Path.home() / ".cache" / "vcm" / "chat"
+    """``$XDG_CACHE_HOME/vcm/chat`` (``~/.cache`` by default), beside the face plugin's assets."""
+    return Path(os.environ.get("XDG_CACHE_HOME") or Path.home() / ".cache") / "vcm" / "chat"
 
 
 def build_world(recipe_path: Path, work: Path | None, rebuild: bool, stream=sys.stderr):
     """Run the recipe (once per recipe digest) and keep its GLB and rooms; return
     (the work folder, the world GLB, the rooms)."""
+    from vcm_chat.heads import write_glb
     from vcm_chat.rooms import Room, rooms_of
-    from vcm_core.builtin.exporters import GlbExporter
-    from vcm_core.context import StepContext
     from vcm_core.recipe import load_recipe
     from vcm_core.registry import Registry
     from vcm_core.run import run_recipe
@@ -56,10 +55,7 @@ def build_world(recipe_path: Path, work: Path | None, rebuild: bool, stream=sys.
         work.mkdir(parents=True, exist_ok=True)
         stream.write(f"vcm chat: building the world of {recipe_path}\n")
         scene, _ = run_recipe(replace(recipe, outputs=[]), registry, stream=stream)
-        partial = world.with_suffix(".part")
-        GlbExporter.configured({"layout": "nodes", "tile_size_m": 250.0}).write(
-            scene, partial, StepContext(label="world", base_dir=work))
-        partial.replace(world)
+        write_glb(scene, world)
         rooms_file.write_text(json.dumps([r.as_dict() for r in rooms_of(scene)], indent=1))
     rooms = [Room.from_dict(r) for r in json.loads(rooms_file.read_text())]
     return work, world, rooms

@@ -6,11 +6,9 @@ from __future__ import annotations
 import hashlib
 import json
 import threading
-from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
-from vcm_core.context import StepContext
 from vcm_core.scene import Scene
 
 
@@ -43,25 +41,24 @@ class HeadShop:
         return self.folder / name if key in self._eyes else None
 
     def _build(self, key: str, look: dict[str, Any]) -> float:
-        from vcm_core.builtin.exporters import GlbExporter
         from vcm_face.head import default_head
         from vcm_face.scene_parts import add_materials, head_node
-        from vcm_face.variation import SKIN_TONES, Look, vary
+        from vcm_face.variation import look_for, vary
 
         if self._base is None:
             self._base = default_head()
-        head = self._base
-        if look:
-            given = {k: look[k] for k in ("width", "height", "jaw_width") if look.get(k) is not None}
-            chosen = replace(Look.from_seed(look["seed"]) if look.get("seed") is not None else Look(), **given)
-            if look.get("skin_tone") is not None:
-                chosen = replace(chosen, skin_rgb=SKIN_TONES[int(look["skin_tone"])])
-            head = vary(head, chosen)
+        chosen = look_for(**look)
+        head = self._base if chosen is None else vary(self._base, chosen)
         scene = Scene(name=f"head {key}")
         scene.add(head_node(head, "face", add_materials(scene, head)))
-        target = self.folder / f"{key}.glb"
-        partial = target.with_suffix(".part")
-        exporter = GlbExporter.configured({"layout": "nodes", "tile_size_m": 250.0})
-        exporter.write(scene, partial, StepContext(label="head", base_dir=self.folder))
-        partial.replace(target)
+        write_glb(scene, self.folder / f"{key}.glb")
         return float(head.landmarks["eye_l"][2])
+
+
+def write_glb(scene: Scene, path: Path) -> None:
+    """``scene`` as a GLB at ``path``, whole or not at all (a node per scene node)."""
+    from vcm_core.atomic import atomic_write
+    from vcm_core.export import gltf_scene
+
+    with atomic_write(path) as tmp, tmp.open("wb") as out:
+        gltf_scene.build(scene).write_glb(out)

@@ -61,7 +61,14 @@ class Member:
 
     def record(self) -> dict[str, Any]:
         """What other processes keep of this member."""
-        return {**self.public(), "head_file": self.head, "process": self.process}
+        return {**self.public(), "process": self.process}
+
+    @classmethod
+    def remote(cls, room: str, info: dict[str, Any], process: str) -> Member:
+        """A member connected to another process, from its public fields."""
+        head = info["head"]
+        return cls(info["name"], room, info["seat"], info["look"], head["url"].rsplit("/", 1)[-1], head["eye_m"],
+                   process=process)
 
 
 class ChatServer:
@@ -80,7 +87,6 @@ class ChatServer:
         self.members: dict[str, dict[str, Member]] = {name: {} for name in self.rooms}
         self.bus: Bus = RedisBus(redis_url, self) if redis_url else LocalBus(self)
         self.rig = rig_table()
-        self.stats = {"messages": 0, "delivered": 0}
         self._check_vendor()
 
     @staticmethod
@@ -263,7 +269,6 @@ class ChatServer:
                 continue  # another process took this number while Redis was out of reach: take the next
         else:
             raise ProtocolError("busy", "the message could not be numbered; send it again")
-        self.stats["messages"] += 1
         await self.bus.publish(member.room, message, audience)
 
     def _audience(self, member: Member, to: str | None) -> list[str] | None:
@@ -290,7 +295,6 @@ class ChatServer:
                 continue
             try:
                 await m.ws.send_str(data)
-                self.stats["delivered"] += 1
             except (ConnectionError, RuntimeError):
                 pass  # closing: its own handler removes it
 
@@ -306,9 +310,7 @@ class ChatServer:
         if frame["event"] == "leave":
             members.pop(name, None)
         else:
-            head = frame["head"]
-            members[name] = Member(name, room, frame["seat"], frame["look"], head["url"].rsplit("/", 1)[-1],
-                                   head["eye_m"], process="remote")
+            members[name] = Member.remote(room, frame, "remote")
 
     async def notify(self, text: str) -> None:
         """Tell every connection here something about the server (Redis lost, for one)."""

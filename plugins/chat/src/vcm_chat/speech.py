@@ -10,8 +10,10 @@ from __future__ import annotations
 
 import hashlib
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from typing import Any
+
+import numpy as np
 
 from vcm_face.arkit import ARKIT_NAMES
 from vcm_face.controls import EMOTIONS, EXPRESSION_GAMMA, EXPRESSION_MATRIX
@@ -83,7 +85,6 @@ class Voices:
 
     analyser: Any = None
     wpm: float = 165.0
-    _seeds: dict[str, int] = field(default_factory=dict)
 
     def __post_init__(self) -> None:
         if self.analyser is None:
@@ -135,9 +136,5 @@ def weights_at(keys: dict[str, Any], rig: dict[str, Any], t: float) -> dict[str,
 
 
 def _interp(t: float, points: list[list[float]]) -> float:
-    if t <= points[0][0]:
-        return points[0][1]
-    for (t0, v0), (t1, v1) in zip(points, points[1:]):
-        if t <= t1:
-            return v0 + (v1 - v0) * (t - t0) / (t1 - t0) if t1 > t0 else v1
-    return points[-1][1]
+    """The piecewise-linear value at ``t`` of (time, value) points, held flat beyond them."""
+    return float(np.interp(t, [p[0] for p in points], [p[1] for p in points]))

@@ -50,11 +50,16 @@ class History:
     def since(self, room: str, seq: int, member: str, limit: int | None = None) -> list[dict[str, Any]]:
         """The messages after ``seq`` that ``member`` heard (or may read: the whole room's),
         oldest first; with ``limit``, only the latest that many."""
+        # The audience is a JSON list of names, each written as json.dumps writes it, so
+        # the member is in it where that spelling of the name is.
+        query = ("SELECT frame FROM messages WHERE room = ? AND seq > ? AND (audience IS NULL OR "
+                 "instr(audience, ?) > 0) ORDER BY seq DESC")
+        args: tuple[Any, ...] = (room, seq, json.dumps(member))
+        if limit:
+            query, args = query + " LIMIT ?", (*args, limit)
         with self._lock:
-            rows = self._db.execute("SELECT audience, frame FROM messages WHERE room = ? AND seq > ? ORDER BY seq",
-                                    (room, seq)).fetchall()
-        out = [json.loads(frame) for audience, frame in rows if audience is None or member in json.loads(audience)]
-        return out[-limit:] if limit else out
+            rows = self._db.execute(query, args).fetchall()
+        return [json.loads(frame) for (frame,) in reversed(rows)]
 
     def close(self) -> None:
         with self._lock:

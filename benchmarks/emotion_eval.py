@@ -226,6 +226,7 @@ def main() -> None:
 def emoji_effect(texts: list[str], gold: list[str], pred: list[str], perspective: str) -> tuple[int, int, int]:
     """(texts with a known emoji, correct as read, correct with the symbols taken out)."""
     from vcm_emotion.component import make_analyser
+    from vcm_emotion.text import SYMBOLS_FROM
 
     known = {line.split("\t", 1)[0] for line in
              (Path(__file__).resolve().parents[1] / "plugins" / "emotion" / "src" / "vcm_emotion" / "data"
@@ -238,7 +239,7 @@ def emoji_effect(texts: list[str], gold: list[str], pred: list[str], perspective
         n += 1
         right += got == label
         analyser.reset()
-        plain = "".join(c for c in text if ord(c) < 0x2190)
+        plain = "".join(c for c in text if ord(c) < SYMBOLS_FROM)
         right_without += (analyser.analyse(plain, "user")["emotion"] or "neutral") == label
     return n, right, right_without
 

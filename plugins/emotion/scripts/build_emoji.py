@@ -77,13 +77,11 @@ NAMES: dict[str, tuple[str, int, bool]] = {
     "face_with_hand_over_mouth": ("surprise", 1, True),
 }
 
-#: Characters the analyser drops before a look-up: the emoji and text presentation
-#: selectors, and the five skin tones.
-DROPPED = {"\ufe0f", "\ufe0e", *(chr(c) for c in range(0x1F3FB, 0x1F400))}
-
-
 def base(e: str) -> str:
-    return "".join(c for c in e if c not in DROPPED)
+    """``e`` in the form the analyser looks emoji up in (vcm_emotion.text drops the same characters)."""
+    from vcm_emotion.text import EMOJI_DROPPED
+
+    return "".join(c for c in e if c not in EMOJI_DROPPED)
 
 
 def build() -> list[tuple[str, str, str, int, bool]]:

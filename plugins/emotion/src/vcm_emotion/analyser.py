@@ -84,11 +84,14 @@ def _expanded_ambiguous(entry: Entry) -> bool:
 class Hit:
     """An emotional word or phrase found in a sentence, and the rules applied to it."""
 
-    __slots__ = ("index", "end", "entry", "intensity", "weight", "rules")
+    __slots__ = ("index", "end", "entry", "intensity", "weight", "rules", "strength")
 
     def __init__(self, index: int, end: int, entry: Entry, intensity: int, weight: float, rules: list[str]) -> None:
         self.index, self.end, self.entry, self.intensity, self.weight, self.rules = \
             index, end, entry, intensity, weight, rules
+        #: what the word adds to its emotion's graded score: its intensity with every step,
+        #: unclamped ("very very happy" > "very happy"); 0 where a rule set the word aside
+        self.strength = 0.0
 
 
 class _MoodState:
@@ -215,13 +218,9 @@ EXCLAMATION_STEP: Final = 0.5
 HALF_SCORE_AT: Final = 3.0
 
 
-def _rule_step(rule: str) -> float:
-    """The step a rule's name carries ("intensifier+2" -> 2, "condition-1" -> -1; 0 if none)."""
-    for sign in ("+", "-"):
-        head, found, tail = rule.rpartition(sign)
-        if found and head and tail.isdigit():
-            return float(tail) if sign == "+" else -float(tail)
-    return 0.0
+def exclamation_bump(exclamations: int) -> int:
+    """What a sentence's exclamation marks add to its intensity: 1, or 2 from three on."""
+    return (2 if exclamations >= 3 else 1) if exclamations else 0
 
 
 def graded(raw: dict[str, float]) -> dict[str, float]:
@@ -265,7 +264,7 @@ class Analyser:
         totals: dict[str, float] = {}
         for sentence in split_sentences(text, self.lexicon.emoticon_set):
             result = self._sentence(sentence, mood)
-            raw = self._strengths(result)
+            raw = self._strengths(result, sentence.exclamations)
             result["scores"] = graded(raw)
             if raw:
                 for category, value in raw.items():
@@ -299,31 +298,21 @@ class Analyser:
         return out
 
     # -- graded intensity ------------------------------------------------------
-    def _strengths(self, result: dict[str, Any]) -> dict[str, float]:
-        """Each emotion's strength in a sentence, unbounded, for the emotions that have words
-        of their own there: every such word (its lexicon intensity, raised by its
-        intensifiers and lowered by conditions; negated words not at all), half of every
-        word of a kindred emotion (the negative ones share their force), and half a point
-        an exclamation mark (up to three) for the sentence's emotion."""
+    @staticmethod
+    def _strengths(result: dict[str, Any], exclamations: int) -> dict[str, float]:
+        """Each emotion's strength in a sentence, unbounded, for the emotions whose words the
+        rules kept there: every such word's strength (see :class:`Hit`), half of every word
+        of a kindred emotion (the negative ones share their force), and half a point an
+        exclamation step for the sentence's emotion."""
         words = result["words"]
         if not words:  # most sentences: nothing to score
             return {}
         raw: dict[str, float] = {}
         own: set[str] = set()  # the emotions with words of their own: only they are scored
         for w in words:
-            rules = w["rules"]
-            if not rules:  # most words: their intensity as it stands
-                value = float(w["intensity"])
-            else:
-                if "negated" in rules:
-                    continue
-                # the lexicon's intensity with every step, unclamped ("very very happy" > "very happy")
-                entry = self.lexicon.words.get(w["word"])
-                value = float(entry.intensity if entry is not None else w["intensity"])
-                for rule in rules:
-                    value += _rule_step(rule)
-                if value <= 0:
-                    continue
+            value = w["strength"]
+            if value <= 0:  # set aside by a rule (negated, not the speaker's, a question, ...)
+                continue
             category = w["category"]
             own.add(category)
             raw[category] = raw.get(category, 0.0) + value
@@ -332,10 +321,8 @@ class Analyser:
                     if kin != category:
                         raw[kin] = raw.get(kin, 0.0) + KINDRED_SHARE * value
         emotion = result["emotion"]
-        if emotion:
-            for rule in result["rules"]:
-                if rule.startswith("exclamation+"):
-                    raw[emotion] = raw.get(emotion, 0.0) + EXCLAMATION_STEP * min(3, _rule_step(rule))
+        if emotion and emotion in own:
+            raw[emotion] += EXCLAMATION_STEP * exclamation_bump(exclamations)
         return {c: v for c, v in raw.items() if c in own}
 
     # -- the rules -------------------------------------------------------------
@@ -347,8 +334,8 @@ class Analyser:
         level = min(3, strongest.intensity + (1 if sentence.exclamations else 0))
         out["rules"].append(rule)
         out.update(emotion=strongest.category, intensity=level, emotions={strongest.category: level},
-                   words=[{"word": e.word, "category": e.category, "intensity": e.intensity, "rules": []}
-                          for e in symbols])
+                   words=[{"word": e.word, "category": e.category, "intensity": e.intensity,
+                           "strength": float(e.intensity), "rules": []} for e in symbols])
         return out
 
     def _sentence(self, sentence: Sentence, mood: Mood) -> dict[str, Any]:
@@ -472,6 +459,7 @@ class Analyser:
                 level -= 1
                 h.rules.append("condition-1")
             h.intensity = max(1, min(3, level))
+            h.strength = float(level)
             kept.append(h)
         # The word dicts share each hit's rules list, so rules added below still show.
         out["words"] = [self._word(h) for h in hits]
@@ -479,7 +467,7 @@ class Analyser:
             return out
         scores: dict[str, float] = {}
         levels: dict[str, int] = {}
-        bump = (2 if sentence.exclamations >= 3 else 1) if sentence.exclamations else 0
+        bump = exclamation_bump(sentence.exclamations)
         if bump:
             rules.append(f"exclamation+{bump}")
         if speaker_only:
@@ -494,6 +482,7 @@ class Analyser:
             if alone:
                 for h in alone:
                     h.rules.append("ambiguous-alone")
+                    h.strength = 0.0
                 kept = [h for h in kept if h not in alone]
                 if not kept:
                     return out
@@ -596,7 +585,7 @@ class Analyser:
     @staticmethod
     def _word(h: Hit) -> dict[str, Any]:
         return {"word": h.entry.word, "category": h.entry.category, "intensity": h.intensity,
-                "ambiguous": h.entry.ambiguous, "rules": h.rules}
+                "strength": h.strength, "ambiguous": h.entry.ambiguous, "rules": h.rules}
 
     @staticmethod
     def _intensifiers(tokens: list[str], index: int) -> int:

@@ -174,10 +174,10 @@ def _symbolic(text: str) -> bool:
 
 
 #: Code points from here up are symbols (arrows, dingbats, emoji), never letters of a word.
-_SYMBOLS_FROM: Final = 0x2190
+SYMBOLS_FROM: Final = 0x2190
 #: Dropped before an emoji is looked up: the presentation selectors and the five skin
 #: tones (an emoji means the same in each), as scripts/build_emoji.py drops them.
-_EMOJI_DROPPED: Final = frozenset("\ufe0e\ufe0f" + "".join(chr(c) for c in range(0x1F3FB, 0x1F400)))
+EMOJI_DROPPED: Final = frozenset("\ufe0e\ufe0f" + "".join(chr(c) for c in range(0x1F3FB, 0x1F400)))
 _ZWJ: Final = "\u200d"
 #: The longest emoji sequence looked up, in code points (zero-width-joined ones included).
 _EMOJI_MAX: Final = 8
@@ -185,7 +185,7 @@ _EMOJI_MAX: Final = 8
 
 def _has_symbols(text: str) -> bool:
     for c in text:
-        if ord(c) >= _SYMBOLS_FROM:
+        if ord(c) >= SYMBOLS_FROM:
             return True
     return False
 
@@ -194,7 +194,7 @@ def _emoji(chunk: str, table: AbstractSet[str], out: list[str]) -> str:
     """Append to ``out`` the emoji of ``chunk`` that ``table`` knows, longest sequence
     first and in base form, and return the chunk's other characters (its word part; other
     symbols and the joiners between emoji are left out)."""
-    base = "".join([c for c in chunk if c not in _EMOJI_DROPPED])
+    base = "".join([c for c in chunk if c not in EMOJI_DROPPED])
     rest: list[str] = []
     i, n = 0, len(base)
     while i < n:
@@ -202,7 +202,7 @@ def _emoji(chunk: str, table: AbstractSet[str], out: list[str]) -> str:
         if c == _ZWJ:
             i += 1
             continue
-        if ord(c) < _SYMBOLS_FROM:
+        if ord(c) < SYMBOLS_FROM:
             rest.append(c)
             i += 1
             continue

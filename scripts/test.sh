@@ -7,4 +7,4 @@ cd "$(dirname "$0")/.."
 .venv/bin/ruff check .
 .venv/bin/python scripts/typecheck.py
 .venv/bin/python -m pytest "$@"
-VCM_PURE=1 .venv/bin/python -m pytest -q plugins/emotion/tests plugins/building_creator/tests
+VCM_PURE=1 .venv/bin/python -m pytest -q plugins/emotion/tests plugins/building_creator/tests plugins/polygon_reductor/tests

@@ -151,7 +151,10 @@ class Node:
     screen coverage below which it should be shown. ``footprint`` keeps, for
     buildings, the polygons their geometry was made from (each a list of (k, 2)
     ENU rings, exterior counter-clockwise first), so later steps such as roof
-    builders can rebuild them; it is not exported.
+    builders can rebuild them; it is not exported. ``attachments`` holds binary data a
+    plugin keeps with the node (a progressive mesh's record): the glTF exporters write
+    each as a bufferView named ``<node>:<key>``, and the node's extras as
+    ``{key: {"bufferView": i, "byteLength": n}}``.
     """
 
     name: str
@@ -162,6 +165,7 @@ class Node:
     translation: tuple[float, float, float] = (0.0, 0.0, 0.0)  # ENU metres
     footprint: list[list[np.ndarray]] | None = None
     skeleton: Skeleton | None = None
+    attachments: dict[str, bytes] = field(default_factory=dict)
 
     @property
     def triangle_count(self) -> int:

@@ -308,7 +308,8 @@ class GltfBuilder:
             "other": _Group(None, None), "ibm": _Group(None, None),  # validators want skins' matrices apart
         }
         self._group_ids = {name: i for i, name in enumerate(self.groups)}
-        self._loose: list[tuple[bytes, int]] = []  # (data, bufferView index) set at finish
+        self._loose: list[tuple[bytes, str | None]] = []  # (data, bufferView name), laid out at finish
+        self._attachment_refs: list[dict[str, Any]] = []  # node extras pointing at loose views
         self.extensions_used: set[str] = set()
         self.material_index: dict[int, int] = {}
         self.textured: set[int] = set()
@@ -376,13 +377,13 @@ class GltfBuilder:
         by_id[id(array)] = found
         return found
 
-    def loose_view(self, data: bytes) -> int:
-        """A bufferView of its own (images, property tables), 8-byte aligned.
+    def loose_view(self, data: bytes, name: str | None = None) -> int:
+        """A bufferView of its own (images, property tables, attachments), 8-byte aligned.
 
         The index returned counts loose views only; :meth:`_binary` shifts it past
         the group views once it knows how many of those there are.
         """
-        self._loose.append((data, len(self._loose)))
+        self._loose.append((data, name))
         return len(self._loose) - 1
 
     # -- scene parts -----------------------------------------------------------
@@ -553,6 +554,11 @@ class GltfBuilder:
             e, n, u = node.translation
             entry["translation"] = [float(e), float(u), float(-n)]
         extras = _clean(node.metadata)
+        for key in sorted(node.attachments):
+            data = node.attachments[key]
+            ref = {"bufferView": self.loose_view(data, f"{node.name}:{key}"), "byteLength": len(data)}
+            self._attachment_refs.append(ref)
+            extras[key] = ref
         if extras:
             entry["extras"] = extras
         index = self.node(entry)
@@ -668,8 +674,10 @@ class GltfBuilder:
             offset += group.size + (-group.size) % _ALIGN
         self.doc["accessors"].remap_views(remap)
         shift = len(views)
-        for data, _ in self._loose:
+        for data, name in self._loose:
             views.append({"buffer": 0, "byteOffset": offset, "byteLength": len(data)})
+            if name is not None:
+                views[-1]["name"] = name
             pieces += [data, b"\0" * ((-len(data)) % _ALIGN)]
             offset += len(data) + (-len(data)) % _ALIGN
         for holder, key in self._loose_refs():
@@ -693,6 +701,8 @@ class GltfBuilder:
     def _loose_refs(self):
         for image in self.doc.get("images", []):
             yield image, "bufferView"
+        for ref in self._attachment_refs:
+            yield ref, "bufferView"
         meta = self.doc.get("extensions", {}).get("EXT_structural_metadata")
         if meta:
             for table in meta.get("propertyTables", []):

@@ -18,6 +18,8 @@ terms are added:
 - ``E_disc``: constraint planes along material boundaries, and
   :data:`~.kernel.DISCONTINUITY_PENALTY` for a collapse that changes the topology of the
   discontinuity curves (material boundaries and creases);
+- :data:`~.kernel.MATERIAL_LOSS_PENALTY` for a collapse that removes the last faces of
+  a material (a storey, a roof);
 - the height term for buildings, :data:`~.kernel.HEIGHT_PENALTY`.
 
 A vertex's cost is multiplied by its weight (a recipe's protected regions). Collapses
@@ -44,10 +46,12 @@ class Energy:
     """How much each term of the energy weighs (the caller's options)."""
 
     def __init__(self, crease_cos: float = kernel.CREASE_COS, attribute_weight: float = 0.0,
-                 keep_height: bool = False) -> None:
+                 keep_height: bool = False, keep_volume: bool = False) -> None:
         self.crease_cos = crease_cos
         self.attribute_weight = attribute_weight
         self.keep_height = keep_height
+        #: A closed solid keeps at least kernel.MIN_VOLUME_SHARE of its volume.
+        self.keep_volume = keep_volume
 
 
 class Sequence:
@@ -266,6 +270,19 @@ def _boundary_planes(mesh: _Mesh, u: int, v: int, a: tuple[float, float, float, 
         _plane_quadric(mesh.quadric, 10 * v, px, py, pz, d, w)
 
 
+def _volume(mesh: _Mesh) -> float:
+    """The volume the faces enclose (meaningful for closed solids only)."""
+    xyz, tri = mesh.xyz, mesh.tri
+    total = 0.0
+    for f in range(len(tri) // 3):
+        i, j, k = tri[3 * f], tri[3 * f + 1], tri[3 * f + 2]
+        cx = xyz[3 * j + 1] * xyz[3 * k + 2] - xyz[3 * j + 2] * xyz[3 * k + 1]
+        cy = xyz[3 * j + 2] * xyz[3 * k] - xyz[3 * j] * xyz[3 * k + 2]
+        cz = xyz[3 * j] * xyz[3 * k + 1] - xyz[3 * j + 1] * xyz[3 * k]
+        total += xyz[3 * i] * cx + xyz[3 * i + 1] * cy + xyz[3 * i + 2] * cz
+    return total / 6.0
+
+
 def _one_fan(mesh: _Mesh, v: int) -> bool:
     """Whether the faces around ``v`` form one closed fan (a manifold vertex)."""
     after: dict[int, int] = {}
@@ -290,11 +307,17 @@ class _Loop:
                  attr_dim: int, energy: Energy) -> None:
         self.mesh = _Mesh(xyz, tri, key)
         self.locked = _set_up(self.mesh, energy.crease_cos)
+        self.first_normal = [self.mesh.normal(f, -1, -1) for f in range(len(tri) // 3)]
+        self.volume = _volume(self.mesh)
+        self.least_volume = kernel.MIN_VOLUME_SHARE * self.volume
         self.vclass, self.floors, self.top, self.weight = vclass, floors, top, weight
         self.attrs, self.attr_dim, self.energy = attrs, attr_dim, energy
         self.left = [0] * len(floors)
         for c in vclass:
             self.left[c] += 1
+        self.key_left: dict[int, int] = {}  # faces left of each material key
+        for k in key:
+            self.key_left[k] = self.key_left.get(k, 0) + 1
         self.alive = [True] * self.mesh.n
         self.stamp = [0] * self.mesh.n
         self.queue: list[tuple[float, int, int, int]] = []
@@ -316,9 +339,24 @@ class _Loop:
             e += self.energy.attribute_weight * change
         if self.changes_curves(a, b):
             e += kernel.DISCONTINUITY_PENALTY * (dx * dx + dy * dy + dz * dz)
+        if self.ends_a_material(a, b):
+            e += kernel.MATERIAL_LOSS_PENALTY
         if self.energy.keep_height and self.top[a] and not self.top[b]:
             e += kernel.HEIGHT_PENALTY
         return e * self.weight[a]
+
+    def ends_a_material(self, a: int, b: int) -> bool:
+        """Whether the faces that close up are the last of their material key."""
+        mesh = self.mesh
+        gone: dict[int, int] = {}
+        for f in mesh.faces_of[a]:
+            if mesh.holds(f, b):
+                k = mesh.key[f]
+                gone[k] = gone.get(k, 0) + 1
+        for k, n in gone.items():
+            if self.key_left[k] <= n:
+                return True
+        return False
 
     def changes_curves(self, a: int, b: int) -> bool:
         """Whether moving ``a`` to ``b`` changes the discontinuity curves' topology: ``a``
@@ -365,7 +403,28 @@ class _Loop:
             old_len = math.sqrt(ox * ox + oy * oy + oz * oz)
             if ox * nx + oy * ny + oz * nz <= kernel.FOLD_COS * old_len * new_len:
                 return False
+            fx, fy, fz = self.first_normal[f]  # nor may a face come to face away from where it did
+            if fx * nx + fy * ny + fz * nz <= 0.0:
+                return False
+        if self.energy.keep_volume and self.volume + self.volume_change(a, b) < self.least_volume:
+            return False
         return True
+
+    def volume_change(self, a: int, b: int) -> float:
+        """How much moving ``a`` to ``b`` changes the enclosed volume: over the faces (a, j, k)
+        around ``a``, the sum of (b - a) . (j x k) / 6 (faces closing up count too)."""
+        mesh = self.mesh
+        xyz, tri = mesh.xyz, mesh.tri
+        dx, dy, dz = xyz[3 * b] - xyz[3 * a], xyz[3 * b + 1] - xyz[3 * a + 1], xyz[3 * b + 2] - xyz[3 * a + 2]
+        total = 0.0
+        for f in mesh.faces_of[a]:
+            c = 0 if tri[3 * f] == a else (1 if tri[3 * f + 1] == a else 2)
+            j, k = tri[3 * f + (c + 1) % 3], tri[3 * f + (c + 2) % 3]
+            cx = xyz[3 * j + 1] * xyz[3 * k + 2] - xyz[3 * j + 2] * xyz[3 * k + 1]
+            cy = xyz[3 * j + 2] * xyz[3 * k] - xyz[3 * j] * xyz[3 * k + 2]
+            cz = xyz[3 * j] * xyz[3 * k + 1] - xyz[3 * j + 1] * xyz[3 * k]
+            total += dx * cx + dy * cy + dz * cz
+        return total / 6.0
 
     def offer(self, a: int) -> None:
         """Queue ``a``'s cheapest valid collapse, if it has one."""
@@ -384,6 +443,8 @@ class _Loop:
     def collapse(self, a: int, b: int, k: int, out: Sequence) -> None:
         """Move ``a`` onto ``b``: the ``k``-th collapse."""
         mesh = self.mesh
+        if self.energy.keep_volume:
+            self.volume += self.volume_change(a, b)
         for w in mesh.ring(a):  # a's edges become b's, keeping their sharpness
             flags = mesh.edges.pop(mesh.edge_key(a, w), 0)
             if w != b:
@@ -394,6 +455,7 @@ class _Loop:
             if mesh.holds(f, b):
                 mesh.alive_face[f] = False
                 out.dies[f] = k
+                self.key_left[mesh.key[f]] -= 1
                 for c in range(3):
                     w = tri[3 * f + c]
                     if w != a:

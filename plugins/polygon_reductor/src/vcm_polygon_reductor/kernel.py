@@ -30,6 +30,11 @@ BOUNDARY_PLANE_WEIGHT: Final = 0.01
 #: its curve, or joins two curves. A penalty, not a ban: the budget can force it.
 DISCONTINUITY_PENALTY: Final = 1.0
 
+#: Added to the energy of a collapse that removes the last faces of a material key (a
+#: storey, the roof): a storey's line may move, but the storey stays while the budget
+#: allows.
+MATERIAL_LOSS_PENALTY: Final = 1e6
+
 #: Added to the energy of a collapse that takes a vertex at a building's full height
 #: down: the height is kept before the footprint's and roof's details, so a building
 #: tends towards a prism of its simplified footprint at its height.
@@ -40,7 +45,8 @@ HEIGHT_PENALTY: Final = 1e12
 CREASE_COS: Final = 0.8660254037844387
 
 #: A collapse may turn no remaining face by more than this (the cosine of the angle
-#: between its normals before and after): 90 degrees, so nothing folds over.
+#: between its normals before and after): 90 degrees, so nothing folds over. Nor may a
+#: face come to face away from its first direction.
 FOLD_COS: Final = 0.0
 
 #: Faces whose unit normals agree to 1/PLANE_NORMAL_STEPS in each component and whose
@@ -59,6 +65,9 @@ BASE_TOL_M: Final = 1e-3
 #: coarsest form is a prism of its footprint reduced to a quadrilateral (a box's 12
 #: triangles), never less.
 MIN_CORNERS: Final = 4
+
+#: A closed solid keeps at least this share of its volume at its coarsest.
+MIN_VOLUME_SHARE: Final = 0.5
 
 #: The valence at or below which a vertex cannot lose a neighbour: a collapse leaving a
 #: vertex with two neighbours would make two faces lie back to back (a tetrahedron,

@@ -40,7 +40,8 @@ KIND = Schema(
 
 TARGET = Schema(
     faces=Param("int", None, "the scene's face count to reach", min=0),
-    vertices=Param("int", None, "the scene's vertex count to reach", min=0),
+    vertices=Param("int", None, "the count of distinct corners to reach (welded vertices, not the flat-shaded "
+                   "copies a GLB stores)", min=0),
     percent=Param("float", None, "the share of the faces to keep", unit="%", min=0, max=100),
 )
 
@@ -57,6 +58,7 @@ class Cut:
     splits: list[int]
     faces: int
     vertices: int
+    unreached: str = ""  # why the target was not met, when it was not
 
 
 class Lods(Reducer):
@@ -151,6 +153,8 @@ class Lods(Reducer):
 
     def _report(self, kind: str, label: str, cut: Cut, ctx: StepContext) -> None:
         ctx.count(f"{kind}.{label}.faces", cut.faces)
+        if cut.unreached:
+            ctx.warn(f"{self.name}: {kind} {label}: {cut.unreached}")
         ctx.facts.setdefault("levels", {}).setdefault(kind, {})[label] = {"faces": cut.faces,
                                                                            "vertices": cut.vertices}
 
@@ -212,8 +216,21 @@ def cut_pool(reduced: list[Reduced], faces: int | None = None, vertices: int | N
         take = min(int(np.searchsorted(gone, have - want)) + 1, len(order))
         applied = np.bincount(owner[order[:take]], minlength=len(reduced))
     splits = [int(r.record.splits - a) for r, a in zip(reduced, applied)]
-    return Cut(splits, sum(int(r.record.face_ends[s]) for r, s in zip(reduced, splits)),
-               sum(r.record.base_vertices + s for r, s in zip(reduced, splits)))
+    cut = Cut(splits, sum(int(r.record.face_ends[s]) for r, s in zip(reduced, splits)),
+              sum(r.record.base_vertices + s for r, s in zip(reduced, splits)))
+    reached = cut.faces if faces is not None else cut.vertices
+    if reached > want:
+        return Cut(cut.splits, cut.faces, cut.vertices, unreached=_why_not(reduced, want, reached))
+    return cut
+
+
+def _why_not(reduced: list[Reduced], want: int, reached: int) -> str:
+    """Why a pool stays above its target: every node is at its coarsest form."""
+    boxes = sum(1 for r in reduced if r.record.base_faces <= 12)
+    return (f"the target of {want} is out of reach: {len(reduced)} node(s) cannot go lower than {reached} in all. "
+            f"Each is at its coarsest valid form: {boxes} at a box's 12 triangles or fewer (buildings keep a "
+            f"quadrilateral prism), the others where every further collapse would fold a face over, break the "
+            f"closed surface, take a building off its footprint or lose half its volume")
 
 
 def screen_coverage(node: Node, error_m: float, pixel_error: float, view_px: float = 1080.0) -> float:

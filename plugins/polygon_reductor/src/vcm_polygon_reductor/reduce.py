@@ -75,7 +75,8 @@ def reduce_node(node: Node, options: KindOptions) -> Reduced:
     weight[protected(welded, list(options.protect))] = options.protect_weight
     attrs = morph_attributes(welded)
     energy = Energy(crease_cos=float(np.cos(np.radians(options.crease_deg))),
-                    attribute_weight=options.attribute_weight, keep_height=options.building)
+                    attribute_weight=options.attribute_weight, keep_height=options.building,
+                    keep_volume=options.solid)
     seq = simplify(welded.positions.reshape(-1).tolist(), welded.faces.reshape(-1).tolist(), welded.key.tolist(),
                    vclass, floors, top, weight.tolist(), attrs.reshape(-1).tolist(), attrs.shape[1], energy)
     record = ProgressiveMesh.from_sequence(welded.positions, welded.faces, welded.material, seq,

@@ -571,6 +571,8 @@ class GltfBuilder:
                     lod_entry["mesh"] = self.mesh(f"{node.name}:lod{i + 1}", built)
                 if "translation" in entry:
                     lod_entry["translation"] = entry["translation"]
+                if "skin" in entry and built:  # a coarser skinned mesh is bound to the same joints
+                    lod_entry["skin"] = entry["skin"]
                 ids.append(self.node(lod_entry, root=False))
                 coverage.append(float(screen))
             entry.setdefault("extensions", {})["MSFT_lod"] = {"ids": ids}

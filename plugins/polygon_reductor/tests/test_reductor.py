@@ -329,3 +329,62 @@ class TestLodsContract(ReducerContract):
 
     def valid_params(self, tmp_path):
         return {"target": {"percent": 50.0}}
+
+
+def test_the_loop_keeps_its_sharp_edge_counts_as_a_recount_finds_them(gallery):
+    from vcm_polygon_reductor.collapse import Energy, _Loop
+    from vcm_polygon_reductor.mesh import weld
+    from vcm_polygon_reductor.reduce import vertex_classes
+
+    for node in gallery.nodes[:4]:
+        welded = weld(node, True)
+        vclass, floors, top = vertex_classes(welded, BUILDING)
+        loop = _Loop(welded.positions.reshape(-1).tolist(), welded.faces.reshape(-1).tolist(), welded.key.tolist(),
+                     vclass, floors, top, [1.0] * len(vclass), [], 0, Energy(keep_height=True, keep_volume=True))
+        loop.run()
+        alive = [v for v in range(loop.mesh.n) if loop.alive[v]]
+        kept = [loop.mesh.sharp[v] for v in alive]
+        loop.mesh.count_sharp()
+        assert kept == [loop.mesh.sharp[v] for v in alive], node.name
+        assert sum(kept) > 0
+
+
+def test_a_whole_city_replays_in_one_pass_as_each_record_does(gallery_reduced):
+    from vcm_polygon_reductor.record import replay
+
+    records = [r.record for r in gallery_reduced]
+    for pick in (lambda r: 0, lambda r: r.splits // 3, lambda r: r.splits):
+        splits = [pick(r) for r in records]
+        for r, s, faces in zip(records, splits, replay(records, splits)):
+            assert np.array_equal(faces, r.level(s)[1])
+
+
+def test_worker_processes_give_the_same_records_as_one(gallery, monkeypatch):
+    from vcm_core.components import run_step
+    from vcm_core.context import StepContext
+    from vcm_polygon_reductor import lods
+
+    monkeypatch.setattr(lods, "PARALLEL_FROM", 2)
+    records = []
+    for workers in (1, 2):
+        scene = type(gallery)(nodes=[Node(n.name, list(n.primitives), dict(n.metadata), n.kind) for n in gallery.nodes])
+        run_step(lods.Lods(levels=3, workers=workers), scene, StepContext(label="t", base_dir=Path("."), tty=False))
+        records.append([(n.attachments[RECORD_KEY], [lod[0] for lod in n.lods]) for n in scene.nodes])
+    assert records[0] == records[1]
+
+
+def test_heads_with_levels_write_a_valid_glb_that_three_loads(tmp_path):
+    from vcm_core.testing.gltf import load_in_three
+
+    recipe = tmp_path / "heads.yaml"
+    text = (ROOT / "recipes" / "heads.yaml").read_text()
+    recipe.write_text(text.split("outputs:")[0] + "  - use: polygon_reductor.lods\n    with: {levels: 3}\n"
+                      "outputs:\n  - {format: glb, path: heads.glb}\n")
+    scene, _ = run(recipe, tmp_path)
+    heads = [n for n in scene.nodes if n.kind == "head"]
+    assert heads and all(len(n.lods) == 2 for n in heads)
+    assert_valid_gltf(tmp_path / "heads.glb")
+    (loaded,) = load_in_three(tmp_path / "heads.glb")
+    assert loaded["ok"]
+    skinned = [m for m in loaded["meshes"] if m["skinned"]]
+    assert len(skinned) >= 3 * len(heads)  # each head's own mesh and its two levels, bound to its joints

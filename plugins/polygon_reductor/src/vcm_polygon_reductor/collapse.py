@@ -115,6 +115,7 @@ class _Mesh:
             for c in range(3):
                 self.faces_of[tri[3 * f + c]].append(f)
         self.edges: dict[int, int] = {}
+        self.sharp: list[int] = []  # each vertex's sharp edges (count_sharp)
         self.quadric = [0.0] * (10 * n)  # the energy's: face planes and constraint planes
         self.shape = [0.0] * (10 * n)  # the geometry's: face planes only, for the deviation
         self.area = [0.0] * n  # the number of planes in the shape quadric
@@ -147,6 +148,20 @@ class _Mesh:
                     seen.add(w)
         return sorted(seen)
 
+    def around(self, v: int) -> dict[int, list[int]]:
+        """``v``'s neighbours, each with the faces that hold both (one pass over ``v``'s faces)."""
+        out: dict[int, list[int]] = {}
+        tri = self.tri
+        for f in self.faces_of[v]:
+            for c in range(3):
+                w = tri[3 * f + c]
+                if w != v:
+                    if w in out:
+                        out[w].append(f)
+                    else:
+                        out[w] = [f]
+        return out
+
     def holds(self, f: int, v: int) -> bool:
         tri = self.tri
         return tri[3 * f] == v or tri[3 * f + 1] == v or tri[3 * f + 2] == v
@@ -159,12 +174,13 @@ class _Mesh:
                 return w
         return -1
 
-    def sharp_count(self, v: int) -> int:
-        count = 0
-        for w in self.ring(v):
-            if self.edges.get(self.edge_key(v, w), 0) & SHARP:
-                count += 1
-        return count
+    def count_sharp(self) -> None:
+        """Each vertex's number of sharp edges, from :attr:`edges` (kept up by collapses)."""
+        self.sharp = [0] * self.n
+        for e, flags in self.edges.items():
+            if flags & SHARP:
+                self.sharp[e // self.n] += 1
+                self.sharp[e % self.n] += 1
 
 
 def _unit_normal(mesh: _Mesh, f: int) -> tuple[float, float, float, float]:
@@ -249,6 +265,7 @@ def _set_up(mesh: _Mesh, crease_cos: float) -> list[bool]:
     for v in range(mesh.n):
         if not locked[v] and not _one_fan(mesh, v):
             locked[v] = True
+    mesh.count_sharp()
     return locked
 
 
@@ -322,8 +339,9 @@ class _Loop:
         self.stamp = [0] * self.mesh.n
         self.queue: list[tuple[float, int, int, int]] = []
 
-    def cost(self, a: int, b: int) -> float:
-        """The energy of collapsing ``a`` onto ``b`` (validity aside)."""
+    def cost(self, a: int, b: int, closing: list[int]) -> float:
+        """The energy of collapsing ``a`` onto ``b`` (validity aside); ``closing`` holds the
+        faces that would close up (those holding both)."""
         mesh = self.mesh
         xyz = mesh.xyz
         x, y, z = xyz[3 * b], xyz[3 * b + 1], xyz[3 * b + 2]
@@ -339,20 +357,18 @@ class _Loop:
             e += self.energy.attribute_weight * change
         if self.changes_curves(a, b):
             e += kernel.DISCONTINUITY_PENALTY * (dx * dx + dy * dy + dz * dz)
-        if self.ends_a_material(a, b):
+        if self.ends_a_material(closing):
             e += kernel.MATERIAL_LOSS_PENALTY
         if self.energy.keep_height and self.top[a] and not self.top[b]:
             e += kernel.HEIGHT_PENALTY
         return e * self.weight[a]
 
-    def ends_a_material(self, a: int, b: int) -> bool:
+    def ends_a_material(self, closing: list[int]) -> bool:
         """Whether the faces that close up are the last of their material key."""
-        mesh = self.mesh
         gone: dict[int, int] = {}
-        for f in mesh.faces_of[a]:
-            if mesh.holds(f, b):
-                k = mesh.key[f]
-                gone[k] = gone.get(k, 0) + 1
+        for f in closing:
+            k = self.mesh.key[f]
+            gone[k] = gone.get(k, 0) + 1
         for k, n in gone.items():
             if self.key_left[k] <= n:
                 return True
@@ -362,26 +378,25 @@ class _Loop:
         """Whether moving ``a`` to ``b`` changes the discontinuity curves' topology: ``a``
         is on sharp edges, and is not an inner point of one curve moving along it."""
         mesh = self.mesh
-        sharp = mesh.sharp_count(a)
+        sharp = mesh.sharp[a]
         if sharp == 0:
             return False
         return sharp != 2 or not (mesh.edges.get(mesh.edge_key(a, b), 0) & SHARP)
 
-    def valid(self, a: int, b: int) -> bool:
-        """Whether collapsing ``a`` onto ``b`` keeps the mesh manifold, unfolded and whole."""
+    def valid(self, a: int, b: int, around: dict[int, list[int]]) -> bool:
+        """Whether collapsing ``a`` onto ``b`` keeps the mesh manifold, unfolded and whole
+        (``around``: :meth:`_Mesh.around` of ``a``)."""
         if self.locked[a] or self.vclass[a] != self.vclass[b]:
             return False
         if self.left[self.vclass[a]] <= self.floors[self.vclass[a]]:
             return False
         mesh = self.mesh
-        shared: list[int] = []
-        for f in mesh.faces_of[a]:
-            if mesh.holds(f, b):
-                shared.append(mesh.third(f, a, b))
-        if len(shared) != 2:
+        closing = around.get(b)
+        if closing is None or len(closing) != 2:
             return False
-        ring_a, ring_b = mesh.ring(a), mesh.ring(b)
-        common = [w for w in ring_a if w in ring_b]
+        shared = [mesh.third(f, a, b) for f in closing]
+        ring_b = set(mesh.ring(b))
+        common = sorted(w for w in around if w in ring_b)
         if len(common) != 2 or sorted(shared) != common:
             return False  # the link condition: the result would not be manifold
         for w in shared:
@@ -431,12 +446,13 @@ class _Loop:
         if self.locked[a]:
             return
         options: list[tuple[float, int]] = []
-        for b in self.mesh.ring(a):
+        around = self.mesh.around(a)
+        for b, closing in around.items():
             if self.vclass[b] == self.vclass[a]:
-                options.append((self.cost(a, b), b))
+                options.append((self.cost(a, b, closing), b))
         options.sort()
         for e, b in options:
-            if self.valid(a, b):
+            if self.valid(a, b, around):
                 heapq.heappush(self.queue, (e, a, b, self.stamp[a]))
                 return
 
@@ -445,11 +461,18 @@ class _Loop:
         mesh = self.mesh
         if self.energy.keep_volume:
             self.volume += self.volume_change(a, b)
+        sharp = mesh.sharp
         for w in mesh.ring(a):  # a's edges become b's, keeping their sharpness
-            flags = mesh.edges.pop(mesh.edge_key(a, w), 0)
+            flags = mesh.edges.pop(mesh.edge_key(a, w), 0) & SHARP
+            sharp[w] -= flags
             if w != b:
                 kb = mesh.edge_key(b, w)
-                mesh.edges[kb] = mesh.edges.get(kb, 0) | flags
+                before = mesh.edges.get(kb, 0)
+                after = before | flags
+                mesh.edges[kb] = after
+                gained = (after & SHARP) - (before & SHARP)
+                sharp[b] += gained
+                sharp[w] += gained
         tri = mesh.tri
         for f in mesh.faces_of[a]:
             if mesh.holds(f, b):
@@ -485,7 +508,7 @@ class _Loop:
             e, a, b, stamp = heapq.heappop(self.queue)
             if stamp != self.stamp[a] or not self.alive[a] or not self.alive[b]:
                 continue
-            if not self.valid(a, b):
+            if not self.valid(a, b, mesh.around(a)):
                 self.stamp[a] += 1
                 self.offer(a)
                 continue

@@ -11,6 +11,10 @@ buildings can go that low at all.
 
 from __future__ import annotations
 
+import multiprocessing
+import os
+from collections.abc import Iterator
+from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass
 from typing import Any, ClassVar
 
@@ -44,6 +48,9 @@ TARGET = Schema(
                    "copies a GLB stores)", min=0),
     percent=Param("float", None, "the share of the faces to keep", unit="%", min=0, max=100),
 )
+
+#: Below this many nodes a pool is collapsed in this process: starting workers costs more.
+PARALLEL_FROM = 200
 
 #: Heads keep their mouths and eyes unless told otherwise.
 DEFAULT_KINDS: dict[str, dict[str, Any]] = {
@@ -82,6 +89,8 @@ class Lods(Reducer):
         only=Param("list", None, "the node kinds to reduce (null: every kind)", item=Param("str")),
         kinds=Param("mapping", {}, "options per node kind: {head: {protect: [mouth*]}}",
                     item=Param("mapping", fields=KIND)),
+        workers=Param("int", 0, "processes that collapse nodes side by side (0: one per core; 1: none); the "
+                      "result is the same", min=0, max=256),
         pixel_error=Param("float", 1.0, "the screen-space error, in pixels of a 1080-pixel-high view, "
                           "at which a level's MSFT_lod screen coverage is set", unit="px", min=0.01, max=100),
     )
@@ -116,13 +125,26 @@ class Lods(Reducer):
             return
         progress = ctx.progress(sum(len(nodes) for nodes in pools.values()), f"{ctx.label}: collapsing")
         for kind, nodes in sorted(pools.items()):
-            options = self.kind_options(kind)
             reduced = []
-            for node in nodes:
-                reduced.append(reduce_node(node, options))
+            for red in self._collapse(nodes, self.kind_options(kind)):
+                reduced.append(red)
                 progress.advance()
             self._apply(kind, nodes, reduced, ctx)
         progress.close()
+
+    def _collapse(self, nodes: list[Node], options: KindOptions) -> Iterator[Reduced]:
+        """Each node's reduction, in order: in worker processes for large pools (each node
+        is reduced on its own, so the result does not depend on how they are shared out)."""
+        workers = self.options["workers"] or os.cpu_count() or 1
+        if workers == 1 or len(nodes) < PARALLEL_FROM:
+            for node in nodes:
+                yield reduce_node(node, options)
+            return
+        methods = multiprocessing.get_all_start_methods()
+        context = multiprocessing.get_context("fork" if "fork" in methods else "spawn")
+        jobs = [Node(n.name, n.primitives, kind=n.kind) for n in nodes]  # only what the collapse reads
+        with ProcessPoolExecutor(max_workers=workers, mp_context=context) as pool:
+            yield from pool.map(reduce_node, jobs, [options] * len(jobs), chunksize=max(1, len(jobs) // (8 * workers)))
 
     def _apply(self, kind: str, nodes: list[Node], reduced: list[Reduced], ctx: StepContext) -> None:
         for node, red in zip(nodes, reduced):

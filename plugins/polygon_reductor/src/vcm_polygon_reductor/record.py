@@ -171,3 +171,59 @@ class ProgressiveMesh:
             arrays[name] = np.frombuffer(data, dtype=dtype, count=int(np.prod(shape)), offset=at).reshape(shape)
             at += size
         return cls(base_vertices=base_v, base_faces=base_f, **arrays)  # type: ignore[arg-type]
+
+
+
+class Batch:
+    """Many records numbered one after another, to replay a whole city at once.
+
+    Made once (it concatenates the records); :meth:`replay` then cuts every record at
+    its own split count in a few vectorised passes, with no loop over the records.
+    """
+
+    def __init__(self, records: list[ProgressiveMesh]) -> None:
+        self.records = records
+        sizes = np.array([len(r.positions) for r in records], dtype=np.int64)
+        counts = np.array([len(r.faces) for r in records], dtype=np.int64)
+        self.vertex_start = np.concatenate([[0], np.cumsum(sizes)[:-1]]).astype(np.int64)
+        self.face_start = np.concatenate([[0], np.cumsum(counts)[:-1]]).astype(np.int64)
+        self.vertex_owner = np.repeat(np.arange(len(records)), sizes)
+        self.face_owner = np.repeat(np.arange(len(records)), counts)
+        base = np.array([r.base_vertices for r in records], dtype=np.int64)
+        # Each vertex's split (0 for the base's: present after any number of splits).
+        local = np.arange(int(sizes.sum()), dtype=np.int64) - self.vertex_start[self.vertex_owner]
+        self.vertex_needs = np.maximum(local - base[self.vertex_owner] + 1, 0)
+        self.full = np.array([r.splits for r in records], dtype=np.int64)
+        self.index = np.arange(int(sizes.sum()), dtype=np.int32)  # int32: half the memory traffic
+        self.parent = self.index.copy()
+        for r, start in zip(records, self.vertex_start):
+            self.parent[start + r.base_vertices:start + len(r.positions)] = r.parent.astype(np.int32) + start
+        # Each face's split count from which it is present.
+        self.face_needs = np.concatenate([np.searchsorted(r.face_ends, np.arange(len(r.faces)), side="right")
+                                          for r in records]) if records else np.zeros(0, np.int64)
+        self.faces = np.concatenate([r.faces.astype(np.int32) + np.int32(start) for r, start in
+                                     zip(records, self.vertex_start)]) if records else np.zeros((0, 3), np.int32)
+        self.face_offset = self.vertex_start[self.face_owner].astype(np.int32)[:, None]
+
+    def replay(self, splits: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Every record after its number of ``splits``: the faces of all of them, each
+        record's vertices numbered from its own 0, and which record each face is of."""
+        splits = np.asarray(splits, dtype=np.int64)
+        if len(splits) != len(self.records) or (splits < 0).any() or (splits > self.full).any():
+            raise ValueError("give one split count per record, from 0 to its number of splits")
+        present = self.vertex_needs <= splits[self.vertex_owner]
+        rep = np.where(present, self.index, self.parent)
+        while not present[rep].all():  # each pass halves the distance to a present ancestor
+            rep = rep[rep]
+        keep = self.face_needs <= splits[self.face_owner]
+        if keep.all():
+            return rep[self.faces] - self.face_offset, self.face_owner
+        return rep[self.faces[keep]] - self.face_offset[keep], self.face_owner[keep]
+
+
+def replay(records: list[ProgressiveMesh], splits: list[int]) -> list[np.ndarray]:
+    """Every record's faces after its number of ``splits``: the same as
+    ``[r.level(s)[1] for r, s in zip(records, splits)]``, through one :class:`Batch`."""
+    faces, owner = Batch(records).replay(np.asarray(splits))
+    bounds = np.searchsorted(owner, np.arange(len(records) + 1))
+    return [faces[bounds[i]:bounds[i + 1]] for i in range(len(records))]

@@ -18,8 +18,9 @@ terms are added:
 - ``E_disc``: constraint planes along material boundaries, and
   :data:`~.kernel.DISCONTINUITY_PENALTY` for a collapse that changes the topology of the
   discontinuity curves (material boundaries and creases);
-- :data:`~.kernel.MATERIAL_LOSS_PENALTY` for a collapse that removes the last faces of
-  a material (a storey, a roof);
+- for buildings, :data:`~.kernel.FOOTPRINT_PENALTY` for moving a wall's vertex sideways
+  (the footprint changes) and :data:`~.kernel.MATERIAL_LOSS_PENALTY` for a collapse that
+  removes the last faces of a material (a storey, a roof);
 - the height term for buildings, :data:`~.kernel.HEIGHT_PENALTY`.
 
 A vertex's cost is multiplied by its weight (a recipe's protected regions). Collapses
@@ -325,6 +326,12 @@ class _Loop:
         self.mesh = _Mesh(xyz, tri, key)
         self.locked = _set_up(self.mesh, energy.crease_cos)
         self.first_normal = [self.mesh.normal(f, -1, -1) for f in range(len(tri) // 3)]
+        self.on_wall = [False] * self.mesh.n  # on a vertical face: its sideways moves change the footprint
+        for f in range(len(tri) // 3):
+            nx, ny, nz = self.first_normal[f]
+            if nz * nz <= kernel.WALL_SINE2 * (nx * nx + ny * ny + nz * nz):
+                for c in range(3):
+                    self.on_wall[tri[3 * f + c]] = True
         self.volume = _volume(self.mesh)
         self.least_volume = kernel.MIN_VOLUME_SHARE * self.volume
         self.vclass, self.floors, self.top, self.weight = vclass, floors, top, weight
@@ -346,8 +353,11 @@ class _Loop:
         xyz = mesh.xyz
         x, y, z = xyz[3 * b], xyz[3 * b + 1], xyz[3 * b + 2]
         dx, dy, dz = xyz[3 * a] - x, xyz[3 * a + 1] - y, xyz[3 * a + 2] - z
-        e = _quadric_at(mesh.quadric, 10 * a, 10 * b, x, y, z)
-        e = max(e, 0.0) + kernel.SPRING * (dx * dx + dy * dy + dz * dz)
+        e = max(_quadric_at(mesh.quadric, 10 * a, 10 * b, x, y, z), 0.0)
+        if self.energy.keep_height and self.on_wall[a] and e > kernel.NO_FOOTPRINT_CHANGE \
+                and dx * dx + dy * dy > kernel.NO_FOOTPRINT_CHANGE:
+            e += kernel.FOOTPRINT_PENALTY * (dx * dx + dy * dy)  # a wall's corner moves sideways
+        e += kernel.SPRING * (dx * dx + dy * dy + dz * dz)
         if self.attr_dim:
             dim = self.attr_dim
             change = 0.0

@@ -20,8 +20,7 @@ SPRING: Final = 1e-3
 #: boundary edge, perpendicular to its face), per square metre of edge length: it keeps
 #: a storey line from sliding off its height. Light, since a storey line's place costs
 #: no volume: a heavier weight keeps storey lines at the price of the buildings' shape
-#: (measured on Helsinki: 0.1 loses 2.9% of the city's volume at 25% of the faces, 0.01
-#: loses 0.7%).
+#: (tenfold, it doubled the volume Helsinki loses at 25% of its faces).
 BOUNDARY_PLANE_WEIGHT: Final = 0.01
 
 #: Added, per square metre of the edge's length, to the energy of a collapse that
@@ -32,8 +31,19 @@ DISCONTINUITY_PENALTY: Final = 1.0
 
 #: Added to the energy of a collapse that removes the last faces of a material key (a
 #: storey, the roof): a storey's line may move, but the storey stays while the budget
-#: allows.
-MATERIAL_LOSS_PENALTY: Final = 1e6
+#: allows. As much as moving a wall a metre (FOOTPRINT_PENALTY).
+MATERIAL_LOSS_PENALTY: Final = 1e9
+
+#: Added, per square metre of the sideways move, to the energy of a collapse that moves
+#: a vertex of a wall sideways off its planes (a quadric energy above
+#: NO_FOOTPRINT_CHANGE): the footprint, at every height, is kept before the roof's
+#: details. Measured on Helsinki at 50% of the faces: every footprint keeps an IoU of
+#: 1.000 with it, against a 5th percentile of 0.98 without.
+FOOTPRINT_PENALTY: Final = 1e9
+NO_FOOTPRINT_CHANGE: Final = 1e-6
+
+#: A face whose normal's vertical part is below this sine squared (5 degrees) is a wall.
+WALL_SINE2: Final = 0.0076
 
 #: Added to the energy of a collapse that takes a vertex at a building's full height
 #: down: the height is kept before the footprint's and roof's details, so a building

@@ -61,7 +61,9 @@ def vcm_reducers() -> Sequence[type[Reducer]]:
     A reducer is a recipe step that lowers polygon counts of scene nodes.
     `reduce_primitive(primitive, target_faces)` reduces one mesh; `reduce(scene, ctx)`
     is the step, and may keep the coarser meshes as a node's `lods` (exported with
-    `MSFT_lod`). Not firstresult. Contract: `ReducerContract`.
+    `MSFT_lod`) and binary data such as a progressive record in `node.attachments`
+    (exported as a named bufferView that the node's extras point to). Not
+    firstresult. Contract: `ReducerContract`.
 
     .. versionadded:: 0.1
     """

@@ -150,6 +150,7 @@ class Lods(Reducer):
         for node, red in zip(nodes, reduced):
             node.attachments[RECORD_KEY] = red.record.to_bytes()
             ctx.count(f"{kind}.splits", red.record.splits)
+            ctx.count(f"{kind}.faces_without_area_dropped", red.welded.dropped)
         total = sum(r.record.face_ends[-1] for r in reduced)
         floor = sum(r.record.base_faces for r in reduced)
         ctx.count(f"{kind}.faces", int(total))

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -30,7 +30,6 @@ class KindOptions:
     protect: tuple[str, ...] = ()
     protect_weight: float = 100.0
     attribute_weight: float = 1.0
-    extra: dict[str, object] = field(default_factory=dict)
 
 
 @dataclass

@@ -43,7 +43,7 @@ KIND = Schema(
 )
 
 TARGET = Schema(
-    faces=Param("int", None, "the scene's face count to reach", min=0),
+    faces=Param("int", None, "the face count to reach, for the nodes of each kind together", min=0),
     vertices=Param("int", None, "the count of distinct corners to reach (welded vertices, not the flat-shaded "
                    "copies a GLB stores)", min=0),
     percent=Param("float", None, "the share of the faces to keep", unit="%", min=0, max=100),

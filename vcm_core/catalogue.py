@@ -11,4 +11,6 @@ FIRST_PARTY: dict[str, tuple[str, str]] = {
     "building_creator": ("vcm-building-creator", "./plugins/building_creator"),
     "face": ("vcm-face", "./plugins/face"),
     "chat": ("vcm-chat", "./plugins/chat"),
+    "polygon_reductor": ("vcm-polygon-reductor", "./plugins/polygon_reductor"),
+    "terrain": ("vcm-terrain", "./plugins/terrain"),
 }

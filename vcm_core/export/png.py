@@ -20,20 +20,24 @@ def _srgb(linear: tuple[float, ...]) -> tuple[float, float, float]:
 def _material_meshes(scene: Scene):
     import pyvista as pv
 
-    grouped: dict[int, list[tuple[np.ndarray, np.ndarray]]] = {}
+    grouped: dict[int, list] = {}
     for node in scene.nodes:
         offset = np.asarray(node.translation, dtype=np.float64)
         for prim in node.primitives:
             if prim.triangle_count:
-                grouped.setdefault(prim.material, []).append((prim.vertices + offset, prim.faces))
+                grouped.setdefault(prim.material, []).append((prim.vertices + offset, prim.faces, prim.uvs))
     for material in sorted(grouped):
         parts = grouped[material]
-        sizes = np.array([len(v) for v, _ in parts])
+        sizes = np.array([len(v) for v, _, _ in parts])
         starts = np.concatenate([[0], np.cumsum(sizes)[:-1]])
-        verts = np.concatenate([v for v, _ in parts])
-        faces = np.concatenate([f.astype(np.int64) + s for (_, f), s in zip(parts, starts)])
+        verts = np.concatenate([v for v, _, _ in parts])
+        faces = np.concatenate([f.astype(np.int64) + s for (_, f, _), s in zip(parts, starts)])
         cells = np.hstack([np.full((len(faces), 1), 3, dtype=np.int64), faces]).ravel()
-        yield material, pv.PolyData(verts, cells)
+        mesh = pv.PolyData(verts, cells)
+        if all(uv is not None for _, _, uv in parts):
+            uv = np.concatenate([u for _, _, u in parts]).astype(np.float64)
+            mesh.active_texture_coordinates = np.column_stack([uv[:, 0], 1.0 - uv[:, 1]])  # VTK's v points up
+        yield material, mesh
 
 
 def _shadow_mesh(scene: Scene, ground_z: float):
@@ -80,8 +84,17 @@ def render_png(scene: Scene, path: Path, *, width: int = 1600, height: int = 100
     for material, mesh in _material_meshes(scene):
         mat = scene.materials.get(material)
         color = _srgb(mat.color) if mat else (0.8, 0.8, 0.8)
-        plotter.add_mesh(mesh, color=color, smooth_shading=False, ambient=0.4, diffuse=0.7,
-                         specular=0.05)
+        if mat is not None and mat.texture_png and mesh.active_texture_coordinates is not None:
+            import io
+
+            texture = pv.Texture(np.asarray(Image.open(io.BytesIO(mat.texture_png)).convert("RGB")))
+            plotter.add_mesh(mesh, texture=texture, smooth_shading=False, ambient=0.4, diffuse=0.7,
+                             specular=0.0)
+        else:
+            plotter.add_mesh(mesh, color=color, smooth_shading=False, ambient=0.4, diffuse=0.7,
+                             specular=0.05)
+    # A scene with terrain stands on it: no flat ground, and no shadows projected onto one.
+    ground = ground and not any(node.kind == "terrain" for node in scene.nodes)
     if ground and bounds is not None:
         centre = bounds.mean(axis=0)
         size = float(max(bounds[1][0] - bounds[0][0], bounds[1][1] - bounds[0][1])) * 1.15 + 20.0

@@ -1,5 +1,6 @@
 # The Zug (Switzerland) reference case of the City Energy Analyst: 15 buildings with
-# heights and storeys, joined with their typology table (construction year, uses).
+# heights and storeys, joined with their typology table (construction year, uses),
+# standing on the case's terrain raster (UTM 32S, 30 m cells).
 # The data sits in ../shared/data beside the checkout (MIT, from cityenergyanalyst).
 vcm: 1
 scene:
@@ -17,6 +18,8 @@ steps:
     with:
       source: ../../shared/data/shp/cea/surroundings.shp
       id_field: Name
+  - use: terrain.ground
+    with: {source: ../../shared/data/shp/cea/terrain.tif, max_error_m: 0.5}
 outputs:
   - {format: glb, path: out/zug.glb}
   - {format: png, path: out/zug.png}

@@ -104,6 +104,7 @@ def test_validate_command_on_the_zug_recipe():
     """Its inputs are third-party data, which validation now requires to exist."""
     zone = shared_file("shp/cea/zone.shp")
     overrides = [f"steps[0].with.source={zone}", f"steps[0].with.join.table={zone.with_name('typology.dbf')}",
-                 f"steps[1].with.source={zone.with_name('surroundings.shp')}"]
+                 f"steps[1].with.source={zone.with_name('surroundings.shp')}",
+                 f"steps[2].with.source={zone.with_name('terrain.tif')}"]
     done = vcm("validate", str(ROOT / "recipes" / "zug.yaml"), *(f"--set={o}" for o in overrides))
     assert done.returncode == 0, done.stderr

@@ -8,11 +8,14 @@ gives a :class:`trimesh.Trimesh` view for mesh algorithms and checks.
 from __future__ import annotations
 
 from dataclasses import InitVar, dataclass, field
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from vcm_core.geo import GeoFrame
+
+if TYPE_CHECKING:
+    from vcm_core.ground import Ground
 
 #: Material IDs plugins share by convention, so that a later step (a shader, a
 #: texture keyed by ID in a recipe) finds walls and roofs whichever generator made them.
@@ -224,6 +227,9 @@ class Scene:
     cameras: list[Camera] = field(default_factory=list)
     animations: list[Animation] = field(default_factory=list)
     extras: dict[str, Any] = field(default_factory=dict)
+    #: The ground things stand on, set by a terrain step (:mod:`vcm_core.ground`); None is
+    #: the plane at height 0. Not exported.
+    ground: Ground | None = None
 
     def material(self, id: int, name: str, **kwargs: Any) -> Material:
         """Return material ``id``, creating it with ``name`` and ``kwargs`` if new."""

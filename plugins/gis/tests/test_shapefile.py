@@ -21,6 +21,7 @@ def test_zug_recipe_keeps_heights_ages_and_uses(tmp_path):
     recipe = recipe.replace("../../shared/data/shp/cea/zone.shp", str(zone))
     recipe = recipe.replace("../../shared/data/shp/cea/typology.dbf", str(typology))
     recipe = recipe.replace("../../shared/data/shp/cea/surroundings.shp", str(zone.with_name("surroundings.shp")))
+    recipe = recipe.replace("../../shared/data/shp/cea/terrain.tif", str(zone.with_name("terrain.tif")))
     scene, report = run_recipe_text(tmp_path, recipe.replace("  - {format: png, path: out/zug.png}\n", ""))
     counts = counts_of(report)
     assert counts["join.matched"] == 15 and counts["buildings"] == 15 + 184
@@ -35,6 +36,7 @@ def test_zug_recipe_keeps_heights_ages_and_uses(tmp_path):
         assert node.metadata["height_source"] == "field:height_ag"
         top = max(float(p.vertices[:, 2].max()) for p in node.primitives)
         assert top == pytest.approx(row["height_ag"], abs=0.01)
+        assert node.translation[2] == pytest.approx(0.0, abs=0.01)  # the case's terrain is flat
         assert node.metadata["year_built"] == typ["YEAR"]
         assert node.metadata["use"] == typ["1ST_USE"]
         assert node.metadata["attributes"]["2ND_USE"] == typ["2ND_USE"]

@@ -165,3 +165,58 @@ class TestGroundContract(GeneratorContract):
     def valid_params(self, tmp_path):
         return {"size_m": 300.0, "segments": 8, "hills": [{"position": [0.0, 0.0], "radius_m": 100.0,
                                                            "height_m": 20.0}]}
+
+
+HILL_SPEC = [{"position": [0.0, 0.0], "radius_m": 120.0, "height_m": 30.0, "noise": 0.3}]
+HOUSES = [{"name": "slope", "points": [[20, 10], [44, 10], [44, 26], [20, 26]], "height_m": 9.0, "levels": 3},
+          {"name": "ell", "points": [[-60, -40], [-30, -40], [-30, -25], [-45, -25], [-45, -10], [-60, -10]],
+           "height_m": 12.0, "levels": 4, "roof_shape": "hipped"},
+          {"name": "flat", "points": [[150, 150], [165, 150], [165, 162], [150, 162]], "height_m": 6.0}]
+
+
+def on_hills(terrain_first: bool) -> Scene:
+    from vcm_building_creator.component import Roofs
+
+    scene = Scene(frame=GeoFrame(GeoPoint(60.17, 24.94)))
+    steps = [Ground(size_m=400.0, cell_m=2.0, max_error_m=0.2, hills=HILL_SPEC, seed=3), Roofs(footprints=HOUSES)]
+    for step in steps if terrain_first else steps[::-1]:
+        run_step(step, scene, ctx())
+    return scene
+
+
+def inside(ring: np.ndarray, step: float) -> np.ndarray:
+    import shapely
+
+    poly = shapely.Polygon(ring)
+    lo, hi = ring.min(axis=0), ring.max(axis=0)
+    e, n = np.meshgrid(np.arange(lo[0], hi[0] + step, step), np.arange(lo[1], hi[1] + step, step))
+    pts = np.column_stack([e.ravel(), n.ravel()])
+    keep = shapely.contains_xy(poly, pts[:, 0], pts[:, 1]) | shapely.intersects_xy(poly.boundary, pts[:, 0], pts[:, 1])
+    return np.concatenate([pts[keep], ring])
+
+
+@pytest.mark.parametrize("terrain_first", [True, False])
+def test_buildings_meet_the_ground_neither_floating_nor_buried(terrain_first):
+    scene = on_hills(terrain_first)
+    buildings = [n for n in scene.nodes if n.kind == "building"]
+    assert len(buildings) == 3
+    for node in buildings:
+        base = node.translation[2] + min(p.vertices[:, 2].min() for p in node.primitives)
+        top = node.translation[2] + max(p.vertices[:, 2].max() for p in node.primitives)
+        pts = inside(node.footprint[0][0], 0.25)
+        ground = scene.ground.heights(pts[:, 0], pts[:, 1])
+        assert ground.min() >= base - 0.01, node.name  # nothing floats: no ground below the base
+        assert ground.min() <= base + 0.01, node.name  # and the base is not sunk below the lowest ground
+        assert top - base >= node.metadata["height_m"] - 0.01  # heights are above the ground
+    slope = next(n for n in buildings if n.name == "slope")
+    assert slope.translation[2] > 1.0  # on the hillside, raised
+    flat = next(n for n in buildings if n.name == "flat")
+    assert abs(flat.translation[2]) < 0.01  # beyond the hill, on the plain
+
+
+def test_the_ground_is_the_terrain_as_drawn():
+    scene = on_hills(True)
+    (terrain,) = [n for n in scene.nodes if n.kind == "terrain"]
+    prim = terrain.primitives[0]
+    top = prim.vertices[prim.vertices[:, 2] > prim.vertices[:, 2].min() + 1.0][:200]
+    assert np.allclose(scene.ground.heights(top[:, 0].astype(float), top[:, 1].astype(float)), top[:, 2], atol=1e-4)

@@ -126,6 +126,10 @@ class Roofs(SceneGenerator):
                 if spec["levels"]:
                     node.metadata["levels"] = spec["levels"]
                 self._rebuild(node, counts, spec["roof_shape"], spec["roof_height_m"])
+                if scene.ground is not None:  # a terrain step came first: stand it on the ground
+                    from vcm_core.ground import settle
+
+                    counts["buildings.set_on_the_ground"] += settle(scene.ground, [node])
                 scene.add(node)
                 progress.advance()
         used = {p.material for n in scene.nodes for p in n.primitives}

@@ -203,6 +203,11 @@ def build_nodes(scene: Scene, layer: Layer, opt: dict, ctx: StepContext) -> None
             progress.advance(1)
     counts["buildings"] += len(polys_of_feature)
     progress.close()
+    if scene.ground is not None:  # a terrain step came first: stand the buildings on it
+        from vcm_core.ground import settle
+
+        counts["buildings.set_on_the_ground"] += settle(scene.ground, scene.nodes[-len(polys_of_feature):]
+                                                        if polys_of_feature else [])
     _warn_if_empty(layer, [heights[fi] for fi in polys_of_feature], opt, ctx)
 
 

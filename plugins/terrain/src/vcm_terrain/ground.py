@@ -13,10 +13,12 @@ from vcm_core.components import SceneGenerator
 from vcm_core.context import StepContext
 from vcm_core.errors import InputError
 from vcm_core.geo import GeoFrame, GeoPoint
+from vcm_core.ground import settle
 from vcm_core.params import Issue, Param, Schema
 from vcm_core.scene import Node, Primitive, Scene
 from vcm_terrain import heights as H
 from vcm_terrain import meshing
+from vcm_terrain.tin import TinGround
 
 #: The terrain's material ID.
 GROUND_MATERIAL = 60
@@ -33,7 +35,9 @@ HILL = Schema(
 class Ground(SceneGenerator):
     """Terrain from a DEM GeoTIFF in any CRS (reprojected into the scene's frame) or from
     procedural hills, meshed to an error bound or as a regular grid, with skirts, UVs and
-    an orthophoto or a generated texture; coarser meshes become MSFT_lod levels."""
+    an orthophoto or a generated texture; coarser meshes become MSFT_lod levels. It becomes
+    the scene's ground: buildings, before or after this step, stand on it, each at the
+    lowest ground under its footprint."""
 
     name = "terrain.ground"
     params: ClassVar[Schema] = Schema(
@@ -95,7 +99,8 @@ class Ground(SceneGenerator):
         scene.material(GROUND_MATERIAL, "ground", texture_png=_png(image))
         relief = float(grid.heights.max() - grid.heights.min())
         depth = o["skirt_m"] if o["skirt_m"] is not None else max(5.0, relief / 10)
-        node = Node("terrain", self._mesh(grid, o["max_error_m"], datum, depth, ctx), kind="terrain",
+        prims = self._mesh(grid, o["max_error_m"], datum, depth, ctx)
+        node = Node("terrain", prims, kind="terrain",
                     metadata={"datum_m": datum, "cell_m": grid.cell, "max_error_m": o["max_error_m"],
                               "source": source.name if source else "hills"})
         size = math.hypot(grid.east - grid.west, grid.north - grid.south)
@@ -104,6 +109,10 @@ class Ground(SceneGenerator):
             node.lods.append((coverage, self._mesh(grid, error, datum, depth, ctx, level=True)))
         scene.add(node)
         ctx.count("terrain.samples", grid.heights.size)
+        surface = self._surface
+        scene.ground = TinGround(surface[0], surface[1])
+        moved = settle(scene.ground, [n for n in scene.nodes if n.kind == "building"])
+        ctx.count("terrain.buildings_set_on_the_ground", moved)
 
     def _grid(self, frame: GeoFrame, ctx: StepContext) -> H.HeightGrid:
         o = self.options
@@ -143,6 +152,8 @@ class Ground(SceneGenerator):
         enu = meshing.to_enu(grid, rc, datum)
         if not level:
             ctx.count("terrain.triangles", len(faces))
+            # The ground as drawn, as stored (float32): what buildings stand on.
+            self._surface = (enu.astype(np.float32).astype(np.float64), faces)
         lowered, walls = meshing.skirt(enu, faces, depth)
         vertices = np.concatenate([enu, lowered])
         all_faces = np.concatenate([faces, walls])

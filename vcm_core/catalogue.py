@@ -13,4 +13,5 @@ FIRST_PARTY: dict[str, tuple[str, str]] = {
     "chat": ("vcm-chat", "./plugins/chat"),
     "polygon_reductor": ("vcm-polygon-reductor", "./plugins/polygon_reductor"),
     "terrain": ("vcm-terrain", "./plugins/terrain"),
+    "tree_maker": ("vcm-tree-maker", "./plugins/tree_maker"),
 }

@@ -34,6 +34,9 @@ class Material:
     roughness: float = 0.9
     double_sided: bool = False
     texture_png: bytes | None = None  # base-colour image, embedded by exporters
+    #: Texels whose alpha is below this are cut away (glTF's alphaMode MASK), as for
+    #: billboard trees; None: opaque unless ``color`` has alpha below 1 (then blended).
+    alpha_cutoff: float | None = None
 
 
 _F32, _F64, _U32 = np.dtype(np.float32), np.dtype(np.float64), np.dtype(np.uint32)
@@ -147,6 +150,31 @@ class Skeleton:
 
 
 @dataclass
+class Instances:
+    """Copies of a node's mesh at many places (exported with ``EXT_mesh_gpu_instancing``).
+
+    ``translations`` (k, 3) ENU metres, ``yaw_rad`` (k,) turns about the vertical,
+    counter-clockwise seen from above, and ``scales`` (k, 3) along east, north and up.
+    """
+
+    translations: np.ndarray
+    yaw_rad: np.ndarray
+    scales: np.ndarray
+
+    def __len__(self) -> int:
+        return int(len(self.translations))
+
+    def placed(self, vertices: np.ndarray) -> np.ndarray:
+        """Every copy of ``vertices`` (n, 3) in the scene's frame: (k * n, 3)."""
+        c, s = np.cos(self.yaw_rad)[:, None], np.sin(self.yaw_rad)[:, None]
+        v = np.asarray(vertices, dtype=np.float64)[None] * self.scales[:, None, :]
+        x = v[..., 0] * c - v[..., 1] * s
+        y = v[..., 0] * s + v[..., 1] * c
+        out = np.stack([x, y, v[..., 2]], axis=-1) + self.translations[:, None, :]
+        return out.reshape(-1, 3)
+
+
+@dataclass
 class Node:
     """One object of the scene (a building, a tree, a head) with its source attributes.
 
@@ -169,6 +197,8 @@ class Node:
     footprint: list[list[np.ndarray]] | None = None
     skeleton: Skeleton | None = None
     attachments: dict[str, bytes] = field(default_factory=dict)
+    #: Copies of this node's primitives (relative to ``translation``), drawn at each place.
+    instances: Instances | None = None
 
     @property
     def triangle_count(self) -> int:
@@ -282,6 +312,10 @@ class Scene:
                 count = len(prim.vertices)
                 if count:
                     verts += count
+                    if node.instances is not None:  # every copy's corners of the mesh's box
+                        box = np.array(np.meshgrid(*zip(prim.vertices.min(0), prim.vertices.max(0)))).T.reshape(-1, 3)
+                        chunk.append(node.instances.placed(box) + node.translation)
+                        continue
                     chunk.append(prim.vertices + node.translation if moved else prim.vertices)
                     if len(chunk) >= 4096:
                         flush()

@@ -400,7 +400,10 @@ class GltfBuilder:
             }
             if mat.double_sided:
                 entry["doubleSided"] = True
-            if mat.color[3] < 1.0:
+            if mat.alpha_cutoff is not None:
+                entry["alphaMode"] = "MASK"
+                entry["alphaCutoff"] = float(mat.alpha_cutoff)
+            elif mat.color[3] < 1.0:
                 entry["alphaMode"] = "BLEND"
             if mat.texture_png is not None:
                 self.textured.add(mid)
@@ -553,6 +556,9 @@ class GltfBuilder:
         elif any(node.translation):
             e, n, u = node.translation
             entry["translation"] = [float(e), float(u), float(-n)]
+        if node.instances is not None and prims:
+            entry.setdefault("extensions", {})["EXT_mesh_gpu_instancing"] = self.instancing(node.instances)
+            self.extensions_used.add("EXT_mesh_gpu_instancing")
         extras = _clean(node.metadata)
         for key in sorted(node.attachments):
             data = node.attachments[key]
@@ -579,6 +585,19 @@ class GltfBuilder:
             entry.setdefault("extras", {})["MSFT_screencoverage"] = coverage
             self.extensions_used.add("MSFT_lod")
         return index
+
+    def instancing(self, instances) -> dict[str, Any]:
+        """``EXT_mesh_gpu_instancing`` attributes: glTF-axis translations, quaternions of
+        the turns about the vertical (glTF's +y) and scales. Viewers without the extension
+        draw the mesh once, at the node's own place."""
+        half = np.asarray(instances.yaw_rad, dtype=np.float64) / 2
+        rotation = np.zeros((len(half), 4), dtype=np.float32)
+        rotation[:, 1], rotation[:, 3] = np.sin(half), np.cos(half)
+        scale = np.asarray(instances.scales, dtype=np.float32)[:, [0, 2, 1]]  # east, up, north
+        translation = enu_to_gltf(np.asarray(instances.translations, dtype=np.float64)).astype(np.float32)
+        return {"attributes": {"TRANSLATION": self.accessor("other", translation, "VEC3"),
+                               "ROTATION": self.accessor("other", rotation, "VEC4"),
+                               "SCALE": self.accessor("other", scale, "VEC3")}}
 
     def skin(self, node: Node) -> int:
         """Joint nodes for ``node``'s skeleton (its root placed at the node's translation)

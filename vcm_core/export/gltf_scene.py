@@ -56,6 +56,9 @@ def _merged(b: GltfBuilder, scene: Scene, tile_size_m: float) -> None:
         prims = [p for p in node.primitives if p.triangle_count]
         if not prims:
             continue
+        if node.instances is not None:  # instanced (trees): one node of their own, as in the nodes layout
+            b.scene_node(node)
+            continue
         # One reduction per node, not two per primitive: a city has a million primitives.
         joined = np.concatenate([p.vertices for p in prims]) if len(prims) > 1 else prims[0].vertices
         lo = joined.min(axis=0) + node.translation

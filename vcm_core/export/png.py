@@ -17,15 +17,26 @@ def _srgb(linear: tuple[float, ...]) -> tuple[float, float, float]:
     return tuple(float(x) for x in out)
 
 
+def _placed(node, prim) -> tuple[np.ndarray, np.ndarray, np.ndarray | None]:
+    """A primitive's vertices (float64), faces and UVs in the scene's frame, every copy of
+    it where the node is instanced."""
+    offset = np.asarray(node.translation, dtype=np.float64)
+    if node.instances is None:
+        return prim.vertices.astype(np.float64) + offset, prim.faces.astype(np.int64), prim.uvs
+    k, n = len(node.instances), len(prim.vertices)
+    faces = (prim.faces.astype(np.int64)[None] + (np.arange(k) * n)[:, None, None]).reshape(-1, 3)
+    uvs = None if prim.uvs is None else np.tile(prim.uvs, (k, 1))
+    return node.instances.placed(prim.vertices) + offset, faces, uvs
+
+
 def _material_meshes(scene: Scene):
     import pyvista as pv
 
     grouped: dict[int, list] = {}
     for node in scene.nodes:
-        offset = np.asarray(node.translation, dtype=np.float64)
         for prim in node.primitives:
             if prim.triangle_count:
-                grouped.setdefault(prim.material, []).append((prim.vertices + offset, prim.faces, prim.uvs))
+                grouped.setdefault(prim.material, []).append(_placed(node, prim))
     for material in sorted(grouped):
         parts = grouped[material]
         sizes = np.array([len(v) for v, _, _ in parts])
@@ -51,16 +62,15 @@ def _shadow_mesh(scene: Scene, ground_z: float):
     sun = scene.sun.direction_to_sun()
     verts, faces, base = [], [], 0
     for node in scene.nodes:
-        offset = np.asarray(node.translation, dtype=np.float64)
         for prim in node.primitives:
             if not prim.triangle_count:
                 continue
-            v = prim.vertices.astype(np.float64) + offset
+            v, f, _ = _placed(node, prim)
             t = (v[:, 2] - ground_z) / sun[2]
             flat = v - t[:, None] * sun[None, :]
             flat[:, 2] = ground_z
             verts.append(flat)
-            faces.append(prim.faces.astype(np.int64) + base)
+            faces.append(f + base)
             base += len(v)
     if not verts:
         return None
@@ -87,7 +97,13 @@ def render_png(scene: Scene, path: Path, *, width: int = 1600, height: int = 100
         if mat is not None and mat.texture_png and mesh.active_texture_coordinates is not None:
             import io
 
-            texture = pv.Texture(np.asarray(Image.open(io.BytesIO(mat.texture_png)).convert("RGB")))
+            picture = Image.open(io.BytesIO(mat.texture_png))
+            if mat.alpha_cutoff is not None:  # cut, not blended, as glTF's MASK
+                rgba = np.array(picture.convert("RGBA"))
+                rgba[..., 3] = np.where(rgba[..., 3] >= 255 * mat.alpha_cutoff, 255, 0)
+                texture = pv.Texture(rgba)
+            else:
+                texture = pv.Texture(np.asarray(picture.convert("RGB")))
             plotter.add_mesh(mesh, texture=texture, smooth_shading=False, ambient=0.4, diffuse=0.7,
                              specular=0.0)
         else:

@@ -63,6 +63,7 @@ def test_osm_roof_tags_decide_the_shape(tmp_path):
     pbf = shared_file("osm/Helsinki.osm.pbf")
     scene, report = run(ROOT / "recipes" / "default.yaml", f"steps[0].with.source={pbf}",
                         "outputs[1].with.width=320", "outputs[1].with.height=200", out=tmp_path)
+    scene.nodes[:] = [n for n in scene.nodes if n.kind == "building"]  # the recipe plants trees too
     c = counts(report)
     by_tag = {}
     for n in scene.nodes:

@@ -3,7 +3,11 @@
 // Usage (as vcm_core.testing.gltf runs it, so that packages resolve from the folder
 // holding node_modules): node --input-type=module - FILE... < load_three.mjs
 import { readFile } from "node:fs/promises";
-import { GLTFLoader } from "three/examples/jsm/loaders/GLTFLoader.js";
+// Node has no DOM: GLTFLoader reads embedded images through createImageBitmap, which is
+// given here as a stand-in that decodes nothing (the check is of what the loader builds).
+globalThis.self ??= globalThis;
+globalThis.createImageBitmap ??= async () => ({ width: 1, height: 1, close() {} });
+const { GLTFLoader } = await import("three/examples/jsm/loaders/GLTFLoader.js");
 import { AnimationMixer } from "three";
 
 let failed = false;
@@ -21,6 +25,7 @@ for (const file of process.argv.slice(2)) {
         bones: o.isSkinnedMesh ? o.skeleton.bones.length : 0,
         boneNames: o.isSkinnedMesh ? o.skeleton.bones.map((b) => b.name) : [],
         vertices: o.geometry.attributes.position.count,
+        instances: o.isInstancedMesh ? o.count : 0,
         morphTargets: o.morphTargetDictionary ? Object.keys(o.morphTargetDictionary) : [],
       });
     });

@@ -118,7 +118,8 @@ class Lods(Reducer):
         only = self.options["only"]
         pools: dict[str, list[Node]] = {}
         for node in scene.nodes:
-            if node.primitives and (only is None or node.kind in only):
+            # Instanced nodes (billboard trees) are a few planes drawn many times: nothing to reduce.
+            if node.primitives and node.instances is None and (only is None or node.kind in only):
                 pools.setdefault(node.kind, []).append(node)
         if not pools:
             ctx.warn(f"{self.name}: no node to reduce" + (f" of the kinds {only}" if only else ""))

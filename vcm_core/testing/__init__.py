@@ -21,6 +21,7 @@ from vcm_core.testing.contracts import (
     ReducerContract,
     ShaderContract,
     TextAnalyserContract,
+    recipe_error,
     run_component,
     scene_digest,
 )
@@ -34,6 +35,7 @@ __all__ = [
     "ReducerContract",
     "ShaderContract",
     "TextAnalyserContract",
+    "recipe_error",
     "run_component",
     "scene_digest",
 ]

@@ -302,3 +302,22 @@ class CommandContract:
             parser.parse_args(["--help"])
         assert exc.value.code == 0
         assert capsys.readouterr().out
+
+
+def recipe_error(tmp_path: Path, step: str, files: dict[str, str] | None = None) -> str:
+    """What ``vcm validate`` says of a one-step recipe: the message of its
+    :class:`~vcm_core.recipe.errors.RecipeError`. ``step`` is the step's YAML lines
+    (``"- use: a.b\\n  with: {x: 1}"``); ``files`` are written beside the recipe first.
+    The recipe is ``r.yaml`` in ``tmp_path``, its step at line 4."""
+    from vcm_core.recipe.errors import RecipeError
+    from vcm_core.recipe.load import load_recipe
+
+    for name, text in (files or {}).items():
+        (tmp_path / name).write_text(text)
+    body = "".join(f"  {line}\n" for line in step.strip("\n").splitlines())
+    recipe = tmp_path / "r.yaml"
+    recipe.write_text("vcm: 1\nscene: {name: t, location: {lat: 60.17, lon: 24.94}}\nsteps:\n" + body
+                      + "outputs:\n  - {format: glb, path: o.glb}\n")
+    with pytest.raises(RecipeError) as err:
+        load_recipe(recipe, Registry(), [])
+    return str(err.value)

@@ -13,7 +13,7 @@ from vcm_core.recipe.load import load_recipe
 from vcm_core.registry import Registry
 from vcm_core.run import run_recipe
 from vcm_core.scene import ROOF_MATERIAL, Node, Primitive
-from vcm_core.testing import ReducerContract
+from vcm_core.testing import ReducerContract, recipe_error
 from vcm_core.testing.gltf import assert_valid_gltf, read_glb
 from vcm_core.testing.meshes import is_closed, signed_volume
 from vcm_polygon_reductor.lods import RECORD_KEY, cut_pool
@@ -251,18 +251,9 @@ def test_a_target_replaces_the_mesh_with_one_level(gallery):
 
 
 def test_a_target_with_two_measures_is_refused_before_the_run(tmp_path):
-    recipe = tmp_path / "r.yaml"
-    recipe.write_text("vcm: 1\nscene: {name: t, location: {lat: 60.17, lon: 24.94}}\nsteps:\n"
-                      "  - use: building_creator.roofs\n"
-                      "    with: {footprints: [{name: a, points: [[0, 0], [9, 0], [9, 7], [0, 7]], height_m: 9}]}\n"
-                      "  - use: polygon_reductor.lods\n    with: {target: {faces: 10, percent: 50}}\n"
-                      "outputs:\n  - {format: glb, path: out.glb}\n")
-    from vcm_core.recipe.errors import RecipeError
-
-    with pytest.raises(RecipeError) as err:
-        load_recipe(recipe, Registry(), [])
-    assert "give exactly one of faces, vertices or percent" in str(err.value)
-    assert "r.yaml:7" in str(err.value) and "==> At key: steps[1].with.target" in str(err.value)
+    message = recipe_error(tmp_path, "- use: polygon_reductor.lods\n  with: {target: {faces: 10, percent: 50}}")
+    assert "give exactly one of faces, vertices or percent (it has faces, percent)" in message
+    assert "r.yaml:5" in message and "==> At key: steps[0].with.target" in message
 
 
 def test_selective_refinement_refines_what_is_near(gallery):

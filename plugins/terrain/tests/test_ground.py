@@ -15,7 +15,7 @@ from vcm_core.recipe.load import load_recipe
 from vcm_core.registry import Registry
 from vcm_core.run import run_recipe
 from vcm_core.scene import Scene
-from vcm_core.testing import GeneratorContract
+from vcm_core.testing import GeneratorContract, recipe_error
 from vcm_core.testing.data import shared_file
 from vcm_core.testing.gltf import assert_valid_gltf, read_glb
 from vcm_terrain import heights as H
@@ -143,18 +143,9 @@ def test_segments_give_the_papers_regular_grid_with_skirts_and_uvs():
 
 
 def test_a_file_that_is_not_a_raster_is_refused_at_validation(tmp_path):
-    bad = tmp_path / "dem.tif"
-    bad.write_text("not a raster")
-    recipe = tmp_path / "r.yaml"
-    recipe.write_text("vcm: 1\nscene: {name: t, location: {lat: 60.17, lon: 24.94}}\nsteps:\n"
-                      "  - use: terrain.ground\n    with: {source: dem.tif}\n"
-                      "outputs:\n  - {format: glb, path: o.glb}\n")
-    from vcm_core.recipe.errors import RecipeError
-
-    with pytest.raises(RecipeError) as err:
-        load_recipe(recipe, Registry(), [])
-    assert "dem.tif is not a raster GDAL can read" in str(err.value)
-    assert "==> At key: steps[0].with.source" in str(err.value)
+    message = recipe_error(tmp_path, "- use: terrain.ground\n  with: {source: dem.tif}", {"dem.tif": "not a raster"})
+    assert "dem.tif is not a raster GDAL can read" in message
+    assert "r.yaml:5" in message and "==> At key: steps[0].with.source" in message
 
 
 class TestGroundContract(GeneratorContract):

@@ -15,7 +15,7 @@ from vcm_core.recipe.load import load_recipe
 from vcm_core.registry import Registry
 from vcm_core.run import run_recipe
 from vcm_core.scene import Scene
-from vcm_core.testing import GeneratorContract
+from vcm_core.testing import GeneratorContract, recipe_error
 from vcm_core.testing.gltf import assert_valid_gltf, load_in_three, read_glb
 from vcm_tree_maker.species import SPECIES, for_genus, render, texture_png
 from vcm_tree_maker.trees import Trees, billboard
@@ -112,16 +112,9 @@ def test_trees_stand_on_the_terrain_and_never_inside_a_building():
 
 
 def test_planes_other_than_2_4_6_or_8_are_refused_before_the_run(tmp_path):
-    recipe = tmp_path / "r.yaml"
-    recipe.write_text("vcm: 1\nscene: {name: t, location: {lat: 60.17, lon: 24.94}}\nsteps:\n"
-                      "  - use: tree_maker.trees\n    with: {rows: 2, columns: 2, planes: 3}\n"
-                      "outputs:\n  - {format: glb, path: o.glb}\n")
-    from vcm_core.recipe.errors import RecipeError
-
-    with pytest.raises(RecipeError) as err:
-        load_recipe(recipe, Registry(), [])
-    assert "planes must be one of 2, 4, 6, 8" in str(err.value)
-    assert "==> At key: steps[0].with.planes" in str(err.value)
+    message = recipe_error(tmp_path, "- use: tree_maker.trees\n  with: {rows: 2, columns: 2, planes: 3}")
+    assert "planes must be one of 2, 4, 6, 8" in message
+    assert "r.yaml:5" in message and "==> At key: steps[0].with.planes" in message
 
 
 def write_trees(tmp_path: Path, rows: int) -> Path:

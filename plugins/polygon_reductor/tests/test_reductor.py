@@ -203,6 +203,11 @@ def test_the_lods_recipe_writes_four_levels_a_valid_glb_and_the_records(tmp_path
     for node in scene.nodes:  # every level of every OSM building is a closed solid
         for _, prims in node.lods:
             assert is_closed(prims), node.name
+    # Material boundaries at 75%: every roof stays, and nearly every storey (the pooled
+    # budget takes the storeys of a few buildings whose other collapses cost more).
+    materials = [({p.material for p in n.primitives}, {p.material for p in n.lods[0][1]}) for n in scene.nodes]
+    assert all(ROOF_MATERIAL in after for before, after in materials if ROOF_MATERIAL in before)
+    assert sum(before == after for before, after in materials) >= 0.95 * len(materials)
     levels = report.entries[2][2]
     total = levels["building.faces"]
     for i, share in ((1, 0.75), (2, 0.5), (3, 0.25)):

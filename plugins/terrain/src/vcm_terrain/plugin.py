@@ -14,5 +14,6 @@ if TYPE_CHECKING:
 @hookimpl
 def vcm_scene_generators() -> Sequence[type[SceneGenerator]]:
     from vcm_terrain.ground import Ground
+    from vcm_terrain.landcover import LandCover
 
-    return [Ground]
+    return [Ground, LandCover]

@@ -51,8 +51,9 @@ def billboard(planes: int, material: int) -> Primitive:
 
 class Trees(SceneGenerator):
     """Billboard trees (2, 4, 6 or 8 crossed planes, alpha-masked crowns of 8 species) in
-    rows and columns and from OpenStreetMap, on the scene's ground, kept out of buildings,
-    and instanced (EXT_mesh_gpu_instancing)."""
+    rows and columns and from OpenStreetMap, on the scene's ground, kept out of buildings
+    and off the roads and water of an earlier land-cover step, and instanced
+    (EXT_mesh_gpu_instancing)."""
 
     name = "tree_maker.trees"
     params: ClassVar[Schema] = Schema(
@@ -97,8 +98,14 @@ class Trees(SceneGenerator):
             species = species + more[2]
             heights = np.concatenate([heights, np.where(np.isnan(more[3]), o["height_m"], more[3])])
         if o["avoid_buildings"] and len(east):
-            keep = ~in_buildings(scene, east, north)
+            keep = ~in_footprints(scene, east, north, lambda n: n.kind == "building")
             ctx.count("trees.skipped.in_building", int((~keep).sum()))
+            east, north, heights = east[keep], north[keep], heights[keep]
+            species = [s for s, k in zip(species, keep) if k]
+        if len(east):  # never on a road or in water (a land-cover step's)
+            keep = ~in_footprints(scene, east, north,
+                                  lambda n: n.kind == "landcover" and n.metadata.get("class") in ("road", "water"))
+            ctx.count("trees.skipped.on_road_or_water", int((~keep).sum()))
             east, north, heights = east[keep], north[keep], heights[keep]
             species = [s for s, k in zip(species, keep) if k]
         if not len(east):
@@ -143,22 +150,23 @@ class Trees(SceneGenerator):
         return east, north, species, np.full(len(east), o["height_m"])
 
 
-def in_buildings(scene: Scene, east: np.ndarray, north: np.ndarray) -> np.ndarray:
-    """Which points stand inside a building's footprint (exterior rings less their holes)."""
+def in_footprints(scene: Scene, east: np.ndarray, north: np.ndarray, which) -> np.ndarray:
+    """Which points stand inside the footprint (exterior rings less their holes) of a node
+    that ``which(node)`` picks: buildings, roads."""
     import shapely
 
     shapes = []
     for node in scene.nodes:
-        if node.kind == "building" and node.footprint:
+        if which(node) and node.footprint:
             e, n, _ = node.translation
             for rings in node.footprint:
                 shapes.append(shapely.Polygon(rings[0] + (e, n), [r + (e, n) for r in rings[1:]]))
     if not shapes:
         return np.zeros(len(east), bool)
     tree = shapely.STRtree(shapes)
-    which, _ = tree.query(shapely.points(np.column_stack([east, north])), predicate="within")
+    inside, _ = tree.query(shapely.points(np.column_stack([east, north])), predicate="within")
     hit = np.zeros(len(east), bool)
-    hit[which] = True
+    hit[inside] = True
     return hit
 
 

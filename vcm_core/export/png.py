@@ -109,8 +109,9 @@ def render_png(scene: Scene, path: Path, *, width: int = 1600, height: int = 100
         else:
             plotter.add_mesh(mesh, color=color, smooth_shading=False, ambient=0.4, diffuse=0.7,
                              specular=0.05)
-    # A scene with terrain stands on it: no flat ground, and no shadows projected onto one.
-    ground = ground and not any(node.kind == "terrain" for node in scene.nodes)
+    # A scene with a ground of its own (a terrain) stands on it: no flat plane, and no
+    # shadows projected onto one.
+    ground = ground and scene.ground is None
     if ground and bounds is not None:
         centre = bounds.mean(axis=0)
         size = float(max(bounds[1][0] - bounds[0][0], bounds[1][1] - bounds[0][1])) * 1.15 + 20.0

@@ -110,7 +110,6 @@ class _Mesh:
         self.key = key
         n = len(xyz) // 3
         self.n = n
-        self.alive_face = [True] * (len(tri) // 3)
         self.faces_of: list[list[int]] = [[] for _ in range(n)]
         for f in range(len(tri) // 3):
             for c in range(3):
@@ -288,15 +287,21 @@ def _boundary_planes(mesh: _Mesh, u: int, v: int, a: tuple[float, float, float, 
         _plane_quadric(mesh.quadric, 10 * v, px, py, pz, d, w)
 
 
+def _cross(xyz: list[float], j: int, k: int) -> tuple[float, float, float]:
+    """The cross product of the position vectors of vertices ``j`` and ``k``."""
+    return (xyz[3 * j + 1] * xyz[3 * k + 2] - xyz[3 * j + 2] * xyz[3 * k + 1],
+            xyz[3 * j + 2] * xyz[3 * k] - xyz[3 * j] * xyz[3 * k + 2],
+            xyz[3 * j] * xyz[3 * k + 1] - xyz[3 * j + 1] * xyz[3 * k])
+
+
 def _volume(mesh: _Mesh) -> float:
-    """The volume the faces enclose (meaningful for closed solids only)."""
+    """The volume the faces enclose (meaningful for closed solids only): over the faces
+    (i, j, k), the sum of i . (j x k) / 6."""
     xyz, tri = mesh.xyz, mesh.tri
     total = 0.0
     for f in range(len(tri) // 3):
-        i, j, k = tri[3 * f], tri[3 * f + 1], tri[3 * f + 2]
-        cx = xyz[3 * j + 1] * xyz[3 * k + 2] - xyz[3 * j + 2] * xyz[3 * k + 1]
-        cy = xyz[3 * j + 2] * xyz[3 * k] - xyz[3 * j] * xyz[3 * k + 2]
-        cz = xyz[3 * j] * xyz[3 * k + 1] - xyz[3 * j + 1] * xyz[3 * k]
+        i = tri[3 * f]
+        cx, cy, cz = _cross(xyz, tri[3 * f + 1], tri[3 * f + 2])
         total += xyz[3 * i] * cx + xyz[3 * i + 1] * cy + xyz[3 * i + 2] * cz
     return total / 6.0
 
@@ -444,10 +449,7 @@ class _Loop:
         total = 0.0
         for f in mesh.faces_of[a]:
             c = 0 if tri[3 * f] == a else (1 if tri[3 * f + 1] == a else 2)
-            j, k = tri[3 * f + (c + 1) % 3], tri[3 * f + (c + 2) % 3]
-            cx = xyz[3 * j + 1] * xyz[3 * k + 2] - xyz[3 * j + 2] * xyz[3 * k + 1]
-            cy = xyz[3 * j + 2] * xyz[3 * k] - xyz[3 * j] * xyz[3 * k + 2]
-            cz = xyz[3 * j] * xyz[3 * k + 1] - xyz[3 * j + 1] * xyz[3 * k]
+            cx, cy, cz = _cross(xyz, tri[3 * f + (c + 1) % 3], tri[3 * f + (c + 2) % 3])
             total += dx * cx + dy * cy + dz * cz
         return total / 6.0
 
@@ -486,7 +488,6 @@ class _Loop:
         tri = mesh.tri
         for f in mesh.faces_of[a]:
             if mesh.holds(f, b):
-                mesh.alive_face[f] = False
                 out.dies[f] = k
                 self.key_left[mesh.key[f]] -= 1
                 for c in range(3):

@@ -19,8 +19,7 @@ SPRING: Final = 1e-3
 #: The weight of a discontinuity's constraint plane (the plane through a material
 #: boundary edge, perpendicular to its face), per square metre of edge length: it keeps
 #: a storey line from sliding off its height. Light, since a storey line's place costs
-#: no volume: a heavier weight keeps storey lines at the price of the buildings' shape
-#: (tenfold, it doubled the volume Helsinki loses at 25% of its faces).
+#: no volume: a heavier weight keeps storey lines at the price of the buildings' shape.
 BOUNDARY_PLANE_WEIGHT: Final = 0.01
 
 #: Added, per square metre of the edge's length, to the energy of a collapse that
@@ -37,8 +36,7 @@ MATERIAL_LOSS_PENALTY: Final = 1e9
 #: Added, per square metre of the sideways move, to the energy of a collapse that moves
 #: a vertex of a wall sideways off its planes (a quadric energy above
 #: NO_FOOTPRINT_CHANGE): the footprint, at every height, is kept before the roof's
-#: details. Measured on Helsinki at 50% of the faces: every footprint keeps an IoU of
-#: 1.000 with it, against a 5th percentile of 0.98 without.
+#: details (benchmarks/reduce.py measures the footprints' IoU).
 FOOTPRINT_PENALTY: Final = 1e9
 NO_FOOTPRINT_CHANGE: Final = 1e-6
 

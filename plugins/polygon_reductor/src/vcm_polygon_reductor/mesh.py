@@ -47,10 +47,6 @@ class Welded:
     starts: np.ndarray | None = None  # surfaces: each primitive's first vertex
     dropped: int = 0  # faces that closed up on welding (no area)
 
-    @property
-    def face_count(self) -> int:
-        return int(len(self.faces))
-
 
 def weld(node: Node, solid: bool) -> Welded:
     """``node``'s primitives as one mesh (see the module docstring)."""

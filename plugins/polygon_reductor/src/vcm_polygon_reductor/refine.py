@@ -11,7 +11,7 @@ camera or off to the side are not culled here, since the viewer may turn.
 from __future__ import annotations
 
 import math
-from collections.abc import Iterable
+from collections.abc import Iterable, Iterator
 from dataclasses import dataclass
 
 import numpy as np
@@ -57,32 +57,32 @@ def bounds_of(record: ProgressiveMesh) -> tuple[np.ndarray, np.ndarray]:
     return record.positions.min(axis=0), record.positions.max(axis=0)
 
 
-def refine(nodes: Iterable[Node], view: View, pixel_error: float = 1.0) -> dict[str, int]:
-    """Per node with a record (from ``polygon_reductor.lods``), its split count for ``view``."""
-    out = {}
+def _recorded(nodes: Iterable[Node]) -> Iterator[tuple[Node, ProgressiveMesh]]:
+    """The nodes with a record (from ``polygon_reductor.lods``), each with it read."""
     for node in nodes:
         data = node.attachments.get(RECORD_KEY)
-        if data is None:
-            continue
-        record = ProgressiveMesh.from_bytes(data)
-        lo, hi = bounds_of(record)
-        t = np.asarray(node.translation, dtype=np.float64)
-        out[node.name] = splits_for(record, (lo + t, hi + t), view, pixel_error)
-    return out
+        if data is not None:
+            yield node, ProgressiveMesh.from_bytes(data)
+
+
+def _splits(node: Node, record: ProgressiveMesh, view: View, pixel_error: float) -> int:
+    lo, hi = bounds_of(record)
+    t = np.asarray(node.translation, dtype=np.float64)
+    return splits_for(record, (lo + t, hi + t), view, pixel_error)
+
+
+def refine(nodes: Iterable[Node], view: View, pixel_error: float = 1.0) -> dict[str, int]:
+    """Per node with a record (from ``polygon_reductor.lods``), its split count for ``view``."""
+    return {node.name: _splits(node, record, view, pixel_error) for node, record in _recorded(nodes)}
 
 
 def choose_levels(nodes: Iterable[Node], view: View, pixel_error: float = 1.0) -> dict[str, int]:
     """Per node with MSFT_lod levels, the coarsest level (0 = its own mesh) that is fine
     enough for ``view``: the level whose split count is the least at or above what
     :func:`refine` asks. Levels are told apart by their face counts."""
-    nodes = list(nodes)
-    wanted = refine(nodes, view, pixel_error)
     out = {}
-    for node in nodes:
-        if node.name not in wanted:
-            continue
-        record = ProgressiveMesh.from_bytes(node.attachments[RECORD_KEY])
-        need = int(record.face_ends[wanted[node.name]])
+    for node, record in _recorded(nodes):
+        need = int(record.face_ends[_splits(node, record, view, pixel_error)])
         level = 0
         for i, (_, prims) in enumerate(node.lods, start=1):
             if sum(p.triangle_count for p in prims) >= need:

@@ -99,18 +99,17 @@ class Ground(SceneGenerator):
         scene.material(GROUND_MATERIAL, "ground", texture_png=_png(image))
         relief = float(grid.heights.max() - grid.heights.min())
         depth = o["skirt_m"] if o["skirt_m"] is not None else max(5.0, relief / 10)
-        prims = self._mesh(grid, o["max_error_m"], datum, depth, ctx)
+        prims, surface = self._mesh(grid, o["max_error_m"], datum, depth, ctx)
         node = Node("terrain", prims, kind="terrain",
                     metadata={"datum_m": datum, "cell_m": grid.cell, "max_error_m": o["max_error_m"],
                               "source": source.name if source else "hills"})
         size = math.hypot(grid.east - grid.west, grid.north - grid.south)
         for error in sorted(o["levels_error_m"]):
             coverage = min(1.0, size / (error * 1080.0))
-            node.lods.append((coverage, self._mesh(grid, error, datum, depth, ctx, level=True)))
+            node.lods.append((coverage, self._mesh(grid, error, datum, depth, ctx, level=True)[0]))
         scene.add(node)
         ctx.count("terrain.samples", grid.heights.size)
-        surface = self._surface
-        scene.ground = TinGround(surface[0], surface[1])
+        scene.ground = TinGround(*surface)
         moved = settle(scene.ground, [n for n in scene.nodes if n.kind == "building"])
         ctx.count("terrain.buildings_set_on_the_ground", moved)
 
@@ -143,7 +142,9 @@ class Ground(SceneGenerator):
         return (-500.0, -500.0, 500.0, 500.0)
 
     def _mesh(self, grid: H.HeightGrid, error: float, datum: float, depth: float, ctx: StepContext,
-              level: bool = False) -> list[Primitive]:
+              level: bool = False) -> tuple[list[Primitive], tuple[np.ndarray, np.ndarray]]:
+        """The ground's primitive (the surface and its skirts), and the surface alone as
+        drawn (vertices as stored, in float32, and faces): what things stand on."""
         segments = self.options["segments"]
         if segments and not level:
             rc, faces = meshing.regular(grid, segments)
@@ -152,13 +153,12 @@ class Ground(SceneGenerator):
         enu = meshing.to_enu(grid, rc, datum)
         if not level:
             ctx.count("terrain.triangles", len(faces))
-            # The ground as drawn, as stored (float32): what buildings stand on.
-            self._surface = (enu.astype(np.float32).astype(np.float64), faces)
         lowered, walls = meshing.skirt(enu, faces, depth)
         vertices = np.concatenate([enu, lowered])
         all_faces = np.concatenate([faces, walls])
-        return [Primitive(vertices.astype(np.float32), all_faces.astype(np.uint32), GROUND_MATERIAL,
-                          normals=_normals(vertices, all_faces), uvs=meshing.uvs(grid, vertices))]
+        prim = Primitive(vertices.astype(np.float32), all_faces.astype(np.uint32), GROUND_MATERIAL,
+                         normals=_normals(vertices, all_faces), uvs=meshing.uvs(grid, vertices))
+        return [prim], (prim.vertices[:len(enu)].astype(np.float64), faces)
 
 
 def _normals(vertices: np.ndarray, faces: np.ndarray) -> np.ndarray:

@@ -138,13 +138,15 @@ def drape(shape, scene: Scene, lift_m: float) -> tuple[np.ndarray, np.ndarray]:
     is one (so it lies on the drawn surface), else on the plane; ``lift_m`` above it."""
     import shapely
 
+    from vcm_terrain.tin import TinGround
+
     ground = scene.ground
-    if ground is None or not hasattr(ground, "tree"):
+    if not isinstance(ground, TinGround):  # flat ground (or a ground that cannot be cut): on the plane
         xy, faces = triangulate(shape)
-        return np.column_stack([xy, np.full(len(xy), lift_m)]), faces
-    pieces = shapely.intersection(ground.triangles[ground.tree.query(shape, predicate="intersects")], shape)
-    xy, faces = triangulate(shapely.union_all([]) if not len(pieces) else shapely.GeometryCollection(
-        [g for p in pieces for g in getattr(p, "geoms", [p]) if g.geom_type == "Polygon"]))
+        heights = np.zeros(len(xy)) if ground is None else ground.heights(xy[:, 0], xy[:, 1])
+        return np.column_stack([xy, heights + lift_m]), faces
+    pieces = [g for p in ground.clip(shape) for g in getattr(p, "geoms", [p]) if g.geom_type == "Polygon"]
+    xy, faces = triangulate(shapely.GeometryCollection(pieces))
     heights = ground.heights(xy[:, 0], xy[:, 1]) if len(xy) else np.zeros(0)
     return np.column_stack([xy, heights + lift_m]), faces
 

@@ -45,6 +45,11 @@ class TinGround:
                                   np.clip(np.ravel(north), self.lo[1], self.hi[1])])
         return self._at(points).reshape(np.shape(east))
 
+    def clip(self, shape) -> np.ndarray:
+        """The shape cut along the mesh's triangles: the pieces of each triangle it covers
+        (shapely geometries; the mesh is linear on each)."""
+        return shapely.intersection(self.triangles[self.tree.query(shape, predicate="intersects")], shape)
+
     def lowest_under(self, polygons: list[list[np.ndarray]]) -> float:
         shape = shapely.union_all([shapely.Polygon(rings[0], rings[1:]) for rings in polygons])
         lo, hi = self.lo, self.hi
@@ -52,7 +57,6 @@ class TinGround:
         if shape.is_empty:  # beyond the terrain: the nearest edge's height
             point = np.asarray(polygons[0][0][0], dtype=np.float64)
             return float(self.heights(np.array([point[0]]), np.array([point[1]]))[0])
-        pieces = shapely.intersection(self.triangles[self.tree.query(shape, predicate="intersects")], shape)
-        corners = shapely.get_coordinates(pieces)
+        corners = shapely.get_coordinates(self.clip(shape))
         inside = self._at(corners)
         return float(np.nanmin(inside))

@@ -14,4 +14,5 @@ FIRST_PARTY: dict[str, tuple[str, str]] = {
     "polygon_reductor": ("vcm-polygon-reductor", "./plugins/polygon_reductor"),
     "terrain": ("vcm-terrain", "./plugins/terrain"),
     "tree_maker": ("vcm-tree-maker", "./plugins/tree_maker"),
+    "environment": ("vcm-environment", "./plugins/environment"),
 }

@@ -7,9 +7,12 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING, Any, TextIO
 
+import numpy as np
+
 from vcm_core.progress import Progress
 
 if TYPE_CHECKING:
+    from vcm_core.geo import GeoFrame
     from vcm_core.recipe.model import LocationQuery
 
 
@@ -39,6 +42,22 @@ class StepContext:
     def progress(self, total: int, label: str | None = None) -> Progress:
         """A progress display for ``total`` units of work."""
         return Progress(label or self.label, total, stream=self.stream, tty=self.tty)
+
+    def in_area(self, east: np.ndarray, north: np.ndarray, frame: GeoFrame | None) -> np.ndarray:
+        """Which points (local metres) lie in the recipe's area: within ``radius_m`` of the
+        origin and inside its ``bbox`` (degrees, read through ``frame``); all where it names none."""
+        east, north = np.asarray(east, dtype=np.float64), np.asarray(north, dtype=np.float64)
+        keep = np.ones(len(east), dtype=bool)
+        loc = self.location
+        if loc is None:
+            return keep
+        if loc.radius_m is not None:
+            keep &= np.hypot(east, north) <= loc.radius_m
+        if loc.bbox is not None and frame is not None and len(east):
+            lon, lat = frame.local_to_lonlat(east, north)
+            west, south, east_edge, north_edge = loc.bbox
+            keep &= (lon >= west) & (lon <= east_edge) & (lat >= south) & (lat <= north_edge)
+        return keep
 
     def warn(self, message: str) -> None:
         self.warnings.append(message)

@@ -8,18 +8,34 @@ import numpy as np
 
 from vcm_core.scene import Camera, Scene
 
+#: What a picture frames when the scene has them; the ground, land cover and sky
+#: extend beyond and would shrink the city to a corner of the picture.
+FRAMED_KINDS = ("building",)
+#: Never framed: a sky dome surrounds everything.
+UNFRAMED_KINDS = ("sky",)
+
+
+def framed_bounds(scene: Scene) -> np.ndarray | None:
+    """The bounds a picture frames: the buildings' when there are any, else everything
+    but the sky."""
+    kinds = {node.kind for node in scene.nodes}
+    if kinds & set(FRAMED_KINDS):
+        nodes = [n for n in scene.nodes if n.kind in FRAMED_KINDS]
+    else:
+        nodes = [n for n in scene.nodes if n.kind not in UNFRAMED_KINDS]
+    return Scene(nodes=nodes).bounds()
+
 
 def frame_camera(scene: Scene, *, azimuth_deg: float = 200.0, elevation_deg: float = 35.0,
                  yfov_deg: float = 30.0, aspect: float = 16 / 10, name: str = "preview",
                  bounds: np.ndarray | None = None) -> Camera:
-    """A camera looking at the scene's bounding sphere from the given direction.
+    """A camera looking at what the scene frames (:func:`framed_bounds`) from the given direction.
 
     ``azimuth_deg`` is where the camera stands as seen from the scene's centre,
     clockwise from north; the default stands south-south-west, looking north-east,
-    so north is up-right in the picture. ``bounds`` are the scene's, where the caller
-    has them (:meth:`Scene.survey`).
+    so north is up-right in the picture. ``bounds`` replace the framed bounds.
     """
-    bounds = scene.bounds() if bounds is None else bounds
+    bounds = framed_bounds(scene) if bounds is None else bounds
     if bounds is None:
         bounds = np.array([[-10.0, -10.0, 0.0], [10.0, 10.0, 10.0]])
     centre = bounds.mean(axis=0)

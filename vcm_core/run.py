@@ -30,6 +30,9 @@ class RunReport:
     stats: dict[str, int] = field(default_factory=dict)
     outputs: list[Path] = field(default_factory=list)
     total_s: float = 0.0
+    #: What a step or output tells beside its counts (``ctx.facts``), by entry label:
+    #: the sun's position, a time-lapse's frames.
+    facts: dict[str, dict] = field(default_factory=dict)
 
     def format(self) -> str:
         lines = [f"run report for {self.recipe}"]
@@ -37,6 +40,12 @@ class RunReport:
             lines.append(f"  {label:<32} {seconds:8.2f} s")
             for key in sorted(counts):
                 lines.append(f"      {key:<40} {counts[key]:>8}")
+            for key, value in self.facts.get(label, {}).items():
+                if isinstance(value, list):
+                    lines.append(f"      {key}:")
+                    lines.extend(f"        {item}" for item in value)
+                else:
+                    lines.append(f"      {key}: {value}")
             for warning in warnings:
                 lines.append(f"      warning: {warning}")
         lines.append("  scene: " + ", ".join(f"{v} {k}" for k, v in self.stats.items()))
@@ -48,8 +57,8 @@ class RunReport:
     def as_dict(self) -> dict:
         return {"recipe": self.recipe, "total_s": self.total_s, "stats": self.stats,
                 "outputs": [str(p) for p in self.outputs],
-                "entries": [{"label": label, "seconds": s, "counts": dict(c), "warnings": w}
-                            for label, s, c, w in self.entries]}
+                "entries": [{"label": label, "seconds": s, "counts": dict(c), "warnings": w,
+                             "facts": self.facts.get(label, {})} for label, s, c, w in self.entries]}
 
 
 def resolve_origin(recipe: Recipe, registry: Registry) -> GeoPoint | None:
@@ -154,6 +163,8 @@ def _run(recipe: Recipe, registry: Registry, *, stream: TextIO | None, tty: bool
         except Exception as exc:  # a plugin bug: name the step, keep the cause
             raise StepError(f"steps[{step.index}] ({step.use}) failed: {type(exc).__name__}: {exc}") from exc
         report.entries.append((step.label, time.perf_counter() - t0, dict(ctx.counts), ctx.warnings))
+        if ctx.facts:
+            report.facts[step.label] = dict(ctx.facts)
 
     stats, bounds = scene.survey()  # one walk over a city's million primitives for both
     report.stats = stats
@@ -170,7 +181,7 @@ def _run(recipe: Recipe, registry: Registry, *, stream: TextIO | None, tty: bool
         for note in notes:
             stream.write(f"warning: {note}\n")
     if not scene.cameras:
-        scene.cameras.append(frame_camera(scene, bounds=bounds))
+        scene.cameras.append(frame_camera(scene))
     with staged_outputs() as stage:
         for out in recipe.outputs:
             ctx = StepContext(label=f"output {out.format}", base_dir=recipe.base_dir,
@@ -184,8 +195,10 @@ def _run(recipe: Recipe, registry: Registry, *, stream: TextIO | None, tty: bool
             except Exception as exc:
                 raise StepError(f"outputs[{out.index}] ({out.format} -> {out.path}) failed: "
                                 f"{type(exc).__name__}: {exc}") from exc
-            report.entries.append((f"{out.format} -> {out.path.name}", time.perf_counter() - t0,
-                                   dict(ctx.counts), ctx.warnings))
+            label = f"{out.format} -> {out.path.name}"
+            report.entries.append((label, time.perf_counter() - t0, dict(ctx.counts), ctx.warnings))
+            if ctx.facts:
+                report.facts[label] = dict(ctx.facts)
     report.outputs.extend(out.path for out in recipe.outputs)
     report.total_s = time.perf_counter() - started
     return scene, report

@@ -37,6 +37,15 @@ class Material:
     #: Texels whose alpha is below this are cut away (glTF's alphaMode MASK), as for
     #: billboard trees; None: opaque unless ``color`` has alpha below 1 (then blended).
     alpha_cutoff: float | None = None
+    #: Light the surface gives off itself (linear RGB), multiplied by ``emissive_png``
+    #: where there is one (lit windows at night). ``emissive_uv_scale`` repeats that image
+    #: ``1 / scale`` times per UV unit (``KHR_texture_transform``), so that it can tile
+    #: differently from the base-colour image.
+    emissive: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    emissive_png: bytes | None = None
+    emissive_uv_scale: float = 1.0
+    #: Shown in its own colour, without lighting (``KHR_materials_unlit``): skies, baked tones.
+    unlit: bool = False
 
 
 _F32, _F64, _U32 = np.dtype(np.float32), np.dtype(np.float64), np.dtype(np.uint32)
@@ -214,10 +223,84 @@ class Sun:
     intensity_lux: float = 3.0
     color: tuple[float, float, float] = (1.0, 0.97, 0.92)
 
+    @property
+    def up(self) -> bool:
+        """Whether the sun's centre is above the horizon (below it, no sunlight)."""
+        return self.elevation_deg > 0.0
+
     def direction_to_sun(self) -> np.ndarray:
         """Unit ENU vector pointing from the ground towards the sun."""
         az, el = np.radians(self.azimuth_deg), np.radians(self.elevation_deg)
         return np.array([np.sin(az) * np.cos(el), np.cos(az) * np.cos(el), np.sin(el)])
+
+
+def srgb_to_linear(hex_colour: str) -> tuple[float, float, float]:
+    """``"#rrggbb"`` as linear RGB (the colour space of materials and lights)."""
+    c = np.array([int(hex_colour[i:i + 2], 16) for i in (1, 3, 5)], dtype=np.float64) / 255.0
+    out = np.where(c <= 0.04045, c / 12.92, ((c + 0.055) / 1.055) ** 2.4)
+    return (float(out[0]), float(out[1]), float(out[2]))
+
+
+@dataclass
+class Fog:
+    """Distance fog, written to the scene's extras (glTF has none) and applied by renders.
+
+    ``exponential``: a surface ``d`` metres away keeps ``exp(-density * d)`` of its
+    colour; ``linear``: all of it up to ``start_m``, none from ``end_m``.
+    """
+
+    mode: str = "exponential"
+    color: tuple[float, float, float] = (0.75, 0.79, 0.84)  # linear RGB
+    density: float = 0.002  # per metre
+    start_m: float = 0.0
+    end_m: float = 2000.0
+
+    def visibility(self, distance_m: np.ndarray) -> np.ndarray:
+        """How much of a surface's own colour is left at ``distance_m`` (1: all)."""
+        d = np.asarray(distance_m, dtype=np.float64)
+        if self.mode == "linear":
+            return np.clip((self.end_m - d) / max(self.end_m - self.start_m, 1e-9), 0.0, 1.0)
+        return np.exp(-self.density * d)
+
+    def describe(self) -> dict[str, Any]:
+        out: dict[str, Any] = {"mode": self.mode, "color": [round(c, 6) for c in self.color]}
+        if self.mode == "linear":
+            out.update(start_m=self.start_m, end_m=self.end_m)
+        else:
+            out["density"] = self.density
+        return out
+
+
+_DEFAULT_SKY = "#dfe9f3"
+
+
+@dataclass
+class Atmosphere:
+    """The sky, the balance of light in renders, and fog.
+
+    ``sky_zenith`` and ``sky_horizon`` (linear RGB) make a render's background
+    gradient. ``sun_strength`` and ``sky_strength`` scale a render's sun and sky
+    light, as a camera's exposure would balance them (1 and 1: a clear day). The
+    default is the light grey-blue, evenly lit day that scenes had before any
+    environment step.
+    """
+
+    sky_zenith: tuple[float, float, float] = field(default_factory=lambda: srgb_to_linear(_DEFAULT_SKY))
+    sky_horizon: tuple[float, float, float] = field(default_factory=lambda: srgb_to_linear(_DEFAULT_SKY))
+    sun_strength: float = 1.0
+    sky_strength: float = 1.0
+    #: Horizontal illuminance from the sky alone (lux): the glTF's light when the sun is down.
+    sky_lux: float = 0.0
+    fog: Fog | None = None
+
+    def describe(self) -> dict[str, Any]:
+        """The scene extras' ``environment`` entry (see docs/environment.md)."""
+        out: dict[str, Any] = {"sky": {"zenith": [round(c, 6) for c in self.sky_zenith],
+                                       "horizon": [round(c, 6) for c in self.sky_horizon],
+                                       "lux": round(self.sky_lux, 6)}}
+        if self.fog is not None:
+            out["fog"] = self.fog.describe()
+        return out
 
 
 @dataclass
@@ -229,6 +312,9 @@ class Camera:
     target: tuple[float, float, float]
     yfov_deg: float = 40.0
     aspect: float = 16 / 9
+    #: An orbiting camera turns about its target once in this many seconds, keeping its
+    #: distance and height (exported as a looping glTF animation); None: it stays.
+    orbit_period_s: float | None = None
 
 
 @dataclass
@@ -254,6 +340,7 @@ class Scene:
     nodes: list[Node] = field(default_factory=list)
     materials: dict[int, Material] = field(default_factory=dict)
     sun: Sun = field(default_factory=Sun)
+    atmosphere: Atmosphere = field(default_factory=Atmosphere)
     cameras: list[Camera] = field(default_factory=list)
     animations: list[Animation] = field(default_factory=list)
     extras: dict[str, Any] = field(default_factory=dict)

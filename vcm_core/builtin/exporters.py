@@ -3,12 +3,13 @@
 from __future__ import annotations
 
 from pathlib import Path
-from typing import ClassVar
+from typing import Any, ClassVar
 
 from vcm_core.components import Exporter
 from vcm_core.context import StepContext
+from vcm_core.errors import InputError
 from vcm_core.export import gltf_scene
-from vcm_core.params import Param, Schema
+from vcm_core.params import Issue, Param, Schema
 from vcm_core.scene import Scene
 
 _LAYOUT = dict(
@@ -60,13 +61,27 @@ class PngExporter(Exporter):
         fov_deg=Param("float", 30.0, "vertical field of view (smaller looks flatter, from further away)",
                       unit="deg", min=5, max=90),
         shadows=Param("bool", True, "cast the sun's shadows"),
-        background=Param("str", "#dfe9f3", "background colour"),
+        background=Param("str", "", "background colour (#rrggbb); empty: the sky of the scene's "
+                         "atmosphere (a gradient an environment step sets; light grey-blue without one)"),
+        camera=Param("str", "", "the scene camera to render, by name (an environment step's views); "
+                     "empty: a view framed on the buildings from azimuth_deg and elevation_deg"),
     )
+
+    @classmethod
+    def check(cls, options: dict[str, Any]) -> list[Issue]:
+        background = options.get("background") or ""
+        if background and not (len(background) == 7 and background[0] == "#" and
+                               all(c in "0123456789abcdefABCDEF" for c in background[1:])):
+            return [Issue(("background",), f"{background!r} is not a #rrggbb colour")]
+        return []
 
     def write(self, scene: Scene, path: Path, ctx: StepContext) -> None:
         from vcm_core.export.png import render_png
 
-        render_png(scene, path, width=self.options["width"], height=self.options["height"],
-                   azimuth_deg=self.options["azimuth_deg"], elevation_deg=self.options["elevation_deg"],
-                   shadows=self.options["shadows"], background=self.options["background"],
-                   fov_deg=self.options["fov_deg"])
+        o = self.options
+        if o["camera"] and o["camera"] not in {c.name for c in scene.cameras}:
+            raise InputError(f"outputs: png camera {o['camera']!r} is not a camera of the scene; it has "
+                             f"{', '.join(sorted(c.name for c in scene.cameras)) or 'none'}")
+        render_png(scene, path, width=o["width"], height=o["height"], azimuth_deg=o["azimuth_deg"],
+                   elevation_deg=o["elevation_deg"], shadows=o["shadows"], background=o["background"] or None,
+                   fov_deg=o["fov_deg"], camera=o["camera"] or None)

@@ -388,7 +388,6 @@ class GltfBuilder:
 
     # -- scene parts -----------------------------------------------------------
     def materials(self, scene: Scene) -> None:
-        textures = 0
         for mid in sorted(scene.materials):
             mat = scene.materials[mid]
             entry: dict[str, Any] = {
@@ -407,15 +406,31 @@ class GltfBuilder:
                 entry["alphaMode"] = "BLEND"
             if mat.texture_png is not None:
                 self.textured.add(mid)
-                view = self.loose_view(mat.texture_png)
-                self.doc.setdefault("images", []).append({"bufferView": view, "mimeType": "image/png"})
-                self.doc.setdefault("samplers", [{"magFilter": 9729, "minFilter": 9987,
-                                                  "wrapS": 10497, "wrapT": 10497}])
-                self.doc.setdefault("textures", []).append({"sampler": 0, "source": textures})
-                entry["pbrMetallicRoughness"]["baseColorTexture"] = {"index": textures}
-                textures += 1
+                entry["pbrMetallicRoughness"]["baseColorTexture"] = {"index": self._texture(mat.texture_png)}
+            if any(mat.emissive):
+                entry["emissiveFactor"] = [float(c) for c in mat.emissive]
+            if mat.emissive_png is not None:
+                self.textured.add(mid)
+                info: dict[str, Any] = {"index": self._texture(mat.emissive_png)}
+                if mat.emissive_uv_scale != 1.0:
+                    info["extensions"] = {"KHR_texture_transform": {"scale": [float(mat.emissive_uv_scale)] * 2}}
+                    self.extensions_used.add("KHR_texture_transform")
+                entry["emissiveTexture"] = info
+            if mat.unlit:
+                entry["extensions"] = {"KHR_materials_unlit": {}}
+                self.extensions_used.add("KHR_materials_unlit")
             self.material_index[mid] = len(self.doc["materials"])
             self.doc["materials"].append(entry)
+
+    def _texture(self, png: bytes) -> int:
+        """A texture of the PNG image ``png`` (repeating, mipmapped), by index."""
+        view = self.loose_view(png)
+        images = self.doc.setdefault("images", [])
+        images.append({"bufferView": view, "mimeType": "image/png"})
+        self.doc.setdefault("samplers", [{"magFilter": 9729, "minFilter": 9987, "wrapS": 10497, "wrapT": 10497}])
+        textures = self.doc.setdefault("textures", [])
+        textures.append({"sampler": 0, "source": len(images) - 1})
+        return len(textures) - 1
 
     def primitive(self, prim: Primitive, extra_attributes: dict[str, int] | None = None) -> dict[str, Any] | _Prim:
         """The primitive's JSON: a compact :class:`_Prim` when it is plain (no skin, morph
@@ -625,26 +640,69 @@ class GltfBuilder:
         return len(skins) - 1
 
     def sun(self, scene: Scene) -> None:
-        direction = -enu_to_gltf(scene.sun.direction_to_sun()[None, :].astype(np.float64))[0].astype(np.float64)
+        """The sun as a directional light; with the sun below the horizon, the sky's
+        light (moonless night or twilight) falling straight down instead, if any."""
+        if scene.sun.up:
+            light = {"name": "sun", "type": "directional", "color": [float(c) for c in scene.sun.color],
+                     "intensity": float(scene.sun.intensity_lux)}
+            towards = scene.sun.direction_to_sun()
+        elif scene.atmosphere.sky_lux > 0.0:
+            light = {"name": "sky", "type": "directional",
+                     "color": [float(c) for c in scene.atmosphere.sky_zenith],
+                     "intensity": float(scene.atmosphere.sky_lux)}
+            towards = np.array([0.0, 0.0, 1.0])
+        else:
+            return
+        direction = -enu_to_gltf(towards[None, :].astype(np.float64))[0].astype(np.float64)
         ext = self.doc.setdefault("extensions", {}).setdefault("KHR_lights_punctual", {"lights": []})
-        ext["lights"].append({"name": "sun", "type": "directional",
-                              "color": [float(c) for c in scene.sun.color],
-                              "intensity": float(scene.sun.intensity_lux)})
-        self.node({"name": "sun", "rotation": _quat_from_to(np.array([0.0, 0.0, -1.0]), direction),
+        ext["lights"].append(light)
+        self.node({"name": light["name"], "rotation": _quat_from_to(np.array([0.0, 0.0, -1.0]), direction),
                    "extensions": {"KHR_lights_punctual": {"light": len(ext["lights"]) - 1}},
                    "extras": {"azimuth_deg": scene.sun.azimuth_deg,
                               "elevation_deg": scene.sun.elevation_deg}})
         self.extensions_used.add("KHR_lights_punctual")
 
-    def camera(self, cam: Camera) -> None:
+    def camera(self, cam: Camera) -> int:
+        """The camera as a node looking at its target; returns the node's index."""
         self.doc.setdefault("cameras", []).append({
             "name": cam.name, "type": "perspective",
             "perspective": {"yfov": math.radians(cam.yfov_deg), "znear": 0.5, "zfar": 100000.0,
                             "aspectRatio": float(cam.aspect)}})
         pos = enu_to_gltf(np.array([cam.position], dtype=np.float64))[0].astype(np.float64)
         tgt = enu_to_gltf(np.array([cam.target], dtype=np.float64))[0].astype(np.float64)
-        self.node({"name": cam.name, "camera": len(self.doc["cameras"]) - 1,
-                   "translation": [float(x) for x in pos], "rotation": _look_rotation(pos, tgt)})
+        return self.node({"name": cam.name, "camera": len(self.doc["cameras"]) - 1,
+                          "translation": [float(x) for x in pos], "rotation": _look_rotation(pos, tgt)})
+
+    #: Keyframes of an orbiting camera's turn (linear rotation between them).
+    ORBIT_KEYS = 73
+
+    def orbit(self, cam: Camera, node: int) -> None:
+        """A looping animation that turns ``cam`` about its target once per ``orbit_period_s``."""
+        eye, target = np.asarray(cam.position, dtype=np.float64), np.asarray(cam.target, dtype=np.float64)
+        offset = eye - target
+        turns = np.linspace(0.0, 2 * math.pi, self.ORBIT_KEYS)
+        positions, rotations = [], []
+        for a in turns:  # clockwise seen from above, as azimuths run
+            c, s = math.cos(a), math.sin(a)
+            moved = target + np.array([offset[0] * c + offset[1] * s, -offset[0] * s + offset[1] * c, offset[2]])
+            pos = enu_to_gltf(moved[None, :])[0].astype(np.float64)
+            tgt = enu_to_gltf(target[None, :])[0].astype(np.float64)
+            positions.append(pos)
+            q = np.array(_look_rotation(pos, tgt))
+            if rotations and float(np.dot(q, rotations[-1])) < 0:  # the short way between keys
+                q = -q
+            rotations.append(q)
+        times = (turns / (2 * math.pi) * float(cam.orbit_period_s or 1.0)).astype(np.float32)
+        time_acc = self.accessor("other", times, "SCALAR", minmax=True)
+        samplers = [
+            {"input": time_acc, "output": self.accessor("other", np.array(positions, np.float32), "VEC3"),
+             "interpolation": "LINEAR"},
+            {"input": time_acc, "output": self.accessor("other", np.array(rotations, np.float32), "VEC4"),
+             "interpolation": "LINEAR"}]
+        channels = [{"sampler": 0, "target": {"node": node, "path": "translation"}},
+                    {"sampler": 1, "target": {"node": node, "path": "rotation"}}]
+        self.doc.setdefault("animations", []).append({"name": f"orbit:{cam.name}", "samplers": samplers,
+                                                      "channels": channels})
 
     def animations(self, scene: Scene, node_index: dict[str, int]) -> None:
         for anim in scene.animations:

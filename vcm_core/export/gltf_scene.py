@@ -15,7 +15,7 @@ from typing import Any
 import numpy as np
 
 from vcm_core.export.gltf import GltfBuilder, _clean
-from vcm_core.scene import Primitive, Scene
+from vcm_core.scene import Atmosphere, Primitive, Scene
 
 
 def scene_extras(scene: Scene) -> dict[str, Any]:
@@ -23,6 +23,8 @@ def scene_extras(scene: Scene) -> dict[str, Any]:
     if scene.frame is not None:
         extras.update(scene.frame.describe())
     extras.update(_clean(scene.extras))
+    if scene.atmosphere != Atmosphere():  # set by an environment step
+        extras["environment"] = scene.atmosphere.describe()
     extras["stats"] = scene.stats()
     return extras
 
@@ -42,7 +44,9 @@ def build(scene: Scene, layout: str = "nodes", tile_size_m: float = 250.0) -> Gl
             node_index[node.name] = b.scene_node(node)
     b.sun(scene)
     for cam in scene.cameras:
-        b.camera(cam)
+        node_index[cam.name] = b.camera(cam)
+        if cam.orbit_period_s is not None:
+            b.orbit(cam, node_index[cam.name])
     node_index.update(b.joint_nodes)
     b.animations(scene, node_index)
     b.doc["scenes"][0]["name"] = scene.name

@@ -1,20 +1,55 @@
-"""PNG preview: the scene rendered offscreen with pyvista, lit by the scene's sun."""
+"""PNG preview: the scene rendered offscreen with pyvista (VTK), lit by the scene's sun.
+
+A picture is composed from a few plain renders, so that it needs no custom shader:
+
+1. the scene lit by the sun and the sky, and its depth buffer (every pixel's
+   point in the scene);
+2. the scene lit by the sky alone: what a pixel looks like in shadow;
+3. a depth map seen from the sun (a shadow map): a pixel is in shadow where
+   something stands nearer the sun than its point, on flat ground, terrain and
+   roofs alike;
+4. where materials give off light (windows at night), the scene with only
+   that light.
+
+Shadowed pixels take render 2, the rest render 1; render 4 is added, then the
+atmosphere's fog blends each pixel towards the fog's colour by its distance.
+"""
 
 from __future__ import annotations
 
+import io
+import math
 import os
+from collections.abc import Iterator
+from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
-from vcm_core.framing import frame_camera
-from vcm_core.scene import Scene
+from vcm_core.framing import frame_camera, framed_bounds
+from vcm_core.scene import Camera, Material, Scene
+
+#: Nodes of this kind (a sky dome) are drawn but cast no shadow and frame nothing.
+SKY_KIND = "sky"
+#: The shadow map's texels: as fine as this (metres), within the size limits below.
+SHADOW_TEXEL_M = 0.25
+SHADOW_MAP_MIN_PX = 1024
+SHADOW_MAP_MAX_PX = 4096
+#: How far (in shadow-map texels) a point must lie behind the sun's nearest surface to
+#: count as shadowed: the slack that keeps lit surfaces from shadowing themselves.
+SHADOW_BIAS_TEXELS = 2.5
+#: Material lighting in renders: a share of flat light plus the lights' diffuse share.
+AMBIENT = 0.4
+DIFFUSE = 0.7
+#: The sky light's strength beside a sun of strength 1.
+SKY_LIGHT = 0.25
 
 
 def _srgb(linear: tuple[float, ...]) -> tuple[float, float, float]:
     c = np.clip(np.asarray(linear[:3], dtype=np.float64), 0.0, 1.0)
     out = np.where(c <= 0.0031308, 12.92 * c, 1.055 * np.power(c, 1 / 2.4) - 0.055)
-    return tuple(float(x) for x in out)
+    return (float(out[0]), float(out[1]), float(out[2]))
 
 
 def _placed(node, prim) -> tuple[np.ndarray, np.ndarray, np.ndarray | None]:
@@ -29,16 +64,26 @@ def _placed(node, prim) -> tuple[np.ndarray, np.ndarray, np.ndarray | None]:
     return node.instances.placed(prim.vertices) + offset, faces, uvs
 
 
-def _material_meshes(scene: Scene):
+@dataclass
+class _Part:
+    """One material's triangles, as one VTK mesh."""
+
+    material: int
+    mesh: Any  # pyvista.PolyData (pyvista is imported only when rendering)
+    casts_shadow: bool
+
+
+def _parts(scene: Scene, extra: list | None = None) -> Iterator[_Part]:
     import pyvista as pv
 
-    grouped: dict[int, list] = {}
+    grouped: dict[tuple[int, bool], list] = {}
     for node in scene.nodes:
+        casts = node.kind != SKY_KIND
         for prim in node.primitives:
             if prim.triangle_count:
-                grouped.setdefault(prim.material, []).append(_placed(node, prim))
-    for material in sorted(grouped):
-        parts = grouped[material]
+                grouped.setdefault((prim.material, casts), []).append(_placed(node, prim))
+    for material, casts in sorted(grouped):
+        parts = grouped[(material, casts)]
         sizes = np.array([len(v) for v, _, _ in parts])
         starts = np.concatenate([[0], np.cumsum(sizes)[:-1]])
         verts = np.concatenate([v for v, _, _ in parts])
@@ -48,97 +93,333 @@ def _material_meshes(scene: Scene):
         if all(uv is not None for _, _, uv in parts):
             uv = np.concatenate([u for _, _, u in parts]).astype(np.float64)
             mesh.active_texture_coordinates = np.column_stack([uv[:, 0], 1.0 - uv[:, 1]])  # VTK's v points up
-        yield material, mesh
+        yield _Part(material, mesh, casts)
 
 
-def _shadow_mesh(scene: Scene, ground_z: float):
-    """Every triangle projected along the sun's rays onto the ground plane.
-
-    Planar projected shadows are exact on flat ground, deterministic, and free of
-    the shadow-map acne and frustum edges that offscreen VTK shadow maps show.
-    """
-    import pyvista as pv
-
-    sun = scene.sun.direction_to_sun()
-    verts, faces, base = [], [], 0
-    for node in scene.nodes:
-        for prim in node.primitives:
-            if not prim.triangle_count:
-                continue
-            v, f, _ = _placed(node, prim)
-            t = (v[:, 2] - ground_z) / sun[2]
-            flat = v - t[:, None] * sun[None, :]
-            flat[:, 2] = ground_z
-            verts.append(flat)
-            faces.append(f + base)
-            base += len(v)
-    if not verts:
-        return None
-    f = np.concatenate(faces)
-    cells = np.hstack([np.full((len(f), 1), 3, dtype=np.int64), f]).ravel()
-    return pv.PolyData(np.concatenate(verts), cells)
-
-
-def render_png(scene: Scene, path: Path, *, width: int = 1600, height: int = 1000,
-               azimuth_deg: float = 150.0, elevation_deg: float = 40.0,
-               background: str = "#dfe9f3", ground: bool = True, shadows: bool = True,
-               fov_deg: float = 30.0) -> None:
-    """Render ``scene`` to ``path`` as a PNG."""
-    os.environ.setdefault("VTK_DEFAULT_OPENGL_WINDOW", "vtkEGLRenderWindow")
+def _texture(png: bytes, cutoff: float | None):
     import pyvista as pv
     from PIL import Image
 
-    plotter = pv.Plotter(off_screen=True, window_size=(width, height), lighting="none")
-    plotter.set_background(background)
-    bounds = scene.bounds()
-    for material, mesh in _material_meshes(scene):
-        mat = scene.materials.get(material)
-        color = _srgb(mat.color) if mat else (0.8, 0.8, 0.8)
-        if mat is not None and mat.texture_png and mesh.active_texture_coordinates is not None:
-            import io
+    picture = Image.open(io.BytesIO(png))
+    if cutoff is not None:  # cut, not blended, as glTF's MASK
+        rgba = np.array(picture.convert("RGBA"))
+        rgba[..., 3] = np.where(rgba[..., 3] >= 255 * cutoff, 255, 0)
+        return pv.Texture(rgba)
+    return pv.Texture(np.asarray(picture.convert("RGB")))
 
-            picture = Image.open(io.BytesIO(mat.texture_png))
-            if mat.alpha_cutoff is not None:  # cut, not blended, as glTF's MASK
-                rgba = np.array(picture.convert("RGBA"))
-                rgba[..., 3] = np.where(rgba[..., 3] >= 255 * mat.alpha_cutoff, 255, 0)
-                texture = pv.Texture(rgba)
-            else:
-                texture = pv.Texture(np.asarray(picture.convert("RGB")))
-            plotter.add_mesh(mesh, texture=texture, smooth_shading=False, ambient=0.4, diffuse=0.7,
-                             specular=0.0)
-        else:
-            plotter.add_mesh(mesh, color=color, smooth_shading=False, ambient=0.4, diffuse=0.7,
-                             specular=0.05)
-    # A scene with a ground of its own (a terrain) stands on it: no flat plane, and no
-    # shadows projected onto one.
-    ground = ground and scene.ground is None
-    if ground and bounds is not None:
-        centre = bounds.mean(axis=0)
-        size = float(max(bounds[1][0] - bounds[0][0], bounds[1][1] - bounds[0][1])) * 1.15 + 20.0
-        plane = pv.Plane(center=(centre[0], centre[1], bounds[0][2] - 0.05), direction=(0, 0, 1),
-                         i_size=size, j_size=size)
-        plotter.add_mesh(plane, color=(0.86, 0.87, 0.84), ambient=0.45, diffuse=0.6, specular=0.0)
-        shadow = _shadow_mesh(scene, bounds[0][2] + 0.02) if shadows else None
-        if shadow is not None:
-            plotter.add_mesh(shadow, color=(0.55, 0.57, 0.60), ambient=1.0, diffuse=0.0, specular=0.0,
-                             lighting=False)
-    cam = frame_camera(scene, azimuth_deg=azimuth_deg, elevation_deg=elevation_deg,
-                       aspect=width / height, yfov_deg=fov_deg)
+
+def _scaled_uvs(mesh, scale: float):
+    """A copy of ``mesh`` whose texture coordinates repeat ``1 / scale`` times as often."""
+    copy = mesh.copy()
+    uv = np.asarray(mesh.active_texture_coordinates, dtype=np.float64)
+    copy.active_texture_coordinates = np.column_stack([uv[:, 0] * scale, 1.0 - (1.0 - uv[:, 1]) * scale])
+    return copy
+
+
+def _add_part(plotter, part: _Part, mat: Material | None, *, lit: bool = True) -> None:
+    """``part`` as its material asks: coloured or textured, masked, unlit, culled when one-sided."""
+    culling = None if mat is None or mat.double_sided else "back"
+    unlit = mat is not None and mat.unlit
+    shading = dict(ambient=1.0, diffuse=0.0, specular=0.0, lighting=False) if unlit or not lit else \
+        dict(ambient=AMBIENT, diffuse=DIFFUSE, specular=0.0)
+    if mat is not None and mat.texture_png and part.mesh.active_texture_coordinates is not None:
+        plotter.add_mesh(part.mesh, texture=_texture(mat.texture_png, mat.alpha_cutoff), smooth_shading=False,
+                         culling=culling, **shading)
+    else:
+        color = _srgb(mat.color) if mat else (0.8, 0.8, 0.8)
+        plotter.add_mesh(part.mesh, color=color, smooth_shading=False, culling=culling, **shading)
+
+
+def _grab(plotter, buffer: str) -> np.ndarray:
+    """Render, then read the window's ``"rgb"`` (uint8, (h, w, 3)) or ``"depth"`` buffer
+    (float64, 0 near to 1 far), top row first."""
+    from vtkmodules.util.numpy_support import vtk_to_numpy
+    from vtkmodules.vtkRenderingCore import vtkWindowToImageFilter
+
+    plotter.render_window.Render()
+    grab = vtkWindowToImageFilter()
+    grab.SetInput(plotter.render_window)
+    if buffer == "depth":
+        grab.SetInputBufferTypeToZBuffer()
+    else:
+        grab.SetInputBufferTypeToRGB()
+    grab.ReadFrontBufferOff()
+    grab.Update()
+    image = grab.GetOutput()
+    width, height, _ = image.GetDimensions()
+    values = vtk_to_numpy(image.GetPointData().GetScalars())
+    if buffer == "depth":
+        return values.reshape(height, width)[::-1].astype(np.float64)
+    return values.reshape(height, width, -1)[::-1, :, :3].copy()
+
+
+def _projection(plotter, aspect: float) -> np.ndarray:
+    """The camera's world-to-clip matrix (clip coordinates in [-1, 1]^3)."""
+    m = plotter.camera.GetCompositeProjectionTransformMatrix(aspect, -1, 1)
+    return np.array([[m.GetElement(i, j) for j in range(4)] for i in range(4)])
+
+
+def _unproject(depth: np.ndarray, matrix: np.ndarray) -> np.ndarray:
+    """Every pixel's point in the scene, (h, w, 3), from the depth buffer."""
+    h, w = depth.shape
+    x = (np.arange(w) + 0.5) / w * 2.0 - 1.0
+    y = 1.0 - (np.arange(h) + 0.5) / h * 2.0
+    clip = np.stack([np.broadcast_to(x[None, :], (h, w)), np.broadcast_to(y[:, None], (h, w)),
+                     depth * 2.0 - 1.0, np.ones((h, w))], axis=-1)
+    world = clip @ np.linalg.inv(matrix).T
+    return world[..., :3] / world[..., 3:4]
+
+
+def _place_camera(plotter, cam: Camera) -> float:
+    """Point the plotter's camera as ``cam``; returns its distance to the target."""
     plotter.camera.position = cam.position
     plotter.camera.focal_point = cam.target
     plotter.camera.up = (0.0, 0.0, 1.0)
     plotter.camera.view_angle = cam.yfov_deg
-    target = np.asarray(cam.target)
-    reach = float(np.linalg.norm(np.asarray(cam.position) - target))
-    sun = pv.Light(position=tuple(target + scene.sun.direction_to_sun() * reach), focal_point=tuple(target),
-                   color=scene.sun.color, intensity=1.0, light_type="scene light")
-    sun.positional = False
-    sky = pv.Light(position=tuple(target + np.array([0.0, 0.0, reach])), focal_point=tuple(target),
-                   color=(0.85, 0.9, 1.0), intensity=0.25, light_type="scene light")
-    sky.positional = False
-    plotter.add_light(sun)
-    plotter.add_light(sky)
-    plotter.camera.clipping_range = (max(reach * 0.01, 0.1), reach * 4.0)
-    image = plotter.screenshot(return_img=True)
-    plotter.close()
-    Image.fromarray(np.asarray(image)).save(path, format="PNG")
+    return float(np.linalg.norm(np.asarray(cam.position) - np.asarray(cam.target)))
+
+
+def _sun_view(bounds: np.ndarray, towards_sun: np.ndarray) -> tuple[np.ndarray, np.ndarray, float, float, float]:
+    """An orthographic view down the sun's rays that holds ``bounds``: its centre, its
+    eye, half its width, and its near and far planes (metres from the eye)."""
+    centre = bounds.mean(axis=0)
+    corners = np.array([[x, y, z] for x in bounds[:, 0] for y in bounds[:, 1] for z in bounds[:, 2]]) - centre
+    reach = float(np.linalg.norm(bounds[1] - bounds[0])) + 10.0
+    eye = centre + towards_sun * reach
+    up = np.array([0.0, 0.0, 1.0]) if abs(towards_sun[2]) < 0.99 else np.array([0.0, 1.0, 0.0])
+    right = np.cross(-towards_sun, up)
+    right /= np.linalg.norm(right)
+    up = np.cross(right, -towards_sun)
+    half = float(max(np.abs(corners @ right).max(), np.abs(corners @ up).max())) * 1.01 + 0.5
+    along = reach - corners @ towards_sun
+    return centre, eye, half, max(float(along.min()) - 1.0, 0.1), float(along.max()) + 1.0
+
+
+class _ShadowMap:
+    """Depths of the scene seen from the sun, and the test of a point against them."""
+
+    def __init__(self, scene: Scene, parts: list[_Part], bounds: np.ndarray) -> None:
+        import pyvista as pv
+
+        towards_sun = scene.sun.direction_to_sun()
+        centre, eye, half, near, far = _sun_view(bounds, towards_sun)
+        self.size = int(min(max(math.ceil(2 * half / SHADOW_TEXEL_M), SHADOW_MAP_MIN_PX), SHADOW_MAP_MAX_PX))
+        self.texel_m = 2 * half / self.size
+        plotter = pv.Plotter(off_screen=True, window_size=(self.size, self.size), lighting="none")
+        for part in parts:
+            if part.casts_shadow:
+                mat = scene.materials.get(part.material)
+                _add_part(plotter, part, mat, lit=False)
+        plotter.camera.position = tuple(eye)
+        plotter.camera.focal_point = tuple(centre)
+        plotter.camera.up = (0.0, 0.0, 1.0) if abs(towards_sun[2]) < 0.99 else (0.0, 1.0, 0.0)
+        plotter.camera.parallel_projection = True
+        plotter.camera.parallel_scale = half
+        plotter.camera.clipping_range = (near, far)
+        self.depth = _grab(plotter, "depth")
+        self.matrix = _projection(plotter, 1.0)
+        self.bias = SHADOW_BIAS_TEXELS * self.texel_m / (far - near) * 2.0  # in clip units
+        plotter.close()
+
+    def shade(self, points: np.ndarray) -> np.ndarray:
+        """How much of each point (..., 3) lies in shadow, 0-1, with 2x2 texels filtered."""
+        flat = points.reshape(-1, 3)
+        clip = np.column_stack([flat, np.ones(len(flat))]) @ self.matrix.T
+        clip = clip[:, :3] / clip[:, 3:4]
+        n = self.size
+        fx = (clip[:, 0] + 1.0) / 2.0 * n - 0.5
+        fy = (1.0 - clip[:, 1]) / 2.0 * n - 0.5
+        x0, y0 = np.floor(fx).astype(np.int64), np.floor(fy).astype(np.int64)
+        tx, ty = fx - x0, fy - y0
+        z = clip[:, 2]
+        dark = np.zeros(len(flat))
+        for dx, dy, weight in ((0, 0, (1 - tx) * (1 - ty)), (1, 0, tx * (1 - ty)),
+                               (0, 1, (1 - tx) * ty), (1, 1, tx * ty)):
+            xs, ys = x0 + dx, y0 + dy
+            inside = (xs >= 0) & (xs < n) & (ys >= 0) & (ys < n)
+            occluder = np.ones(len(flat))
+            occluder[inside] = self.depth[ys[inside], xs[inside]] * 2.0 - 1.0
+            dark += weight * (z > occluder + self.bias)
+        return dark.reshape(points.shape[:-1])
+
+
+@dataclass
+class RenderOptions:
+    width: int = 1600
+    height: int = 1000
+    azimuth_deg: float = 150.0
+    elevation_deg: float = 40.0
+    fov_deg: float = 30.0
+    background: str | None = None  # None: the atmosphere's sky
+    ground: bool = True
+    shadows: bool = True
+    camera: str | None = None  # a named camera of the scene, else framed on the buildings
+
+
+def view_for(scene: Scene, options: RenderOptions) -> Camera:
+    """The camera a render uses: the named one (with the picture's aspect), or a framing one."""
+    if options.camera is not None:
+        for cam in scene.cameras:
+            if cam.name == options.camera:
+                return Camera(cam.name, cam.position, cam.target, cam.yfov_deg, options.width / options.height)
+        raise KeyError(options.camera)
+    return frame_camera(scene, azimuth_deg=options.azimuth_deg, elevation_deg=options.elevation_deg,
+                        aspect=options.width / options.height, yfov_deg=options.fov_deg)
+
+
+class Renderer:
+    """Renders one scene, perhaps many times under different suns (a time-lapse): the
+    meshes are built once."""
+
+    def __init__(self, scene: Scene, options: RenderOptions) -> None:
+        import pyvista as pv
+
+        os.environ.setdefault("VTK_DEFAULT_OPENGL_WINDOW", "vtkEGLRenderWindow")
+        self.scene, self.options = scene, options
+        self.parts = list(_parts(scene))
+        self.bounds = framed_bounds(scene)
+        if options.ground and scene.ground is None and self.bounds is not None:
+            self.parts.append(_Part(-1, _ground_plane(pv, self.bounds), True))
+        casters = [p.mesh.bounds for p in self.parts if p.casts_shadow]
+        self.shadow_bounds = None if not casters else np.array(
+            [[min(b[0] for b in casters), min(b[2] for b in casters), min(b[4] for b in casters)],
+             [max(b[1] for b in casters), max(b[3] for b in casters), max(b[5] for b in casters)]])
+
+    def _material(self, part: _Part) -> Material | None:
+        if part.material == -1:
+            return _GROUND
+        return self.scene.materials.get(part.material)
+
+    def _depth_range(self, cam: Camera) -> tuple[float, float]:
+        """Near and far planes that hold the whole scene, the near one as far out as the
+        nearest of what is framed allows: the depth buffer's precision, which the shadow
+        test reads and which keeps land cover off the ground beneath it, depends on it."""
+        everything = self.scene.bounds()
+        if everything is None:
+            return 0.1, 1000.0
+        eye = np.asarray(cam.position)
+
+        def reach(bounds: np.ndarray) -> tuple[float, float]:
+            gap = np.maximum(np.maximum(bounds[0] - eye, eye - bounds[1]), 0.0)
+            corners = np.array([[x, y, z] for x in bounds[:, 0] for y in bounds[:, 1] for z in bounds[:, 2]])
+            return float(np.linalg.norm(gap)), float(np.linalg.norm(corners - eye, axis=1).max())
+
+        content = self.shadow_bounds if self.shadow_bounds is not None else everything
+        nearest, content_far = reach(content)
+        far = reach(everything)[1] * 1.05 + 1.0
+        return max(nearest * 0.9, content_far * 1e-4, 0.05), far
+
+    def _plotter(self, cam: Camera, *, emissive_only: bool = False):
+        import pyvista as pv
+
+        o = self.options
+        plotter = pv.Plotter(off_screen=True, window_size=(o.width, o.height), lighting="none")
+        reach = _place_camera(plotter, cam)
+        plotter.camera.clipping_range = self._depth_range(cam)
+        for part in self.parts:
+            mat = self._material(part)
+            if emissive_only:
+                _add_emissive(plotter, part, mat)
+            else:
+                _add_part(plotter, part, mat)
+        return plotter, reach
+
+    def render(self) -> np.ndarray:
+        """The picture, (height, width, 3) uint8."""
+        return self.compose()[0]
+
+    def compose(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """The picture, every pixel's point in the scene (h, w, 3) and whether it shows
+        geometry at all (h, w), not the sky."""
+        import pyvista as pv
+
+        scene, atmosphere = self.scene, self.scene.atmosphere
+        cam = view_for(scene, self.options)
+        plotter, reach = self._plotter(cam)
+        if self.options.background is not None:
+            plotter.set_background(self.options.background)
+        else:
+            plotter.set_background(_srgb(atmosphere.sky_horizon), top=_srgb(atmosphere.sky_zenith))
+        target = np.asarray(cam.target)
+        sky = pv.Light(position=tuple(target + np.array([0.0, 0.0, reach])), focal_point=tuple(target),
+                       color=_srgb(atmosphere.sky_zenith) if atmosphere != _DEFAULT_ATMOSPHERE else (0.85, 0.9, 1.0),
+                       intensity=SKY_LIGHT * atmosphere.sky_strength, light_type="scene light")
+        sky.positional = False
+        plotter.add_light(sky)
+        _ambient(plotter, atmosphere.sky_strength)
+        sun_up = scene.sun.up and atmosphere.sun_strength > 0
+        sun = None
+        if sun_up:
+            sun = pv.Light(position=tuple(target + scene.sun.direction_to_sun() * reach), focal_point=tuple(target),
+                           color=scene.sun.color, intensity=atmosphere.sun_strength, light_type="scene light")
+            sun.positional = False
+            plotter.add_light(sun)
+        picture = _grab(plotter, "rgb").astype(np.float64)
+        depth = _grab(plotter, "depth")
+        solid = depth < 1.0
+        points = _unproject(depth, _projection(plotter, self.options.width / self.options.height))
+        if sun is not None and self.options.shadows and self.shadow_bounds is not None:
+            sun.switch_off()
+            in_shade = _grab(plotter, "rgb").astype(np.float64)
+            dark = _ShadowMap(scene, self.parts, self.shadow_bounds).shade(points) * solid
+            picture = picture * (1.0 - dark[..., None]) + in_shade * dark[..., None]
+        plotter.close()
+        if any(m.emissive_png is not None or any(m.emissive) for m in scene.materials.values()):
+            glow, _ = self._plotter(cam, emissive_only=True)
+            glow.set_background((0.0, 0.0, 0.0))
+            picture = picture + _grab(glow, "rgb").astype(np.float64)
+            glow.close()
+        if atmosphere.fog is not None:
+            distance = np.linalg.norm(points - np.asarray(cam.position), axis=-1)
+            keep = np.where(solid, atmosphere.fog.visibility(distance), 1.0)[..., None]
+            fog = np.array(_srgb(atmosphere.fog.color)) * 255.0
+            picture = picture * keep + fog * (1.0 - keep)
+        return np.clip(np.rint(picture), 0, 255).astype(np.uint8), points, solid
+
+
+_GROUND = Material(id=-1, name="ground", color=(0.69, 0.71, 0.66, 1.0))
+_DEFAULT_ATMOSPHERE = Scene().atmosphere
+
+
+def _ground_plane(pv, bounds: np.ndarray):
+    """A flat ground under the framed content, with a margin."""
+    size = bounds[1][:2] - bounds[0][:2]
+    margin = float(max(size.max() * 0.08, 20.0))
+    centre = bounds.mean(axis=0)
+    return pv.Plane(center=(centre[0], centre[1], bounds[0][2] - 0.05), direction=(0, 0, 1),
+                    i_size=float(size[0]) + 2 * margin, j_size=float(size[1]) + 2 * margin)
+
+
+def _ambient(plotter, strength: float) -> None:
+    """Scale every actor's flat (ambient) light by the atmosphere's sky strength."""
+    for actor in plotter.renderer.actors.values():
+        prop = actor.GetProperty()
+        if prop.GetLighting():
+            prop.SetAmbient(AMBIENT * strength)
+
+
+def _add_emissive(plotter, part: _Part, mat: Material | None) -> None:
+    """``part`` in the light it gives off alone: black where it gives none (it still hides
+    what stands behind it)."""
+    culling = None if mat is None or mat.double_sided else "back"
+    flat = dict(ambient=1.0, diffuse=0.0, specular=0.0, lighting=False, smooth_shading=False, culling=culling)
+    if mat is not None and mat.emissive_png is not None and part.mesh.active_texture_coordinates is not None:
+        from PIL import Image
+
+        rgb = np.asarray(Image.open(io.BytesIO(mat.emissive_png)).convert("RGB"), dtype=np.float64)
+        rgb = np.clip(rgb * np.array(_srgb(mat.emissive)), 0, 255).astype(np.uint8) if any(mat.emissive) else rgb
+        import pyvista as pv
+
+        plotter.add_mesh(_scaled_uvs(part.mesh, mat.emissive_uv_scale), texture=pv.Texture(rgb), **flat)
+    elif mat is not None and any(mat.emissive):
+        plotter.add_mesh(part.mesh, color=_srgb(mat.emissive), **flat)
+    else:
+        plotter.add_mesh(part.mesh, color=(0.0, 0.0, 0.0), **flat)
+
+
+def render_png(scene: Scene, path: Path, **options) -> None:
+    """Render ``scene`` to ``path`` as a PNG (options: :class:`RenderOptions`)."""
+    from PIL import Image
+
+    image = Renderer(scene, RenderOptions(**options)).render()
+    Image.fromarray(image).save(path, format="PNG")

@@ -224,13 +224,5 @@ def osm_trees(path: Path, scene: Scene, ctx: StepContext,
             species += [name] * steps
             heights += [h] * steps
     ctx.count("trees.osm_rows", len(rows))
-    keep = _in_area(ctx, east, north)
+    keep = ctx.in_area(east, north, frame)
     return east[keep], north[keep], [s for s, k in zip(species, keep) if k], np.array(heights, float)[keep]
-
-
-def _in_area(ctx: StepContext, east: np.ndarray, north: np.ndarray) -> np.ndarray:
-    loc = ctx.location
-    radius = getattr(loc, "radius_m", None) if loc is not None else None
-    if radius:
-        return np.hypot(east, north) <= radius
-    return np.ones(len(east), bool)

@@ -3,7 +3,8 @@
 # `vcm gis fetch-sample` (the README's first command does this). Buildings get
 # the roofs their roof:shape, roof:height and roof:levels tags ask for, and
 # gabled roofs where they ask for none; OSM's water, parks, grass, woods and roads lie on
-# the ground, and its trees (natural=tree, tree rows) stand on it.
+# the ground, and its trees (natural=tree, tree rows) stand on it. The sun is the real one
+# over Helsinki on the morning of midsummer; the sky has a few clouds.
 vcm: 1
 scene:
   name: helsinki-centre
@@ -19,6 +20,17 @@ steps:
     with: {source: data/helsinki.osm.pbf}
   - use: tree_maker.trees
     with: {source: data/helsinki.osm.pbf}
+  - use: environment.sky
+    with:
+      date: "2026-06-21"
+      time: "10:00"
+      timezone: Europe/Helsinki
+      clouds: {cover: 0.3, quality: 4, seed: 1}
+      street_lamps: data/helsinki.osm.pbf
+      views:
+        - {name: overview, kind: overview}
+        - {name: ateneum, kind: street, place: Ateneum}
+        - {name: orbit, kind: orbit, period_s: 40}
 outputs:
   - {format: glb, path: out/helsinki.glb}
   - {format: png, path: out/helsinki.png}

@@ -89,9 +89,9 @@ def test_merged_layout_of_a_city_validates(tmp_path):
     doc = json.loads(data[20:20 + jlen])
     table = doc["extensions"]["EXT_structural_metadata"]["propertyTables"][0]
     assert table["count"] > 300 and "height_m" in table["properties"]
-    # Tiles, and the trees, which stay instanced nodes of their own.
+    # Tiles, and the trees, which stay instanced nodes of their own, and the sky's dome.
     assert all(n["name"].startswith("tile_") or "EXT_mesh_gpu_instancing" in n.get("extensions", {})
-               for n in doc["nodes"] if "mesh" in n)
+               or n["name"] == "sky" for n in doc["nodes"] if "mesh" in n)
 
 
 @pytest.mark.parametrize("recipe", ["default.yaml", "roof_gallery.yaml", "roof_gallery_s3db.yaml", "heads.yaml"])

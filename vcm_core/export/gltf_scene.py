@@ -60,7 +60,9 @@ def _merged(b: GltfBuilder, scene: Scene, tile_size_m: float) -> None:
         prims = [p for p in node.primitives if p.triangle_count]
         if not prims:
             continue
-        if node.instances is not None:  # instanced (trees): one node of their own, as in the nodes layout
+        # Instanced nodes (trees) and the sky's dome, which holds every tile: a node of their
+        # own, as in the nodes layout.
+        if node.instances is not None or node.kind == "sky":
             b.scene_node(node)
             continue
         # One reduction per node, not two per primitive: a city has a million primitives.
@@ -97,8 +99,15 @@ def _tile_primitive(b: GltfBuilder, scene: Scene, parts: list[tuple[int, Primiti
     faces = np.concatenate([p.faces for p in prims]).astype(np.uint32) + np.repeat(bases, triangles)[:, None]
     # Without normals on every part, leave them out: viewers then shade flat.
     has_normals = all(p.normals is not None for p in prims)
+    # Texture coordinates where the material has an image and every part has them;
+    # a part without them reads the image's corner.
+    uvs = None
+    if any(p.uvs is not None for p in prims):
+        uvs = np.concatenate([p.uvs if p.uvs is not None else np.zeros((len(p.vertices), 2), np.float32)
+                              for p in prims])
     prim = Primitive(verts, faces, material,
-                     normals=np.concatenate([p.normals for p in prims]) if has_normals else None, check=False)
+                     normals=np.concatenate([p.normals for p in prims]) if has_normals else None, uvs=uvs,
+                     check=False)
     fid_all = np.repeat(np.array(fid_list, dtype=np.float32), counts)
     feature = b.accessor("scalar", fid_all, "SCALAR")
     entry = b.primitive(prim, {"_FEATURE_ID_0": feature})

@@ -38,7 +38,9 @@ SHADOW_MAP_MIN_PX = 1024
 SHADOW_MAP_MAX_PX = 4096
 #: How far (in shadow-map texels) a point must lie behind the sun's nearest surface to
 #: count as shadowed: the slack that keeps lit surfaces from shadowing themselves.
-SHADOW_BIAS_TEXELS = 2.5
+SHADOW_BIAS_TEXELS = 2.0
+#: The most a grazing surface widens that slack, in multiples of it.
+SHADOW_MAX_SLOPE = 12.0
 #: Material lighting in renders: a share of flat light plus the lights' diffuse share.
 AMBIENT = 0.4
 DIFFUSE = 0.7
@@ -198,12 +200,14 @@ def _sun_view(bounds: np.ndarray, towards_sun: np.ndarray) -> tuple[np.ndarray, 
 class _ShadowMap:
     """Depths of the scene seen from the sun, and the test of a point against them."""
 
-    def __init__(self, scene: Scene, parts: list[_Part], bounds: np.ndarray) -> None:
+    def __init__(self, scene: Scene, parts: list[_Part], bounds: np.ndarray, pixel_m: float) -> None:
         import pyvista as pv
 
         towards_sun = scene.sun.direction_to_sun()
         centre, eye, half, near, far = _sun_view(bounds, towards_sun)
-        self.size = int(min(max(math.ceil(2 * half / SHADOW_TEXEL_M), SHADOW_MAP_MIN_PX), SHADOW_MAP_MAX_PX))
+        # Texels half a picture's pixel (where the camera looks) are as fine as it shows.
+        texel = max(SHADOW_TEXEL_M, pixel_m / 2.0)
+        self.size = int(min(max(math.ceil(2 * half / texel), SHADOW_MAP_MIN_PX), SHADOW_MAP_MAX_PX))
         self.texel_m = 2 * half / self.size
         plotter = pv.Plotter(off_screen=True, window_size=(self.size, self.size), lighting="none")
         for part in parts:
@@ -221,9 +225,16 @@ class _ShadowMap:
         self.bias = SHADOW_BIAS_TEXELS * self.texel_m / (far - near) * 2.0  # in clip units
         plotter.close()
 
-    def shade(self, points: np.ndarray) -> np.ndarray:
-        """How much of each point (..., 3) lies in shadow, 0-1, with 2x2 texels filtered."""
+    def shade(self, points: np.ndarray, slope: np.ndarray | None = None) -> np.ndarray:
+        """How much of each point (..., 3) lies in shadow, 0-1, with 2x2 texels filtered.
+
+        ``slope`` (the tangent of the angle between each point's surface and the sun's
+        rays' normal) widens the slack on surfaces the rays graze, whose depth changes by
+        many texels' worth within one texel.
+        """
         flat = points.reshape(-1, 3)
+        bias = self.bias * (1.0 + (np.zeros(len(flat)) if slope is None else
+                                   np.minimum(slope.reshape(-1), SHADOW_MAX_SLOPE)))
         clip = np.column_stack([flat, np.ones(len(flat))]) @ self.matrix.T
         clip = clip[:, :3] / clip[:, 3:4]
         n = self.size
@@ -239,7 +250,7 @@ class _ShadowMap:
             inside = (xs >= 0) & (xs < n) & (ys >= 0) & (ys < n)
             occluder = np.ones(len(flat))
             occluder[inside] = self.depth[ys[inside], xs[inside]] * 2.0 - 1.0
-            dark += weight * (z > occluder + self.bias)
+            dark += weight * (z > occluder + bias)
         return dark.reshape(points.shape[:-1])
 
 
@@ -342,7 +353,7 @@ class Renderer:
             plotter.set_background(_srgb(atmosphere.sky_horizon), top=_srgb(atmosphere.sky_zenith))
         target = np.asarray(cam.target)
         sky = pv.Light(position=tuple(target + np.array([0.0, 0.0, reach])), focal_point=tuple(target),
-                       color=_srgb(atmosphere.sky_zenith) if atmosphere != _DEFAULT_ATMOSPHERE else (0.85, 0.9, 1.0),
+                       color=_sky_light_colour(atmosphere),
                        intensity=SKY_LIGHT * atmosphere.sky_strength, light_type="scene light")
         sky.positional = False
         plotter.add_light(sky)
@@ -361,7 +372,9 @@ class Renderer:
         if sun is not None and self.options.shadows and self.shadow_bounds is not None:
             sun.switch_off()
             in_shade = _grab(plotter, "rgb").astype(np.float64)
-            dark = _ShadowMap(scene, self.parts, self.shadow_bounds).shade(points) * solid
+            pixel_m = 2.0 * reach * math.tan(math.radians(cam.yfov_deg) / 2.0) / self.options.height
+            shadow_map = _ShadowMap(scene, self.parts, self.shadow_bounds, pixel_m)
+            dark = shadow_map.shade(points, _slope_to(points, scene.sun.direction_to_sun())) * solid
             picture = picture * (1.0 - dark[..., None]) + in_shade * dark[..., None]
         plotter.close()
         if any(m.emissive_png is not None or any(m.emissive) for m in scene.materials.values()):
@@ -388,6 +401,30 @@ def _ground_plane(pv, bounds: np.ndarray):
     centre = bounds.mean(axis=0)
     return pv.Plane(center=(centre[0], centre[1], bounds[0][2] - 0.05), direction=(0, 0, 1),
                     i_size=float(size[0]) + 2 * margin, j_size=float(size[1]) + 2 * margin)
+
+
+def _slope_to(points: np.ndarray, towards: np.ndarray) -> np.ndarray:
+    """Per pixel, the tangent of the angle between its surface's normal (from its
+    neighbours' points) and ``towards``."""
+    dx = np.zeros_like(points)
+    dy = np.zeros_like(points)
+    dx[:, :-1] = points[:, 1:] - points[:, :-1]
+    dy[:-1] = points[1:] - points[:-1]
+    normal = np.cross(dx, dy)
+    length = np.linalg.norm(normal, axis=-1)
+    cos = np.abs(normal @ towards) / np.maximum(length, 1e-12)
+    cos = np.where(length > 0, np.clip(cos, 1e-3, 1.0), 1.0)
+    return np.sqrt(1.0 - cos * cos) / cos
+
+
+def _sky_light_colour(atmosphere) -> tuple[float, float, float]:
+    """The sky light's hue (its strength is the atmosphere's): the zenith's colour at
+    full brightness, half mixed with white, as skylight is paler than the sky's blue."""
+    if atmosphere == _DEFAULT_ATMOSPHERE:
+        return (0.85, 0.9, 1.0)
+    zenith = np.asarray(atmosphere.sky_zenith, dtype=np.float64)
+    hue = 0.5 + 0.5 * zenith / max(float(zenith.max()), 1e-6)
+    return (float(hue[0]), float(hue[1]), float(hue[2]))
 
 
 def _ambient(plotter, strength: float) -> None:

@@ -123,3 +123,12 @@ def test_the_page_reconnects_after_a_server_restart_without_repeating_a_message(
     bob.wait_for_function("window.vcmChat.state().lastSeq === 2", timeout=20_000)
     lines = bob.locator("#log li:not(.notice)").all_inner_texts()
     assert [line.splitlines()[0] for line in lines] == ["Ann: Before the restart.", "Ann: After it."]
+
+
+def test_the_worlds_fog_from_its_environment_step_is_three_js_fog(browser, server):
+    page = open_page(browser, server, "Cy", 5)
+    # Loaded with the world: the tiny world's environment.sky asks for exponential fog.
+    page.wait_for_function("window.vcmChat.state().fog !== null", timeout=60_000)
+    fog = page.evaluate("window.vcmChat.state().fog")
+    assert fog["kind"] == "exponential" and abs(fog["density"] - 0.004) < 1e-9
+    assert not page.errors

@@ -356,3 +356,15 @@ class TestGifContract(ExporterContract):
 def test_extras_are_json(tmp_path):
     scene, _ = _run(_recipe(tmp_path, SUMMER_MORNING))
     json.dumps(scene.atmosphere.describe())
+
+
+def test_a_night_city_in_the_merged_layout_keeps_its_windows_and_validates(tmp_path):
+    _run(_recipe(tmp_path, NIGHT.replace("seed: 4}}", "seed: 4}, clouds: {cover: 0.2, quality: 2}}"),
+                 "  - {format: glb, path: out.glb, with: {layout: merged}}\n"))
+    assert_valid_gltf(tmp_path / "out.glb")
+    doc, _ = read_glb((tmp_path / "out.glb").read_bytes())
+    lit = {i for i, m in enumerate(doc["materials"]) if "emissiveTexture" in m}
+    tiles = [n for n in doc["nodes"] if n.get("name", "").startswith("tile_")]
+    prims = [p for n in tiles for p in doc["meshes"][n["mesh"]]["primitives"] if p.get("material") in lit]
+    assert prims and all("TEXCOORD_0" in p["attributes"] for p in prims)
+    assert any(n.get("name") == "sky" for n in doc["nodes"])

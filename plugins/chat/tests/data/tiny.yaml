@@ -1,4 +1,4 @@
-# A small world for the chat tests: one house and two rooms.
+# A small world for the chat tests: one house and two rooms, on a misty morning.
 vcm: 1
 scene:
   name: tiny-chat
@@ -13,4 +13,6 @@ steps:
       rooms:
         - {name: lobby, position: [0, 0], layout: table, seats: 6}
         - {name: plaza, position: [0, -30], layout: square, seats: 8, hearing: near, radius_m: 4}
+  - use: environment.sky
+    with: {date: "2026-06-21", time: "08:00", timezone: Europe/Helsinki, fog: {density: 0.004}}
 outputs: []

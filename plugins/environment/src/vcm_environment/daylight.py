@@ -40,7 +40,7 @@ BAND_WAVELENGTHS_UM = (0.610, 0.550, 0.465)
 TWILIGHT_LUX = ((0.0, 700.0), (-2.0, 150.0), (-6.0, 3.0), (-12.0, 0.008), (-18.0, 0.0007))
 #: A picture's exposure is set for this much light or more (lux); dimmer scenes look
 #: darker, as they would to a camera on automatic exposure with a limit.
-EXPOSURE_FLOOR_LUX = 15_000.0
+EXPOSURE_FLOOR_LUX = 6_000.0
 #: The least sky light a render keeps at night (the city is still seen, by moon and
 #: street light), as a share of a day's.
 NIGHT_SKY_STRENGTH = 0.25

@@ -33,6 +33,7 @@ SUNRISE_ALTITUDE_DEG = -0.8333
 #: Grid of the interpolated time-only terms, and the count from which it pays.
 INTERPOLATION_STEP_DAYS = 1.0 / 24.0
 INTERPOLATE_FROM = 20_000
+CHUNK = 16_384
 
 _UNIX_EPOCH_JD = 2440587.5
 _J2000 = 2451545.0
@@ -104,7 +105,17 @@ def _obliquity(jme: np.ndarray, d_eps: np.ndarray) -> np.ndarray:
 
 def _geocentric(jde: np.ndarray) -> dict[str, np.ndarray]:
     """Equations 9-34 that depend on time alone: the sun's right ascension and
-    declination, the nutation term of sidereal time, and the Earth-sun distance."""
+    declination, the nutation term of sidereal time, and the Earth-sun distance.
+
+    Taken :data:`CHUNK` timestamps at a time: a term table times a million timestamps
+    would be a 500 MB temporary."""
+    if len(jde) > CHUNK:
+        parts = [_geocentric_chunk(jde[i:i + CHUNK]) for i in range(0, len(jde), CHUNK)]
+        return {key: np.concatenate([p[key] for p in parts]) for key in parts[0]}
+    return _geocentric_chunk(jde)
+
+
+def _geocentric_chunk(jde: np.ndarray) -> dict[str, np.ndarray]:
     jce = (jde - _J2000) / 36525.0
     jme = jce / 10.0
     helio_lon = np.degrees(_series(spa_terms.L_SERIES, jme)) % 360.0

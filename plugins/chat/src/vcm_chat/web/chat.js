@@ -55,6 +55,19 @@ function loadGlb(url) {
   return heads.get(url);
 }
 
+// The world's sky and fog (an environment.sky step writes them to the scene's extras;
+// docs/environment.md): glTF has no fog, so the page makes three.js's own.
+function applyEnvironment(env) {
+  if (!env) return;
+  const linear = (c) => new THREE.Color().setRGB(c[0], c[1], c[2], THREE.LinearSRGBColorSpace);
+  scene.background = linear(env.sky.horizon);
+  const fog = env.fog;
+  if (fog) {
+    scene.fog = fog.mode === "linear" ? new THREE.Fog(linear(fog.color), fog.start_m, fog.end_m)
+      : new THREE.FogExp2(linear(fog.color), fog.density);
+  }
+}
+
 // Walking: the arrow keys or WASD move the camera and what it looks at, along the ground.
 const held = new Set();
 window.addEventListener("keydown", (e) => { if (e.target === document.body) held.add(e.key.toLowerCase()); });
@@ -386,7 +399,8 @@ async function onWelcome(w) {
     away.normalize().multiplyScalar(1.6);
     camera.position.set(mine.x + away.x, mine.y + 0.45, mine.z + away.z);
     ground.position.y = c.y - 0.02;
-    loads.push(loadGlb(w.world).then((g) => scene.add(g.scene)).catch(() => logLine("the world did not load", "notice")));
+    loads.push(loadGlb(w.world).then((g) => { applyEnvironment(g.scene.userData.environment); scene.add(g.scene); })
+      .catch(() => logLine("the world did not load", "notice")));
   }
   for (const h of w.history) onMessage(h, false);
   logLine(again ? "reconnected" : `you are in ${w.room.name}`, "notice");
@@ -486,7 +500,10 @@ window.vcmChat = {
       members[m.name] = { seat: m.seat, loaded: !!m.object, weights: { ...m.weights }, speaking: !!m.playing,
                           bubble: m.bubble && !m.bubble.hidden ? m.bubble.textContent : null };
     }
-    return { room: state.room && state.room.name, you: state.you && state.you.name, lastSeq: state.lastSeq, members };
+    const fog = scene.fog && { kind: scene.fog.isFogExp2 ? "exponential" : "linear", density: scene.fog.density,
+                               near: scene.fog.near, far: scene.fog.far };
+    return { room: state.room && state.room.name, you: state.you && state.you.name, lastSeq: state.lastSeq, members,
+             fog: fog || null };
   },
 };
 

@@ -41,6 +41,10 @@ SHADOW_MAP_MAX_PX = 4096
 SHADOW_BIAS_TEXELS = 2.0
 #: The most a grazing surface widens that slack, in multiples of it.
 SHADOW_MAX_SLOPE = 12.0
+#: The flat ground reaches this share of the framed content's longer side beyond it,
+#: and no less than the minimum.
+GROUND_MARGIN_SHARE = 0.08
+GROUND_MARGIN_MIN_M = 20.0
 #: Material lighting in renders: a share of flat light plus the lights' diffuse share.
 AMBIENT = 0.4
 DIFFUSE = 0.7
@@ -256,6 +260,8 @@ class _ShadowMap:
 
 @dataclass
 class RenderOptions:
+    """What the ``png`` output's options ask of a render (see its parameters)."""
+
     width: int = 1600
     height: int = 1000
     azimuth_deg: float = 150.0
@@ -397,7 +403,7 @@ _DEFAULT_ATMOSPHERE = Scene().atmosphere
 def _ground_plane(pv, bounds: np.ndarray):
     """A flat ground under the framed content, with a margin."""
     size = bounds[1][:2] - bounds[0][:2]
-    margin = float(max(size.max() * 0.08, 20.0))
+    margin = float(max(size.max() * GROUND_MARGIN_SHARE, GROUND_MARGIN_MIN_M))
     centre = bounds.mean(axis=0)
     return pv.Plane(center=(centre[0], centre[1], bounds[0][2] - 0.05), direction=(0, 0, 1),
                     i_size=float(size[0]) + 2 * margin, j_size=float(size[1]) + 2 * margin)

@@ -15,4 +15,5 @@ FIRST_PARTY: dict[str, tuple[str, str]] = {
     "terrain": ("vcm-terrain", "./plugins/terrain"),
     "tree_maker": ("vcm-tree-maker", "./plugins/tree_maker"),
     "environment": ("vcm-environment", "./plugins/environment"),
+    "city_shader": ("vcm-city-shader", "./plugins/city_shader"),
 }

@@ -4,8 +4,10 @@ from __future__ import annotations
 
 import contextlib
 import gc
+import json
 import sys
 import time
+from copy import deepcopy
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TextIO
@@ -16,7 +18,7 @@ from vcm_core.context import StepContext
 from vcm_core.errors import LocationError, StepError, VcmError
 from vcm_core.framing import frame_camera
 from vcm_core.geo import GeoFrame, GeoPoint
-from vcm_core.recipe.model import Recipe
+from vcm_core.recipe.model import Output, Recipe
 from vcm_core.registry import Registry
 from vcm_core.scene import Scene, Sun
 
@@ -135,6 +137,29 @@ def _explain_empty(report: RunReport) -> str:
     return "\n".join(lines)
 
 
+def _branch(scene: Scene, out: Output, recipe: Recipe, report: RunReport, stream: TextIO,
+            tty: bool | None) -> Scene:
+    """A copy of the finished scene with ``out``'s own steps run on it (the scene's ground,
+    read-only, is shared)."""
+    copy = deepcopy(scene, {id(scene.ground): scene.ground})
+    for n, step in enumerate(out.steps):
+        ctx = StepContext(label=f"[outputs[{out.index}] {n + 1}/{len(out.steps)}] {step.use}",
+                          base_dir=recipe.base_dir, location=recipe.location, stream=stream, tty=tty)
+        stream.write(f"{ctx.label}\n")
+        t0 = time.perf_counter()
+        try:
+            run_step(step.instantiate(), copy, ctx)
+        except VcmError:
+            raise
+        except Exception as exc:
+            raise StepError(f"outputs[{out.index}].steps[{step.index}] ({step.use}) failed: "
+                            f"{type(exc).__name__}: {exc}") from exc
+        report.entries.append((step.label, time.perf_counter() - t0, dict(ctx.counts), ctx.warnings))
+        if ctx.facts:
+            report.facts[step.label] = dict(ctx.facts)
+    return copy
+
+
 def _run(recipe: Recipe, registry: Registry, *, stream: TextIO | None, tty: bool | None,
          allow_empty: bool) -> tuple[Scene, RunReport]:
     stream = stream if stream is not None else sys.stderr
@@ -182,14 +207,21 @@ def _run(recipe: Recipe, registry: Registry, *, stream: TextIO | None, tty: bool
             stream.write(f"warning: {note}\n")
     if not scene.cameras:
         scene.cameras.append(frame_camera(scene))
+    branches: dict[str, Scene] = {}  # outputs' own steps, by their recipe text: one copy each
     with staged_outputs() as stage:
         for out in recipe.outputs:
+            target = scene
+            if out.steps:
+                key = json.dumps(recipe.data["outputs"][out.index].get("steps"), sort_keys=True)
+                if key not in branches:
+                    branches[key] = _branch(scene, out, recipe, report, stream, tty)
+                target = branches[key]
             ctx = StepContext(label=f"output {out.format}", base_dir=recipe.base_dir,
                               location=recipe.location, stream=stream, tty=tty)
             t0 = time.perf_counter()
             tmp = stage(out.path)
             try:
-                out.exporter.configured(out.options).write(scene, tmp, ctx)
+                out.exporter.configured(out.options).write(target, tmp, ctx)
             except VcmError:
                 raise
             except Exception as exc:

@@ -62,7 +62,8 @@ class Primitive:
     ``morph_targets`` maps a target name to per-vertex position offsets. Skinned
     primitives (of a node with a :class:`Skeleton`) give each vertex up to four
     ``joints`` (indices into the skeleton, uint8 or uint16) and their ``weights``
-    (float32, rows summing to 1).
+    (float32, rows summing to 1). ``colors`` are per-vertex linear RGBA (float32,
+    glTF's ``COLOR_0``), multiplied with the material's colour, as baked tones.
     """
 
     vertices: np.ndarray
@@ -73,6 +74,7 @@ class Primitive:
     morph_targets: dict[str, np.ndarray] = field(default_factory=dict)
     joints: np.ndarray | None = None
     weights: np.ndarray | None = None
+    colors: np.ndarray | None = None
     #: False skips the index range check, for generators that build faces themselves.
     check: InitVar[bool] = True
 
@@ -102,7 +104,7 @@ class Primitive:
         """
         prim = object.__new__(cls)
         prim.vertices, prim.faces, prim.material, prim.normals, prim.uvs = vertices, faces, material, normals, uvs
-        prim.morph_targets, prim.joints, prim.weights = {}, None, None
+        prim.morph_targets, prim.joints, prim.weights, prim.colors = {}, None, None, None
         return prim
 
     @property
@@ -122,7 +124,7 @@ class Primitive:
 def merge_by_material(prims: list[Primitive]) -> list[Primitive]:
     """One primitive per material (in material order), concatenating the given ones.
 
-    Normals and UVs are kept when every merged primitive has them. A material with
+    Normals, UVs and colours are kept when every merged primitive has them. A material with
     one primitive keeps that primitive (and the arrays it shares with others).
     """
     by: dict[int, list[Primitive]] = {}
@@ -137,10 +139,32 @@ def merge_by_material(prims: list[Primitive]) -> list[Primitive]:
         base = np.cumsum([0] + [len(p.vertices) for p in group[:-1]])
         normals = np.concatenate([p.normals for p in group]) if all(p.normals is not None for p in group) else None
         uvs = np.concatenate([p.uvs for p in group]) if all(p.uvs is not None for p in group) else None
+        colors = np.concatenate([p.colors for p in group]) if all(p.colors is not None for p in group) else None
         out.append(Primitive(np.concatenate([p.vertices for p in group]),
                              np.concatenate([p.faces + np.uint32(b) for p, b in zip(group, base)]),
-                             material, normals=normals, uvs=uvs))
+                             material, normals=normals, uvs=uvs, colors=colors))
     return out
+
+
+@dataclass
+class Lines:
+    """Line segments with one material, exported as a glTF primitive of mode LINES.
+
+    ``vertices`` (n, 3) ENU metres, ``segments`` (m, 2) indices into them. Viewers
+    draw them one pixel wide (WebGL has no wider lines); ``width_px`` is what renders
+    that can draw wider ones use.
+    """
+
+    vertices: np.ndarray
+    segments: np.ndarray
+    material: int = 0
+    width_px: float = 1.0
+
+    def __post_init__(self) -> None:
+        self.vertices = np.ascontiguousarray(self.vertices, dtype=np.float64).reshape(-1, 3)
+        self.segments = np.ascontiguousarray(self.segments, dtype=np.uint32).reshape(-1, 2)
+        if len(self.segments) and int(self.segments.max()) >= len(self.vertices):
+            raise ValueError("segment index out of range")
 
 
 @dataclass
@@ -208,6 +232,8 @@ class Node:
     attachments: dict[str, bytes] = field(default_factory=dict)
     #: Copies of this node's primitives (relative to ``translation``), drawn at each place.
     instances: Instances | None = None
+    #: Line primitives drawn with the node's triangles (feature edges, outlines).
+    lines: list[Lines] = field(default_factory=list)
 
     @property
     def triangle_count(self) -> int:
@@ -220,8 +246,12 @@ class Sun:
 
     azimuth_deg: float = 210.0  # clockwise from north
     elevation_deg: float = 40.0
+    #: The glTF light's intensity, on the scale viewers expose a sun at (about 3 on a
+    #: clear day: a viewer showing a scene at its own exposure would burn a sun of
+    #: 100,000 lux to white); the physical illuminance, where known, is ``illuminance_lux``.
     intensity_lux: float = 3.0
     color: tuple[float, float, float] = (1.0, 0.97, 0.92)
+    illuminance_lux: float | None = None
 
     @property
     def up(self) -> bool:
@@ -289,8 +319,10 @@ class Atmosphere:
     sky_horizon: tuple[float, float, float] = field(default_factory=lambda: srgb_to_linear(_DEFAULT_SKY))
     sun_strength: float = 1.0
     sky_strength: float = 1.0
-    #: Horizontal illuminance from the sky alone (lux): the glTF's light when the sun is down.
+    #: Horizontal illuminance from the sky alone (lux).
     sky_lux: float = 0.0
+    #: The glTF's light when the sun is down (on the viewers' scale of ``Sun.intensity_lux``).
+    sky_intensity: float = 0.0
     fog: Fog | None = None
 
     def describe(self) -> dict[str, Any]:

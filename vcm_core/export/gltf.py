@@ -18,7 +18,7 @@ import numpy as np
 import orjson
 
 from vcm_core import __version__
-from vcm_core.scene import Camera, Node, Primitive, Scene
+from vcm_core.scene import Camera, Lines, Node, Primitive, Scene
 
 ARRAY_BUFFER, ELEMENT_ARRAY_BUFFER = 34962, 34963
 FLOAT, UNSIGNED_BYTE, UNSIGNED_SHORT, UNSIGNED_INT = 5126, 5121, 5123, 5125
@@ -457,9 +457,14 @@ class GltfBuilder:
         index_type = np.uint16 if n < 65536 else np.uint32
         indices = self._shared(faces, index_type, self._index_accessor, faces, index_type)
         plain = _Prim(position, normal, texcoord, indices, self.material_index.get(prim.material, -1))
-        if not (skin or extra_attributes or prim.morph_targets):
+        if not (skin or extra_attributes or prim.morph_targets or prim.colors is not None):
             return plain
         out = plain.json()
+        if prim.colors is not None:
+            colors = np.asarray(prim.colors, dtype=np.float32)
+            if colors.shape[1] == 3:
+                colors = np.column_stack([colors, np.ones(len(colors), np.float32)])
+            out["attributes"]["COLOR_0"] = self.accessor("vec4", np.clip(colors, 0.0, 1.0), "VEC4")
         out["attributes"].update(skin)
         out["attributes"].update(extra_attributes or {})
         if prim.morph_targets:
@@ -490,7 +495,7 @@ class GltfBuilder:
             faces = prim.faces
             if not len(faces):
                 continue
-            if (prim.joints is not None or prim.morph_targets
+            if (prim.joints is not None or prim.morph_targets or prim.colors is not None
                     or (prim.uvs is not None and prim.material in textured)):
                 out.append(self.primitive(prim))
                 continue
@@ -558,8 +563,19 @@ class GltfBuilder:
             self.doc["scenes"][0]["nodes"].append(index)
         return index
 
+    def line_primitive(self, lines: Lines) -> dict[str, Any]:
+        """A primitive of mode LINES (1)."""
+        position = self.accessor("vec3", lines.vertices, "VEC3", minmax=True)
+        index_type = np.uint16 if len(lines.vertices) < 65536 else np.uint32
+        indices = self._index_accessor(lines.segments.reshape(-1, 1), index_type)
+        out: dict[str, Any] = {"attributes": {"POSITION": position}, "indices": indices, "mode": 1}
+        if lines.material in self.material_index:
+            out["material"] = self.material_index[lines.material]
+        return out
+
     def scene_node(self, node: Node) -> int:
-        prims = self.primitives(node.primitives)
+        prims: list[Any] = self.primitives(node.primitives)
+        prims += [self.line_primitive(lines) for lines in node.lines if len(lines.segments)]
         entry: dict[str, Any] = {"name": node.name}
         names = list(node.primitives[0].morph_targets) if node.primitives else []
         if prims:
@@ -642,15 +658,19 @@ class GltfBuilder:
     def sun(self, scene: Scene) -> None:
         """The sun as a directional light; with the sun below the horizon, the sky's
         light (moonless night or twilight) falling straight down instead, if any."""
+        extras: dict[str, Any] = {"azimuth_deg": scene.sun.azimuth_deg, "elevation_deg": scene.sun.elevation_deg}
         if scene.sun.up:
             light = {"name": "sun", "type": "directional", "color": [float(c) for c in scene.sun.color],
                      "intensity": float(scene.sun.intensity_lux)}
             towards = scene.sun.direction_to_sun()
-        elif scene.atmosphere.sky_lux > 0.0:
+            if scene.sun.illuminance_lux is not None:
+                extras["illuminance_lux"] = scene.sun.illuminance_lux
+        elif scene.atmosphere.sky_intensity > 0.0:
             light = {"name": "sky", "type": "directional",
                      "color": [float(c) for c in scene.atmosphere.sky_zenith],
-                     "intensity": float(scene.atmosphere.sky_lux)}
+                     "intensity": float(scene.atmosphere.sky_intensity)}
             towards = np.array([0.0, 0.0, 1.0])
+            extras["illuminance_lux"] = scene.atmosphere.sky_lux
         else:
             return
         direction = -enu_to_gltf(towards[None, :].astype(np.float64))[0].astype(np.float64)
@@ -658,8 +678,7 @@ class GltfBuilder:
         ext["lights"].append(light)
         self.node({"name": light["name"], "rotation": _quat_from_to(np.array([0.0, 0.0, -1.0]), direction),
                    "extensions": {"KHR_lights_punctual": {"light": len(ext["lights"]) - 1}},
-                   "extras": {"azimuth_deg": scene.sun.azimuth_deg,
-                              "elevation_deg": scene.sun.elevation_deg}})
+                   "extras": extras})
         self.extensions_used.add("KHR_lights_punctual")
 
     def camera(self, cam: Camera) -> int:

@@ -60,9 +60,9 @@ def _merged(b: GltfBuilder, scene: Scene, tile_size_m: float) -> None:
         prims = [p for p in node.primitives if p.triangle_count]
         if not prims:
             continue
-        # Instanced nodes (trees) and the sky's dome, which holds every tile: a node of their
-        # own, as in the nodes layout.
-        if node.instances is not None or node.kind == "sky":
+        # Instanced nodes (trees), the sky's dome, which holds every tile, and nodes with
+        # lines: a node of their own, as in the nodes layout.
+        if node.instances is not None or node.kind == "sky" or node.lines:
             b.scene_node(node)
             continue
         # One reduction per node, not two per primitive: a city has a million primitives.
@@ -105,9 +105,13 @@ def _tile_primitive(b: GltfBuilder, scene: Scene, parts: list[tuple[int, Primiti
     if any(p.uvs is not None for p in prims):
         uvs = np.concatenate([p.uvs if p.uvs is not None else np.zeros((len(p.vertices), 2), np.float32)
                               for p in prims])
+    colors = None
+    if any(p.colors is not None for p in prims):  # baked tones; white (the material's own) elsewhere
+        colors = np.concatenate([p.colors if p.colors is not None else np.ones((len(p.vertices), 4), np.float32)
+                                 for p in prims])
     prim = Primitive(verts, faces, material,
                      normals=np.concatenate([p.normals for p in prims]) if has_normals else None, uvs=uvs,
-                     check=False)
+                     colors=colors, check=False)
     fid_all = np.repeat(np.array(fid_list, dtype=np.float32), counts)
     feature = b.accessor("scalar", fid_all, "SCALAR")
     entry = b.primitive(prim, {"_FEATURE_ID_0": feature})

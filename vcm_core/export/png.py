@@ -79,7 +79,7 @@ class _Part:
     casts_shadow: bool
 
 
-def _parts(scene: Scene, extra: list | None = None) -> Iterator[_Part]:
+def _parts(scene: Scene) -> Iterator[_Part]:
     import pyvista as pv
 
     grouped: dict[tuple[int, bool], list] = {}
@@ -87,22 +87,55 @@ def _parts(scene: Scene, extra: list | None = None) -> Iterator[_Part]:
         casts = node.kind != SKY_KIND
         for prim in node.primitives:
             if prim.triangle_count:
-                grouped.setdefault((prim.material, casts), []).append(_placed(node, prim))
+                grouped.setdefault((prim.material, casts), []).append((*_placed(node, prim), _colors(node, prim)))
     for material, casts in sorted(grouped):
         parts = grouped[(material, casts)]
-        sizes = np.array([len(v) for v, _, _ in parts])
+        sizes = np.array([len(v) for v, _, _, _ in parts])
         starts = np.concatenate([[0], np.cumsum(sizes)[:-1]])
-        verts = np.concatenate([v for v, _, _ in parts])
-        faces = np.concatenate([f.astype(np.int64) + s for (_, f, _), s in zip(parts, starts)])
+        verts = np.concatenate([v for v, _, _, _ in parts])
+        faces = np.concatenate([f.astype(np.int64) + s for (_, f, _, _), s in zip(parts, starts)])
         cells = np.hstack([np.full((len(faces), 1), 3, dtype=np.int64), faces]).ravel()
         mesh = pv.PolyData(verts, cells)
-        if all(uv is not None for _, _, uv in parts):
-            uv = np.concatenate([u for _, _, u in parts]).astype(np.float64)
+        if all(uv is not None for _, _, uv, _ in parts):
+            uv = np.concatenate([u for _, _, u, _ in parts]).astype(np.float64)
             mesh.active_texture_coordinates = np.column_stack([uv[:, 0], 1.0 - uv[:, 1]])  # VTK's v points up
+        if any(c is not None for _, _, _, c in parts):
+            colors = np.concatenate([c if c is not None else np.ones((len(v), 3)) for v, _, _, c in parts])
+            mesh.point_data["vertex_colors"] = colors
         yield _Part(material, mesh, casts)
 
 
+def _colors(node, prim) -> np.ndarray | None:
+    """A primitive's vertex colours (linear RGB, float64), every copy's where instanced."""
+    if prim.colors is None:
+        return None
+    rgb = np.asarray(prim.colors, dtype=np.float64)[:, :3]
+    return np.tile(rgb, (len(node.instances), 1)) if node.instances is not None else rgb
+
+
+def _line_meshes(scene: Scene) -> list[tuple[int, float, object]]:
+    """Every node's lines as (material, width in pixels, VTK mesh), one per material and width."""
+    import pyvista as pv
+
+    grouped: dict[tuple[int, float], list] = {}
+    for node in scene.nodes:
+        for lines in node.lines:
+            if len(lines.segments):
+                grouped.setdefault((lines.material, lines.width_px), []).append(
+                    (lines.vertices + np.asarray(node.translation, dtype=np.float64), lines.segments))
+    out = []
+    for material, width in sorted(grouped):
+        parts = grouped[(material, width)]
+        starts = np.concatenate([[0], np.cumsum([len(v) for v, _ in parts])[:-1]])
+        verts = np.concatenate([v for v, _ in parts])
+        segments = np.concatenate([seg.astype(np.int64) + s for (_, seg), s in zip(parts, starts)])
+        cells = np.hstack([np.full((len(segments), 1), 2, dtype=np.int64), segments]).ravel()
+        out.append((material, width, pv.PolyData(verts, lines=cells)))
+    return out
+
+
 def _texture(png: bytes, cutoff: float | None):
+    """A VTK texture of the image, mipmapped and filtered as glTF viewers sample it."""
     import pyvista as pv
     from PIL import Image
 
@@ -110,8 +143,12 @@ def _texture(png: bytes, cutoff: float | None):
     if cutoff is not None:  # cut, not blended, as glTF's MASK
         rgba = np.array(picture.convert("RGBA"))
         rgba[..., 3] = np.where(rgba[..., 3] >= 255 * cutoff, 255, 0)
-        return pv.Texture(rgba)
-    return pv.Texture(np.asarray(picture.convert("RGB")))
+        texture = pv.Texture(rgba)
+    else:
+        texture = pv.Texture(np.asarray(picture.convert("RGB")))
+    texture.mipmap = True
+    texture.interpolate = True
+    return texture
 
 
 def _scaled_uvs(mesh, scale: float):
@@ -131,6 +168,12 @@ def _add_part(plotter, part: _Part, mat: Material | None, *, lit: bool = True) -
     if mat is not None and mat.texture_png and part.mesh.active_texture_coordinates is not None:
         plotter.add_mesh(part.mesh, texture=_texture(mat.texture_png, mat.alpha_cutoff), smooth_shading=False,
                          culling=culling, **shading)
+    elif "vertex_colors" in part.mesh.point_data:  # baked tones, times the material's colour
+        base = np.asarray(mat.color[:3] if mat else (1.0, 1.0, 1.0), dtype=np.float64)
+        linear = np.clip(np.asarray(part.mesh.point_data["vertex_colors"]) * base, 0.0, 1.0)
+        srgb = np.where(linear <= 0.0031308, 12.92 * linear, 1.055 * np.power(linear, 1 / 2.4) - 0.055)
+        part.mesh.point_data["rgb"] = np.rint(srgb * 255).astype(np.uint8)
+        plotter.add_mesh(part.mesh, scalars="rgb", rgb=True, smooth_shading=False, culling=culling, **shading)
     else:
         color = _srgb(mat.color) if mat else (0.8, 0.8, 0.8)
         plotter.add_mesh(part.mesh, color=color, smooth_shading=False, culling=culling, **shading)
@@ -294,6 +337,7 @@ class Renderer:
         os.environ.setdefault("VTK_DEFAULT_OPENGL_WINDOW", "vtkEGLRenderWindow")
         self.scene, self.options = scene, options
         self.parts = list(_parts(scene))
+        self.lines = _line_meshes(scene)
         self.bounds = framed_bounds(scene)
         if options.ground and scene.ground is None and self.bounds is not None:
             self.parts.append(_Part(-1, _ground_plane(pv, self.bounds), True))
@@ -339,6 +383,10 @@ class Renderer:
                 _add_emissive(plotter, part, mat)
             else:
                 _add_part(plotter, part, mat)
+        for material, width, mesh in self.lines:
+            mat = self.scene.materials.get(material)
+            color = (0.0, 0.0, 0.0) if emissive_only or mat is None else _srgb(mat.color)
+            plotter.add_mesh(mesh, color=color, line_width=width, lighting=False)
         return plotter, reach
 
     def render(self) -> np.ndarray:

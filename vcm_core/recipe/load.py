@@ -49,6 +49,9 @@ OUTPUT = Schema(**{
     "format": Param("str", help="an output format, e.g. glb, gltf, png"),
     "path": Param("str", help="the file to write, relative to the recipe (or to -o DIR)"),
     "with": Param("mapping", {}, "the exporter's parameters"),
+    "steps": Param("list", [], "steps run on a copy of the finished scene for this output alone (a "
+                   "style, say), so one recipe writes several versions of one city; outputs with the same "
+                   "steps share one copy", item=Param("mapping")),
 })
 TOP = Schema(
     vcm=Param("int", help=f"the recipe schema version (this vcm reads {SCHEMA_VERSION})"),
@@ -97,26 +100,7 @@ def load_recipe(path: str | Path, registry: Registry, overrides: list[str] | Non
     raw_location = raw_scene.get("location") if isinstance(raw_scene.get("location"), dict) else {}
     location = _location(scene.get("location"), raw_location, found)
 
-    steps: list[Step] = []
-    for i, raw in enumerate(top.get("steps") or []):
-        if not isinstance(raw, dict):
-            continue
-        checked, issues = STEP.validate(raw, ("steps", i), base)
-        found.extend(issues)
-        use = checked.get("use")
-        if not isinstance(use, str):
-            continue
-        info = registry.components.get(use)
-        if info is None or info.kind not in STEP_KINDS:
-            what = f"{use!r} is a {info.kind}, not a recipe step" if info else f"unknown component {use!r}"
-            found.add(("steps", i, "use"), what, tuple(registry.suggest(use, STEP_KINDS)))
-            continue
-        options, issues = info.cls.params.validate(checked.get("with") or {}, ("steps", i, "with"), base)
-        found.extend(issues)
-        if not issues:
-            found.extend(_own_checks(info.cls, options, ("steps", i, "with")))
-        label = checked.get("name") or use
-        steps.append(Step(i, use, options, info.cls, label))
+    steps = _steps(top.get("steps") or [], ("steps",), registry, base, found)
     if not steps and not found.problems and isinstance(top.get("steps"), list):
         found.add(("steps",), "a recipe needs at least one step")
 
@@ -153,7 +137,9 @@ def load_recipe(path: str | Path, registry: Registry, overrides: list[str] | Non
         if problem is not None:
             found.add(("outputs", i, "path"), f"cannot write this output: {problem}")
             continue
-        outputs.append(Output(i, fmt, destination, options, info.cls))
+        branch = _steps(checked.get("steps") or [], ("outputs", i, "steps"), registry, base, found,
+                        label=f"outputs[{i}] ")
+        outputs.append(Output(i, fmt, destination, options, info.cls, branch))
 
     if found.problems:
         raise RecipeError(found.problems)
@@ -165,6 +151,32 @@ def load_recipe(path: str | Path, registry: Registry, overrides: list[str] | Non
         location.sources = tuple(_input_files(steps))
     return Recipe(path=path, base_dir=base, name=scene.get("name") or "scene", location=location,
                   steps=steps, outputs=outputs, digest=digest, sun=scene.get("sun"), data=data)
+
+
+def _steps(raws: list[Any], at: tuple[str | int, ...], registry: Registry, base: Path, found: _Collector,
+           label: str = "") -> list[Step]:
+    """The steps listed at ``at`` (the recipe's, or an output's own), each resolved to its
+    component and its options validated; problems go to ``found``."""
+    steps: list[Step] = []
+    for i, raw in enumerate(raws):
+        if not isinstance(raw, dict):
+            continue
+        checked, issues = STEP.validate(raw, (*at, i), base)
+        found.extend(issues)
+        use = checked.get("use")
+        if not isinstance(use, str):
+            continue
+        info = registry.components.get(use)
+        if info is None or info.kind not in STEP_KINDS:
+            what = f"{use!r} is a {info.kind}, not a recipe step" if info else f"unknown component {use!r}"
+            found.add((*at, i, "use"), what, tuple(registry.suggest(use, STEP_KINDS)))
+            continue
+        options, issues = info.cls.params.validate(checked.get("with") or {}, (*at, i, "with"), base)
+        found.extend(issues)
+        if not issues:
+            found.extend(_own_checks(info.cls, options, (*at, i, "with")))
+        steps.append(Step(i, use, options, info.cls, label + (checked.get("name") or use)))
+    return steps
 
 
 def _own_checks(cls: type[Component], options: dict[str, Any], path: tuple[str | int, ...]) -> list[Issue]:

@@ -55,6 +55,8 @@ class Output:
     path: Path
     options: dict[str, Any]
     exporter: type[Exporter]
+    #: Steps run on a copy of the finished scene before this output is written.
+    steps: list[Step] = field(default_factory=list)
 
 
 @dataclass

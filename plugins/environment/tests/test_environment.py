@@ -178,7 +178,9 @@ def test_a_summer_morning_is_a_validator_clean_glb_with_sun_fog_sky_and_cameras(
     doc, _ = read_glb(path.read_bytes())
     light = doc["extensions"]["KHR_lights_punctual"]["lights"][0]
     assert light["name"] == "sun" and light["type"] == "directional"
-    assert 40_000 < light["intensity"] < 110_000  # lux, at 36°
+    assert light["intensity"] == pytest.approx(3.0 * scene.atmosphere.sun_strength)  # a viewer's sun
+    sun_node = next(n for n in doc["nodes"] if n.get("name") == "sun")
+    assert 40_000 < sun_node["extras"]["illuminance_lux"] < 110_000  # lux, at 36°
     assert light["color"][0] == 1.0 and light["color"][2] < light["color"][0]  # warmer than noon
     extras = doc["scenes"][0]["extras"]["environment"]
     assert extras["fog"] == {"mode": "exponential", "color": extras["sky"]["horizon"], "density": 0.002}
@@ -225,6 +227,7 @@ def test_at_night_the_sun_is_gone_and_facades_have_lit_windows(tmp_path):
     assert_valid_gltf(tmp_path / "out.glb")
     lights = doc["extensions"]["KHR_lights_punctual"]["lights"]
     assert [light["name"] for light in lights] == ["sky"] and lights[0]["intensity"] < 0.01
+    assert next(n for n in doc["nodes"] if n.get("name") == "sky")["extras"]["illuminance_lux"] < 0.01
     lit = [m for m in doc["materials"] if "emissiveTexture" in m]
     assert lit, "no facade material got windows"
     transform = lit[0]["emissiveTexture"]["extensions"]["KHR_texture_transform"]

@@ -41,6 +41,9 @@ TWILIGHT_LUX = ((0.0, 700.0), (-2.0, 150.0), (-6.0, 3.0), (-12.0, 0.008), (-18.0
 #: A picture's exposure is set for this much light or more (lux); dimmer scenes look
 #: darker, as they would to a camera on automatic exposure with a limit.
 EXPOSURE_FLOOR_LUX = 6_000.0
+#: A viewer's sun: the glTF light's intensity for a sun of full strength (as glTF files
+#: carry suns for viewers that show them at their own exposure).
+VIEWER_SUN_INTENSITY = 3.0
 #: The least sky light a render keeps at night (the city is still seen, by moon and
 #: street light), as a share of a day's.
 NIGHT_SKY_STRENGTH = 0.25
@@ -88,6 +91,17 @@ class Daylight:
     def sun_strength(self) -> float:
         """The sun's share of a render's light, exposed as :data:`EXPOSURE_FLOOR_LUX` says."""
         return min(self.sun_lux / max(self.sun_lux + self.sky_lux, EXPOSURE_FLOOR_LUX), 1.0)
+
+    @property
+    def viewer_sun(self) -> float:
+        """The glTF sun's intensity: :data:`VIEWER_SUN_INTENSITY` times its strength."""
+        return VIEWER_SUN_INTENSITY * self.sun_strength
+
+    @property
+    def viewer_sky(self) -> float:
+        """The glTF sky light's intensity with the sun down: as bright as its share of a
+        day's exposure."""
+        return VIEWER_SUN_INTENSITY * min(self.sky_lux / EXPOSURE_FLOOR_LUX, 1.0)
 
     @property
     def sky_strength(self) -> float:

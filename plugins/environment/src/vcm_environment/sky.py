@@ -147,8 +147,8 @@ class Sky(SceneGenerator):
                              pressure_hpa=o["pressure_hpa"], temperature_c=o["temperature_c"])
         az, el = float(pos.azimuth_deg[0]), float(pos.elevation_deg[0])
         light = daylight(el, float(pos.distance_au[0]))
-        return Sun(azimuth_deg=round(az, 6), elevation_deg=round(el, 6), intensity_lux=round(light.sun_lux, 3),
-                   color=light.sun_color), light
+        return Sun(azimuth_deg=round(az, 6), elevation_deg=round(el, 6), intensity_lux=round(light.viewer_sun, 6),
+                   color=light.sun_color, illuminance_lux=round(light.sun_lux, 3)), light
 
     def atmosphere(self, light: Daylight) -> Atmosphere:
         fog = None
@@ -158,7 +158,7 @@ class Sky(SceneGenerator):
             fog = Fog(mode=f["mode"], color=colour, density=f["density"], start_m=f["start_m"], end_m=f["end_m"])
         return Atmosphere(sky_zenith=light.sky_zenith, sky_horizon=light.sky_horizon,
                           sun_strength=light.sun_strength, sky_strength=light.sky_strength,
-                          sky_lux=light.sky_lux, fog=fog)
+                          sky_lux=light.sky_lux, sky_intensity=light.viewer_sky, fog=fog)
 
     def generate(self, scene: Scene, ctx: StepContext) -> None:
         if scene.frame is None:
@@ -227,6 +227,7 @@ class Sky(SceneGenerator):
             atmosphere = self.atmosphere(light)
             frames.append({"time": moment.isoformat(), "azimuth_deg": sun.azimuth_deg,
                            "elevation_deg": sun.elevation_deg, "intensity_lux": sun.intensity_lux,
+                           "illuminance_lux": sun.illuminance_lux, "sky_intensity": atmosphere.sky_intensity,
                            "color": list(sun.color), "sky_zenith": list(atmosphere.sky_zenith),
                            "sky_horizon": list(atmosphere.sky_horizon), "sun_strength": atmosphere.sun_strength,
                            "sky_strength": atmosphere.sky_strength, "sky_lux": atmosphere.sky_lux})

@@ -18,10 +18,12 @@ from vcm_environment.sky import FRAMES_KEY
 def frame_light(scene: Scene, frame: dict) -> tuple[Sun, object]:
     """The sun and atmosphere of one time-lapse frame (the scene's fog kept)."""
     sun = Sun(azimuth_deg=frame["azimuth_deg"], elevation_deg=frame["elevation_deg"],
-              intensity_lux=frame["intensity_lux"], color=tuple(frame["color"]))  # type: ignore[arg-type]
+              intensity_lux=frame["intensity_lux"], color=tuple(frame["color"]),  # type: ignore[arg-type]
+              illuminance_lux=frame.get("illuminance_lux"))
     atmosphere = dataclasses.replace(scene.atmosphere, sky_zenith=tuple(frame["sky_zenith"]),
                                      sky_horizon=tuple(frame["sky_horizon"]), sun_strength=frame["sun_strength"],
-                                     sky_strength=frame["sky_strength"], sky_lux=frame["sky_lux"])
+                                     sky_strength=frame["sky_strength"], sky_lux=frame["sky_lux"],
+                                     sky_intensity=frame.get("sky_intensity", 0.0))
     return sun, atmosphere
 
 

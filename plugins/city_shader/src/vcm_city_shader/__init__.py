@@ -1,0 +1,3 @@
+"""vcm-city-shader: non-photorealistic styles baked into geometry and materials."""
+
+__version__ = "0.1.0"

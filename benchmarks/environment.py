@@ -19,15 +19,15 @@ from __future__ import annotations
 import argparse
 import dataclasses
 import io
-import math
 import statistics
 import time
 from pathlib import Path
 
 import numpy as np
+from cities import box_city
 
 from vcm_core.export.png import Renderer, RenderOptions
-from vcm_core.scene import Atmosphere, Fog, Material, Node, Primitive, Scene
+from vcm_core.scene import Atmosphere, Fog, Scene
 from vcm_environment.solar import delta_t_seconds, solar_position
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -79,24 +79,6 @@ def default_city() -> Scene:
     recipe = load_recipe(ROOT / "recipes" / "default.yaml", registry, [])
     recipe.outputs = []
     scene, _ = run_recipe(recipe, registry, stream=io.StringIO())
-    return scene
-
-
-def box_city(count: int) -> Scene:
-    """``count`` box buildings 14 m apart, 6-40 m tall, with the default recipe's sky."""
-    from vcm_core.geo import GeoFrame, GeoPoint
-
-    rng = np.random.default_rng(7)
-    side = int(math.ceil(math.sqrt(count)))
-    scene = Scene(name="boxes", frame=GeoFrame(GeoPoint(60.17, 24.94)))
-    scene.materials[1] = Material(1, "wall", color=(0.7, 0.66, 0.6, 1.0))
-    corners = np.array([[x, y, z] for z in (0, 1) for y in (0, 1) for x in (0, 1)], dtype=np.float64)
-    faces = np.array([[0, 2, 1], [1, 2, 3], [4, 5, 6], [5, 7, 6], [0, 1, 4], [1, 5, 4],
-                      [2, 6, 3], [3, 6, 7], [0, 4, 2], [2, 4, 6], [1, 3, 5], [3, 7, 5]], dtype=np.uint32)
-    for i in range(count):
-        size = np.array([rng.uniform(6, 11), rng.uniform(6, 11), rng.uniform(6, 40)])
-        origin = np.array([(i % side) * 14.0, (i // side) * 14.0, 0.0]) - side * 7.0
-        scene.add(Node(f"b{i}", [Primitive(corners * size + origin, faces, 1)], kind="building"))
     return scene
 
 

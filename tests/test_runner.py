@@ -140,3 +140,48 @@ def test_earlier_steps_are_told_what_later_ones_rebuild(tmp_path, registry):
     Seen.given.clear()
     run_recipe(load_recipe(path, registry), registry, stream=io.StringIO(), tty=False, allow_empty=True)
     assert Seen.given == [frozenset({"building"}), frozenset(), frozenset()]
+
+
+BRANCHED = """vcm: 1
+scene: {name: t}
+steps:
+  - use: example.boxes
+outputs:
+  - {format: glb, path: out/plain.glb}
+  - {format: glb, path: out/red.glb, steps: [{use: example.tint, with: {red: 1.0}}]}
+  - {format: gltf, path: out/red.gltf, steps: [{use: example.tint, with: {red: 1.0}}]}
+  - {format: glb, path: out/dark.glb, steps: [{use: example.tint, with: {red: 0.0}}]}
+"""
+
+
+def test_an_outputs_own_steps_run_on_a_copy_shared_by_outputs_with_the_same_steps(tmp_path, registry):
+    import json
+
+    from vcm_core.testing.gltf import read_glb
+
+    (tmp_path / "r.yaml").write_text(BRANCHED)
+    scene, report = run_recipe(load_recipe(tmp_path / "r.yaml", registry), registry, stream=io.StringIO())
+    reds = {}
+    for name in ("plain", "red", "dark"):
+        doc, _ = read_glb((tmp_path / "out" / f"{name}.glb").read_bytes())
+        reds[name] = doc["materials"][0]["pbrMetallicRoughness"]["baseColorFactor"][0]
+    assert reds["red"] == 1.0 and reds["dark"] == 0.0 and reds["plain"] not in (0.0, 1.0)
+    assert scene.materials[min(scene.materials)].color[0] == reds["plain"]  # the scene itself is untouched
+    gltf = json.loads((tmp_path / "out" / "red.gltf").read_text())
+    assert gltf["materials"][0]["pbrMetallicRoughness"]["baseColorFactor"][0] == 1.0
+    branch_steps = [label for label, *_ in report.entries if label.startswith("outputs[")]
+    assert branch_steps == ["outputs[1] example.tint", "outputs[3] example.tint"]  # red.gltf shared red.glb's copy
+
+
+def test_an_outputs_steps_are_checked_before_anything_runs(tmp_path, registry):
+    from vcm_core.recipe.errors import RecipeError
+
+    bad = BRANCHED.replace("red: 0.0", "red: 7.0")
+    bad = bad.replace("example.tint, with: {red: 1.0}}]}\n  - {format: gltf", "example.tnt}]}\n  - {format: gltf")
+    (tmp_path / "r.yaml").write_text(bad)
+    with pytest.raises(RecipeError) as err:
+        load_recipe(tmp_path / "r.yaml", registry)
+    text = str(err.value)
+    assert "outputs[1].steps[0].use" in text and "example.tint" in text  # the closest name
+    assert "outputs[3].steps[0].with.red" in text
+    assert not (tmp_path / "out").exists()

@@ -11,7 +11,7 @@ import pytest
 import trimesh
 
 from vcm_city_shader import cel, hatching, lines
-from vcm_city_shader.faces import face_normals, lambert, light_direction, welded
+from vcm_city_shader.faces import face_normals, flat, lambert, light_direction, welded
 from vcm_city_shader.kernel import CEL_BASE, LINE_MATERIAL, PAPER_MATERIAL
 from vcm_city_shader.style import Style
 from vcm_core.components import run_step
@@ -91,16 +91,18 @@ def test_cel_tones_follow_the_light_with_hard_steps():
     towards = np.array([0.0, 0.0, 1.0])
     prim = Primitive(np.array([[0, 0, 0], [1, 0, 0], [0, 1, 0], [0, 0, 0], [0, 0, 1], [1, 0, 0]], float),
                      np.array([[0, 1, 2], [3, 5, 4]]), 1)
-    out, tone = cel.cel_primitive(prim, towards, 3, cel.thresholds_for(3, None), 0.4)
+    colours, tone = cel.cel_colours(flat([prim]), towards, 3, cel.thresholds_for(3, None), 0.4)
     assert list(tone) == [2, 0]  # facing the light: the brightest; upright: the darkest
-    assert out.material == CEL_BASE + 1 and out.colors[0, 0] == pytest.approx(1.0) and out.colors[3, 0] == 0.4
+    assert colours[0, 0] == pytest.approx(1.0) and colours[3, 0] == pytest.approx(0.4)
+    scene = _style(_scene(trimesh.creation.box((2, 2, 2))), style="cel", outline=False)
+    assert {p.material for p in scene.nodes[0].primitives} == {CEL_BASE + 1}
 
 
 def test_the_outline_hull_is_the_mesh_pushed_out_and_turned_inside_out():
     box = trimesh.creation.box((4, 4, 4))
     scene = _scene(box)
-    mesh = welded(scene.nodes[0])
-    hull = cel.outline_hull(mesh, 0.2, 9990)
+    mesh = welded([scene.nodes[0]])
+    hull = cel.outline_hull(mesh, cel.hull_vertices(mesh, 0.2), 0, 9990)
     shell = trimesh.Trimesh(hull.vertices, hull.faces, process=False)
     assert shell.volume < 0  # inside out: its front faces look inwards
     assert np.abs(hull.vertices).max() == pytest.approx(2.0 + 0.2 / np.sqrt(3), abs=1e-6)
@@ -114,7 +116,7 @@ def test_every_feature_edge_above_the_threshold_is_drawn_once():
     assert len(box_lines.segments) == 12
     # The house: its base (4), corners (4), eaves (2), gable rakes (4) and ridge (1), as
     # an edge-by-edge count of dihedrals says (the gable walls are flat up to the rakes):
-    mesh = welded(Node("h", [Primitive(house.vertices, house.faces)]))
+    mesh = welded([Node("h", [Primitive(house.vertices, house.faces)])])
     edges = np.sort(mesh.faces[:, [0, 1, 1, 2, 2, 0]].reshape(-1, 2), axis=1)
     unique = np.unique(edges, axis=0)
     expected = 0
@@ -132,7 +134,7 @@ def test_every_feature_edge_above_the_threshold_is_drawn_once():
 
 def test_silhouettes_are_the_contour_seen_from_the_camera():
     sphere = trimesh.creation.icosphere(subdivisions=2, radius=5.0)
-    mesh = welded(Node("s", [Primitive(sphere.vertices, sphere.faces)]))
+    mesh = welded([Node("s", [Primitive(sphere.vertices, sphere.faces)])])
     contour = lines.silhouette_edges(mesh, np.array([0.0, -100.0, 0.0]))
     points = mesh.vertices[contour.ravel()]
     assert len(contour) > 10

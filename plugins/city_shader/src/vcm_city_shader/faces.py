@@ -20,16 +20,24 @@ from vcm_core.scene import Node, Primitive, Scene, Sun
 
 @dataclass
 class Flat:
-    """A primitive's faces each with corners of their own: ``corners`` (3m, 3), face
-    ``normals`` (m, 3) and, where the primitive had them, ``uvs`` (3m, 2)."""
+    """Many primitives' faces, each face with corners of its own: ``corners`` (3m, 3),
+    face ``normals`` (m, 3), ``uvs`` (3m, 2) where every primitive had them, and where
+    each primitive's faces start (``starts``, p + 1 entries), so that per-face results
+    go back to their primitives as slices. One batch takes a whole city in a few numpy
+    passes instead of a few per primitive."""
 
     corners: np.ndarray
     normals: np.ndarray
     uvs: np.ndarray | None
+    starts: np.ndarray
 
     @property
     def count(self) -> int:
         return len(self.normals)
+
+    @property
+    def primitive_of_face(self) -> np.ndarray:
+        return np.repeat(np.arange(len(self.starts) - 1), np.diff(self.starts))
 
 
 def face_normals(vertices: np.ndarray, faces: np.ndarray) -> np.ndarray:
@@ -39,11 +47,42 @@ def face_normals(vertices: np.ndarray, faces: np.ndarray) -> np.ndarray:
     return n / np.maximum(np.linalg.norm(n, axis=1), 1e-12)[:, None]
 
 
-def flat(prim: Primitive) -> Flat:
-    f = prim.faces.astype(np.int64)
-    corners = prim.vertices.astype(np.float64)[f.ravel()]
-    uvs = None if prim.uvs is None else np.asarray(prim.uvs, dtype=np.float32)[f.ravel()]
-    return Flat(corners, face_normals(prim.vertices, prim.faces), uvs)
+def flat(prims: list[Primitive]) -> Flat:
+    """The faces of ``prims``, in order, as one :class:`Flat` batch."""
+    counts = np.array([p.triangle_count for p in prims], dtype=np.int64)
+    starts = np.concatenate([[0], np.cumsum(counts)])
+    corners = np.concatenate([p.vertices.astype(np.float64)[p.faces.ravel()] for p in prims]) if prims \
+        else np.zeros((0, 3))
+    normals = np.cross(corners[1::3] - corners[0::3], corners[2::3] - corners[0::3])
+    normals /= np.maximum(np.linalg.norm(normals, axis=1), 1e-12)[:, None]
+    uvs = None
+    if prims and all(p.uvs is not None for p in prims):
+        uvs = np.concatenate([np.asarray(p.uvs, dtype=np.float32)[p.faces.ravel()] for p in prims])
+    return Flat(corners, normals, uvs, starts)
+
+
+_ARANGE = np.arange(0, dtype=np.uint32)
+
+
+def own_faces(count: int) -> np.ndarray:
+    """Faces ``(0, 1, 2), (3, 4, 5), ...`` for ``count`` faces with corners of their own
+    (one array, shared as views)."""
+    global _ARANGE
+    if len(_ARANGE) < 3 * count:
+        _ARANGE = np.arange(max(3 * count, 2 * len(_ARANGE)), dtype=np.uint32)
+    return _ARANGE[:3 * count].reshape(-1, 3)
+
+
+def part(faces: Flat, first: int, last: int, material: int, *, uvs: np.ndarray | None = None,
+         colors: np.ndarray | None = None) -> Primitive:
+    """Faces ``first`` to ``last`` of the batch (per-corner ``uvs`` and ``colors`` of the
+    whole batch, if given) as a primitive of ``material``."""
+    a, b = 3 * first, 3 * last
+    prim = Primitive.of_arrays(faces.corners[a:b], own_faces(last - first), material,
+                               normals=np.repeat(faces.normals[first:last], 3, axis=0).astype(np.float32),
+                               uvs=None if uvs is None else uvs[a:b])
+    prim.colors = None if colors is None else colors[a:b]
+    return prim
 
 
 def light_direction(scene: Scene) -> np.ndarray:
@@ -80,10 +119,10 @@ def metre_uvs(faces: Flat, tile_m: float) -> np.ndarray:
 
 
 def facet_ids(faces: Flat) -> np.ndarray:
-    """Per face, which flat facet (faces of one plane) it belongs to."""
+    """Per face, which flat facet (faces of one plane, of one primitive) it belongs to."""
     normals = np.round(faces.normals, FACET_NORMAL_DIGITS)
     offsets = np.round((faces.normals * faces.corners[0::3]).sum(axis=1) / FACET_PLANE_M)
-    keys = np.column_stack([normals, offsets])
+    keys = np.column_stack([faces.primitive_of_face, normals, offsets])
     _, ids = np.unique(keys, axis=0, return_inverse=True)
     return ids.ravel()
 
@@ -106,36 +145,56 @@ def facet_uvs(faces: Flat) -> np.ndarray:
 
 @dataclass
 class Welded:
-    """A node's triangles with corners merged by position (for its edges), in the
-    node's own frame (as its primitives are)."""
+    """Nodes' triangles with corners merged by position (for their edges), in each
+    node's own frame (as its primitives are). Node k's corners are rows
+    ``vertex_starts[k]:vertex_starts[k + 1]``, its faces ``face_starts[k]:...``."""
 
     vertices: np.ndarray
     faces: np.ndarray
     normals: np.ndarray
+    vertex_starts: np.ndarray
+    face_starts: np.ndarray
+
+    def node_of_vertex(self) -> np.ndarray:
+        return np.repeat(np.arange(len(self.vertex_starts) - 1), np.diff(self.vertex_starts))
 
 
-def welded(node: Node) -> Welded:
-    prims = [p for p in node.primitives if p.triangle_count]
-    if not prims:
-        return Welded(np.zeros((0, 3)), np.zeros((0, 3), np.int64), np.zeros((0, 3)))
-    offsets = np.cumsum([0] + [len(p.vertices) for p in prims[:-1]])
-    vertices = np.concatenate([p.vertices.astype(np.float64) for p in prims])
-    faces = np.concatenate([p.faces.astype(np.int64) + o for p, o in zip(prims, offsets)])
-    unique, inverse = np.unique(np.round(vertices, WELD_DIGITS), axis=0, return_inverse=True)
-    faces = inverse.ravel()[faces]
-    keep = (faces[:, 0] != faces[:, 1]) & (faces[:, 1] != faces[:, 2]) & (faces[:, 0] != faces[:, 2])
-    faces = faces[keep]
-    return Welded(unique, faces, face_normals(unique, faces))
+def welded(nodes: list[Node]) -> Welded:
+    """The welded meshes of ``nodes``, in one batch; corners of different nodes never merge."""
+    vertices, faces, node_of_vertex, node_of_face = [], [], [], []
+    base = 0
+    for k, node in enumerate(nodes):
+        for p in node.primitives:
+            if p.triangle_count:
+                vertices.append(p.vertices.astype(np.float64))
+                faces.append(p.faces.astype(np.int64) + base)
+                node_of_vertex.append(np.full(len(p.vertices), k))
+                node_of_face.append(np.full(p.triangle_count, k))
+                base += len(p.vertices)
+    empty = np.zeros(len(nodes) + 1, dtype=np.int64)
+    if not vertices:
+        return Welded(np.zeros((0, 3)), np.zeros((0, 3), np.int64), np.zeros((0, 3)), empty, empty)
+    v = np.concatenate(vertices)
+    keys = np.column_stack([np.concatenate(node_of_vertex), np.round(v * 10 ** WELD_DIGITS).astype(np.int64)])
+    unique, first, inverse = np.unique(keys, axis=0, return_index=True, return_inverse=True)
+    f = inverse.ravel()[np.concatenate(faces)]
+    keep = (f[:, 0] != f[:, 1]) & (f[:, 1] != f[:, 2]) & (f[:, 0] != f[:, 2])
+    f = f[keep]
+    face_nodes = np.concatenate(node_of_face)[keep]
+    corners = v[first]
+    vertex_starts = np.searchsorted(unique[:, 0], np.arange(len(nodes) + 1))
+    face_starts = np.searchsorted(face_nodes, np.arange(len(nodes) + 1))
+    return Welded(corners, f, face_normals(corners, f), vertex_starts, face_starts)
 
 
 def edge_faces(faces: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Every undirected edge once, (e, 2) sorted pairs, with for each of its faces' rows
     (``edge_of`` and ``face_of``, aligned)."""
-    pairs = np.concatenate([faces[:, [0, 1]], faces[:, [1, 2]], faces[:, [2, 0]]])
+    pairs = np.sort(np.concatenate([faces[:, [0, 1]], faces[:, [1, 2]], faces[:, [2, 0]]]), axis=1)
     face_of = np.tile(np.arange(len(faces)), 3)
-    pairs = np.sort(pairs, axis=1)
-    edges, edge_of = np.unique(pairs, axis=0, return_inverse=True)
-    return edges, edge_of.ravel(), face_of
+    span = int(pairs.max()) + 1 if len(pairs) else 1
+    codes, edge_of = np.unique(pairs[:, 0] * span + pairs[:, 1], return_inverse=True)
+    return np.column_stack([codes // span, codes % span]), edge_of.ravel(), face_of
 
 
 def dihedral_deg(a: np.ndarray, b: np.ndarray) -> np.ndarray:

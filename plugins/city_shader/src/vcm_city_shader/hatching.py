@@ -14,7 +14,7 @@ import io
 
 import numpy as np
 
-from vcm_city_shader.faces import flat, lambert, metre_uvs
+from vcm_city_shader.faces import Flat, lambert, metre_uvs, part
 from vcm_city_shader.kernel import HATCH_BASE, HATCH_STRIDE
 from vcm_core.scene import Material, Primitive, Scene
 
@@ -61,20 +61,22 @@ def tone_of(light: np.ndarray, tones: int) -> np.ndarray:
     return np.minimum(((1.0 - light) * tones).astype(np.int64), tones - 1)
 
 
-def hatch_primitives(prim: Primitive, towards_light: np.ndarray, tones: int, tile_m: float) -> list[Primitive]:
-    """``prim`` split by tone, each part with metre UVs and the hatched copy of its material."""
-    faces = flat(prim)
+def hatch_parts(faces: Flat, towards_light: np.ndarray, tones: int, tile_m: float,
+                materials: list[int]) -> list[tuple[int, Primitive]]:
+    """The batch's faces split by primitive and tone, each part with metre UVs and the
+    hatched copy of its primitive's material (``materials``, one per primitive):
+    (primitive, part) pairs."""
     tone = tone_of(lambert(faces.normals, towards_light), tones)
-    uvs = metre_uvs(faces, tile_m).astype(np.float32)
-    out = []
-    for k in np.unique(tone):
-        chosen = np.flatnonzero(tone == k)
-        corners = (chosen[:, None] * 3 + np.arange(3)).ravel()
-        part = Primitive(faces.corners[corners], np.arange(len(corners), dtype=np.uint32).reshape(-1, 3),
-                         HATCH_BASE + prim.material * HATCH_STRIDE + int(k), uvs=uvs[corners])
-        part.normals = np.repeat(faces.normals[chosen], 3, axis=0).astype(np.float32)
-        out.append(part)
-    return out
+    owner = faces.primitive_of_face
+    order = np.lexsort((tone, owner))
+    corners = (order[:, None] * 3 + np.arange(3)).ravel()
+    ordered = Flat(faces.corners[corners], faces.normals[order], None, faces.starts)
+    uvs = metre_uvs(ordered, tile_m).astype(np.float32)
+    owner, tone = owner[order], tone[order]
+    cuts = np.flatnonzero(np.r_[True, (owner[1:] != owner[:-1]) | (tone[1:] != tone[:-1]), True])
+    return [(int(owner[a]), part(ordered, int(a), int(b), HATCH_BASE + materials[owner[a]] * HATCH_STRIDE
+                                 + int(tone[a]), uvs=uvs))
+            for a, b in zip(cuts[:-1], cuts[1:])]
 
 
 def hatch_materials(scene: Scene, material: int, images: list[bytes], paper: tuple[float, float, float],

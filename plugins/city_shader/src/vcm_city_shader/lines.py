@@ -36,13 +36,13 @@ def feature_edges(mesh: Welded, crease_deg: float) -> np.ndarray:
     return join_collinear(mesh.vertices, edges[keep])
 
 
-def silhouette_edges(mesh: Welded, eye: np.ndarray) -> np.ndarray:
-    """The edges between a face turned towards ``eye`` and one turned away, seen from
-    there (the contour), once each."""
+def silhouette_edges(mesh: Welded, eyes: np.ndarray) -> np.ndarray:
+    """The edges between a face turned towards the eye and one turned away (the
+    contour), once each. ``eyes`` is the eye in each face's node frame, (3,) or (m, 3)."""
     if not len(mesh.faces):
         return np.zeros((0, 2), np.int64)
     centres = mesh.vertices[mesh.faces].mean(axis=1)
-    facing = ((eye - centres) * mesh.normals).sum(axis=1) > 0
+    facing = ((eyes - centres) * mesh.normals).sum(axis=1) > 0
     edges, edge_of, face_of = edge_faces(mesh.faces)
     towards = np.zeros(len(edges), bool)
     away = np.zeros(len(edges), bool)
@@ -87,7 +87,18 @@ def join_collinear(vertices: np.ndarray, edges: np.ndarray) -> np.ndarray:
     return np.sort(tip_vertex, axis=1)
 
 
-def as_lines(mesh: Welded, edges: np.ndarray, material: int, width_px: float) -> Lines:
-    """The edges as a :class:`Lines` of their own corners only."""
-    used, inverse = np.unique(edges.ravel(), return_inverse=True)
-    return Lines(mesh.vertices[used], inverse.reshape(-1, 2), material, width_px)
+def node_lines(mesh: Welded, edges: np.ndarray, material: int, width_px: float) -> list[tuple[int, Lines]]:
+    """The edges (indices into the batch) as one :class:`Lines` per node that has any:
+    (node, lines), each with its node's corners."""
+    if not len(edges):
+        return []
+    owner = np.searchsorted(mesh.vertex_starts, edges[:, 0], side="right") - 1
+    order = np.argsort(owner, kind="stable")
+    owner, edges = owner[order], edges[order]
+    cuts = np.flatnonzero(np.r_[True, owner[1:] != owner[:-1], True])
+    out = []
+    for a, b in zip(cuts[:-1], cuts[1:]):
+        k = int(owner[a])
+        v0, v1 = mesh.vertex_starts[k], mesh.vertex_starts[k + 1]
+        out.append((k, Lines(mesh.vertices[v0:v1], edges[a:b] - v0, material, width_px)))
+    return out

@@ -8,8 +8,8 @@ from typing import Any, ClassVar
 import numpy as np
 
 from vcm_city_shader import cel, hatching, lines, watercolour
-from vcm_city_shader.faces import light_direction, welded
-from vcm_city_shader.kernel import LINE_MATERIAL, OUTLINE_MATERIAL, PAPER_MATERIAL
+from vcm_city_shader.faces import facet_uvs, flat, light_direction, part, welded
+from vcm_city_shader.kernel import LINE_MATERIAL, OUTLINE_MATERIAL, PAPER_MATERIAL, WATERCOLOUR_BASE
 from vcm_core.components import Shader
 from vcm_core.context import StepContext
 from vcm_core.errors import InputError
@@ -103,67 +103,100 @@ class Style(Shader):
                                  "step's views come before this step)")
             eye = np.asarray(cams[o["silhouette_camera"]].position, dtype=np.float64)
         towards = light_direction(scene)
-        art = hatching.tonal_art_map(o["hatching_tones"], o["seed"]) if o["style"] == "hatching" else None
-        kinds = set(o["kinds"])
-        progress = ctx.progress(len(scene.nodes))
+        by_kind: dict[str, list[Node]] = {}
         for node in scene.nodes:
-            progress.advance()
-            if node.kind not in kinds or not node.primitives:
-                continue
-            opt = self.options_for(node.kind)
-            self._style_node(scene, node, opt, towards, art, eye, ctx)
-            ctx.count(f"styled.{node.kind}")
+            if node.kind in o["kinds"] and node.primitives:
+                by_kind.setdefault(node.kind, []).append(node)
+        progress = ctx.progress(sum(len(nodes) for nodes in by_kind.values()))
+        for kind, nodes in by_kind.items():  # a batch per kind: each kind may have options of its own
+            opt = self.options_for(kind)
+            self._style_nodes(scene, nodes, opt, towards, eye, ctx)
+            ctx.count(f"styled.{kind}", len(nodes))
+            progress.advance(len(nodes))
         progress.close()
 
-    def _style_node(self, scene: Scene, node: Node, opt: dict[str, Any], towards: np.ndarray,
-                    art: tuple[list[bytes], list[float]] | None, eye: np.ndarray | None, ctx: StepContext) -> None:
+    def _style_nodes(self, scene: Scene, nodes: list[Node], opt: dict[str, Any], towards: np.ndarray,
+                     eye: np.ndarray | None, ctx: StepContext) -> None:
+        """Restyle ``nodes`` (and their coarser levels) in one batch."""
+        # Every primitive with faces, and where it goes back: (node, level; -1 the finest).
+        slots: list[tuple[int, int]] = []
+        prims: list[Primitive] = []
+        for n, node in enumerate(nodes):
+            for level, group in [(-1, node.primitives)] + [(i, p) for i, (_, p) in enumerate(node.lods)]:
+                for prim in group:
+                    if prim.triangle_count:
+                        slots.append((n, level))
+                        prims.append(prim)
+        parts = self._restyle(scene, prims, opt, towards)
+        finest: list[list[Primitive]] = [[] for _ in nodes]
+        levels: list[list[list[Primitive]]] = [[[] for _ in node.lods] for node in nodes]
+        for index, styled in parts:
+            n, level = slots[index]
+            (finest[n] if level < 0 else levels[n][level]).append(styled)
+        for n, node in enumerate(nodes):
+            node.primitives = finest[n]
+            node.lods = [(coverage, levels[n][i]) for i, (coverage, _) in enumerate(node.lods)]
         style = opt["style"]
-        mesh = welded(node) if style == "line" or (opt["outline"] and node.kind in OUTLINED_KINDS) else None
-
-        def restyle(prims: list[Primitive]) -> list[Primitive]:
-            out: list[Primitive] = []
-            for prim in prims:
-                if not prim.triangle_count:
-                    continue
-                if style == "cel":
-                    cel.cel_material(scene, prim.material)
-                    thresholds = cel.thresholds_for(opt["tones"], opt["thresholds"])
-                    out.append(cel.cel_primitive(prim, towards, opt["tones"], thresholds, opt["shade_floor"])[0])
-                elif style == "line":
-                    out.append(Primitive(prim.vertices, prim.faces, PAPER_MATERIAL, normals=prim.normals))
-                elif style == "hatching":
-                    assert art is not None
-                    hatching.hatch_materials(scene, prim.material, art[0], srgb_to_linear(opt["paper"]), opt["tint"])
-                    out.extend(hatching.hatch_primitives(prim, towards, opt["hatching_tones"], opt["tile_m"]))
-                else:
-                    palette = watercolour.palette_colours(opt["palette"])
-                    base = scene.materials.get(prim.material)
-                    pigment = watercolour.pigment_for(base.color if base else (0.8, 0.8, 0.8), palette)
-                    watercolour.wash_material(scene, pigment, palette[pigment], np.array(srgb_to_linear(opt["paper"])),
-                                              opt["seed"])
-                    out.append(watercolour.wash_primitive(prim, towards, pigment))
-            return out
-
-        node.primitives = restyle(node.primitives)
-        node.lods = [(coverage, restyle(prims)) for coverage, prims in node.lods]
+        outlined = opt["outline"] and style in ("cel", "line", "hatching") and nodes[0].kind in OUTLINED_KINDS
+        if style != "line" and not outlined:
+            return
+        mesh = welded(nodes)
         if style == "line":
+            self._lines(scene, nodes, mesh, opt, eye, ctx)
+        if outlined:
+            self._line_material(scene, opt)
+            pushed = cel.hull_vertices(mesh, opt["outline_width_m"])
+            for n, node in enumerate(nodes):
+                hull = cel.outline_hull(mesh, pushed, n, OUTLINE_MATERIAL)
+                if hull is not None:
+                    node.primitives.append(hull)
+
+    def _restyle(self, scene: Scene, prims: list[Primitive], opt: dict[str, Any],
+                 towards: np.ndarray) -> list[tuple[int, Primitive]]:
+        """The styled parts of ``prims``: (index into prims, part) pairs."""
+        style = opt["style"]
+        if style == "line":  # plain paper under the lines
             scene.materials.setdefault(PAPER_MATERIAL, Material(PAPER_MATERIAL, "paper", color=(
                 *srgb_to_linear(opt["paper"]), 1.0), unlit=True))
-            self._line_material(scene, opt)
-            assert mesh is not None
-            edges = lines.feature_edges(mesh, opt["crease_deg"])
-            if eye is not None:
-                contour = lines.silhouette_edges(mesh, eye - np.asarray(node.translation))
-                edges = np.unique(np.sort(np.concatenate([edges, contour]), axis=1), axis=0)
-                ctx.count("lines.silhouette", len(contour))
-            if len(edges):
-                node.lines.append(lines.as_lines(mesh, edges, LINE_MATERIAL, opt["line_width_px"]))
-            ctx.count("lines.edges", len(edges))
-        if opt["outline"] and node.kind in OUTLINED_KINDS and style in ("cel", "line", "hatching") and mesh is not None:
-            self._line_material(scene, opt)
-            hull = cel.outline_hull(mesh, opt["outline_width_m"], OUTLINE_MATERIAL)
-            if hull is not None:
-                node.primitives.append(hull)
+            return [(i, Primitive.of_arrays(p.vertices, p.faces, PAPER_MATERIAL, normals=p.normals))
+                    for i, p in enumerate(prims)]
+        faces = flat(prims)
+        starts = faces.starts
+        if style == "cel":
+            thresholds = cel.thresholds_for(opt["tones"], opt["thresholds"])
+            colours, _ = cel.cel_colours(faces, towards, opt["tones"], thresholds, opt["shade_floor"])
+            return [(i, part(faces, int(starts[i]), int(starts[i + 1]), cel.cel_material(scene, p.material),
+                             uvs=faces.uvs, colors=colours)) for i, p in enumerate(prims)]
+        if style == "hatching":
+            images, _ = hatching.tonal_art_map(opt["hatching_tones"], opt["seed"])
+            for material in {p.material for p in prims}:
+                hatching.hatch_materials(scene, material, images, srgb_to_linear(opt["paper"]), opt["tint"])
+            return hatching.hatch_parts(faces, towards, opt["hatching_tones"], opt["tile_m"],
+                                        [p.material for p in prims])
+        palette = watercolour.palette_colours(opt["palette"])
+        paper = np.array(srgb_to_linear(opt["paper"]))
+        pigments: dict[int, int] = {}
+        for material in {p.material for p in prims}:
+            base = scene.materials.get(material)
+            pigments[material] = watercolour.pigment_for(base.color if base else (0.8, 0.8, 0.8), palette)
+            watercolour.wash_material(scene, pigments[material], palette[pigments[material]], paper, opt["seed"])
+        colours, uvs = watercolour.wash_colours(faces, towards), facet_uvs(faces).astype(np.float32)
+        return [(i, part(faces, int(starts[i]), int(starts[i + 1]), WATERCOLOUR_BASE + pigments[p.material],
+                         uvs=uvs, colors=colours)) for i, p in enumerate(prims)]
+
+    def _lines(self, scene: Scene, nodes: list[Node], mesh, opt: dict[str, Any], eye: np.ndarray | None,
+               ctx: StepContext) -> None:
+        self._line_material(scene, opt)
+        edges = lines.feature_edges(mesh, opt["crease_deg"])
+        if eye is not None:
+            translations = np.array([n.translation for n in nodes], dtype=np.float64)
+            owner = np.searchsorted(mesh.face_starts, np.arange(len(mesh.faces)), side="right") - 1
+            contour = lines.silhouette_edges(mesh, eye - translations[owner])
+            edges = np.unique(np.sort(np.concatenate([edges, contour]), axis=1), axis=0)
+            ctx.count("lines.silhouette", len(contour))
+        for n, drawn in lines.node_lines(mesh, edges, LINE_MATERIAL, opt["line_width_px"]):
+            nodes[n].lines.append(drawn)
+        ctx.count("lines.edges", len(edges))
 
     @staticmethod
     def _line_material(scene: Scene, opt: dict[str, Any]) -> None:

@@ -12,9 +12,9 @@ import io
 
 import numpy as np
 
-from vcm_city_shader.faces import facet_uvs, flat, lambert
+from vcm_city_shader.faces import Flat, lambert
 from vcm_city_shader.kernel import WATERCOLOUR_BASE
-from vcm_core.scene import Material, Primitive, Scene, srgb_to_linear
+from vcm_core.scene import Material, Scene, srgb_to_linear
 
 SIZE_PX = 256
 #: A watercolourist's limited palette (sRGB).
@@ -63,18 +63,13 @@ def palette_colours(hexes: list[str] | tuple[str, ...]) -> list[np.ndarray]:
     return [np.array(srgb_to_linear(h)) for h in hexes]
 
 
-def wash_primitive(prim: Primitive, towards_light: np.ndarray, pigment: int) -> Primitive:
-    """``prim`` with facet UVs over each plane and its light's density in vertex colours."""
-    faces = flat(prim)
-    light = lambert(faces.normals, towards_light)
-    step = np.digitize(light, (0.33, 0.66))  # 0 turned away .. 2 in full light
-    density = np.array(DENSITY_STEPS[::-1])[step]
-    colors = np.repeat(np.column_stack([density, density, density, np.ones(faces.count)]), 3, axis=0)
-    out = Primitive(faces.corners, np.arange(3 * faces.count, dtype=np.uint32).reshape(-1, 3),
-                    WATERCOLOUR_BASE + pigment, uvs=facet_uvs(faces).astype(np.float32),
-                    colors=colors.astype(np.float32))
-    out.normals = np.repeat(faces.normals, 3, axis=0).astype(np.float32)
-    return out
+def wash_colours(faces: Flat, towards_light: np.ndarray) -> np.ndarray:
+    """Per corner, the pigment its face holds for its light (RGBA)."""
+    step = np.digitize(lambert(faces.normals, towards_light), (0.33, 0.66))  # 0 turned away .. 2 in full light
+    density = np.array(DENSITY_STEPS[::-1], dtype=np.float32)[step]
+    colours = np.ones((3 * faces.count, 4), dtype=np.float32)
+    colours[:, :3] = np.repeat(density, 3)[:, None]
+    return colours
 
 
 def wash_material(scene: Scene, pigment: int, colour: np.ndarray, paper: np.ndarray, seed: int) -> None:

@@ -61,25 +61,29 @@ def flat(prims: list[Primitive]) -> Flat:
     return Flat(corners, normals, uvs, starts)
 
 
-_ARANGE = np.arange(0, dtype=np.uint32)
+_OWN_FACES: dict[int, np.ndarray] = {}
 
 
 def own_faces(count: int) -> np.ndarray:
-    """Faces ``(0, 1, 2), (3, 4, 5), ...`` for ``count`` faces with corners of their own
-    (one array, shared as views)."""
-    global _ARANGE
-    if len(_ARANGE) < 3 * count:
-        _ARANGE = np.arange(max(3 * count, 2 * len(_ARANGE)), dtype=np.uint32)
-    return _ARANGE[:3 * count].reshape(-1, 3)
+    """Faces ``(0, 1, 2), (3, 4, 5), ...`` for ``count`` faces with corners of their own:
+    one array per count, shared (so the glTF exporter writes it once)."""
+    found = _OWN_FACES.get(count)
+    if found is None:
+        found = _OWN_FACES[count] = np.arange(3 * count, dtype=np.uint32).reshape(-1, 3)
+    return found
 
 
-def part(faces: Flat, first: int, last: int, material: int, *, uvs: np.ndarray | None = None,
+def corner_normals(faces: Flat) -> np.ndarray:
+    """Each corner's face normal, float32 (as primitives keep normals)."""
+    return np.repeat(faces.normals, 3, axis=0).astype(np.float32)
+
+
+def part(faces: Flat, first: int, last: int, material: int, normals: np.ndarray, *, uvs: np.ndarray | None = None,
          colors: np.ndarray | None = None) -> Primitive:
-    """Faces ``first`` to ``last`` of the batch (per-corner ``uvs`` and ``colors`` of the
-    whole batch, if given) as a primitive of ``material``."""
+    """Faces ``first`` to ``last`` of the batch as a primitive of ``material``; ``normals``,
+    ``uvs`` and ``colors`` are per corner of the whole batch."""
     a, b = 3 * first, 3 * last
-    prim = Primitive.of_arrays(faces.corners[a:b], own_faces(last - first), material,
-                               normals=np.repeat(faces.normals[first:last], 3, axis=0).astype(np.float32),
+    prim = Primitive.of_arrays(faces.corners[a:b], own_faces(last - first), material, normals=normals[a:b],
                                uvs=None if uvs is None else uvs[a:b])
     prim.colors = None if colors is None else colors[a:b]
     return prim
@@ -161,30 +165,32 @@ class Welded:
 
 def welded(nodes: list[Node]) -> Welded:
     """The welded meshes of ``nodes``, in one batch; corners of different nodes never merge."""
-    vertices, faces, node_of_vertex, node_of_face = [], [], [], []
-    base = 0
-    for k, node in enumerate(nodes):
-        for p in node.primitives:
-            if p.triangle_count:
-                vertices.append(p.vertices.astype(np.float64))
-                faces.append(p.faces.astype(np.int64) + base)
-                node_of_vertex.append(np.full(len(p.vertices), k))
-                node_of_face.append(np.full(p.triangle_count, k))
-                base += len(p.vertices)
+    prims = [(k, p) for k, node in enumerate(nodes) for p in node.primitives if p.triangle_count]
     empty = np.zeros(len(nodes) + 1, dtype=np.int64)
-    if not vertices:
+    if not prims:
         return Welded(np.zeros((0, 3)), np.zeros((0, 3), np.int64), np.zeros((0, 3)), empty, empty)
-    v = np.concatenate(vertices)
-    keys = np.column_stack([np.concatenate(node_of_vertex), np.round(v * 10 ** WELD_DIGITS).astype(np.int64)])
-    unique, first, inverse = np.unique(keys, axis=0, return_index=True, return_inverse=True)
-    f = inverse.ravel()[np.concatenate(faces)]
-    keep = (f[:, 0] != f[:, 1]) & (f[:, 1] != f[:, 2]) & (f[:, 0] != f[:, 2])
-    f = f[keep]
-    face_nodes = np.concatenate(node_of_face)[keep]
-    corners = v[first]
-    vertex_starts = np.searchsorted(unique[:, 0], np.arange(len(nodes) + 1))
+    sizes = np.array([len(p.vertices) for _, p in prims])
+    owners = np.array([k for k, _ in prims])
+    bases = np.concatenate([[0], np.cumsum(sizes)[:-1]])
+    v = np.concatenate([p.vertices for _, p in prims]).astype(np.float64)
+    f = np.concatenate([p.faces for _, p in prims]).astype(np.int64)
+    f += np.repeat(bases, [p.triangle_count for _, p in prims])[:, None]
+    node_of_vertex = np.repeat(owners, sizes)
+    node_of_face = np.repeat(owners, [p.triangle_count for _, p in prims])
+    # Sort corners by node, then position; a run of equal keys is one welded corner.
+    grid = np.round(v * 10 ** WELD_DIGITS).astype(np.int64)
+    order = np.lexsort((grid[:, 2], grid[:, 1], grid[:, 0], node_of_vertex))
+    keys = np.column_stack([node_of_vertex, grid])[order]
+    new = np.r_[True, (keys[1:] != keys[:-1]).any(axis=1)]
+    welded_id = np.empty(len(v), dtype=np.int64)
+    welded_id[order] = np.cumsum(new) - 1
+    corners = v[order[new]]
+    faces = welded_id[f]
+    keep = (faces[:, 0] != faces[:, 1]) & (faces[:, 1] != faces[:, 2]) & (faces[:, 0] != faces[:, 2])
+    faces, face_nodes = faces[keep], node_of_face[keep]
+    vertex_starts = np.searchsorted(keys[new][:, 0], np.arange(len(nodes) + 1))
     face_starts = np.searchsorted(face_nodes, np.arange(len(nodes) + 1))
-    return Welded(corners, f, face_normals(corners, f), vertex_starts, face_starts)
+    return Welded(corners, faces, face_normals(corners, faces), vertex_starts, face_starts)
 
 
 def edge_faces(faces: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:

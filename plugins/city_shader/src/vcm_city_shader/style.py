@@ -8,7 +8,7 @@ from typing import Any, ClassVar
 import numpy as np
 
 from vcm_city_shader import cel, hatching, lines, watercolour
-from vcm_city_shader.faces import facet_uvs, flat, light_direction, part, welded
+from vcm_city_shader.faces import corner_normals, facet_uvs, flat, light_direction, part, welded
 from vcm_city_shader.kernel import LINE_MATERIAL, OUTLINE_MATERIAL, PAPER_MATERIAL, WATERCOLOUR_BASE
 from vcm_core.components import Shader
 from vcm_core.context import StepContext
@@ -161,11 +161,12 @@ class Style(Shader):
             return [(i, Primitive.of_arrays(p.vertices, p.faces, PAPER_MATERIAL, normals=p.normals))
                     for i, p in enumerate(prims)]
         faces = flat(prims)
-        starts = faces.starts
+        starts = faces.starts.tolist()
         if style == "cel":
             thresholds = cel.thresholds_for(opt["tones"], opt["thresholds"])
             colours, _ = cel.cel_colours(faces, towards, opt["tones"], thresholds, opt["shade_floor"])
-            return [(i, part(faces, int(starts[i]), int(starts[i + 1]), cel.cel_material(scene, p.material),
+            normals = corner_normals(faces)
+            return [(i, part(faces, starts[i], starts[i + 1], cel.cel_material(scene, p.material), normals,
                              uvs=faces.uvs, colors=colours)) for i, p in enumerate(prims)]
         if style == "hatching":
             images, _ = hatching.tonal_art_map(opt["hatching_tones"], opt["seed"])
@@ -181,7 +182,8 @@ class Style(Shader):
             pigments[material] = watercolour.pigment_for(base.color if base else (0.8, 0.8, 0.8), palette)
             watercolour.wash_material(scene, pigments[material], palette[pigments[material]], paper, opt["seed"])
         colours, uvs = watercolour.wash_colours(faces, towards), facet_uvs(faces).astype(np.float32)
-        return [(i, part(faces, int(starts[i]), int(starts[i + 1]), WATERCOLOUR_BASE + pigments[p.material],
+        normals = corner_normals(faces)
+        return [(i, part(faces, starts[i], starts[i + 1], WATERCOLOUR_BASE + pigments[p.material], normals,
                          uvs=uvs, colors=colours)) for i, p in enumerate(prims)]
 
     def _lines(self, scene: Scene, nodes: list[Node], mesh, opt: dict[str, Any], eye: np.ndarray | None,

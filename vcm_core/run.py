@@ -18,7 +18,7 @@ from vcm_core.context import StepContext
 from vcm_core.errors import LocationError, StepError, VcmError
 from vcm_core.framing import frame_camera
 from vcm_core.geo import GeoFrame, GeoPoint
-from vcm_core.recipe.model import Output, Recipe
+from vcm_core.recipe.model import Output, Recipe, Step
 from vcm_core.registry import Registry
 from vcm_core.scene import Scene, Sun
 
@@ -137,6 +137,27 @@ def _explain_empty(report: RunReport) -> str:
     return "\n".join(lines)
 
 
+def _run_step(step: Step, scene: Scene, ctx: StepContext, where: str, report: RunReport) -> None:
+    """Run one step as the runner does: its label shown, a plugin's bug named by the
+    step's place in the recipe (``where``), its time, counts and facts reported."""
+    assert ctx.stream is not None
+    ctx.stream.write(f"{ctx.label}\n")
+    t0 = time.perf_counter()
+    try:
+        run_step(step.instantiate(), scene, ctx)
+    except VcmError:
+        raise
+    except Exception as exc:  # a plugin bug: name the step, keep the cause
+        raise StepError(f"{where} ({step.use}) failed: {type(exc).__name__}: {exc}") from exc
+    _record(report, step.label, time.perf_counter() - t0, ctx)
+
+
+def _record(report: RunReport, label: str, seconds: float, ctx: StepContext) -> None:
+    report.entries.append((label, seconds, dict(ctx.counts), ctx.warnings))
+    if ctx.facts:
+        report.facts[label] = dict(ctx.facts)
+
+
 def _branch(scene: Scene, out: Output, recipe: Recipe, report: RunReport, stream: TextIO,
             tty: bool | None) -> Scene:
     """A copy of the finished scene with ``out``'s own steps run on it (the scene's ground,
@@ -145,18 +166,7 @@ def _branch(scene: Scene, out: Output, recipe: Recipe, report: RunReport, stream
     for n, step in enumerate(out.steps):
         ctx = StepContext(label=f"[outputs[{out.index}] {n + 1}/{len(out.steps)}] {step.use}",
                           base_dir=recipe.base_dir, location=recipe.location, stream=stream, tty=tty)
-        stream.write(f"{ctx.label}\n")
-        t0 = time.perf_counter()
-        try:
-            run_step(step.instantiate(), copy, ctx)
-        except VcmError:
-            raise
-        except Exception as exc:
-            raise StepError(f"outputs[{out.index}].steps[{step.index}] ({step.use}) failed: "
-                            f"{type(exc).__name__}: {exc}") from exc
-        report.entries.append((step.label, time.perf_counter() - t0, dict(ctx.counts), ctx.warnings))
-        if ctx.facts:
-            report.facts[step.label] = dict(ctx.facts)
+        _run_step(step, copy, ctx, f"outputs[{out.index}].steps[{step.index}]", report)
     return copy
 
 
@@ -179,17 +189,7 @@ def _run(recipe: Recipe, registry: Registry, *, stream: TextIO | None, tty: bool
         later = frozenset().union(*(getattr(s.component, "rebuilds", frozenset()) for s in recipe.steps[n:]))
         ctx = StepContext(label=f"[{n}/{total}] {step.label}", base_dir=recipe.base_dir,
                           location=recipe.location, stream=stream, tty=tty, rebuilt_later=later)
-        stream.write(f"{ctx.label}\n")
-        t0 = time.perf_counter()
-        try:
-            run_step(step.instantiate(), scene, ctx)
-        except VcmError:
-            raise
-        except Exception as exc:  # a plugin bug: name the step, keep the cause
-            raise StepError(f"steps[{step.index}] ({step.use}) failed: {type(exc).__name__}: {exc}") from exc
-        report.entries.append((step.label, time.perf_counter() - t0, dict(ctx.counts), ctx.warnings))
-        if ctx.facts:
-            report.facts[step.label] = dict(ctx.facts)
+        _run_step(step, scene, ctx, f"steps[{step.index}]", report)
 
     stats, bounds = scene.survey()  # one walk over a city's million primitives for both
     report.stats = stats
@@ -227,10 +227,7 @@ def _run(recipe: Recipe, registry: Registry, *, stream: TextIO | None, tty: bool
             except Exception as exc:
                 raise StepError(f"outputs[{out.index}] ({out.format} -> {out.path}) failed: "
                                 f"{type(exc).__name__}: {exc}") from exc
-            label = f"{out.format} -> {out.path.name}"
-            report.entries.append((label, time.perf_counter() - t0, dict(ctx.counts), ctx.warnings))
-            if ctx.facts:
-                report.facts[label] = dict(ctx.facts)
+            _record(report, f"{out.format} -> {out.path.name}", time.perf_counter() - t0, ctx)
     report.outputs.extend(out.path for out in recipe.outputs)
     report.total_s = time.perf_counter() - started
     return scene, report

@@ -283,3 +283,24 @@ class TestStyleContract(ShaderContract):
 
     def valid_params(self, tmp_path):
         return {"style": "cel"}
+
+
+@pytest.mark.parametrize("style", ["cel", "line", "hatching", "watercolour"])
+def test_a_styled_head_keeps_its_rig_and_still_validates(tmp_path, style):
+    recipe = tmp_path / "r.yaml"
+    recipe.write_text("vcm: 1\nscene: {name: t, location: {lat: 60.17, lon: 24.94}}\nsteps:\n"
+                      "  - use: face.heads\n"
+                      "    with: {heads: [{name: aino, position: [0, 0], text: \"I am so happy!\"}]}\n"
+                      f"outputs:\n  - {{format: glb, path: h.glb, steps: [{{use: city_shader.style, "
+                      f"with: {{style: {style}}}}}]}}\n")
+    registry = Registry()
+    loaded = load_recipe(recipe, registry, [])
+    plain, _ = run_recipe(loaded, registry, stream=io.StringIO())
+    assert_valid_gltf(tmp_path / "h.glb")
+    doc, _ = read_glb((tmp_path / "h.glb").read_bytes())
+    before = [p for n in plain.nodes for p in n.primitives if p.morph_targets]
+    assert before, "the head has morph targets"
+    styled = [p for m in doc["meshes"] for p in m["primitives"] if "targets" in p]
+    assert styled and all(len(p["targets"]) == len(before[0].morph_targets) for p in styled)
+    assert all("JOINTS_0" in p["attributes"] for p in styled)
+    assert doc["animations"], "the head's clips still play"

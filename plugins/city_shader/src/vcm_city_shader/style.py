@@ -7,9 +7,16 @@ from typing import Any, ClassVar
 
 import numpy as np
 
-from vcm_city_shader import cel, hatching, lines, watercolour
+from vcm_city_shader import cel, hatching, lines, rigged, watercolour
 from vcm_city_shader.faces import corner_normals, facet_uvs, flat, light_direction, part, welded
-from vcm_city_shader.kernel import LINE_MATERIAL, OUTLINE_MATERIAL, PAPER_MATERIAL, WATERCOLOUR_BASE
+from vcm_city_shader.kernel import (
+    HATCH_BASE,
+    HATCH_STRIDE,
+    LINE_MATERIAL,
+    OUTLINE_MATERIAL,
+    PAPER_MATERIAL,
+    WATERCOLOUR_BASE,
+)
 from vcm_core.components import Shader
 from vcm_core.context import StepContext
 from vcm_core.errors import InputError
@@ -147,17 +154,55 @@ class Style(Shader):
             self._line_material(scene, opt)
             pushed = cel.hull_vertices(mesh, opt["outline_width_m"])
             for n, node in enumerate(nodes):
+                if node.skeleton is not None or any(p.morph_targets for p in node.primitives):
+                    continue  # a still hull would not follow the face as it moves
                 hull = cel.outline_hull(mesh, pushed, n, OUTLINE_MATERIAL)
                 if hull is not None:
                     node.primitives.append(hull)
 
     def _restyle(self, scene: Scene, prims: list[Primitive], opt: dict[str, Any],
                  towards: np.ndarray) -> list[tuple[int, Primitive]]:
-        """The styled parts of ``prims``: (index into prims, part) pairs."""
+        """The styled parts of ``prims``: (index into prims, part) pairs. Rigged ones
+        (heads) are styled per vertex, the rest in one batch."""
+        plain = [i for i, p in enumerate(prims) if not rigged.is_rigged(p)]
+        out = [(plain[i], styled) for i, styled in self._restyle_batch(scene, [prims[i] for i in plain], opt, towards)]
+        for i, prim in enumerate(prims):
+            if rigged.is_rigged(prim):
+                out += [(i, styled) for styled in rigged.restyle(prim, opt["style"], opt, towards,
+                                                                   self._materials_for(scene, prim, opt))]
+        return out
+
+    def _materials_for(self, scene: Scene, prim: Primitive, opt: dict[str, Any]) -> dict[str, int]:
+        """The styled materials of ``prim``'s material, made if new (for rigged primitives)."""
+        style = opt["style"]
+        if style == "cel":
+            return {"cel": cel.cel_material(scene, prim.material)}
+        if style == "line":
+            self._paper(scene, opt)
+            return {"paper": PAPER_MATERIAL}
+        if style == "hatching":
+            images, _ = hatching.tonal_art_map(opt["hatching_tones"], opt["seed"])
+            hatching.hatch_materials(scene, prim.material, images, srgb_to_linear(opt["paper"]), opt["tint"])
+            return {"hatching": HATCH_BASE + prim.material * HATCH_STRIDE}
+        palette = watercolour.palette_colours(opt["palette"])
+        base = scene.materials.get(prim.material)
+        pigment = watercolour.pigment_for(base.color if base else (0.8, 0.8, 0.8), palette)
+        watercolour.wash_material(scene, pigment, palette[pigment], np.array(srgb_to_linear(opt["paper"])), opt["seed"])
+        return {"watercolour": WATERCOLOUR_BASE + pigment}
+
+    @staticmethod
+    def _paper(scene: Scene, opt: dict[str, Any]) -> None:
+        scene.materials.setdefault(PAPER_MATERIAL, Material(PAPER_MATERIAL, "paper", color=(
+            *srgb_to_linear(opt["paper"]), 1.0), unlit=True))
+
+    def _restyle_batch(self, scene: Scene, prims: list[Primitive], opt: dict[str, Any],
+                       towards: np.ndarray) -> list[tuple[int, Primitive]]:
+        """``prims`` restyled in one batch of flat faces."""
+        if not prims:
+            return []
         style = opt["style"]
         if style == "line":  # plain paper under the lines
-            scene.materials.setdefault(PAPER_MATERIAL, Material(PAPER_MATERIAL, "paper", color=(
-                *srgb_to_linear(opt["paper"]), 1.0), unlit=True))
+            self._paper(scene, opt)
             return [(i, Primitive.of_arrays(p.vertices, p.faces, PAPER_MATERIAL, normals=p.normals))
                     for i, p in enumerate(prims)]
         faces = flat(prims)
@@ -197,7 +242,10 @@ class Style(Shader):
             edges = np.unique(np.sort(np.concatenate([edges, contour]), axis=1), axis=0)
             ctx.count("lines.silhouette", len(contour))
         for n, drawn in lines.node_lines(mesh, edges, LINE_MATERIAL, opt["line_width_px"]):
-            nodes[n].lines.append(drawn)
+            # Lines would not follow a rig (and glTF wants every primitive of a morphing
+            # mesh to have its targets): a head is drawn in tones instead.
+            if not any(rigged.is_rigged(p) for p in nodes[n].primitives):
+                nodes[n].lines.append(drawn)
         ctx.count("lines.edges", len(edges))
 
     @staticmethod

@@ -3,7 +3,8 @@
 # `vcm gis fetch-sample` (the README's first command does this). Buildings get
 # the roofs their roof:shape, roof:height and roof:levels tags ask for, and
 # gabled roofs where they ask for none; OSM's water, parks, grass, woods and roads lie on
-# the ground, and its trees (natural=tree, tree rows) stand on it. The sun is the real one
+# the ground, and its trees (natural=tree, tree rows) stand on it, with its woods and parks
+# filled. The sun is the real one
 # over Helsinki on the morning of midsummer; the sky has a few clouds.
 vcm: 1
 scene:
@@ -19,7 +20,7 @@ steps:
   - use: terrain.landcover
     with: {source: data/helsinki.osm.pbf}
   - use: tree_maker.trees
-    with: {source: data/helsinki.osm.pbf}
+    with: {source: data/helsinki.osm.pbf, fill_per_ha: {wood: 250, park: 30}}
   - use: environment.sky
     with:
       date: "2026-06-21"

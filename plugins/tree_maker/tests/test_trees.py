@@ -14,7 +14,7 @@ from vcm_core.geo import GeoFrame, GeoPoint
 from vcm_core.recipe.load import load_recipe
 from vcm_core.registry import Registry
 from vcm_core.run import run_recipe
-from vcm_core.scene import Scene
+from vcm_core.scene import Node, Primitive, Scene
 from vcm_core.testing import GeneratorContract, recipe_error
 from vcm_core.testing.gltf import assert_valid_gltf, load_in_three, read_glb
 from vcm_tree_maker.species import SPECIES, for_genus, render, texture_png
@@ -162,3 +162,55 @@ class TestTreesContract(GeneratorContract):
 
     def valid_params(self, tmp_path):
         return {"rows": 3, "columns": 3}
+
+
+def _landcover(name: str, cls: str, ring) -> Node:
+    ring = np.asarray(ring, float)
+    tri = np.column_stack([ring[[0, 1, 2, 0, 2, 3]], np.zeros(6)])
+    return Node(name, [Primitive(tri, np.arange(6).reshape(-1, 3), 61)], kind="landcover",
+                metadata={"class": cls}, footprint=[[ring]])
+
+
+def test_woods_and_parks_are_filled_at_their_density_never_on_a_road():
+    scene = Scene(frame=GeoFrame(GeoPoint(60.17, 24.94)))
+    scene.add(_landcover("wood", "wood", [[0, 0], [100, 0], [100, 100], [0, 100]]))  # one hectare
+    scene.add(_landcover("park", "park", [[200, 0], [300, 0], [300, 100], [200, 100]]))
+    scene.add(_landcover("road", "road", [[0, 45], [100, 45], [100, 55], [0, 55]]))  # a tenth of the wood
+    run_step(Trees(fill_per_ha={"wood": 300, "park": 40}, seed=2), scene, ctx())
+    placed = [(n.metadata["species"], n.instances.translations) for n in scene.nodes if n.kind == "trees"]
+    points = np.concatenate([t for _, t in placed])
+    in_wood = (points[:, 0] < 150)
+    assert abs(in_wood.sum() - 300 * 0.9) < 0.1 * 300  # the road's tenth stays bare
+    assert abs((~in_wood).sum() - 40) <= 8
+    assert not ((points[:, 1] > 45) & (points[:, 1] < 55) & in_wood).any()
+    wood_species = {s for s, t in placed if (t[:, 0] < 150).any()}
+    assert wood_species <= {"pine", "spruce", "birch", "linden", "maple", "oak"}
+    assert {"pine", "spruce"} & wood_species
+
+
+def test_trees_stand_on_a_chosen_node_by_dropping_onto_its_top():
+    import trimesh
+
+    scene = Scene(frame=GeoFrame(GeoPoint(60.17, 24.94)))
+    deck = trimesh.creation.box((20, 20, 10))
+    deck.apply_translation((10, 10, 5))
+    scene.add(Node("deck", [Primitive(deck.vertices, deck.faces, 1)], kind="object"))
+    c = run_step_ctx(Trees(rows=4, columns=4, spacing_m=8, origin=[2, 2], on="deck", avoid_buildings=False), scene)
+    trees = np.concatenate([n.instances.translations for n in scene.nodes if n.kind == "trees"])
+    assert np.allclose(trees[:, 2], 10.0)  # on the deck's top, not its base
+    assert len(trees) == 9 and c.counts["trees.skipped.off_the_node"] == 7  # 2, 10, 18 of 2..26 lie on it
+
+
+def run_step_ctx(component, scene):
+    context = ctx()
+    run_step(component, scene, context)
+    return context
+
+
+def test_an_unknown_fill_class_and_node_are_named(tmp_path):
+    error = recipe_error(tmp_path, "- use: tree_maker.trees\n  with: {fill_per_ha: {forest: 100}}")
+    assert "r.yaml:5" in error and "'forest' is not a land-cover class" in error and "wood" in error
+    from vcm_core.errors import InputError
+
+    with pytest.raises(InputError, match="no node named 'dek'"):
+        run_step(Trees(rows=1, columns=1, on="dek"), Scene(frame=GeoFrame(GeoPoint(60.17, 24.94))), ctx())

@@ -76,19 +76,33 @@ class Trees(SceneGenerator):
         jitter=Param("mapping", {}, "random variation", fields=JITTER),
         seed=Param("int", 0, "seed of the variation", min=0),
         avoid_buildings=Param("bool", True, "leave out trees standing inside a building's footprint"),
+        fill_per_ha=Param("mapping", {}, "fill an earlier terrain.landcover step's areas with trees, per "
+                          "hectare by class, e.g. {wood: 250, park: 40}", item=Param("float", min=0, max=2500)),
+        on=Param("str", "", "stand the trees on this node (by name), dropped from above onto its top "
+                 "surface; empty: the scene's ground (a terrain step's, or the plane at 0)"),
     )
 
     @classmethod
     def check(cls, options: dict[str, Any]) -> list[Issue]:
+        issues = []
         if options.get("planes") not in PLANES:
-            return [Issue(("planes",), f"planes must be one of {', '.join(map(str, PLANES))}, not "
-                          f"{options.get('planes')}")]
-        return []
+            issues.append(Issue(("planes",), f"planes must be one of {', '.join(map(str, PLANES))}, not "
+                                f"{options.get('planes')}"))
+        for name in options.get("fill_per_ha") or {}:
+            if name not in FILL_SPECIES:
+                issues.append(Issue(("fill_per_ha", name), f"{name!r} is not a land-cover class trees fill; "
+                                    f"the classes are {', '.join(FILL_SPECIES)}", at_key=True))
+        return issues
 
     def generate(self, scene: Scene, ctx: StepContext) -> None:
         o = self.options
         rng = np.random.default_rng(o["seed"])
         east, north, species, heights = self._grid(rng)
+        if o["fill_per_ha"]:
+            more = fill_areas(scene, o["fill_per_ha"], rng)
+            ctx.count("trees.fill", len(more[0]))
+            east, north = np.concatenate([east, more[0]]), np.concatenate([north, more[1]])
+            species, heights = species + more[2], np.concatenate([heights, more[3]])
         if o["source"] is not None:
             if scene.frame is None:
                 raise InputError(f"{self.name}: OSM trees need scene.location (or an earlier step's place)")
@@ -111,7 +125,16 @@ class Trees(SceneGenerator):
         if not len(east):
             ctx.warn(f"{self.name}: no tree to place")
             return
-        ground = scene.ground.heights(east, north) if scene.ground is not None else np.zeros(len(east))
+        if o["on"]:
+            ground, found = heights_on(self._node(scene, o["on"]), east, north)
+            ctx.count("trees.skipped.off_the_node", int((~found).sum()))
+            east, north, heights, ground = east[found], north[found], heights[found], ground[found]
+            species = [s for s, k in zip(species, found) if k]
+            if not len(east):
+                ctx.warn(f"{self.name}: no tree stands on {o['on']!r}")
+                return
+        else:
+            ground = scene.ground.heights(east, north) if scene.ground is not None else np.zeros(len(east))
         jitter = o["jitter"]
         size = 1 + rng.uniform(-jitter.get("size", 0.2), jitter.get("size", 0.2), len(east))
         turn = rng.uniform(0, 2 * math.pi, len(east)) if jitter.get("turn", True) else np.zeros(len(east))
@@ -132,6 +155,16 @@ class Trees(SceneGenerator):
             ctx.count(f"trees.{name}", int(pick.sum()))
         ctx.count("trees", len(east))
 
+    def _node(self, scene: Scene, name: str) -> Node:
+        for node in scene.nodes:
+            if node.name == name:
+                return node
+        import difflib
+
+        close = difflib.get_close_matches(name, [n.name for n in scene.nodes], n=3)
+        hint = f"; did you mean {', '.join(map(repr, close))}?" if close else ""
+        raise InputError(f"{self.name}: on: no node named {name!r} in the scene{hint}")
+
     def _grid(self, rng) -> tuple[np.ndarray, np.ndarray, list[str], np.ndarray]:
         o = self.options
         rows, cols = o["rows"], o["columns"]
@@ -148,6 +181,69 @@ class Trees(SceneGenerator):
         pool = o["species"] or list(SPECIES)
         species = [pool[i % len(pool)] for i in range(len(east))]
         return east, north, species, np.full(len(east), o["height_m"])
+
+
+#: What fills a land-cover class, and how tall it grows (metres).
+FILL_SPECIES: dict[str, tuple[tuple[str, ...], float]] = {
+    "wood": (("pine", "spruce", "birch"), 18.0),
+    "park": (("linden", "maple", "oak", "birch"), 13.0),
+    "grass": (("birch", "maple"), 10.0),
+}
+
+
+def fill_areas(scene: Scene, per_ha: dict[str, float],
+               rng: np.random.Generator) -> tuple[np.ndarray, np.ndarray, list[str], np.ndarray]:
+    """Trees filling the land-cover areas of the classes in ``per_ha`` at that many per
+    hectare: a jittered grid (a tree per cell of 10,000 / density m², moved up to 40% of a
+    cell at random), kept inside each area's polygons."""
+    import shapely
+
+    east, north, species, heights = [], [], [], []
+    for node in scene.nodes:
+        name = node.metadata.get("class")
+        if node.kind != "landcover" or name not in per_ha or not per_ha[name] or not node.footprint:
+            continue
+        cell = 100.0 / math.sqrt(per_ha[name])
+        pool, height = FILL_SPECIES[name]
+        e0, n0, _ = node.translation
+        for rings in node.footprint:
+            shape = shapely.Polygon(rings[0] + (e0, n0), [r + (e0, n0) for r in rings[1:]])
+            x0, y0, x1, y1 = shape.bounds
+            xs, ys = np.meshgrid(np.arange(x0 + cell / 2, x1, cell), np.arange(y0 + cell / 2, y1, cell))
+            x = xs.ravel() + rng.uniform(-0.4, 0.4, xs.size) * cell
+            y = ys.ravel() + rng.uniform(-0.4, 0.4, ys.size) * cell
+            inside = shapely.contains_xy(shape, x, y)
+            east.append(x[inside])
+            north.append(y[inside])
+            species += [pool[k] for k in rng.integers(0, len(pool), int(inside.sum()))]
+            heights.append(np.full(int(inside.sum()), height))
+    if not east:
+        return np.zeros(0), np.zeros(0), [], np.zeros(0)
+    return np.concatenate(east), np.concatenate(north), species, np.concatenate(heights)
+
+
+def heights_on(node: Node, east: np.ndarray, north: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Where a vertical ray dropped at each point first meets ``node``'s triangles: the
+    height of its top surface there, and whether the ray met it at all."""
+    import shapely
+
+    tris = np.concatenate([p.vertices[p.faces.astype(np.int64)] for p in node.primitives if p.triangle_count]) \
+        + np.asarray(node.translation)
+    d1, d2 = tris[:, 1, :2] - tris[:, 0, :2], tris[:, 2, :2] - tris[:, 0, :2]
+    flat_area = d1[:, 0] * d2[:, 1] - d1[:, 1] * d2[:, 0]
+    tris = tris[np.abs(flat_area) > 1e-9]  # walls seen from above have no area
+    tree = shapely.STRtree(shapely.polygons(tris[:, :, :2]))
+    point, tri = tree.query(shapely.points(np.column_stack([east, north])), predicate="intersects")
+    a, b, c = tris[tri, 0], tris[tri, 1], tris[tri, 2]
+    p = np.column_stack([east[point], north[point]])
+    det = (b[:, 0] - a[:, 0]) * (c[:, 1] - a[:, 1]) - (c[:, 0] - a[:, 0]) * (b[:, 1] - a[:, 1])
+    u = ((p[:, 0] - a[:, 0]) * (c[:, 1] - a[:, 1]) - (c[:, 0] - a[:, 0]) * (p[:, 1] - a[:, 1])) / det
+    v = ((b[:, 0] - a[:, 0]) * (p[:, 1] - a[:, 1]) - (p[:, 0] - a[:, 0]) * (b[:, 1] - a[:, 1])) / det
+    z = a[:, 2] + u * (b[:, 2] - a[:, 2]) + v * (c[:, 2] - a[:, 2])
+    top = np.full(len(east), -np.inf)
+    np.maximum.at(top, point, z)
+    found = np.isfinite(top)
+    return np.where(found, top, 0.0), found
 
 
 def in_footprints(scene: Scene, east: np.ndarray, north: np.ndarray, which) -> np.ndarray:

@@ -5,7 +5,7 @@ clouds in a picture against a plain render, in the same run.
 
 Solar position: the largest error in azimuth and elevation against pvlib's SPA
 (``spa_python``, numpy) over a year at six places from the equator to both polar
-regions, and the time for ``--timestamps`` timestamps: vcm's full SPA, vcm with the
+regions (full and interpolated SPA), and the time for ``--timestamps`` timestamps: vcm's full SPA, vcm with the
 hourly grid of time-only terms (the default from 20,000 timestamps), and pvlib.
 
 Render: one 1600 x 1000 picture of the default city (its recipe's steps; needs
@@ -47,7 +47,8 @@ def solar(timestamps: int, repeat: int) -> None:
     import pandas as pd
     import pvlib
 
-    times = pd.date_range("2026-01-01", "2027-01-01", freq="1h", tz="UTC")
+    # Off the hour, so that the interpolated path is measured between its grid's nodes.
+    times = pd.date_range("2026-01-01 00:07", "2027-01-01", freq="37min", tz="UTC")
     unix = np.array([t.timestamp() for t in times])
     dt = delta_t_seconds(2026)
     worst_el = worst_az = 0.0
@@ -58,7 +59,7 @@ def solar(timestamps: int, repeat: int) -> None:
             worst_el = max(worst_el, float(np.abs(ours.elevation_deg - ref["apparent_elevation"].to_numpy()).max()))
             az = (ours.azimuth_deg - ref["azimuth"].to_numpy() + 180.0) % 360.0 - 180.0
             worst_az = max(worst_az, float(np.abs(az).max()))
-    print(f"solar position against pvlib {pvlib.__version__} SPA, a year hourly at {len(PLACES)} places: "
+    print(f"solar position against pvlib {pvlib.__version__} SPA, a year every 37 min at {len(PLACES)} places: "
           f"largest error {worst_az:.1e} deg azimuth, {worst_el:.1e} deg elevation")
 
     many = 1.77e9 + np.arange(timestamps) * 31.5  # a year, every 31.5 s

@@ -6,7 +6,7 @@ uncertain by ±0.0003° from the year -2000 to 6000. Each function below is one
 block of the paper's section 3, with its equation numbers, so that it can be read
 against it. :func:`solar_position` evaluates every timestamp in full;
 :func:`_geocentric_interpolated` (the speed helper) computes the slow, time-only part on
-an hourly grid and interpolates it, which changes results by under 1e-6°.
+an hourly grid and interpolates it, which changes results by under 1e-5° (7e-6° measured).
 
 Times are UTC seconds since 1970 (``datetime.timestamp()``); angles are degrees.
 """
@@ -137,7 +137,7 @@ def _geocentric_interpolated(jde: np.ndarray) -> dict[str, np.ndarray]:
     """:func:`_geocentric` on an hourly grid over the timestamps, linearly interpolated.
 
     The time-only terms change smoothly (the fastest, the sun's right ascension, by
-    about 1° a day), so the interpolation error stays below 1e-6°; the hour angle,
+    about 1° a day), so the interpolation error stays below 1e-5°; the hour angle,
     which turns 361° a day, is computed exactly for every timestamp.
     """
     start = math.floor(float(jde.min()) / INTERPOLATION_STEP_DAYS) * INTERPOLATION_STEP_DAYS

@@ -1,4 +1,5 @@
-"""A camera that frames the whole scene: the preview's view, also exported to glTF."""
+"""A camera that frames what a picture of the scene should show (its buildings): the
+preview's view, also exported to glTF."""
 
 from __future__ import annotations
 

@@ -62,8 +62,9 @@ class Primitive:
     ``morph_targets`` maps a target name to per-vertex position offsets. Skinned
     primitives (of a node with a :class:`Skeleton`) give each vertex up to four
     ``joints`` (indices into the skeleton, uint8 or uint16) and their ``weights``
-    (float32, rows summing to 1). ``colors`` are per-vertex linear RGBA (float32,
-    glTF's ``COLOR_0``), multiplied with the material's colour, as baked tones.
+    (float32, rows summing to 1). ``colors`` are per-vertex linear RGBA (float32;
+    glTF's ``COLOR_0``, written as normalised bytes), multiplied with the material's
+    colour, as baked tones.
     """
 
     vertices: np.ndarray

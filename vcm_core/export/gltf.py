@@ -346,6 +346,17 @@ class GltfBuilder:
             g.minmax_doc.append(len(accessors))
         return accessors.add(self._group_ids[group], offset, component, len(array), type_)
 
+    def _color_accessor(self, colors: np.ndarray) -> int:
+        """Vertex colours as normalised bytes (RGBA, a quarter of floats' size; 1/255 steps)."""
+        rgba = np.asarray(colors, dtype=np.float64)
+        if rgba.shape[1] == 3:
+            rgba = np.column_stack([rgba, np.ones(len(rgba))])
+        data = np.ascontiguousarray(np.rint(np.clip(rgba, 0.0, 1.0) * 255.0).astype(np.uint8))
+        offset = self.groups["joints4"].add(data)
+        return self.doc["accessors"].add_dict({"bufferView": self._group_ids["joints4"], "byteOffset": offset,
+                                               "componentType": UNSIGNED_BYTE, "normalized": True,
+                                               "count": int(len(data)), "type": "VEC4"})
+
     def _vec3_accessor(self, array: np.ndarray) -> int:
         offset = self.groups["vec3"].add(array)
         return self.doc["accessors"].add(self._group_ids["vec3"], offset, FLOAT, len(array), "VEC3")
@@ -461,10 +472,7 @@ class GltfBuilder:
             return plain
         out = plain.json()
         if prim.colors is not None:
-            colors = np.asarray(prim.colors, dtype=np.float32)
-            if colors.shape[1] == 3:
-                colors = np.column_stack([colors, np.ones(len(colors), np.float32)])
-            out["attributes"]["COLOR_0"] = self.accessor("vec4", np.clip(colors, 0.0, 1.0), "VEC4")
+            out["attributes"]["COLOR_0"] = self._color_accessor(prim.colors)
         out["attributes"].update(skin)
         out["attributes"].update(extra_attributes or {})
         if prim.morph_targets:

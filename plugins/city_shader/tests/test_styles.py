@@ -80,8 +80,10 @@ def test_cel_gives_each_material_exactly_its_tones_in_the_unlit_glb(tmp_path, to
             accessor = doc["accessors"][prim["attributes"]["COLOR_0"]]
             view = doc["bufferViews"][accessor["bufferView"]]
             start = view.get("byteOffset", 0) + accessor.get("byteOffset", 0)
-            rows = np.frombuffer(blob, np.float32, accessor["count"] * 4, start).reshape(-1, 4)
-            colours.setdefault(prim["material"], set()).update(map(tuple, np.round(rows, 5)))
+            assert accessor["componentType"] == 5121 and accessor["normalized"]  # bytes, a quarter of floats
+            stride = view.get("byteStride", 4)
+            raw = np.frombuffer(blob, np.uint8, accessor["count"] * stride, start).reshape(-1, stride)[:, :4]
+            colours.setdefault(prim["material"], set()).update(map(tuple, raw))
     # The sphere faces every way: its material shows every tone, and no more.
     assert max(len(c) for c in colours.values()) == tones
     assert all(len(c) <= tones for c in colours.values())

@@ -73,17 +73,13 @@ def own_faces(count: int) -> np.ndarray:
     return found
 
 
-def corner_normals(faces: Flat) -> np.ndarray:
-    """Each corner's face normal, float32 (as primitives keep normals)."""
-    return np.repeat(faces.normals, 3, axis=0).astype(np.float32)
-
-
-def part(faces: Flat, first: int, last: int, material: int, normals: np.ndarray, *, uvs: np.ndarray | None = None,
+def part(faces: Flat, first: int, last: int, material: int, *, uvs: np.ndarray | None = None,
          colors: np.ndarray | None = None) -> Primitive:
-    """Faces ``first`` to ``last`` of the batch as a primitive of ``material``; ``normals``,
-    ``uvs`` and ``colors`` are per corner of the whole batch."""
+    """Faces ``first`` to ``last`` of the batch as a primitive of ``material``; ``uvs`` and
+    ``colors`` are per corner of the whole batch. Styled materials are unlit, so the
+    part carries no normals (a viewer that wants them makes flat ones, as glTF asks)."""
     a, b = 3 * first, 3 * last
-    prim = Primitive.of_arrays(faces.corners[a:b], own_faces(last - first), material, normals=normals[a:b],
+    prim = Primitive.of_arrays(faces.corners[a:b], own_faces(last - first), material,
                                uvs=None if uvs is None else uvs[a:b])
     prim.colors = None if colors is None else colors[a:b]
     return prim

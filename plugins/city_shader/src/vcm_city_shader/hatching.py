@@ -14,7 +14,7 @@ import io
 
 import numpy as np
 
-from vcm_city_shader.faces import Flat, corner_normals, lambert, metre_uvs, part
+from vcm_city_shader.faces import Flat, lambert, metre_uvs, part
 from vcm_city_shader.kernel import HATCH_BASE, HATCH_STRIDE
 from vcm_core.scene import Material, Primitive, Scene
 
@@ -73,10 +73,9 @@ def hatch_parts(faces: Flat, towards_light: np.ndarray, tones: int, tile_m: floa
     ordered = Flat(faces.corners[corners], faces.normals[order], None, faces.starts)
     uvs = metre_uvs(ordered, tile_m).astype(np.float32)
     owner, tone = owner[order], tone[order]
-    normals = corner_normals(ordered)
     cuts = np.flatnonzero(np.r_[True, (owner[1:] != owner[:-1]) | (tone[1:] != tone[:-1]), True]).tolist()
     owners, tones = owner.tolist(), tone.tolist()
-    return [(owners[a], part(ordered, a, b, HATCH_BASE + materials[owners[a]] * HATCH_STRIDE + tones[a], normals,
+    return [(owners[a], part(ordered, a, b, HATCH_BASE + materials[owners[a]] * HATCH_STRIDE + tones[a],
                              uvs=uvs)) for a, b in zip(cuts[:-1], cuts[1:])]
 
 

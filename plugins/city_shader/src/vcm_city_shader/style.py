@@ -8,7 +8,7 @@ from typing import Any, ClassVar
 import numpy as np
 
 from vcm_city_shader import cel, hatching, lines, rigged, watercolour
-from vcm_city_shader.faces import corner_normals, facet_uvs, flat, light_direction, part, welded
+from vcm_city_shader.faces import facet_uvs, flat, light_direction, part, welded
 from vcm_city_shader.kernel import (
     HATCH_BASE,
     HATCH_STRIDE,
@@ -203,15 +203,13 @@ class Style(Shader):
         style = opt["style"]
         if style == "line":  # plain paper under the lines
             self._paper(scene, opt)
-            return [(i, Primitive.of_arrays(p.vertices, p.faces, PAPER_MATERIAL, normals=p.normals))
-                    for i, p in enumerate(prims)]
+            return [(i, Primitive.of_arrays(p.vertices, p.faces, PAPER_MATERIAL)) for i, p in enumerate(prims)]
         faces = flat(prims)
         starts = faces.starts.tolist()
         if style == "cel":
             thresholds = cel.thresholds_for(opt["tones"], opt["thresholds"])
             colours, _ = cel.cel_colours(faces, towards, opt["tones"], thresholds, opt["shade_floor"])
-            normals = corner_normals(faces)
-            return [(i, part(faces, starts[i], starts[i + 1], cel.cel_material(scene, p.material), normals,
+            return [(i, part(faces, starts[i], starts[i + 1], cel.cel_material(scene, p.material),
                              uvs=faces.uvs, colors=colours)) for i, p in enumerate(prims)]
         if style == "hatching":
             images, _ = hatching.tonal_art_map(opt["hatching_tones"], opt["seed"])
@@ -227,8 +225,7 @@ class Style(Shader):
             pigments[material] = watercolour.pigment_for(base.color if base else (0.8, 0.8, 0.8), palette)
             watercolour.wash_material(scene, pigments[material], palette[pigments[material]], paper, opt["seed"])
         colours, uvs = watercolour.wash_colours(faces, towards), facet_uvs(faces).astype(np.float32)
-        normals = corner_normals(faces)
-        return [(i, part(faces, starts[i], starts[i + 1], WATERCOLOUR_BASE + pigments[p.material], normals,
+        return [(i, part(faces, starts[i], starts[i + 1], WATERCOLOUR_BASE + pigments[p.material],
                          uvs=uvs, colors=colours)) for i, p in enumerate(prims)]
 
     def _lines(self, scene: Scene, nodes: list[Node], mesh, opt: dict[str, Any], eye: np.ndarray | None,

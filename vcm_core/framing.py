@@ -7,13 +7,13 @@ import math
 
 import numpy as np
 
-from vcm_core.scene import Camera, Scene
+from vcm_core.scene import SKY_KIND, Camera, Scene
 
 #: What a picture frames when the scene has them; the ground, land cover and sky
 #: extend beyond and would shrink the city to a corner of the picture.
 FRAMED_KINDS = ("building",)
 #: Never framed: a sky dome surrounds everything.
-UNFRAMED_KINDS = ("sky",)
+UNFRAMED_KINDS = (SKY_KIND,)
 
 
 def framed_bounds(scene: Scene) -> np.ndarray | None:

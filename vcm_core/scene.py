@@ -12,6 +12,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from vcm_core.colour import hex_to_linear
 from vcm_core.geo import GeoFrame
 
 if TYPE_CHECKING:
@@ -21,6 +22,9 @@ if TYPE_CHECKING:
 #: texture keyed by ID in a recipe) finds walls and roofs whichever generator made them.
 WALL_MATERIAL = 1
 ROOF_MATERIAL = 2
+#: The node kind of a sky dome (an environment step's): drawn in pictures, but it casts
+#: no shadow, frames nothing and is never merged into tiles, since it holds them all.
+SKY_KIND = "sky"
 
 
 @dataclass
@@ -265,13 +269,6 @@ class Sun:
         return np.array([np.sin(az) * np.cos(el), np.cos(az) * np.cos(el), np.sin(el)])
 
 
-def srgb_to_linear(hex_colour: str) -> tuple[float, float, float]:
-    """``"#rrggbb"`` as linear RGB (the colour space of materials and lights)."""
-    c = np.array([int(hex_colour[i:i + 2], 16) for i in (1, 3, 5)], dtype=np.float64) / 255.0
-    out = np.where(c <= 0.04045, c / 12.92, ((c + 0.055) / 1.055) ** 2.4)
-    return (float(out[0]), float(out[1]), float(out[2]))
-
-
 @dataclass
 class Fog:
     """Distance fog, written to the scene's extras (glTF has none) and applied by renders.
@@ -316,8 +313,8 @@ class Atmosphere:
     environment step.
     """
 
-    sky_zenith: tuple[float, float, float] = field(default_factory=lambda: srgb_to_linear(_DEFAULT_SKY))
-    sky_horizon: tuple[float, float, float] = field(default_factory=lambda: srgb_to_linear(_DEFAULT_SKY))
+    sky_zenith: tuple[float, float, float] = field(default_factory=lambda: hex_to_linear(_DEFAULT_SKY))
+    sky_horizon: tuple[float, float, float] = field(default_factory=lambda: hex_to_linear(_DEFAULT_SKY))
     sun_strength: float = 1.0
     sky_strength: float = 1.0
     #: Horizontal illuminance from the sky alone (lux).

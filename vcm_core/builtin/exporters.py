@@ -5,6 +5,7 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Any, ClassVar
 
+from vcm_core.colour import is_hex
 from vcm_core.components import Exporter
 from vcm_core.context import StepContext
 from vcm_core.errors import InputError
@@ -70,8 +71,7 @@ class PngExporter(Exporter):
     @classmethod
     def check(cls, options: dict[str, Any]) -> list[Issue]:
         background = options.get("background") or ""
-        if background and not (len(background) == 7 and background[0] == "#" and
-                               all(c in "0123456789abcdefABCDEF" for c in background[1:])):
+        if background and not is_hex(background):
             return [Issue(("background",), f"{background!r} is not a #rrggbb colour")]
         return []
 

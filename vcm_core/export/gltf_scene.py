@@ -15,7 +15,7 @@ from typing import Any
 import numpy as np
 
 from vcm_core.export.gltf import GltfBuilder, _clean
-from vcm_core.scene import Atmosphere, Primitive, Scene
+from vcm_core.scene import SKY_KIND, Atmosphere, Primitive, Scene
 
 
 def scene_extras(scene: Scene) -> dict[str, Any]:
@@ -62,7 +62,7 @@ def _merged(b: GltfBuilder, scene: Scene, tile_size_m: float) -> None:
             continue
         # Instanced nodes (trees), the sky's dome, which holds every tile, and nodes with
         # lines: a node of their own, as in the nodes layout.
-        if node.instances is not None or node.kind == "sky" or node.lines:
+        if node.instances is not None or node.kind == SKY_KIND or node.lines:
             b.scene_node(node)
             continue
         # One reduction per node, not two per primitive: a city has a million primitives.

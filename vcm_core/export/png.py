@@ -27,11 +27,10 @@ from typing import Any
 
 import numpy as np
 
+from vcm_core.colour import to_srgb
 from vcm_core.framing import frame_camera, framed_bounds
-from vcm_core.scene import Camera, Material, Scene
+from vcm_core.scene import SKY_KIND, Camera, Material, Scene
 
-#: Nodes of this kind (a sky dome) are drawn but cast no shadow and frame nothing.
-SKY_KIND = "sky"
 #: The shadow map's texels: as fine as this (metres), within the size limits below.
 SHADOW_TEXEL_M = 0.25
 SHADOW_MAP_MIN_PX = 1024
@@ -53,8 +52,7 @@ SKY_LIGHT = 0.25
 
 
 def _srgb(linear: tuple[float, ...]) -> tuple[float, float, float]:
-    c = np.clip(np.asarray(linear[:3], dtype=np.float64), 0.0, 1.0)
-    out = np.where(c <= 0.0031308, 12.92 * c, 1.055 * np.power(c, 1 / 2.4) - 0.055)
+    out = to_srgb(linear[:3])
     return (float(out[0]), float(out[1]), float(out[2]))
 
 

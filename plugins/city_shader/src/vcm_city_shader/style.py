@@ -17,20 +17,16 @@ from vcm_city_shader.kernel import (
     PAPER_MATERIAL,
     WATERCOLOUR_BASE,
 )
+from vcm_core.colour import hex_to_linear, is_hex
 from vcm_core.components import Shader
 from vcm_core.context import StepContext
 from vcm_core.errors import InputError
 from vcm_core.params import Issue, Param, Schema
-from vcm_core.scene import Material, Node, Primitive, Scene, srgb_to_linear
+from vcm_core.scene import Material, Node, Primitive, Scene
 
 STYLES = ("cel", "line", "hatching", "watercolour", "photoreal")
 #: Kinds whose closed solids get the inverted-hull outline.
 OUTLINED_KINDS = ("building", "head")
-_HEX = "0123456789abcdefABCDEF"
-
-
-def _is_hex(text: str) -> bool:
-    return len(text) == 7 and text[0] == "#" and all(c in _HEX for c in text[1:])
 
 
 class Style(Shader):
@@ -74,10 +70,10 @@ class Style(Shader):
     def check(cls, options: dict[str, Any]) -> list[Issue]:
         issues = []
         for key in ("line_color", "paper"):
-            if not _is_hex(options[key]):
+            if not is_hex(options[key]):
                 issues.append(Issue((key,), f"{options[key]!r} is not a #rrggbb colour"))
         for i, colour in enumerate(options["palette"]):
-            if not _is_hex(colour):
+            if not is_hex(colour):
                 issues.append(Issue(("palette", i), f"{colour!r} is not a #rrggbb colour"))
         if not options["palette"]:
             issues.append(Issue(("palette",), "a palette needs at least one pigment"))
@@ -182,18 +178,18 @@ class Style(Shader):
             return {"paper": PAPER_MATERIAL}
         if style == "hatching":
             images, _ = hatching.tonal_art_map(opt["hatching_tones"], opt["seed"])
-            hatching.hatch_materials(scene, prim.material, images, srgb_to_linear(opt["paper"]), opt["tint"])
+            hatching.hatch_materials(scene, prim.material, images, hex_to_linear(opt["paper"]), opt["tint"])
             return {"hatching": HATCH_BASE + prim.material * HATCH_STRIDE}
         palette = watercolour.palette_colours(opt["palette"])
         base = scene.materials.get(prim.material)
         pigment = watercolour.pigment_for(base.color if base else (0.8, 0.8, 0.8), palette)
-        watercolour.wash_material(scene, pigment, palette[pigment], np.array(srgb_to_linear(opt["paper"])), opt["seed"])
+        watercolour.wash_material(scene, pigment, palette[pigment], np.array(hex_to_linear(opt["paper"])), opt["seed"])
         return {"watercolour": WATERCOLOUR_BASE + pigment}
 
     @staticmethod
     def _paper(scene: Scene, opt: dict[str, Any]) -> None:
         scene.materials.setdefault(PAPER_MATERIAL, Material(PAPER_MATERIAL, "paper", color=(
-            *srgb_to_linear(opt["paper"]), 1.0), unlit=True))
+            *hex_to_linear(opt["paper"]), 1.0), unlit=True))
 
     def _restyle_batch(self, scene: Scene, prims: list[Primitive], opt: dict[str, Any],
                        towards: np.ndarray) -> list[tuple[int, Primitive]]:
@@ -214,11 +210,11 @@ class Style(Shader):
         if style == "hatching":
             images, _ = hatching.tonal_art_map(opt["hatching_tones"], opt["seed"])
             for material in {p.material for p in prims}:
-                hatching.hatch_materials(scene, material, images, srgb_to_linear(opt["paper"]), opt["tint"])
+                hatching.hatch_materials(scene, material, images, hex_to_linear(opt["paper"]), opt["tint"])
             return hatching.hatch_parts(faces, towards, opt["hatching_tones"], opt["tile_m"],
                                         [p.material for p in prims])
         palette = watercolour.palette_colours(opt["palette"])
-        paper = np.array(srgb_to_linear(opt["paper"]))
+        paper = np.array(hex_to_linear(opt["paper"]))
         pigments: dict[int, int] = {}
         for material in {p.material for p in prims}:
             base = scene.materials.get(material)
@@ -247,7 +243,7 @@ class Style(Shader):
 
     @staticmethod
     def _line_material(scene: Scene, opt: dict[str, Any]) -> None:
-        colour = (*srgb_to_linear(opt["line_color"]), 1.0)
+        colour = (*hex_to_linear(opt["line_color"]), 1.0)
         scene.materials.setdefault(LINE_MATERIAL, Material(LINE_MATERIAL, "line", color=colour, unlit=True))  # type: ignore[arg-type]
         scene.materials.setdefault(OUTLINE_MATERIAL, Material(OUTLINE_MATERIAL, "outline", color=colour,  # type: ignore[arg-type]
                                                               unlit=True))

@@ -14,7 +14,8 @@ import numpy as np
 
 from vcm_city_shader.faces import Flat, lambert
 from vcm_city_shader.kernel import WATERCOLOUR_BASE
-from vcm_core.scene import Material, Scene, srgb_to_linear
+from vcm_core.colour import hex_to_linear, srgb_bytes
+from vcm_core.scene import Material, Scene
 
 SIZE_PX = 256
 #: A watercolourist's limited palette (sRGB).
@@ -47,9 +48,8 @@ def wash_image(pigment: np.ndarray, paper: np.ndarray, seed: int) -> bytes:
     amount = np.clip(density * edge, 0.0, 1.6)[..., None]
     # Subtractive mixing: the paper's light filtered by the pigment layer.
     linear = paper * np.power(pigment[None, None, :], amount) * grain[..., None]
-    srgb = np.where(linear <= 0.0031308, 12.92 * linear, 1.055 * np.power(np.clip(linear, 0, 1), 1 / 2.4) - 0.055)
     out = io.BytesIO()
-    Image.fromarray(np.clip(np.rint(srgb * 255), 0, 255).astype(np.uint8)).save(out, format="PNG", optimize=True)
+    Image.fromarray(srgb_bytes(linear)).save(out, format="PNG", optimize=True)
     return out.getvalue()
 
 
@@ -60,7 +60,7 @@ def pigment_for(colour: tuple[float, ...], palette: list[np.ndarray]) -> int:
 
 
 def palette_colours(hexes: list[str] | tuple[str, ...]) -> list[np.ndarray]:
-    return [np.array(srgb_to_linear(h)) for h in hexes]
+    return [np.array(hex_to_linear(h)) for h in hexes]
 
 
 def wash_colours(faces: Flat, towards_light: np.ndarray) -> np.ndarray:

@@ -15,7 +15,8 @@ import math
 
 import numpy as np
 
-from vcm_core.scene import Material, Node, Primitive, Scene
+from vcm_core.colour import srgb_bytes
+from vcm_core.scene import SKY_KIND, Material, Node, Primitive, Scene
 
 CLOUD_ALTITUDE_M = 2000.0
 #: Below this elevation (degrees) the cloud layer is sampled as at this elevation:
@@ -73,9 +74,8 @@ def sky_texture(zenith: tuple[float, float, float], horizon: tuple[float, float,
     height = np.sqrt(np.degrees(elevation) / 90.0)[..., None]
     sky = np.asarray(horizon) * (1 - height) + np.asarray(zenith) * height
     linear = sky * (1 - cloud[..., None]) + np.asarray(cloud_color) * cloud[..., None]
-    srgb = np.where(linear <= 0.0031308, 12.92 * linear, 1.055 * np.power(np.clip(linear, 0, 1), 1 / 2.4) - 0.055)
     out = io.BytesIO()
-    Image.fromarray(np.clip(np.rint(srgb * 255), 0, 255).astype(np.uint8)).save(out, format="PNG", optimize=True)
+    Image.fromarray(srgb_bytes(linear)).save(out, format="PNG", optimize=True)
     return out.getvalue(), float((cloud > 0.5).mean())
 
 
@@ -111,5 +111,5 @@ def add_sky_dome(scene: Scene, material_id: int, radius_m: float, centre: tuple[
                  texture_png: bytes, clouded: float) -> Node:
     scene.materials[material_id] = Material(material_id, "sky", color=(1.0, 1.0, 1.0, 1.0), roughness=1.0,
                                             texture_png=texture_png, unlit=True)
-    return scene.add(Node("sky", [dome(radius_m, centre, material_id)], kind="sky",
+    return scene.add(Node("sky", [dome(radius_m, centre, material_id)], kind=SKY_KIND,
                           metadata={"radius_m": round(radius_m, 1), "cloud_cover": round(clouded, 3)}))

@@ -25,7 +25,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from vcm_core.scene import srgb_to_linear
+from vcm_core.colour import hex_to_linear
 
 SOLAR_CONSTANT_W_M2 = 1361.0
 DIRECT_EFFICACY_LM_PER_W = 93.0
@@ -70,10 +70,6 @@ def air_mass(zenith_deg: float) -> float:
 def _optical_depth(wavelength_um: float) -> float:
     rayleigh = 0.008569 * wavelength_um ** -4 * (1 + 0.0113 * wavelength_um ** -2 + 0.00013 * wavelength_um ** -4)
     return rayleigh + ANGSTROM_BETA * wavelength_um ** -ANGSTROM_ALPHA
-
-
-def _srgb_to_linear(hex_colour: str) -> np.ndarray:
-    return np.array(srgb_to_linear(hex_colour))
 
 
 @dataclass(frozen=True)
@@ -144,7 +140,7 @@ def sky_colours(elevation_deg: float) -> tuple[tuple[float, float, float], tuple
     for (e0, z0, h0), (e1, z1, h1) in zip(SKY_COLOURS, SKY_COLOURS[1:]):
         if e <= e1:
             t = (e - e0) / (e1 - e0)
-            zenith = (1 - t) * _srgb_to_linear(z0) + t * _srgb_to_linear(z1)
-            horizon = (1 - t) * _srgb_to_linear(h0) + t * _srgb_to_linear(h1)
+            zenith = (1 - t) * np.array(hex_to_linear(z0)) + t * np.array(hex_to_linear(z1))
+            horizon = (1 - t) * np.array(hex_to_linear(h0)) + t * np.array(hex_to_linear(h1))
             return (tuple(float(c) for c in zenith), tuple(float(c) for c in horizon))  # type: ignore[return-value]
     raise AssertionError("unreachable: the table spans every elevation")

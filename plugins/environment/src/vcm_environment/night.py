@@ -20,6 +20,7 @@ from pathlib import Path
 
 import numpy as np
 
+from vcm_core.colour import srgb_bytes
 from vcm_core.context import StepContext
 from vcm_core.scene import Instances, Material, Node, Primitive, Scene
 
@@ -56,9 +57,8 @@ def window_image(share: float, seed: int) -> bytes:
         top = size - (row + 1) * CELL_PX  # image rows run down, storeys up
         colour = np.array(ROOM_LIGHTS[tone[row, col]]) * brightness[row, col]
         image[top + (CELL_PX - y1):top + (CELL_PX - y0), col * CELL_PX + x0:col * CELL_PX + x1] = colour
-    srgb = np.where(image <= 0.0031308, 12.92 * image, 1.055 * np.power(image, 1 / 2.4) - 0.055)
     out = io.BytesIO()
-    Image.fromarray(np.rint(srgb * 255).astype(np.uint8)).save(out, format="PNG", optimize=True)
+    Image.fromarray(srgb_bytes(image)).save(out, format="PNG", optimize=True)
     return out.getvalue()
 
 

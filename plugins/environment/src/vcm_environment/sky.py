@@ -10,12 +10,13 @@ from zoneinfo import ZoneInfo, ZoneInfoNotFoundError, available_timezones
 
 import numpy as np
 
+from vcm_core.colour import hex_to_linear, is_hex
 from vcm_core.components import SceneGenerator
 from vcm_core.context import StepContext
 from vcm_core.errors import InputError
 from vcm_core.framing import frame_camera
 from vcm_core.params import Issue, Param, Schema
-from vcm_core.scene import Atmosphere, Fog, Scene, Sun, srgb_to_linear
+from vcm_core.scene import Atmosphere, Fog, Scene, Sun
 from vcm_environment import clouds, night, views
 from vcm_environment.daylight import Daylight, daylight
 from vcm_environment.solar import STANDARD_PRESSURE_HPA, STANDARD_TEMPERATURE_C, solar_day, solar_position
@@ -114,7 +115,7 @@ class Sky(SceneGenerator):
             issues.append(Issue(("timezone",), f"{options['timezone']!r} is not an IANA time zone",
                                 hints=tuple(f"did you mean {c}?" for c in close)))
         fog = options.get("fog") or {}
-        if fog.get("color") and not re.match(r"^#[0-9a-fA-F]{6}$", fog["color"]):
+        if fog.get("color") and not is_hex(fog["color"]):
             issues.append(Issue(("fog", "color"), f"{fog['color']!r} is not a #rrggbb colour"))
         if fog.get("mode") == "linear" and fog.get("end_m", 2000.0) <= fog.get("start_m", 0.0):
             issues.append(Issue(("fog", "end_m"), "linear fog must end beyond where it starts"))
@@ -154,7 +155,7 @@ class Sky(SceneGenerator):
         fog = None
         if self.options["fog"] is not None:
             f = self.options["fog"]
-            colour = srgb_to_linear(f["color"]) if f["color"] else light.sky_horizon
+            colour = hex_to_linear(f["color"]) if f["color"] else light.sky_horizon
             fog = Fog(mode=f["mode"], color=colour, density=f["density"], start_m=f["start_m"], end_m=f["end_m"])
         return Atmosphere(sky_zenith=light.sky_zenith, sky_horizon=light.sky_horizon,
                           sun_strength=light.sun_strength, sky_strength=light.sky_strength,

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from vcm_core.colour import to_linear
 from vcm_core.scene import Animation, Material, Node, Primitive, Scene, Skeleton
 from vcm_face.controls import TARGET_NAMES
 from vcm_face.head import PARTS, HeadModel
@@ -14,8 +15,7 @@ MATERIAL_BASE = 1000  # face materials: 1000 + 10 * head variant + part
 
 
 def _linear(rgb) -> tuple[float, float, float, float]:
-    c = np.clip(np.asarray(rgb, dtype=np.float64), 0, 1)
-    lin = np.where(c <= 0.04045, c / 12.92, ((c + 0.055) / 1.055) ** 2.4)
+    lin = to_linear(rgb)
     return (float(lin[0]), float(lin[1]), float(lin[2]), 1.0)
 
 

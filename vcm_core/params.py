@@ -252,6 +252,9 @@ class Schema:
                 out[name] = converted
             elif param.required:
                 issues.append(Issue(path, f"missing required key {name!r}", (param.help,) if param.help else ()))
+            elif param.fields is not None and isinstance(param.default, dict):
+                # A mapping left out gets its fields' defaults too, as one written empty does.
+                out[name], _ = param.fields.validate(param.default, (*path, name), base)
             else:
                 out[name] = param.default
         return out, issues

@@ -191,7 +191,7 @@ def _run(recipe: Recipe, registry: Registry, *, stream: TextIO | None, tty: bool
                           location=recipe.location, stream=stream, tty=tty, rebuilt_later=later)
         _run_step(step, scene, ctx, f"steps[{step.index}]", report)
 
-    stats, bounds = scene.survey()  # one walk over a city's million primitives for both
+    stats = scene.stats()
     report.stats = stats
     notes = []
     if not stats.get("triangles"):

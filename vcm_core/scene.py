@@ -389,10 +389,6 @@ class Scene:
         self.nodes.append(node)
         return node
 
-    def bounds(self) -> np.ndarray | None:
-        """``[[xmin, ymin, zmin], [xmax, ymax, zmax]]`` of all geometry, or None if empty."""
-        return self.survey()[1]
-
     def stats(self) -> dict[str, int]:
         """Counts of nodes, triangles, vertices and materials."""
         tris = verts = 0
@@ -400,15 +396,10 @@ class Scene:
             for p in node.primitives:
                 tris += len(p.faces)
                 verts += len(p.vertices)
-        return self._counts(tris, verts)
+        return {"nodes": len(self.nodes), "triangles": tris, "vertices": verts, "materials": len(self.materials)}
 
-    def _counts(self, triangles: int, vertices: int) -> dict[str, int]:
-        return {"nodes": len(self.nodes), "triangles": triangles, "vertices": vertices,
-                "materials": len(self.materials)}
-
-    def survey(self) -> tuple[dict[str, int], np.ndarray | None]:
-        """:meth:`stats` and :meth:`bounds` in one walk over the primitives (a run wants
-        both, and a city has a million)."""
+    def bounds(self) -> np.ndarray | None:
+        """``[[xmin, ymin, zmin], [xmax, ymax, zmax]]`` of all geometry, or None if empty."""
         lo, hi = [], []
         chunk: list[np.ndarray] = []
 
@@ -421,14 +412,10 @@ class Scene:
             hi.append([joined[:, k].max() for k in range(joined.shape[1])])
             chunk.clear()
 
-        tris = verts = 0
         for node in self.nodes:
             moved = any(node.translation)
             for prim in node.primitives:
-                tris += len(prim.faces)
-                count = len(prim.vertices)
-                if count:
-                    verts += count
+                if len(prim.vertices):
                     if node.instances is not None:  # every copy's corners of the mesh's box
                         box = np.array(np.meshgrid(*zip(prim.vertices.min(0), prim.vertices.max(0)))).T.reshape(-1, 3)
                         chunk.append(node.instances.placed(box) + node.translation)
@@ -438,7 +425,6 @@ class Scene:
                         flush()
         if chunk:
             flush()
-        stats = self._counts(tris, verts)
         if not lo:
-            return stats, None
-        return stats, np.array([np.min(lo, axis=0), np.max(hi, axis=0)], dtype=np.float64)
+            return None
+        return np.array([np.min(lo, axis=0), np.max(hi, axis=0)], dtype=np.float64)

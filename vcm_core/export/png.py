@@ -27,7 +27,7 @@ from typing import Any
 
 import numpy as np
 
-from vcm_core.colour import to_srgb
+from vcm_core.colour import srgb_bytes, to_srgb
 from vcm_core.framing import frame_camera, framed_bounds
 from vcm_core.scene import SKY_KIND, Camera, Material, Scene
 
@@ -78,6 +78,8 @@ class _Part:
 
 
 def _parts(scene: Scene) -> Iterator[_Part]:
+    """Each material's triangles (its shadow-casting and sky parts apart) as one mesh, with
+    their texture coordinates, and their vertex colours times the material's as sRGB bytes."""
     import pyvista as pv
 
     grouped: dict[tuple[int, bool], list] = {}
@@ -97,9 +99,10 @@ def _parts(scene: Scene) -> Iterator[_Part]:
         if all(uv is not None for _, _, uv, _ in parts):
             uv = np.concatenate([u for _, _, u, _ in parts]).astype(np.float64)
             mesh.active_texture_coordinates = np.column_stack([uv[:, 0], 1.0 - uv[:, 1]])  # VTK's v points up
-        if any(c is not None for _, _, _, c in parts):
+        if any(c is not None for _, _, _, c in parts):  # baked tones, times the material's colour
             colors = np.concatenate([c if c is not None else np.ones((len(v), 3)) for v, _, _, c in parts])
-            mesh.point_data["vertex_colors"] = colors
+            mat = scene.materials.get(material)
+            mesh.point_data["rgb"] = srgb_bytes(colors * np.asarray(mat.color[:3] if mat else (1.0, 1.0, 1.0)))
         yield _Part(material, mesh, casts)
 
 
@@ -166,11 +169,7 @@ def _add_part(plotter, part: _Part, mat: Material | None, *, lit: bool = True) -
     if mat is not None and mat.texture_png and part.mesh.active_texture_coordinates is not None:
         plotter.add_mesh(part.mesh, texture=_texture(mat.texture_png, mat.alpha_cutoff), smooth_shading=False,
                          culling=culling, **shading)
-    elif "vertex_colors" in part.mesh.point_data:  # baked tones, times the material's colour
-        base = np.asarray(mat.color[:3] if mat else (1.0, 1.0, 1.0), dtype=np.float64)
-        linear = np.clip(np.asarray(part.mesh.point_data["vertex_colors"]) * base, 0.0, 1.0)
-        srgb = np.where(linear <= 0.0031308, 12.92 * linear, 1.055 * np.power(linear, 1 / 2.4) - 0.055)
-        part.mesh.point_data["rgb"] = np.rint(srgb * 255).astype(np.uint8)
+    elif "rgb" in part.mesh.point_data:  # baked tones
         plotter.add_mesh(part.mesh, scalars="rgb", rgb=True, smooth_shading=False, culling=culling, **shading)
     else:
         color = _srgb(mat.color) if mat else (0.8, 0.8, 0.8)
@@ -226,9 +225,10 @@ def _place_camera(plotter, cam: Camera) -> float:
     return float(np.linalg.norm(np.asarray(cam.position) - np.asarray(cam.target)))
 
 
-def _sun_view(bounds: np.ndarray, towards_sun: np.ndarray) -> tuple[np.ndarray, np.ndarray, float, float, float]:
+def _sun_view(bounds: np.ndarray,
+              towards_sun: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, float, float, float]:
     """An orthographic view down the sun's rays that holds ``bounds``: its centre, its
-    eye, half its width, and its near and far planes (metres from the eye)."""
+    eye, its up direction, half its width, and its near and far planes (metres from the eye)."""
     centre = bounds.mean(axis=0)
     corners = np.array([[x, y, z] for x in bounds[:, 0] for y in bounds[:, 1] for z in bounds[:, 2]]) - centre
     reach = float(np.linalg.norm(bounds[1] - bounds[0])) + 10.0
@@ -239,7 +239,7 @@ def _sun_view(bounds: np.ndarray, towards_sun: np.ndarray) -> tuple[np.ndarray, 
     up = np.cross(right, -towards_sun)
     half = float(max(np.abs(corners @ right).max(), np.abs(corners @ up).max())) * 1.01 + 0.5
     along = reach - corners @ towards_sun
-    return centre, eye, half, max(float(along.min()) - 1.0, 0.1), float(along.max()) + 1.0
+    return centre, eye, up, half, max(float(along.min()) - 1.0, 0.1), float(along.max()) + 1.0
 
 
 class _ShadowMap:
@@ -249,7 +249,7 @@ class _ShadowMap:
         import pyvista as pv
 
         towards_sun = scene.sun.direction_to_sun()
-        centre, eye, half, near, far = _sun_view(bounds, towards_sun)
+        centre, eye, up, half, near, far = _sun_view(bounds, towards_sun)
         # Texels half a picture's pixel (where the camera looks) are as fine as it shows.
         texel = max(SHADOW_TEXEL_M, pixel_m / 2.0)
         self.size = int(min(max(math.ceil(2 * half / texel), SHADOW_MAP_MIN_PX), SHADOW_MAP_MAX_PX))
@@ -261,7 +261,7 @@ class _ShadowMap:
                 _add_part(plotter, part, mat, lit=False)
         plotter.camera.position = tuple(eye)
         plotter.camera.focal_point = tuple(centre)
-        plotter.camera.up = (0.0, 0.0, 1.0) if abs(towards_sun[2]) < 0.99 else (0.0, 1.0, 0.0)
+        plotter.camera.up = tuple(up)
         plotter.camera.parallel_projection = True
         plotter.camera.parallel_scale = half
         plotter.camera.clipping_range = (near, far)
@@ -339,10 +339,8 @@ class Renderer:
         self.bounds = framed_bounds(scene)
         if options.ground and scene.ground is None and self.bounds is not None:
             self.parts.append(_Part(-1, _ground_plane(pv, self.bounds), True))
-        casters = [p.mesh.bounds for p in self.parts if p.casts_shadow]
-        self.shadow_bounds = None if not casters else np.array(
-            [[min(b[0] for b in casters), min(b[2] for b in casters), min(b[4] for b in casters)],
-             [max(b[1] for b in casters), max(b[3] for b in casters), max(b[5] for b in casters)]])
+        self.shadow_bounds = _union([p.mesh.bounds for p in self.parts if p.casts_shadow])
+        self.geometry_bounds = _union([p.mesh.bounds for p in self.parts if p.material != -1])  # not the plane
 
     def _material(self, part: _Part) -> Material | None:
         if part.material == -1:
@@ -353,7 +351,7 @@ class Renderer:
         """Near and far planes that hold the whole scene, the near one as far out as the
         nearest of what is framed allows: the depth buffer's precision, which the shadow
         test reads and which keeps land cover off the ground beneath it, depends on it."""
-        everything = self.scene.bounds()
+        everything = self.geometry_bounds
         if everything is None:
             return 0.1, 1000.0
         eye = np.asarray(cam.position)
@@ -440,6 +438,14 @@ class Renderer:
             fog = np.array(_srgb(atmosphere.fog.color)) * 255.0
             picture = picture * keep + fog * (1.0 - keep)
         return np.clip(np.rint(picture), 0, 255).astype(np.uint8), points, solid
+
+
+def _union(boxes: list) -> np.ndarray | None:
+    """The box holding VTK bounds ``(xmin, xmax, ymin, ymax, zmin, zmax)``, as [[min], [max]]."""
+    if not boxes:
+        return None
+    b = np.array(boxes, dtype=np.float64)
+    return np.array([b[:, 0::2].min(axis=0), b[:, 1::2].max(axis=0)])
 
 
 _GROUND = Material(id=-1, name="ground", color=(0.69, 0.71, 0.66, 1.0))

@@ -15,6 +15,7 @@ from vcm_city_shader.kernel import (
     LEVEL_SLOPE,
     WELD_DIGITS,
 )
+from vcm_core.geometry.normals import face_normals
 from vcm_core.scene import Node, Primitive, Scene, Sun
 
 
@@ -38,13 +39,6 @@ class Flat:
     @property
     def primitive_of_face(self) -> np.ndarray:
         return np.repeat(np.arange(len(self.starts) - 1), np.diff(self.starts))
-
-
-def face_normals(vertices: np.ndarray, faces: np.ndarray) -> np.ndarray:
-    v = np.asarray(vertices, dtype=np.float64)
-    f = np.asarray(faces, dtype=np.int64)
-    n = np.cross(v[f[:, 1]] - v[f[:, 0]], v[f[:, 2]] - v[f[:, 0]])
-    return n / np.maximum(np.linalg.norm(n, axis=1), 1e-12)[:, None]
 
 
 def flat(prims: list[Primitive]) -> Flat:

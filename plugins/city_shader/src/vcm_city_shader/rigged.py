@@ -9,7 +9,8 @@ from typing import Any
 import numpy as np
 
 from vcm_city_shader import cel, hatching, watercolour
-from vcm_city_shader.faces import face_normals, lambert, plane_axes, tone_levels
+from vcm_city_shader.faces import lambert, plane_axes, tone_levels
+from vcm_core.geometry.normals import vertex_normals as core_vertex_normals
 from vcm_core.scene import Primitive
 
 #: The line style's shaded tone on a rigged surface, a share of the paper's colour.
@@ -21,13 +22,9 @@ def is_rigged(prim: Primitive) -> bool:
 
 
 def vertex_normals(prim: Primitive) -> np.ndarray:
-    if prim.normals is not None:
-        n = np.asarray(prim.normals, dtype=np.float64)
-    else:
-        n = np.zeros((len(prim.vertices), 3))
-        per_face = face_normals(prim.vertices, prim.faces)
-        for k in range(3):
-            np.add.at(n, prim.faces[:, k].astype(np.int64), per_face)
+    if prim.normals is None:
+        return core_vertex_normals(prim.vertices, prim.faces)
+    n = np.asarray(prim.normals, dtype=np.float64)
     return n / np.maximum(np.linalg.norm(n, axis=1), 1e-12)[:, None]
 
 

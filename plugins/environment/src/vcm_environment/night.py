@@ -22,6 +22,7 @@ import numpy as np
 
 from vcm_core.colour import srgb_bytes
 from vcm_core.context import StepContext
+from vcm_core.geometry.normals import face_normals
 from vcm_core.scene import Instances, Material, Node, Primitive, Scene
 
 WINDOW_CELLS = 32
@@ -62,13 +63,6 @@ def window_image(share: float, seed: int) -> bytes:
     return out.getvalue()
 
 
-def _face_normals(prim: Primitive) -> np.ndarray:
-    v = prim.vertices.astype(np.float64)
-    f = prim.faces.astype(np.int64)
-    n = np.cross(v[f[:, 1]] - v[f[:, 0]], v[f[:, 2]] - v[f[:, 0]])
-    return n / np.maximum(np.linalg.norm(n, axis=1), 1e-12)[:, None]
-
-
 def facade_materials(scene: Scene) -> set[int]:
     """Materials whose faces on buildings are (nearly all) vertical walls."""
     walls: dict[int, int] = {}
@@ -79,7 +73,7 @@ def facade_materials(scene: Scene) -> set[int]:
         for prim in node.primitives:
             if not prim.triangle_count:
                 continue
-            upright = np.abs(_face_normals(prim)[:, 2]) < WALL_SLOPE
+            upright = np.abs(face_normals(prim.vertices, prim.faces)[:, 2]) < WALL_SLOPE
             walls[prim.material] = walls.get(prim.material, 0) + int(upright.sum())
             total[prim.material] = total.get(prim.material, 0) + prim.triangle_count
     return {m for m in total if walls[m] >= 0.9 * total[m]}
@@ -90,7 +84,8 @@ def storey_uvs(prim: Primitive, storey_m: float, base_z: float) -> np.ndarray:
     the wall, v in storeys above ``base_z``."""
     v = prim.vertices.astype(np.float64)
     normal_of_vertex = np.zeros_like(v)
-    normal_of_vertex[prim.faces.astype(np.int64).ravel()] = np.repeat(_face_normals(prim), 3, axis=0)
+    per_face = face_normals(prim.vertices, prim.faces)
+    normal_of_vertex[prim.faces.astype(np.int64).ravel()] = np.repeat(per_face, 3, axis=0)
     along = np.column_stack([-normal_of_vertex[:, 1], normal_of_vertex[:, 0]])
     along /= np.maximum(np.linalg.norm(along, axis=1), 1e-12)[:, None]
     u = (v[:, 0] * along[:, 0] + v[:, 1] * along[:, 1]) / storey_m

@@ -207,9 +207,8 @@ class Sky(SceneGenerator):
 
     def _night(self, scene: Scene, ctx: StepContext) -> None:
         w = self.options["windows"]
-        materials = set(w["materials"]) if w.get("materials") else night.facade_materials(scene)
-        lit = night.light_windows(scene, materials, w.get("share", 0.35), w.get("seed", 0),
-                                  w.get("storey_height_m", 3.2))
+        materials = set(w["materials"]) if w["materials"] else night.facade_materials(scene)
+        lit = night.light_windows(scene, materials, w["share"], w["seed"], w["storey_height_m"])
         ctx.count("night.buildings_with_windows", lit)
         if self.options["street_lamps"] is not None:
             points = night.osm_lamps(self.options["street_lamps"], scene, ctx)

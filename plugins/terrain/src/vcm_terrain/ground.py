@@ -13,6 +13,7 @@ from vcm_core.components import SceneGenerator
 from vcm_core.context import StepContext
 from vcm_core.errors import InputError
 from vcm_core.geo import GeoFrame, GeoPoint
+from vcm_core.geometry.normals import vertex_normals
 from vcm_core.ground import settle
 from vcm_core.params import Issue, Param, Schema
 from vcm_core.scene import Node, Primitive, Scene
@@ -156,20 +157,10 @@ class Ground(SceneGenerator):
         lowered, walls = meshing.skirt(enu, faces, depth)
         vertices = np.concatenate([enu, lowered])
         all_faces = np.concatenate([faces, walls])
+        normals = vertex_normals(vertices, all_faces).astype(np.float32)
         prim = Primitive(vertices.astype(np.float32), all_faces.astype(np.uint32), GROUND_MATERIAL,
-                         normals=_normals(vertices, all_faces), uvs=meshing.uvs(grid, vertices))
+                         normals=normals, uvs=meshing.uvs(grid, vertices))
         return [prim], (prim.vertices[:len(enu)].astype(np.float64), faces)
-
-
-def _normals(vertices: np.ndarray, faces: np.ndarray) -> np.ndarray:
-    """Smooth vertex normals, area-weighted."""
-    tri = vertices[faces]
-    n = np.cross(tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0])
-    out = np.zeros_like(vertices)
-    for c in range(3):
-        np.add.at(out, faces[:, c], n)
-    length = np.linalg.norm(out, axis=1, keepdims=True)
-    return (out / np.where(length > 0, length, 1)).astype(np.float32)
 
 
 def shaded(grid: H.HeightGrid, max_px: int = 1024) -> np.ndarray:

@@ -136,8 +136,8 @@ class Trees(SceneGenerator):
         else:
             ground = scene.ground.heights(east, north) if scene.ground is not None else np.zeros(len(east))
         jitter = o["jitter"]
-        size = 1 + rng.uniform(-jitter.get("size", 0.2), jitter.get("size", 0.2), len(east))
-        turn = rng.uniform(0, 2 * math.pi, len(east)) if jitter.get("turn", True) else np.zeros(len(east))
+        size = 1 + rng.uniform(-jitter["size"], jitter["size"], len(east))
+        turn = rng.uniform(0, 2 * math.pi, len(east)) if jitter["turn"] else np.zeros(len(east))
         width = o["width_m"] or None
         names = sorted(set(species), key=list(SPECIES).index)
         for name in names:
@@ -174,7 +174,7 @@ class Trees(SceneGenerator):
         e0, n0 = (float(v) for v in o["origin"][:2])
         ee, nn = np.meshgrid(e0 + np.arange(cols) * o["spacing_m"], n0 + np.arange(rows) * dy)
         east, north = ee.ravel(), nn.ravel()
-        spread = o["jitter"].get("position_m", 0.0)
+        spread = o["jitter"]["position_m"]
         if spread:
             east = east + rng.uniform(-spread, spread, len(east))
             north = north + rng.uniform(-spread, spread, len(north))

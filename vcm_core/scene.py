@@ -317,6 +317,8 @@ class Atmosphere:
     sky_horizon: tuple[float, float, float] = field(default_factory=lambda: hex_to_linear(_DEFAULT_SKY))
     sun_strength: float = 1.0
     sky_strength: float = 1.0
+    #: The hue of the sky's light in renders (its strength is ``sky_strength``).
+    sky_light: tuple[float, float, float] = (0.85, 0.9, 1.0)
     #: Horizontal illuminance from the sky alone (lux).
     sky_lux: float = 0.0
     #: The glTF's light when the sun is down (on the viewers' scale of ``Sun.intensity_lux``).

@@ -708,12 +708,12 @@ class GltfBuilder:
         eye, target = np.asarray(cam.position, dtype=np.float64), np.asarray(cam.target, dtype=np.float64)
         offset = eye - target
         turns = np.linspace(0.0, 2 * math.pi, self.ORBIT_KEYS)
+        tgt = enu_to_gltf(target[None, :])[0].astype(np.float64)
         positions, rotations = [], []
         for a in turns:  # clockwise seen from above, as azimuths run
             c, s = math.cos(a), math.sin(a)
             moved = target + np.array([offset[0] * c + offset[1] * s, -offset[0] * s + offset[1] * c, offset[2]])
             pos = enu_to_gltf(moved[None, :])[0].astype(np.float64)
-            tgt = enu_to_gltf(target[None, :])[0].astype(np.float64)
             positions.append(pos)
             q = np.array(_look_rotation(pos, tgt))
             if rotations and float(np.dot(q, rotations[-1])) < 0:  # the short way between keys

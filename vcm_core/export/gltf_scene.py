@@ -99,8 +99,8 @@ def _tile_primitive(b: GltfBuilder, scene: Scene, parts: list[tuple[int, Primiti
     faces = np.concatenate([p.faces for p in prims]).astype(np.uint32) + np.repeat(bases, triangles)[:, None]
     # Without normals on every part, leave them out: viewers then shade flat.
     has_normals = all(p.normals is not None for p in prims)
-    # Texture coordinates where the material has an image and every part has them;
-    # a part without them reads the image's corner.
+    # Texture coordinates where any part has them (the exporter writes them only for a
+    # material with an image); a part without them reads the image's corner.
     uvs = None
     if any(p.uvs is not None for p in prims):
         uvs = np.concatenate([p.uvs if p.uvs is not None else np.zeros((len(p.vertices), 2), np.float32)

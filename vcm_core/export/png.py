@@ -403,7 +403,7 @@ class Renderer:
             plotter.set_background(_srgb(atmosphere.sky_horizon), top=_srgb(atmosphere.sky_zenith))
         target = np.asarray(cam.target)
         sky = pv.Light(position=tuple(target + np.array([0.0, 0.0, reach])), focal_point=tuple(target),
-                       color=_sky_light_colour(atmosphere),
+                       color=atmosphere.sky_light,
                        intensity=SKY_LIGHT * atmosphere.sky_strength, light_type="scene light")
         sky.positional = False
         plotter.add_light(sky)
@@ -449,7 +449,6 @@ def _union(boxes: list) -> np.ndarray | None:
 
 
 _GROUND = Material(id=-1, name="ground", color=(0.69, 0.71, 0.66, 1.0))
-_DEFAULT_ATMOSPHERE = Scene().atmosphere
 
 
 def _ground_plane(pv, bounds: np.ndarray):
@@ -473,16 +472,6 @@ def _slope_to(points: np.ndarray, towards: np.ndarray) -> np.ndarray:
     cos = np.abs(normal @ towards) / np.maximum(length, 1e-12)
     cos = np.where(length > 0, np.clip(cos, 1e-3, 1.0), 1.0)
     return np.sqrt(1.0 - cos * cos) / cos
-
-
-def _sky_light_colour(atmosphere) -> tuple[float, float, float]:
-    """The sky light's hue (its strength is the atmosphere's): the zenith's colour at
-    full brightness, half mixed with white, as skylight is paler than the sky's blue."""
-    if atmosphere == _DEFAULT_ATMOSPHERE:
-        return (0.85, 0.9, 1.0)
-    zenith = np.asarray(atmosphere.sky_zenith, dtype=np.float64)
-    hue = 0.5 + 0.5 * zenith / max(float(zenith.max()), 1e-6)
-    return (float(hue[0]), float(hue[1]), float(hue[2]))
 
 
 def _ambient(plotter, strength: float) -> None:

@@ -3,6 +3,7 @@ lights, views, the time-lapse, and a validator-clean GLB."""
 
 from __future__ import annotations
 
+import dataclasses
 import io
 import json
 import math
@@ -18,6 +19,7 @@ import pytest
 from vcm_core.recipe.load import load_recipe
 from vcm_core.registry import Registry
 from vcm_core.run import run_recipe
+from vcm_core.scene import Sun
 from vcm_core.testing import ExporterContract, GeneratorContract, recipe_error
 from vcm_core.testing.gltf import assert_valid_gltf, read_glb
 from vcm_environment.clouds import sky_texture
@@ -344,10 +346,11 @@ class TestGifContract(ExporterContract):
         from vcm_environment.sky import FRAMES_KEY
 
         scene = sample_scene()
-        frame = {"time": "2026-06-21T12:00:00+03:00", "azimuth_deg": 180.0, "elevation_deg": 50.0,
-                 "intensity_lux": 90000.0, "color": [1.0, 1.0, 1.0], "sky_zenith": [0.2, 0.3, 0.6],
-                 "sky_horizon": [0.7, 0.8, 0.9], "sun_strength": 0.9, "sky_strength": 1.0, "sky_lux": 10000.0}
-        scene.extras[FRAMES_KEY] = [frame, {**frame, "azimuth_deg": 200.0}]
+        sun = dataclasses.asdict(Sun(azimuth_deg=180.0, elevation_deg=50.0, intensity_lux=2.7))
+        sky = {"sky_zenith": (0.2, 0.3, 0.6), "sky_horizon": (0.7, 0.8, 0.9), "sun_strength": 0.9, "sky_strength": 1.0,
+               "sky_lux": 10000.0}
+        frame = {"time": "2026-06-21T12:00:00+03:00", "sun": sun, "sky": sky}
+        scene.extras[FRAMES_KEY] = [frame, {**frame, "sun": {**sun, "azimuth_deg": 200.0}}]
         return scene
 
     def check_file(self, path):

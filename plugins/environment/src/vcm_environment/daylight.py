@@ -89,6 +89,14 @@ class Daylight:
         return min(self.sun_lux / max(self.sun_lux + self.sky_lux, EXPOSURE_FLOOR_LUX), 1.0)
 
     @property
+    def sky_light(self) -> tuple[float, float, float]:
+        """The sky light's hue: the zenith's colour at full brightness, half mixed with
+        white, as skylight is paler than the sky's blue."""
+        zenith = np.asarray(self.sky_zenith, dtype=np.float64)
+        hue = 0.5 + 0.5 * zenith / max(float(zenith.max()), 1e-6)
+        return (float(hue[0]), float(hue[1]), float(hue[2]))
+
+    @property
     def viewer_sun(self) -> float:
         """The glTF sun's intensity: :data:`VIEWER_SUN_INTENSITY` times its strength."""
         return VIEWER_SUN_INTENSITY * self.sun_strength

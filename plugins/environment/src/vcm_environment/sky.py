@@ -3,6 +3,7 @@ its light and colour, the sky, clouds, fog, lights at night, and named views."""
 
 from __future__ import annotations
 
+import dataclasses
 import re
 from datetime import date, datetime, time, timedelta, timezone
 from typing import Any, ClassVar
@@ -29,7 +30,9 @@ LIGHTS_ON_BELOW_DEG = -3.0
 #: The sky dome's radius: this many times the framed city's and the farthest camera's
 #: distance, and no less than the minimum.
 DOME_SCALE, DOME_MIN_RADIUS_M = 1.25, 600.0
-#: The extras key holding a time-lapse's frames for the ``gif`` exporter.
+#: The extras key holding a time-lapse's frames for the ``gif`` exporter: each frame's
+#: ``time``, its ``sun`` (a :class:`Sun`'s fields) and its ``sky`` (the
+#: :class:`Atmosphere`'s, but its fog, which the whole day shares).
 FRAMES_KEY = "environment.frames"
 
 FOG = Schema(
@@ -159,6 +162,7 @@ class Sky(SceneGenerator):
             fog = Fog(mode=f["mode"], color=colour, density=f["density"], start_m=f["start_m"], end_m=f["end_m"])
         return Atmosphere(sky_zenith=light.sky_zenith, sky_horizon=light.sky_horizon,
                           sun_strength=light.sun_strength, sky_strength=light.sky_strength,
+                          sky_light=light.sky_light,
                           sky_lux=light.sky_lux, sky_intensity=light.viewer_sky, fog=fog)
 
     def generate(self, scene: Scene, ctx: StepContext) -> None:
@@ -224,13 +228,8 @@ class Sky(SceneGenerator):
         frames, lines = [], []
         while moment <= last:
             sun, light = self.light_at(scene, moment)
-            atmosphere = self.atmosphere(light)
-            frames.append({"time": moment.isoformat(), "azimuth_deg": sun.azimuth_deg,
-                           "elevation_deg": sun.elevation_deg, "intensity_lux": sun.intensity_lux,
-                           "illuminance_lux": sun.illuminance_lux, "sky_intensity": atmosphere.sky_intensity,
-                           "color": list(sun.color), "sky_zenith": list(atmosphere.sky_zenith),
-                           "sky_horizon": list(atmosphere.sky_horizon), "sun_strength": atmosphere.sun_strength,
-                           "sky_strength": atmosphere.sky_strength, "sky_lux": atmosphere.sky_lux})
+            sky = {k: v for k, v in dataclasses.asdict(self.atmosphere(light)).items() if k != "fog"}
+            frames.append({"time": moment.isoformat(), "sun": dataclasses.asdict(sun), "sky": sky})
             lines.append(f"{moment.strftime('%H:%M')} azimuth {sun.azimuth_deg:7.2f}°, elevation "
                          f"{sun.elevation_deg:6.2f}°")
             moment += timedelta(minutes=f["every_min"])

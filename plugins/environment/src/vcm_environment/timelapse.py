@@ -11,20 +11,13 @@ from vcm_core.components import Exporter
 from vcm_core.context import StepContext
 from vcm_core.errors import InputError
 from vcm_core.params import Param, Schema
-from vcm_core.scene import Scene, Sun
+from vcm_core.scene import Atmosphere, Scene, Sun
 from vcm_environment.sky import FRAMES_KEY
 
 
-def frame_light(scene: Scene, frame: dict) -> tuple[Sun, object]:
+def frame_light(scene: Scene, frame: dict) -> tuple[Sun, Atmosphere]:
     """The sun and atmosphere of one time-lapse frame (the scene's fog kept)."""
-    sun = Sun(azimuth_deg=frame["azimuth_deg"], elevation_deg=frame["elevation_deg"],
-              intensity_lux=frame["intensity_lux"], color=tuple(frame["color"]),  # type: ignore[arg-type]
-              illuminance_lux=frame.get("illuminance_lux"))
-    atmosphere = dataclasses.replace(scene.atmosphere, sky_zenith=tuple(frame["sky_zenith"]),
-                                     sky_horizon=tuple(frame["sky_horizon"]), sun_strength=frame["sun_strength"],
-                                     sky_strength=frame["sky_strength"], sky_lux=frame["sky_lux"],
-                                     sky_intensity=frame.get("sky_intensity", 0.0))
-    return sun, atmosphere
+    return Sun(**frame["sun"]), dataclasses.replace(scene.atmosphere, **frame["sky"])
 
 
 class GifExporter(Exporter):
@@ -60,9 +53,9 @@ class GifExporter(Exporter):
         progress = ctx.progress(len(frames), f"{ctx.label}: frames")
         try:
             for frame in frames:
-                scene.sun, scene.atmosphere = frame_light(scene, frame)  # type: ignore[assignment]
+                scene.sun, scene.atmosphere = frame_light(scene, frame)
                 picture = Image.fromarray(renderer.render())
-                stamp = f"{frame['time'][11:16]}  sun {frame['azimuth_deg']:.0f}° / {frame['elevation_deg']:.1f}°"
+                stamp = f"{frame['time'][11:16]}  sun {scene.sun.azimuth_deg:.0f}° / {scene.sun.elevation_deg:.1f}°"
                 draw = ImageDraw.Draw(picture)
                 draw.rectangle((8, 8, 16 + 7 * len(stamp), 28), fill=(255, 255, 255))
                 draw.text((12, 12), stamp, fill=(20, 20, 20))

@@ -1,5 +1,6 @@
 # Three people chatting on a square in Helsinki: per-user heads (from seeds), each
-# saying a message whose emotion the Emotion Analyser reads, as animation clips.
+# saying a message whose emotion the Emotion Analyser reads, as animation clips; the
+# picture shows them one second in.
 vcm: 1
 scene:
   name: chat-heads
@@ -15,4 +16,4 @@ steps:
 outputs:
   - {format: glb, path: heads.glb}
   - {format: png, path: heads.png, with: {width: 1200, height: 700, azimuth_deg: 180, elevation_deg: 10,
-                                          fov_deg: 20, shadows: false}}
+                                          fov_deg: 20, shadows: false, frame_s: 1.0}}

@@ -63,7 +63,9 @@ class Primitive:
     ``vertices`` are ENU metres (float64, or float32), ``faces`` index them counter-clockwise seen
     from outside. ``normals`` are optional per-vertex normals (float32); flat-shaded
     meshes repeat vertices per face so that each face keeps its own normal.
-    ``morph_targets`` maps a target name to per-vertex position offsets. Skinned
+    ``morph_targets`` maps a target name to per-vertex position offsets, and
+    ``morph_normals`` (optional, the same names) to the offsets of the normals, so that
+    folds and wrinkles shade as a shape forms (glTF's morph ``NORMAL``). Skinned
     primitives (of a node with a :class:`Skeleton`) give each vertex up to four
     ``joints`` (indices into the skeleton, uint8 or uint16) and their ``weights``
     (float32, rows summing to 1). ``colors`` are per-vertex linear RGBA (float32;
@@ -77,6 +79,7 @@ class Primitive:
     normals: np.ndarray | None = None
     uvs: np.ndarray | None = None
     morph_targets: dict[str, np.ndarray] = field(default_factory=dict)
+    morph_normals: dict[str, np.ndarray] = field(default_factory=dict)
     joints: np.ndarray | None = None
     weights: np.ndarray | None = None
     colors: np.ndarray | None = None
@@ -110,6 +113,7 @@ class Primitive:
         prim = object.__new__(cls)
         prim.vertices, prim.faces, prim.material, prim.normals, prim.uvs = vertices, faces, material, normals, uvs
         prim.morph_targets, prim.joints, prim.weights, prim.colors = {}, None, None, None
+        prim.morph_normals = {}
         return prim
 
     @property

@@ -66,6 +66,10 @@ class PngExporter(Exporter):
                          "atmosphere (a gradient an environment step sets; light grey-blue without one)"),
         camera=Param("str", "", "the scene camera to render, by name (an environment step's views); "
                      "empty: a view framed on the buildings from azimuth_deg and elevation_deg"),
+        frame_s=Param("float", -1.0, "pose the scene as its animation stands this many seconds in (morph "
+                      "weights and joints, as a viewer plays it: a talking head mid-word); negative: "
+                      "the rest pose", unit="s", min=-1.0),
+        animation=Param("str", "", "the clip frame_s reads, by name; empty: the scene's first"),
     )
 
     @classmethod
@@ -82,6 +86,13 @@ class PngExporter(Exporter):
         if o["camera"] and o["camera"] not in {c.name for c in scene.cameras}:
             raise InputError(f"outputs: png camera {o['camera']!r} is not a camera of the scene; it has "
                              f"{', '.join(sorted(c.name for c in scene.cameras)) or 'none'}")
+        if o["frame_s"] >= 0.0:
+            from vcm_core.posing import posed_scene
+
+            try:
+                scene = posed_scene(scene, o["frame_s"], o["animation"] or None)
+            except KeyError as exc:
+                raise InputError(f"outputs: png frame_s: {exc.args[0]}") from None
         render_png(scene, path, width=o["width"], height=o["height"], azimuth_deg=o["azimuth_deg"],
                    elevation_deg=o["elevation_deg"], shadows=o["shadows"], background=o["background"] or None,
                    fov_deg=o["fov_deg"], camera=o["camera"] or None)

@@ -478,6 +478,13 @@ class GltfBuilder:
         if prim.morph_targets:
             out["targets"] = [{"POSITION": self._morph_accessor(np.asarray(delta))}
                               for delta in prim.morph_targets.values()]
+            if prim.morph_normals and prim.normals is not None:
+                # Every target gets its NORMAL once one has it: loaders (three.js) read the
+                # normals of all of a primitive's targets or of none.
+                zero = np.zeros((n, 3), dtype=np.float32)
+                for target, name in zip(out["targets"], prim.morph_targets, strict=True):
+                    target["NORMAL"] = self._morph_accessor(np.asarray(prim.morph_normals.get(name, zero)),
+                                                            minmax=False)
         return out
 
     def primitives(self, prims: list[Primitive]) -> list[dict[str, Any] | _Prim]:
@@ -530,15 +537,16 @@ class GltfBuilder:
             out.append(_Prim(position, normal, -1, indices, material_index.get(prim.material, -1)))
         return out
 
-    def _morph_accessor(self, delta: np.ndarray) -> int:
-        """A morph target's offsets, as a sparse accessor when most vertices do not move.
+    def _morph_accessor(self, delta: np.ndarray, minmax: bool = True) -> int:
+        """A morph target's offsets, as a sparse accessor when most vertices do not move
+        (``minmax``: with the bounds glTF asks of position offsets).
 
         Face blendshapes move a few hundred of a head's thousands of vertices, so the
         sparse form is several times smaller and every glTF 2.0 loader reads it.
         """
         moved = np.flatnonzero(np.any(delta != 0, axis=1))
         if len(moved) * 2 >= len(delta):
-            return self.accessor("vec3", delta, "VEC3", minmax=True)
+            return self.accessor("vec3", delta, "VEC3", minmax=minmax)
         values = enu_to_gltf(delta[moved].astype(np.float64))
         index_type = np.uint16 if len(delta) < 65536 else np.uint32
         other = self.groups["other"]
@@ -547,8 +555,9 @@ class GltfBuilder:
         lo = np.minimum(values.min(axis=0), 0.0) if len(moved) else np.zeros(3)
         hi = np.maximum(values.max(axis=0), 0.0) if len(moved) else np.zeros(3)
         view = self._group_ids["other"]
-        acc: dict[str, Any] = {"componentType": FLOAT, "count": int(len(delta)), "type": "VEC3",
-                               "min": [float(x) for x in lo], "max": [float(x) for x in hi]}
+        acc: dict[str, Any] = {"componentType": FLOAT, "count": int(len(delta)), "type": "VEC3"}
+        if minmax:
+            acc.update({"min": [float(x) for x in lo], "max": [float(x) for x in hi]})
         if len(moved):
             acc["sparse"] = {"count": int(len(moved)),
                              "indices": {"bufferView": view, "byteOffset": index_offset,

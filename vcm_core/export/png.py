@@ -75,6 +75,7 @@ class _Part:
     material: int
     mesh: Any  # pyvista.PolyData (pyvista is imported only when rendering)
     casts_shadow: bool
+    smooth: bool = False  # shaded with its point normals (skinned surfaces: heads)
 
 
 def _parts(scene: Scene) -> Iterator[_Part]:
@@ -82,14 +83,21 @@ def _parts(scene: Scene) -> Iterator[_Part]:
     their texture coordinates, and their vertex colours times the material's as sRGB bytes."""
     import pyvista as pv
 
-    grouped: dict[tuple[int, bool], list] = {}
+    grouped: dict[tuple[int, bool, bool], list] = {}
+    normals: dict[tuple[int, bool, bool], list] = {}
     for node in scene.nodes:
         casts = node.kind != SKY_KIND
         for prim in node.primitives:
             if prim.triangle_count:
-                grouped.setdefault((prim.material, casts), []).append((*_placed(node, prim), _colors(node, prim)))
-    for material, casts in sorted(grouped):
-        parts = grouped[(material, casts)]
+                # Skinned surfaces (heads) are drawn smooth with their normals, as viewers
+                # draw them; everything else keeps its faces flat.
+                smooth = node.skeleton is not None and prim.normals is not None and node.instances is None
+                key = (prim.material, casts, smooth)
+                grouped.setdefault(key, []).append((*_placed(node, prim), _colors(node, prim)))
+                if smooth:
+                    normals.setdefault(key, []).append(prim.normals)
+    for material, casts, smooth in sorted(grouped):
+        parts = grouped[(material, casts, smooth)]
         sizes = np.array([len(v) for v, _, _, _ in parts])
         starts = np.concatenate([[0], np.cumsum(sizes)[:-1]])
         verts = np.concatenate([v for v, _, _, _ in parts])
@@ -103,7 +111,10 @@ def _parts(scene: Scene) -> Iterator[_Part]:
             colors = np.concatenate([c if c is not None else np.ones((len(v), 3)) for v, _, _, c in parts])
             mat = scene.materials.get(material)
             mesh.point_data["rgb"] = srgb_bytes(colors * np.asarray(mat.color[:3] if mat else (1.0, 1.0, 1.0)))
-        yield _Part(material, mesh, casts)
+        if smooth:
+            mesh.point_data["Normals"] = np.concatenate(normals[(material, casts, smooth)]).astype(np.float64)
+            mesh.point_data.active_normals_name = "Normals"
+        yield _Part(material, mesh, casts, smooth)
 
 
 def _colors(node, prim) -> np.ndarray | None:
@@ -170,10 +181,10 @@ def _add_part(plotter, part: _Part, mat: Material | None, *, lit: bool = True) -
         plotter.add_mesh(part.mesh, texture=_texture(mat.texture_png, mat.alpha_cutoff), smooth_shading=False,
                          culling=culling, **shading)
     elif "rgb" in part.mesh.point_data:  # baked tones
-        plotter.add_mesh(part.mesh, scalars="rgb", rgb=True, smooth_shading=False, culling=culling, **shading)
+        plotter.add_mesh(part.mesh, scalars="rgb", rgb=True, smooth_shading=part.smooth, culling=culling, **shading)
     else:
         color = _srgb(mat.color) if mat else (0.8, 0.8, 0.8)
-        plotter.add_mesh(part.mesh, color=color, smooth_shading=False, culling=culling, **shading)
+        plotter.add_mesh(part.mesh, color=color, smooth_shading=part.smooth, culling=culling, **shading)
 
 
 def _grab(plotter, buffer: str) -> np.ndarray:

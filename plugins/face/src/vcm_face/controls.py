@@ -17,21 +17,32 @@ from vcm_face.arkit import ACTION_UNITS, ARKIT_NAMES
 
 #: expression -> {action unit: intensity at control 10}
 EXPRESSION_UNITS: dict[str, dict[int, float]] = {
-    # EMFACS units first; the additions in the second half of each line (lips parting
-    # in a broad smile, the chin raised in sorrow, a snarl in anger) are common
-    # companions that make the prototypes readable on a small screen.
+    # Each line starts with the expression's EMFACS units at full strength; the rest are
+    # the companions that make it read at a glance (lips parting in a broad smile, the
+    # chin raised in sorrow, a lowered brow in disgust), each measured on the landmarks.
     "happy": {6: 1.0, 12: 1.0, 25: 0.7, 26: 0.25},
-    "sad": {1: 1.0, 4: 0.8, 15: 1.0, 17: 0.8, 43: 0.25, 64: 0.3},
-    "surprise": {1: 1.0, 2: 1.0, 5: 1.0, 26: 1.0},
-    "fear": {1: 1.0, 2: 0.7, 4: 0.6, 5: 1.0, 7: 0.4, 20: 1.0, 26: 0.6},
-    "anger": {4: 1.0, 5: 0.5, 7: 1.0, 23: 1.0, 9: 0.4, 10: 0.5, 17: 0.5},
-    "disgust": {9: 1.0, 15: 0.7, 16: 0.6, 10: 0.7},
+    # AU4 only light, so the inner brows rise and draw together while the tails fall:
+    # the oblique brow of grief.
+    "sad": {1: 1.0, 4: 0.3, 15: 1.0, 17: 0.7, 43: 0.25, 64: 0.5},
+    "surprise": {1: 1.0, 2: 1.0, 5: 1.0, 26: 1.0, 27: 0.35, 25: 0.5},
+    # Fear against surprise: brows drawn together as they rise (AU4), lips stretched wide
+    # (AU20) over a lowered lower lip (AU16), the jaw only a little open.
+    "fear": {1: 1.0, 2: 0.7, 4: 0.8, 5: 1.0, 20: 1.0, 25: 0.6, 26: 0.3, 15: 0.6, 16: 0.5},
+    # EMFACS's open-mouthed anger (4+5+7+10+25+26): a glare over bared teeth, the variant
+    # that reads at a glance. No ARKit shape lowers the brows' inner ends alone: the tails
+    # are lifted a little against AU4 (AU2 at 0.3), so the lowered brows make a V.
+    "anger": {4: 1.0, 5: 1.0, 7: 0.3, 10: 1.0, 25: 1.0, 26: 0.5, 2: 0.3, 9: 0.5, 20: 0.5, 16: 0.5},
+    # Disgust wrinkles the nose and raises the upper lip over a pushed-up chin, with
+    # narrowed, lowered eyes; AU1 keeps AU9's pull on the brows from reading as anger.
+    "disgust": {9: 1.0, 10: 1.0, 15: 1.0, 17: 1.0, 7: 0.6, 64: 0.3, 43: 0.2, 1: 0.7},
 }
 
-#: Expression levels map to action-unit intensity as (level / 10) ** EXPRESSION_GAMMA:
-#: FACS intensities are not linear in what a viewer sees, and a linear map left level 3
-#: hard to tell from neutral on the contact sheet.
-EXPRESSION_GAMMA = 0.75
+#: Expression levels map to action-unit intensity as (level / 10) ** EXPRESSION_GAMMA.
+#: The exponent is measured (``benchmarks/face_expressions.py --curve``): a photo-trained
+#: classifier starts naming these prototypes only from about three quarters of their full
+#: intensity (surprise sooner, happiness later), so level 6 is put there (0.6 ** 0.5 =
+#: 0.77) and level 3 at about half (0.55), where the landmarks move half as far as at 10.
+EXPRESSION_GAMMA = 0.5
 
 VISEMES = ("sil", "PP", "FF", "TH", "DD", "kk", "CH", "SS", "nn", "RR", "aa", "E", "I", "O", "U", "WW")
 

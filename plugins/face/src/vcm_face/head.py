@@ -24,10 +24,18 @@ from vcm_face.obj import read_obj
 NECK_CUT_M = 0.585  # height of the crop plane in the source body (below the jaw, above the shoulders)
 ROOT_JOINT = "neck01"
 MAX_INFLUENCES = 4
-PARTS = ("skin", "mouth", "hair", "eye_white", "iris", "pupil", "teeth", "tongue")
+#: a head's parts, one material each (ten at most: a variant's materials take ten IDs)
+PARTS = ("skin", "mouth", "hair", "eye_white", "iris", "pupil", "teeth", "tongue", "brow", "lid")
 _HELPERS = {"helper-upper-teeth": "teeth", "helper-lower-teeth": "teeth", "helper-tongue": "tongue"}
 _EYES = {"eye.L": "helper-l-eye", "eye.R": "helper-r-eye"}
-IRIS_DEG, PUPIL_DEG = 33.0, 14.0  # angular radii seen from the eyeball's centre
+#: sRGB colours of the parts every head shares (skin, hair and iris are each head's own)
+PART_RGB = {"eye_white": (0.93, 0.92, 0.90), "pupil": (0.03, 0.03, 0.03), "teeth": (0.94, 0.92, 0.84),
+            "tongue": (0.72, 0.36, 0.38), "mouth": (0.35, 0.12, 0.12)}
+IRIS_DEG, PUPIL_DEG = 30.0, 12.0  # an iris 12 mm across on a 24 mm eye, a pupil in daylight
+EYE_SUBDIVISIONS = 4
+#: The base mesh's lids rest half closed, which reads as sleepy or sly: they are opened by
+#: this share of the blink, reversed, and the blink deepened to close them from there.
+LIDS_OPENED = 0.4
 
 
 @dataclass
@@ -69,6 +77,15 @@ class HeadModel:
     def copy(self, **changes) -> HeadModel:
         return replace(self, **changes)
 
+    def part_rgb(self, part: str) -> tuple[float, float, float]:
+        """A part's sRGB colour: brows are the hair's colour, deeper (they read darker than
+        the hair on most people), and the lid line is lashes, near black with the hair's tint."""
+        hair = self.hair_rgb
+        own = {"skin": self.skin_rgb, "iris": self.iris_rgb, "hair": hair,
+               "brow": (hair[0] * 0.7, hair[1] * 0.7, hair[2] * 0.7),
+               "lid": (0.04 + hair[0] * 0.2, 0.03 + hair[1] * 0.2, 0.03 + hair[2] * 0.2)}
+        return own.get(part) or PART_RGB[part]
+
 
 def default_head() -> HeadModel:
     """The default head, built once per process from the fetched CC0 assets."""
@@ -106,12 +123,19 @@ def build_head(src: Path) -> HeadModel:
     parts = {name: remap[f] for name, f in keep_faces.items()}
     targets = _read_targets(src / "targets", remap, len(used))
     joints, weights = _read_weights(src / "weights.default.json", rig, bone_set, used, remap)
+    for blink in ("eyeBlinkLeft", "eyeBlinkRight"):
+        verts -= LIDS_OPENED * targets[blink]
+        targets[blink] = (targets[blink] * (1.0 + LIDS_OPENED)).astype(np.float32)
     head = HeadModel(verts, parts, targets, rig, joints, weights)
     _split_mouth(head)
-    _split_scalp(head)
     for joint, group in _EYES.items():
         _add_eyeball(head, enu[np.unique(groups[group])] - origin, rig.index(joint))
     head.landmarks = landmarks_of(head)
+    from vcm_face.features import dress
+    from vcm_face.measure import calibrate
+
+    head = dress(head)
+    calibrate(head)
     return head
 
 
@@ -149,37 +173,34 @@ def _split_mouth(head: HeadModel) -> None:
 
 
 def _hits_any(origins: np.ndarray, direction: np.ndarray, tris: np.ndarray) -> np.ndarray:
-    """Whether a ray from each origin along ``direction`` hits any of ``tris`` (Moller-Trumbore),
-    ignoring hits closer than 0.1 mm (the face the ray starts on)."""
+    """Whether a ray from each origin along ``direction`` hits any of ``tris``, ignoring hits
+    closer than 0.1 mm (the face the ray starts on)."""
+    return np.isfinite(first_hits(origins, direction, tris, 1e-4)[0])
+
+
+def first_hits(origins: np.ndarray, direction: np.ndarray, tris: np.ndarray,
+               min_t: float = 0.0) -> tuple[np.ndarray, np.ndarray]:
+    """The nearest hit of a ray from each origin along ``direction`` with ``tris`` (n, 3, 3),
+    beyond ``min_t`` (Moller-Trumbore): its distance along the ray (inf for a miss) and the
+    triangle's index (-1)."""
     a, e1, e2 = tris[:, 0], tris[:, 1] - tris[:, 0], tris[:, 2] - tris[:, 0]
     p = np.cross(direction, e2)
     det = np.einsum("ij,ij->i", e1, p)
-    ok = np.abs(det) > 1e-12
+    ok = np.flatnonzero(np.abs(det) > 1e-12)
     a, e1, e2, p, inv = a[ok], e1[ok], e2[ok], p[ok], 1.0 / det[ok]
-    out = np.zeros(len(origins), dtype=bool)
+    dist = np.full(len(origins), np.inf)
+    which = np.full(len(origins), -1, dtype=np.int64)
     for k in range(0, len(origins), 64):  # 64 rays against every triangle at once
         s = origins[k:k + 64, None, :] - a[None]
         u = np.einsum("rij,ij->ri", s, p) * inv
         q = np.cross(s, e1[None])
         v = (q @ direction) * inv
         t = np.einsum("ij,rij->ri", e2, q) * inv
-        out[k:k + 64] = np.any((u >= 0) & (v >= 0) & (u + v <= 1) & (t > 1e-4), axis=1)
-    return out
-
-
-def _split_scalp(head: HeadModel) -> None:
-    """Short hair: the scalp's skin becomes the ``hair`` part, with a hairline above the brows."""
-    rig = head.rig
-    eye = rig.rest[rig.index("eye.L")]
-    skin = head.parts["skin"]
-    c = head.vertices[skin].mean(axis=1)
-    top = c[:, 2] > eye[2] + 0.055
-    forehead = (c[:, 1] < eye[1] + 0.045) & (c[:, 2] < eye[2] + 0.085)
-    back = (c[:, 1] > eye[1] + 0.115) & (c[:, 2] > eye[2] - 0.045)
-    temples = (np.abs(c[:, 0]) > 0.07) & (c[:, 2] > eye[2] + 0.015) & (c[:, 1] > eye[1] + 0.04)
-    scalp = (top & ~forehead) | back | temples
-    head.parts["hair"] = skin[scalp]
-    head.parts["skin"] = skin[~scalp]
+        t = np.where((u >= 0) & (v >= 0) & (u + v <= 1) & (t > min_t), t, np.inf)
+        best = np.argmin(t, axis=1)
+        dist[k:k + 64] = t[np.arange(len(t)), best]
+        which[k:k + 64] = np.where(np.isfinite(dist[k:k + 64]), ok[best], -1)
+    return dist, which
 
 
 def _read_rig(path: Path) -> tuple[Rig, set[str]]:
@@ -270,7 +291,7 @@ def _add_eyeball(head: HeadModel, helper: np.ndarray, joint: int) -> None:
 
     centre = head.rig.rest[joint]
     radius = float(np.median(np.linalg.norm(helper - centre, axis=1)))
-    ball = trimesh.creation.icosphere(subdivisions=3, radius=radius)
+    ball = trimesh.creation.icosphere(subdivisions=EYE_SUBDIVISIONS, radius=radius)
     v = np.asarray(ball.vertices) + centre
     f = np.asarray(ball.faces, dtype=np.int64)
     forward = np.array([0.0, -1.0, 0.0])

@@ -6,12 +6,13 @@ import numpy as np
 
 from vcm_core.errors import InputError
 
-#: the parts of the default head that make its outer surface (what a user's head mesh is)
-OUTER_PARTS = ("skin", "hair", "mouth")
+#: the parts of the default head that make its outer surface (what a user's head mesh is;
+#: the hair and brows are shells over it)
+OUTER_PARTS = ("skin", "lid", "mouth")
 
 
 def outer_indices(head) -> np.ndarray:
-    """Vertex indices of a head's outer surface (skin, scalp and lips' lining)."""
+    """Vertex indices of a head's outer surface (skin, lid margins and lips' lining)."""
     return np.unique(np.concatenate([head.parts[p] for p in OUTER_PARTS if p in head.parts]))
 
 

@@ -1,23 +1,17 @@
 """Posing a head on the CPU: blendshapes, then linear blend skinning, as a glTF viewer does.
 
-Rotations are unit quaternions ``(x, y, z, w)`` in ENU axes, local to each joint and
-applied about the joint's rest position (joints carry no rest rotation).
+The skinning is the core's (:mod:`vcm_core.posing`). Rotations are unit quaternions
+``(x, y, z, w)`` in ENU axes, local to each joint, about its rest position.
 """
 
 from __future__ import annotations
 
 import numpy as np
 
+from vcm_core.posing import quat_to_matrix, skin, skinning_matrices
 from vcm_face.head import HeadModel
 
-
-def quat_to_matrix(q: np.ndarray) -> np.ndarray:
-    x, y, z, w = (float(c) for c in q)
-    return np.array([
-        [1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
-        [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
-        [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)],
-    ])
+__all__ = ["joint_matrices", "pose", "quat_from_axis_angle", "quat_mul", "quat_to_matrix", "yaw_pitch_roll"]
 
 
 def quat_from_axis_angle(axis, angle_rad: float) -> np.ndarray:
@@ -44,19 +38,7 @@ def yaw_pitch_roll(yaw: float, pitch: float, roll: float = 0.0) -> np.ndarray:
 def joint_matrices(head: HeadModel, rotations: dict[str, np.ndarray]) -> np.ndarray:
     """(joints, 4, 4) skinning matrices: world pose times inverse bind, per joint."""
     rig = head.rig
-    n = len(rig.names)
-    world = np.zeros((n, 4, 4))
-    for i in range(n):  # parents come before children in the rig's order
-        local = np.eye(4)
-        parent = rig.parents[i]
-        local[:3, 3] = rig.rest[i] - (rig.rest[parent] if parent >= 0 else 0.0)
-        q = rotations.get(rig.names[i])
-        if q is not None:
-            local[:3, :3] = quat_to_matrix(q)
-        world[i] = world[parent] @ local if parent >= 0 else local
-    inverse_bind = np.tile(np.eye(4), (n, 1, 1))
-    inverse_bind[:, :3, 3] = -rig.rest
-    return world @ inverse_bind
+    return skinning_matrices(rig.parents, rig.rest, {rig.index(n): q for n, q in rotations.items()})
 
 
 def pose(head: HeadModel, weights: dict[str, float] | None = None,
@@ -74,14 +56,4 @@ def pose(head: HeadModel, weights: dict[str, float] | None = None,
             v += w * delta
     if not rotations:
         return v
-    mats = joint_matrices(head, rotations)
-    homo = np.column_stack([v, np.ones(len(v))])
-    out = np.zeros_like(v)
-    for k in range(head.skin_joints.shape[1]):
-        w = head.skin_weights[:, k].astype(np.float64)
-        live = w > 0
-        if not live.any():
-            continue
-        m = mats[head.skin_joints[live, k]]
-        out[live] += w[live, None] * np.einsum("nij,nj->ni", m[:, :3, :], homo[live])
-    return out
+    return skin(v, head.skin_joints, head.skin_weights, joint_matrices(head, rotations))

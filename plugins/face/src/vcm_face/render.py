@@ -11,9 +11,6 @@ import numpy as np
 from vcm_core.atomic import atomic_write
 from vcm_face.head import HeadModel
 
-PART_RGB = {"eye_white": (0.93, 0.92, 0.90), "pupil": (0.03, 0.03, 0.03), "teeth": (0.94, 0.92, 0.84),
-            "tongue": (0.72, 0.36, 0.38), "mouth": (0.35, 0.12, 0.12)}
-
 
 def vertex_normals(v: np.ndarray, f: np.ndarray) -> np.ndarray:
     fn = np.cross(v[f[:, 1]] - v[f[:, 0]], v[f[:, 2]] - v[f[:, 0]])
@@ -44,7 +41,7 @@ class HeadRenderer:
             cells = np.hstack([np.full((len(local), 1), 3), local]).ravel()
             mesh = pv.PolyData(head.vertices[used].copy(), cells)
             mesh.point_data["Normals"] = vertex_normals(head.vertices[used], local)
-            rgb = {"skin": head.skin_rgb, "iris": head.iris_rgb, "hair": head.hair_rgb}.get(part) or PART_RGB[part]
+            rgb = head.part_rgb(part)
             self.plotter.add_mesh(mesh, color=rgb, smooth_shading=True, specular=0.15 if part == "skin" else 0.5,
                                   specular_power=20, ambient=0.12, diffuse=0.85)
             self.meshes[part] = (mesh, used, local)

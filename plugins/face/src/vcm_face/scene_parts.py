@@ -8,10 +8,11 @@ from vcm_core.colour import to_linear
 from vcm_core.scene import Animation, Material, Node, Primitive, Scene, Skeleton
 from vcm_face.controls import TARGET_NAMES
 from vcm_face.head import PARTS, HeadModel
-from vcm_face.render import PART_RGB, vertex_normals
+from vcm_face.render import vertex_normals
 from vcm_face.sampling import ROTATED_JOINTS, Frames, viseme_targets
 
 MATERIAL_BASE = 1000  # face materials: 1000 + 10 * head variant + part
+ROUGHNESS = {"skin": 0.6, "hair": 0.8, "brow": 0.9, "lid": 0.7, "mouth": 0.5, "teeth": 0.3, "tongue": 0.45}
 
 
 def _linear(rgb) -> tuple[float, float, float, float]:
@@ -22,12 +23,10 @@ def _linear(rgb) -> tuple[float, float, float, float]:
 def add_materials(scene: Scene, head: HeadModel, variant: int = 0) -> dict[str, int]:
     """Register the head's materials (skin, hair and iris colours are per head); part -> material ID."""
     ids = {}
-    colours = {"skin": head.skin_rgb, "hair": head.hair_rgb, "iris": head.iris_rgb}
     for k, part in enumerate(PARTS):
         mid = MATERIAL_BASE + 10 * variant + k
-        rough = {"skin": 0.6, "hair": 0.8, "mouth": 0.5, "teeth": 0.3, "tongue": 0.45}.get(part, 0.15)
-        scene.materials.setdefault(mid, Material(mid, f"face{variant}_{part}", _linear(colours.get(part) or
-                                                                                       PART_RGB[part]),
+        rough = ROUGHNESS.get(part, 0.15)
+        scene.materials.setdefault(mid, Material(mid, f"face{variant}_{part}", _linear(head.part_rgb(part)),
                                                  roughness=rough))
         ids[part] = mid
     return ids
@@ -45,13 +44,35 @@ def head_node(head: HeadModel, name: str, materials: dict[str, int],
         used = np.unique(faces)
         local = np.searchsorted(used, faces).astype(np.uint32)
         v = head.vertices[used]
-        prims.append(Primitive(v, local, materials[part], normals=vertex_normals(v, local.astype(np.int64))
-                               .astype(np.float32),
-                               morph_targets={t: all_targets[t][used] for t in TARGET_NAMES},
+        normals = vertex_normals(v, local.astype(np.int64))
+        offsets = {t: all_targets[t][used] for t in TARGET_NAMES}
+        prims.append(Primitive(v, local, materials[part], normals=normals.astype(np.float32),
+                               morph_targets=offsets, morph_normals=normal_offsets(v, local, normals, offsets),
                                joints=head.skin_joints[used], weights=head.skin_weights[used]))
     skeleton = Skeleton(list(head.rig.names), list(head.rig.parents), head.rig.rest.copy())
     meta = {"kind": "head", "targets": len(TARGET_NAMES), "joints": len(head.rig.names), **(metadata or {})}
     return Node(name, prims, metadata=meta, kind="head", translation=translation, skeleton=skeleton)
+
+
+#: normal offsets smaller than this are written as none (they would not show, and zeros
+#: keep the targets' accessors sparse)
+NORMAL_OFFSET_MIN = 1e-3
+
+
+def normal_offsets(vertices: np.ndarray, faces: np.ndarray, normals: np.ndarray,
+                   offsets: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
+    """How each morph target turns the normals: the normals of the fully formed shape less
+    the rest normals, so that a brow's furrows and a smile's folds shade as they form."""
+    out = {}
+    f = faces.astype(np.int64)
+    for name, delta in offsets.items():
+        change = np.zeros_like(normals, dtype=np.float32)
+        if np.any(delta):
+            turned = vertex_normals(vertices + delta, f) - normals
+            live = np.linalg.norm(turned, axis=1) >= NORMAL_OFFSET_MIN
+            change[live] = turned[live]
+        out[name] = change
+    return out
 
 
 def clip(node_name: str, frames: Frames, name: str) -> Animation:

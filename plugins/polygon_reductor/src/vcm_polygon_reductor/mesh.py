@@ -180,5 +180,6 @@ def _surface_primitives(welded: Welded, faces: np.ndarray, face_index: np.ndarra
                         joints=None if prim.joints is None else prim.joints[used],
                         weights=None if prim.weights is None else prim.weights[used])
         new.morph_targets = {name: offsets[used] for name, offsets in prim.morph_targets.items()}
+        new.morph_normals = {name: offsets[used] for name, offsets in prim.morph_normals.items()}
         out.append(new)
     return out

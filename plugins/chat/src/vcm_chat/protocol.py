@@ -25,7 +25,8 @@ RATE_BURST, RATE_PER_S = 8, 2.0
 HISTORY = 50
 
 #: The look options a client may give its head (the face plugin's, with their ranges).
-LOOK_RANGES = {"skin_tone": (0, 5), "width": (0.5, 2.0), "height": (0.5, 2.0), "jaw_width": (0.5, 2.0)}
+LOOK_RANGES = {"skin_tone": (0, 5), "width": (0.5, 2.0), "height": (0.5, 2.0), "jaw_width": (0.5, 2.0),
+               "eye_spacing": (0.5, 2.0), "brow_height": (0.5, 2.0)}
 
 CLIENT_TYPES = ("join", "say", "typing", "move", "ping")
 

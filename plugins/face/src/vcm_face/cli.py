@@ -29,6 +29,8 @@ def _configure(p: argparse.ArgumentParser) -> None:
     a.add_argument("--seed", type=int, default=None, help="a per-user head: proportions and colours from a seed")
     a.add_argument("--head", type=Path, help="drive this head mesh (OBJ, GLB, ...) with the default rig")
     a.add_argument("--up", choices=("y", "z"), default="y", help="the --head file's up axis (default y)")
+    a.add_argument("--no-hair", action="store_true",
+                   help="give the --head mesh brows and lid lines but no hair shell (it has hair of its own)")
     a.add_argument("--wpm", type=float, default=165.0, help="speaking rate in words per minute (default 165)")
     a.add_argument("--fps", type=float, default=30.0, help="animation sample rate (default 30)")
     a.add_argument("--phonemes", choices=("cmudict", "espeak"), default="cmudict",
@@ -45,7 +47,7 @@ def _configure(p: argparse.ArgumentParser) -> None:
     f.add_argument("--dest", type=Path, default=None, help="where (default: $VCM_FACE_ASSETS or the user cache)")
 
 
-def _head(seed: int | None, mesh: Path | None = None, up: str = "y"):
+def _head(seed: int | None, mesh: Path | None = None, up: str = "y", hair: bool = True):
     from vcm_face.head import default_head
 
     head = default_head()
@@ -53,7 +55,7 @@ def _head(seed: int | None, mesh: Path | None = None, up: str = "y"):
         from vcm_face.transfer import load_head_mesh, transfer_rig
 
         vertices, faces = load_head_mesh(mesh, up)
-        head = transfer_rig(head, vertices, faces, name=mesh.stem)
+        head = transfer_rig(head, vertices, faces, name=mesh.stem, hair=hair)
     if seed is not None:
         from vcm_face.variation import Look, vary
 
@@ -115,7 +117,7 @@ def _animate(args: argparse.Namespace) -> int:
     for text in texts:
         if len(text) > 20_000:
             raise InputError(f"a message of {len(text)} characters is too long to speak (at most 20,000)")
-    head = _head(args.seed, args.head, args.up)
+    head = _head(args.seed, args.head, args.up, hair=not args.no_hair)
     messages = perform(head, texts, emotion=args.emotion, intensity=args.intensity, wpm=args.wpm,
                        fps=args.fps, seed=args.seed or 0, phonemizer=args.phonemes, analyses=analyses)
     scene = talking_scene(head, messages)

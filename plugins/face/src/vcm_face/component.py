@@ -25,6 +25,10 @@ HEAD = Schema(
     width=Param("float", None, "head width relative to the default head, over the seed's", min=0.5, max=2.0),
     height=Param("float", None, "head height relative to the default head, over the seed's", min=0.5, max=2.0),
     jaw_width=Param("float", None, "jaw width relative to the default head, over the seed's", min=0.5, max=2.0),
+    eye_spacing=Param("float", None, "distance between the eyes relative to the default head, over the seed's",
+                      min=0.5, max=2.0),
+    brow_height=Param("float", None, "brow height over the eyes: 1 the default head's, 1.15 3 mm higher, over "
+                      "the seed's", min=0.5, max=2.0),
     text=Param("str", None, "a message the head says: one animation clip", nullable=True),
     emotion=Param("choice", None, "the message's emotion instead of the Emotion Analyser's",
                   choices=EMOTIONS, nullable=True),
@@ -89,7 +93,8 @@ def _looked(base, spec: dict):
     from vcm_face.variation import look_for, vary
 
     look = look_for(spec["seed"], spec.get("skin_tone"), width=spec.get("width"), height=spec.get("height"),
-                    jaw_width=spec.get("jaw_width"))
+                    jaw_width=spec.get("jaw_width"), eye_spacing=spec.get("eye_spacing"),
+                    brow_height=spec.get("brow_height"))
     return base if look is None else vary(base, look)
 
 

@@ -20,10 +20,11 @@ EXPRESSION_UNITS: dict[str, dict[int, float]] = {
     # Each line starts with the expression's EMFACS units at full strength; the rest are
     # the companions that make it read at a glance (lips parting in a broad smile, the
     # chin raised in sorrow, a lowered brow in disgust), each measured on the landmarks.
-    "happy": {6: 1.0, 12: 1.0, 25: 0.7, 26: 0.25},
+    # The lips part only a little: a wide-open mouth under a half-formed smile reads as surprise.
+    "happy": {6: 1.0, 12: 1.0, 25: 0.4, 26: 0.1},
     # AU4 only light, so the inner brows rise and draw together while the tails fall:
-    # the oblique brow of grief.
-    "sad": {1: 1.0, 4: 0.3, 15: 1.0, 17: 0.7, 43: 0.25, 64: 0.5},
+    # the oblique brow of grief, over heavy lids, a lowered gaze and a pushed-up chin.
+    "sad": {1: 1.0, 4: 0.4, 15: 1.0, 17: 1.0, 43: 0.35, 64: 0.6},
     "surprise": {1: 1.0, 2: 1.0, 5: 1.0, 26: 1.0, 27: 0.35, 25: 0.5},
     # Fear against surprise: brows drawn together as they rise (AU4), lips stretched wide
     # (AU20) over a lowered lower lip (AU16), the jaw only a little open.
@@ -39,10 +40,10 @@ EXPRESSION_UNITS: dict[str, dict[int, float]] = {
 
 #: Expression levels map to action-unit intensity as (level / 10) ** EXPRESSION_GAMMA.
 #: The exponent is measured (``benchmarks/face_expressions.py --curve``): a photo-trained
-#: classifier starts naming these prototypes only from about three quarters of their full
-#: intensity (surprise sooner, happiness later), so level 6 is put there (0.6 ** 0.5 =
-#: 0.77) and level 3 at about half (0.55), where the landmarks move half as far as at 10.
-EXPRESSION_GAMMA = 0.5
+#: classifier starts naming these prototypes only from about four fifths of their full
+#: intensity (surprise sooner, happiness later), so level 6 is put there (0.6 ** 0.4 =
+#: 0.82) and level 3 at about 0.6, where the landmarks move clearly less than at 10.
+EXPRESSION_GAMMA = 0.4
 
 VISEMES = ("sil", "PP", "FF", "TH", "DD", "kk", "CH", "SS", "nn", "RR", "aa", "E", "I", "O", "U", "WW")
 

@@ -31,11 +31,12 @@ _EYES = {"eye.L": "helper-l-eye", "eye.R": "helper-r-eye"}
 #: sRGB colours of the parts every head shares (skin, hair and iris are each head's own)
 PART_RGB = {"eye_white": (0.93, 0.92, 0.90), "pupil": (0.03, 0.03, 0.03), "teeth": (0.94, 0.92, 0.84),
             "tongue": (0.72, 0.36, 0.38), "mouth": (0.35, 0.12, 0.12)}
-IRIS_DEG, PUPIL_DEG = 30.0, 12.0  # an iris 12 mm across on a 24 mm eye, a pupil in daylight
+IRIS_RADIUS_M, PUPIL_RADIUS_M = 0.0060, 0.0022  # an adult's iris, 12 mm across; a pupil in daylight
 EYE_SUBDIVISIONS = 4
 #: The base mesh's lids rest half closed, which reads as sleepy or sly: they are opened by
 #: this share of the blink, reversed, and the blink deepened to close them from there.
-LIDS_OPENED = 0.4
+LIDS_OPENED = 0.25
+IRIS_TUCK_M = 0.0015
 
 
 @dataclass
@@ -294,13 +295,17 @@ def _add_eyeball(head: HeadModel, helper: np.ndarray, joint: int) -> None:
     ball = trimesh.creation.icosphere(subdivisions=EYE_SUBDIVISIONS, radius=radius)
     v = np.asarray(ball.vertices) + centre
     f = np.asarray(ball.faces, dtype=np.int64)
-    forward = np.array([0.0, -1.0, 0.0])
+    forward = _gaze_through_lids(head, v, centre)
     angle = np.degrees(np.arccos(np.clip((v[f].mean(axis=1) - centre) @ forward / radius, -1, 1)))
+    # The iris and pupil as angular radii seen from the ball's centre (the base mesh's eye
+    # is larger than a real one, which the lids are shaped for; the iris keeps its size).
+    iris_deg = np.degrees(np.arcsin(min(1.0, IRIS_RADIUS_M / radius)))
+    pupil_deg = np.degrees(np.arcsin(min(1.0, PUPIL_RADIUS_M / radius)))
     base = len(head.vertices)
     n = len(v)
     head.vertices = np.concatenate([head.vertices, v])
-    for part, sel in (("eye_white", angle >= IRIS_DEG), ("iris", (angle < IRIS_DEG) & (angle >= PUPIL_DEG)),
-                      ("pupil", angle < PUPIL_DEG)):
+    for part, sel in (("eye_white", angle >= iris_deg), ("iris", (angle < iris_deg) & (angle >= pupil_deg)),
+                      ("pupil", angle < pupil_deg)):
         head.parts[part] = np.concatenate([head.parts.get(part, np.zeros((0, 3), np.int64)), f[sel] + base])
     for name in head.targets:
         head.targets[name] = np.concatenate([head.targets[name], np.zeros((n, 3), np.float32)])
@@ -310,6 +315,23 @@ def _add_eyeball(head: HeadModel, helper: np.ndarray, joint: int) -> None:
     weights[:, 0] = 1.0
     head.skin_joints = np.concatenate([head.skin_joints, joints])
     head.skin_weights = np.concatenate([head.skin_weights, weights])
+
+
+def _gaze_through_lids(head: HeadModel, ball: np.ndarray, centre: np.ndarray) -> np.ndarray:
+    """Where the eye looks at rest: toward the middle of the part of the ball a viewer in
+    front sees between the lids, so the iris sits in the opening whatever its shape,
+    raised by :data:`IRIS_TUCK_M` so the upper lid rests on it, as on a relaxed face
+    (white above the iris reads as alarm)."""
+    ahead = np.array([0.0, -1.0, 0.0])
+    front = ball[(ball - centre) @ ahead > 0.3 * np.linalg.norm(ball - centre, axis=1)]
+    skin = head.parts["skin"]
+    near = skin[np.linalg.norm(head.vertices[skin].mean(axis=1) - centre, axis=1) < 0.04]
+    dist, _ = first_hits(front + 1e-4 * ahead, ahead, head.vertices[near])
+    seen = front[~np.isfinite(dist)]
+    if not len(seen):
+        return ahead
+    gaze = seen.mean(axis=0) + np.array([0.0, 0.0, IRIS_TUCK_M]) - centre
+    return gaze / np.linalg.norm(gaze)
 
 
 #: landmark -> joint whose rest position marks it, for rig transfer and checks

@@ -5,7 +5,9 @@ looking along -n, see :func:`vcm_face.landmarks.find_landmarks`) fit a thin-plat
 with an affine part (scipy's ``RBFInterpolator``), which carries the default head
 onto the other: joints are warped, blendshape offsets are warped as displaced
 points (``W(v + d) - W(v)``), and each vertex of the other head takes its skin
-weights and offsets from the nearest vertices of the warped default head.
+weights and offsets from the nearest vertices of the warped default head. The
+other head then gets brows, lid lines and (optionally) hair of its own, laid on its
+skin as on the default head's (:func:`vcm_face.features.dress`).
 """
 
 from __future__ import annotations
@@ -18,6 +20,8 @@ from vcm_core.errors import InputError
 from vcm_face.head import MAX_INFLUENCES, HeadModel, Rig, top_influences
 from vcm_face.landmarks import find_landmarks, outer_indices
 
+#: parts laid on the skin, made anew on the other head rather than carried over
+FEATURE_PARTS = ("hair", "brow", "lid")
 SURFACE_LANDMARKS = ("nose_tip", "crown", "chin", "back", "ear_l", "ear_r", "neck_front", "neck_back")
 NEIGHBOURS = 4
 
@@ -58,12 +62,14 @@ def warp_head(head: HeadModel, warp, name: str | None = None) -> HeadModel:
 
 def transfer_rig(head: HeadModel, vertices: np.ndarray, faces: np.ndarray,
                  landmarks: dict[str, np.ndarray] | None = None, keep_inner: bool = True,
-                 name: str = "head") -> HeadModel:
+                 name: str = "head", hair: bool = True) -> HeadModel:
     """The rig of ``head`` on another head mesh (ENU, upright, facing -n), so the same controls drive it.
 
     ``landmarks`` (any of :data:`SURFACE_LANDMARKS`, at least five) place the rig;
     missing ones are found from the geometry. With ``keep_inner`` the default head's
-    eyes, teeth and tongue, warped to fit, are added to the new head.
+    eyes, teeth and tongue, warped to fit, are added to the new head, and brows and lid
+    lines are laid on it (with ``hair``, a hair shell too: leave it out for a mesh that
+    has hair of its own).
     """
     vertices = np.asarray(vertices, dtype=np.float64)
     faces = np.asarray(faces, dtype=np.int64)
@@ -80,7 +86,12 @@ def transfer_rig(head: HeadModel, vertices: np.ndarray, faces: np.ndarray,
     keys = [k for k in SURFACE_LANDMARKS if k in dst]
     warp = fit_warp(np.array([src[k] for k in keys]), np.array([dst[k] for k in keys]))
     warped = warp_head(head, warp, name)
-    return _resample(warped, vertices, faces, keep_inner)
+    out = _resample(warped, vertices, faces, keep_inner)
+    if not keep_inner:
+        return out
+    from vcm_face.features import dress
+
+    return dress(out, hair=hair)
 
 
 def _resample(warped: HeadModel, vertices: np.ndarray, faces: np.ndarray, keep_inner: bool) -> HeadModel:
@@ -103,7 +114,7 @@ def _resample(warped: HeadModel, vertices: np.ndarray, faces: np.ndarray, keep_i
     parts = {"skin": faces.copy()}
     out_v = vertices
     if keep_inner:
-        inner = [p for p in warped.parts if p not in ("skin", "hair", "mouth")]
+        inner = [p for p in warped.parts if p not in ("skin", "mouth", *FEATURE_PARTS)]
         used = np.unique(np.concatenate([warped.parts[p] for p in inner]))
         remap = np.full(len(warped.vertices), -1, dtype=np.int64)
         remap[used] = np.arange(len(used)) + len(vertices)

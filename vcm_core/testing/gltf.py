@@ -29,7 +29,7 @@ def read_glb(data: bytes) -> tuple[dict, bytes]:
 
 
 #: The npm packages the checks run, at the versions the project tests with (package.json).
-NODE_PACKAGES = {"gltf-validator": "2.0.0-dev.3.10", "three": "0.187.0"}
+NODE_PACKAGES = {"gltf-validator": "2.0.0-dev.3.10", "three": "0.187.0", "@vladmandic/face-api": "1.7.15"}
 
 #: Environment variable naming a ``node_modules`` folder to take the packages from.
 NODE_MODULES_ENV = "VCM_NODE_MODULES"

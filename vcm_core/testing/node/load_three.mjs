@@ -46,4 +46,5 @@ for (const file of process.argv.slice(2)) {
     console.log(JSON.stringify({ file, ok: false, error: String(err && err.message ? err.message : err) }));
   }
 }
-process.exit(failed ? 1 : 0);
+// exitCode, not exit(): exit() cuts off what is still queued for a piped stdout (64 kB).
+process.exitCode = failed ? 1 : 0;

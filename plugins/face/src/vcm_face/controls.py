@@ -40,9 +40,10 @@ EXPRESSION_UNITS: dict[str, dict[int, float]] = {
 
 #: Expression levels map to action-unit intensity as (level / 10) ** EXPRESSION_GAMMA.
 #: The exponent is measured (``benchmarks/face_expressions.py --curve``): a photo-trained
-#: classifier starts naming these prototypes only from about four fifths of their full
-#: intensity (surprise sooner, happiness later), so level 6 is put there (0.6 ** 0.4 =
-#: 0.82) and level 3 at about 0.6, where the landmarks move clearly less than at 10.
+#: classifier's confidence in these prototypes reaches two thirds of its full-intensity
+#: value, on average over the six, at about 0.8 of their intensity (surprise far sooner,
+#: happiness and disgust later). Level 6 is put there (0.6 ** 0.42 = 0.81; 0.4 kept), and
+#: level 3 at about 0.6, where the landmarks move clearly less than at 10.
 EXPRESSION_GAMMA = 0.4
 
 VISEMES = ("sil", "PP", "FF", "TH", "DD", "kk", "CH", "SS", "nn", "RR", "aa", "E", "I", "O", "U", "WW")

@@ -173,3 +173,18 @@ def test_eye_spacing_and_brow_height_do_what_they_say(head):
     assert eyes(vary(head, Look(eye_spacing=1.06))) == pytest.approx(1.06 * eyes(head), rel=0.01)
     higher = vary(head, Look(brow_height=1.15))
     assert brow_over_eye(higher) - brow_over_eye(head) == pytest.approx(0.15 * BROW_RAISE_M, abs=0.0008)
+
+
+def test_clipping_a_mesh_along_a_field_keeps_exactly_the_positive_side():
+    from vcm_face.features import clip_where_positive
+
+    v = np.array([[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [1.0, 1.0, 0.0], [0.0, 1.0, 0.0]])
+    faces = np.array([[0, 1, 2], [0, 2, 3]])
+    field = v[:, 0] - 0.25  # positive east of x = 0.25
+    corners, shares, clipped = clip_where_positive(faces, field)
+    points = np.einsum("nk,nkd->nd", shares, v[corners])
+    tris = points[clipped]
+    normals = np.cross(tris[:, 1] - tris[:, 0], tris[:, 2] - tris[:, 0])
+    assert np.all(normals[:, 2] > 0)  # windings kept
+    assert 0.5 * np.linalg.norm(normals, axis=1).sum() == pytest.approx(0.75)  # the area east of the line
+    assert points[:, 0].min() == pytest.approx(0.25)

@@ -89,8 +89,6 @@ def _eye_frame(head: HeadModel) -> tuple[np.ndarray, float]:
 
 def _add_brow(head: HeadModel, side: float) -> None:
     """One brow (``side`` +1 left, -1 right) as a strip lying on the skin above the eye."""
-    import trimesh
-
     eye = head.rig.rest[head.rig.index("eye.L" if side > 0 else "eye.R")]
     _, spacing = _eye_frame(head)
     scale = spacing / 0.058  # brows scale with the face
@@ -101,35 +99,49 @@ def _add_brow(head: HeadModel, side: float) -> None:
     half = scale * np.interp(t, BROW_ALONG, BROW_HALF_M)
     # The upper edge is a little fuller than the lower one, as brows grow.
     across = np.linspace(-0.9, 1.1, n_across)
-    xs = np.repeat(x, n_across)
-    zs = (mid[:, None] + half[:, None] * across[None, :]).ravel()
-    skin = head.parts["skin"]
-    origins = np.column_stack([xs, np.full(len(xs), eye[1] - 0.25), zs])
-    forward = np.array([0.0, 1.0, 0.0])  # from in front of the face, toward it
-    dist, tri = first_hits(origins, forward, head.vertices[skin])
-    if not np.isfinite(dist).all():
+    outline = np.column_stack([np.repeat(x, n_across), np.full(n_along * n_across, eye[1]),
+                               (mid[:, None] + half[:, None] * across[None, :]).ravel()])
+    laid = _on_skin(head, outline)
+    if laid is None:
         return  # a head without skin under the brow (a user's mesh cut short) gets none
-    hits = origins + dist[:, None] * forward
-    corners = skin[tri]
-    shares = trimesh.triangles.points_to_barycentric(head.vertices[corners], hits)
-    shares = np.clip(shares, 0.0, None)
-    shares /= shares.sum(axis=1, keepdims=True)
-    normals = vertex_normals(head.vertices, skin)
-    lift = np.einsum("nk,nkd->nd", shares, normals[corners])
-    lift /= np.linalg.norm(lift, axis=1, keepdims=True)
-    points = hits + BROW_LIFT_M * lift
+    points, corners, shares = laid
     # Every vertex of a cross-section follows the skin under the brow's centre line, so the
     # brow moves as one piece of hair and never thins where the skin under it stretches.
     centre = np.arange(n_along) * n_across + n_across // 2
     corners, shares = np.repeat(corners[centre], n_across, axis=0), np.repeat(shares[centre], n_across, axis=0)
+    _append(head, "brow", points, _strip_faces(points, n_along, n_across), corners, shares)
+
+
+def _on_skin(head: HeadModel, outline: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray] | None:
+    """``outline``'s points (x and z kept) carried along +n onto the skin seen from the front,
+    then lifted :data:`BROW_LIFT_M` off it: the points, and the skin triangles' corners and
+    barycentric shares under them. None if a point misses the skin."""
+    import trimesh
+
+    skin = head.parts["skin"]
+    forward = np.array([0.0, 1.0, 0.0])  # from in front of the face, toward it
+    origins = outline - np.array([0.0, 0.25, 0.0])
+    dist, tri = first_hits(origins, forward, head.vertices[skin])
+    if not np.isfinite(dist).all():
+        return None
+    hits = origins + dist[:, None] * forward
+    corners = skin[tri]
+    shares = np.clip(trimesh.triangles.points_to_barycentric(head.vertices[corners], hits), 0.0, None)
+    shares /= shares.sum(axis=1, keepdims=True)
+    normals = vertex_normals(head.vertices, skin)
+    lift = np.einsum("nk,nkd->nd", shares, normals[corners])
+    lift /= np.linalg.norm(lift, axis=1, keepdims=True)
+    return hits + BROW_LIFT_M * lift, corners, shares
+
+
+def _strip_faces(points: np.ndarray, n_along: int, n_across: int) -> np.ndarray:
+    """Two triangles per cell of a grid of points, turned toward a viewer in front (-n)."""
     grid = np.arange(n_along * n_across).reshape(n_along, n_across)
     a, b = grid[:-1, :-1].ravel(), grid[1:, :-1].ravel()
     c, d = grid[1:, 1:].ravel(), grid[:-1, 1:].ravel()
     faces = np.concatenate([np.column_stack([a, b, c]), np.column_stack([a, c, d])])
     facing = np.cross(points[faces[:, 1]] - points[faces[:, 0]], points[faces[:, 2]] - points[faces[:, 0]])
-    if np.sum(facing[:, 1]) > 0:  # seen from the front (-n) they must turn toward the viewer
-        faces = faces[:, ::-1]
-    _append(head, "brow", points, faces, corners, shares)
+    return faces[:, ::-1] if np.sum(facing[:, 1]) > 0 else faces
 
 
 # -- lid lines -------------------------------------------------------------------------------
@@ -182,22 +194,37 @@ def _add_hair(head: HeadModel) -> None:
     used = np.unique(skin)
     field = np.zeros(len(head.vertices))
     field[used] = hairline_field(head, head.vertices[used])
-    inside = field[skin] > 0
-    keep = skin[inside.all(axis=1)]
-    cut = skin[inside.any(axis=1) & ~inside.all(axis=1)]
-    # New vertices on the edges the hairline crosses, one per edge.
+    corners, shares, faces = clip_where_positive(skin, field)
+    on_skin = np.einsum("nk,nkd->nd", shares, head.vertices[corners])
+    normals = vertex_normals(head.vertices, skin)
+    lift = np.einsum("nk,nkd->nd", shares, normals[corners])
+    lift /= np.linalg.norm(lift, axis=1, keepdims=True)
+    height = np.clip(np.einsum("nk,nk->n", shares, field[corners]), 0.0, None)
+    ramp = np.clip(height / HAIR_RAMP_M, 0.0, 1.0)
+    thickness = HAIR_THICKNESS_M * ramp * ramp * (3.0 - 2.0 * ramp)  # smoothstep
+    head.parts.pop("hair", None)
+    _append(head, "hair", on_skin + thickness[:, None] * lift, faces, corners, shares)
+
+
+def clip_where_positive(faces: np.ndarray, field: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The part of a triangle mesh where a per-vertex ``field`` is positive, cut along its
+    zero (linear along each edge), as new vertices and their triangles: each new vertex is
+    an old one (``corners`` (n, 2) repeating it, ``shares`` (1, 0)) or a point on an edge
+    the zero crosses (its two ends and where along it)."""
+    inside = field[faces] > 0
+    keep = faces[inside.all(axis=1)]
+    crossed = inside.any(axis=1) & ~inside.all(axis=1)
+    cut = faces[crossed]
     edges = np.concatenate([cut[:, [0, 1]], cut[:, [1, 2]], cut[:, [2, 0]]])
-    crossing = (field[edges[:, 0]] > 0) != (field[edges[:, 1]] > 0)
-    edges = np.unique(np.sort(edges[crossing], axis=1), axis=0)
-    fa, fb = field[edges[:, 0]], field[edges[:, 1]]
-    share = fa / (fa - fb)  # where along a -> b the field is zero
+    edges = np.unique(np.sort(edges[(field[edges[:, 0]] > 0) != (field[edges[:, 1]] > 0)], axis=1), axis=0)
+    share = field[edges[:, 0]] / (field[edges[:, 0]] - field[edges[:, 1]])  # where along a -> b it is zero
     edge_id = {(int(a), int(b)): i for i, (a, b) in enumerate(edges)}
 
     def on_edge(a: int, b: int) -> int:
-        return -1 - edge_id[(min(a, b), max(a, b))]  # negative: the i-th new vertex
+        return -1 - edge_id[(min(a, b), max(a, b))]  # negative: the i-th point on an edge
 
     pieces: list[tuple[int, int, int]] = []
-    for tri, ins in zip(cut, inside[inside.any(axis=1) & ~inside.all(axis=1)], strict=True):
+    for tri, ins in zip(cut, inside[crossed], strict=True):
         # Turn the triangle (keeping its winding) so that its odd corner comes first.
         odd = int(np.flatnonzero(ins != (ins.sum() == 2))[0])
         a, b, c = (int(tri[(odd + k) % 3]) for k in range(3))
@@ -208,23 +235,13 @@ def _add_hair(head: HeadModel) -> None:
             pieces += [(ab, b, c), (ab, c, ca)]
     old = np.unique(np.concatenate([keep.ravel(), np.array([p for t in pieces for p in t if p >= 0], np.int64)]))
     local = {int(v): i for i, v in enumerate(old)}
-    n_old = len(old)
 
     def index(p: int) -> int:
-        return local[p] if p >= 0 else n_old + (-1 - p)
+        return local[p] if p >= 0 else len(old) + (-1 - p)
 
-    faces = np.array([[local[int(v)] for v in t] for t in keep] + [[index(p) for p in t] for t in pieces],
-                     dtype=np.int64).reshape(-1, 3)
-    # Each shell vertex follows one skin vertex (inside) or two (on a crossed edge).
+    new_faces = np.array([[local[int(v)] for v in t] for t in keep] + [[index(p) for p in t] for t in pieces],
+                         dtype=np.int64).reshape(-1, 3)
     corners = np.concatenate([np.column_stack([old, old]), edges])
-    shares = np.concatenate([np.column_stack([np.ones(n_old), np.zeros(n_old)]),
+    shares = np.concatenate([np.column_stack([np.ones(len(old)), np.zeros(len(old))]),
                              np.column_stack([1.0 - share, share])])
-    on_skin = np.einsum("nk,nkd->nd", shares, head.vertices[corners])
-    normals = vertex_normals(head.vertices, skin)
-    lift = np.einsum("nk,nkd->nd", shares, normals[corners])
-    lift /= np.linalg.norm(lift, axis=1, keepdims=True)
-    height = np.concatenate([field[old], np.zeros(len(edges))])
-    ramp = np.clip(height / HAIR_RAMP_M, 0.0, 1.0)
-    thickness = HAIR_THICKNESS_M * ramp * ramp * (3.0 - 2.0 * ramp)  # smoothstep
-    head.parts.pop("hair", None)
-    _append(head, "hair", on_skin + thickness[:, None] * lift, faces, corners, shares)
+    return corners, shares, new_faces

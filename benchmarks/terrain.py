@@ -73,32 +73,6 @@ def martini(heights: np.ndarray, error: float):
     return np.column_stack([xy[:, 1], xy[:, 0]]), np.asarray(triangles, dtype=np.int64).reshape(-1, 3)
 
 
-def martini_at_measured(heights: np.ndarray, error: float, steps: int = 7):
-    """pymartini asked for less than ``error`` until its measured error is within it
-    (bisection on the requested error): Martini measures its error only at the midpoints
-    of its triangles' hypotenuses, so it strays past what it is asked for."""
-    from pymartini import Martini
-
-    tile = Martini(heights.shape[0]).create_tile(heights)
-
-    def mesh(asked: float):
-        vertices, triangles = tile.get_mesh(asked)
-        xy = np.asarray(vertices, dtype=np.float64).reshape(-1, 2)
-        return np.column_stack([xy[:, 1], xy[:, 0]]), np.asarray(triangles, dtype=np.int64).reshape(-1, 3)
-
-    lo, hi = 0.0, error
-    best = None
-    for _ in range(steps):
-        asked = (lo + hi) / 2.0
-        rc, faces = mesh(asked)
-        measured = max_error(heights, rc, faces)
-        if measured <= error:
-            best, lo = (asked, rc, faces, measured), asked
-        else:
-            hi = asked
-    return best
-
-
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--size", type=int, default=4097, help="samples a side (2^k + 1 for pymartini)")
@@ -122,14 +96,6 @@ def main() -> int:
             continue
         rc, faces = mesh
         print(f"| {name} | {len(faces):,} | {max_error(heights, rc, faces):.3f} | {statistics.median(times):.2f} s |")
-    try:
-        found = martini_at_measured(heights, args.error)
-    except ImportError:
-        found = None
-    if found is not None:
-        asked, _, faces, measured = found
-        print(f"| pymartini asked for {asked:.3f} m (within {args.error} m measured) | {len(faces):,} | "
-              f"{measured:.3f} | |")
     return 0
 
 

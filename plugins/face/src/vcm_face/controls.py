@@ -42,7 +42,7 @@ EXPRESSION_UNITS: dict[str, dict[int, float]] = {
 #: The exponent is measured (``benchmarks/face_expressions.py --curve``): a photo-trained
 #: classifier's confidence in these prototypes reaches two thirds of its full-intensity
 #: value, on average over the six, at about 0.8 of their intensity (surprise far sooner,
-#: happiness and disgust later). Level 6 is put there (0.6 ** 0.42 = 0.81; 0.4 kept), and
+#: happiness and disgust later). Level 6 is put there (0.6 ** 0.43 = 0.80; 0.4 kept), and
 #: level 3 at about 0.6, where the landmarks move clearly less than at 10.
 EXPRESSION_GAMMA = 0.4
 

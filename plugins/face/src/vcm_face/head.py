@@ -35,8 +35,8 @@ IRIS_RADIUS_M, PUPIL_RADIUS_M = 0.0060, 0.0022  # an adult's iris, 12 mm across;
 EYE_SUBDIVISIONS = 4
 #: The base mesh's lids rest half closed, which reads as sleepy or sly: they are opened by
 #: this share of the blink, reversed, and the blink deepened to close them from there.
-LIDS_OPENED = 0.25
-IRIS_TUCK_M = 0.0015
+LIDS_OPENED = 0.15
+IRIS_TUCK_M = 0.002
 
 
 @dataclass

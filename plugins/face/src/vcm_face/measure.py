@@ -43,10 +43,11 @@ def landmark_vertices(head: HeadModel) -> dict[str, tuple[int, int]]:
         eye = head.rig.rest[head.rig.index(joint)]
         mine = brow[np.sign(v[brow, 0]) == sign]
         inner, outer = _brow_end(v, mine, -1.0), _brow_end(v, mine, 1.0)
-        lids = lid[np.sign(v[lid, 0]) == sign]
+        # The upper lid's edge over the iris: the lowest point of the lid line above the eye.
+        lids = lid[(np.sign(v[lid, 0]) == sign) & (v[lid, 2] > eye[2])]
         near = lids[np.abs(v[lids, 0] - eye[0]) < 0.004]
-        top = (near if len(near) else lids)
-        upper = top[np.argmax(v[top, 2])]
+        edge_over_iris = near if len(near) else lids
+        upper = edge_over_iris[np.argmin(v[edge_over_iris, 2])]
         mine_edge = edge[np.sign(v[edge, 0]) == sign]
         corner = mine_edge[np.argmax(np.abs(v[mine_edge, 0]))]
         sides.append((inner, outer, upper, corner))

@@ -36,7 +36,7 @@ EYE_SUBDIVISIONS = 4
 #: The base mesh's lids rest half closed, which reads as sleepy or sly: they are opened by
 #: this share of the blink, reversed, and the blink deepened to close them from there.
 LIDS_OPENED = 0.15
-IRIS_TUCK_M = 0.002
+IRIS_TUCK_M = 0.002  # the iris sits this far above the opening's middle, under the upper lid
 
 
 @dataclass

@@ -9,16 +9,8 @@ from pathlib import Path
 import numpy as np
 
 from vcm_core.atomic import atomic_write
+from vcm_core.geometry.normals import vertex_normals
 from vcm_face.head import HeadModel
-
-
-def vertex_normals(v: np.ndarray, f: np.ndarray) -> np.ndarray:
-    fn = np.cross(v[f[:, 1]] - v[f[:, 0]], v[f[:, 2]] - v[f[:, 0]])
-    n = np.zeros_like(v)
-    for k in range(3):
-        np.add.at(n, f[:, k], fn)
-    length = np.linalg.norm(n, axis=1, keepdims=True)
-    return n / np.where(length > 0, length, 1.0)
 
 
 class HeadRenderer:

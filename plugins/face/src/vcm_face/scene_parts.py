@@ -5,10 +5,10 @@ from __future__ import annotations
 import numpy as np
 
 from vcm_core.colour import to_linear
+from vcm_core.geometry.normals import vertex_normals
 from vcm_core.scene import Animation, Material, Node, Primitive, Scene, Skeleton
 from vcm_face.controls import TARGET_NAMES
 from vcm_face.head import PARTS, HeadModel
-from vcm_face.render import vertex_normals
 from vcm_face.sampling import ROTATED_JOINTS, Frames, viseme_targets
 
 MATERIAL_BASE = 1000  # face materials: 1000 + 10 * head variant + part

@@ -16,4 +16,5 @@ FIRST_PARTY: dict[str, tuple[str, str]] = {
     "tree_maker": ("vcm-tree-maker", "./plugins/tree_maker"),
     "environment": ("vcm-environment", "./plugins/environment"),
     "city_shader": ("vcm-city-shader", "./plugins/city_shader"),
+    "aerial": ("vcm-aerial", "./plugins/aerial"),
 }

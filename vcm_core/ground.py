@@ -30,6 +30,17 @@ class Ground(Protocol):
         ...
 
 
+class FlatGround:
+    """The plane at height 0, as a ground a step draws itself (an aerial image laid on it):
+    the picture then shows that step's ground instead of drawing its own plane."""
+
+    def heights(self, east: np.ndarray, north: np.ndarray) -> np.ndarray:
+        return np.zeros(np.broadcast(np.asarray(east), np.asarray(north)).shape)
+
+    def lowest_under(self, polygons: list[list[np.ndarray]]) -> float:
+        return 0.0
+
+
 def settle(ground: Ground, nodes: list[Node]) -> int:
     """Stand each node with a footprint on the ground: its translation's height becomes the
     lowest ground under the footprint (its own geometry starts at height 0). Returns how

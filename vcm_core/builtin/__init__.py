@@ -17,9 +17,9 @@ if TYPE_CHECKING:
 
 @hookimpl
 def vcm_exporters() -> Sequence[type[Exporter]]:
-    from vcm_core.builtin.exporters import GlbExporter, GltfExporter, PngExporter
+    from vcm_core.builtin.exporters import GeoJsonExporter, GlbExporter, GltfExporter, PngExporter
 
-    return [GlbExporter, GltfExporter, PngExporter]
+    return [GlbExporter, GltfExporter, PngExporter, GeoJsonExporter]
 
 
 @hookimpl

@@ -96,3 +96,28 @@ class PngExporter(Exporter):
         render_png(scene, path, width=o["width"], height=o["height"], azimuth_deg=o["azimuth_deg"],
                    elevation_deg=o["elevation_deg"], shadows=o["shadows"], background=o["background"] or None,
                    fov_deg=o["fov_deg"], camera=o["camera"] or None)
+
+
+class GeoJsonExporter(Exporter):
+    """The scene's footprints as GeoJSON (RFC 7946): WGS 84 longitude and latitude, one
+    Feature per node with a footprint, its attributes (height, height_source, ...) as
+    properties."""
+
+    name = "core.geojson"
+    format = "geojson"
+    params: ClassVar[Schema] = Schema(
+        kinds=Param("list", ["building"], "the node kinds written", item=Param("str")),
+        precision=Param("int", 8, "decimal places of the degrees (8: about a millimetre)", min=4, max=12),
+    )
+
+    def write(self, scene: Scene, path: Path, ctx: StepContext) -> None:
+        import json
+
+        from vcm_core.export.geojson import feature_collection
+
+        if scene.frame is None:
+            raise InputError("outputs: geojson needs a geo-referenced scene (scene.location, or a step "
+                             "that reads geo-referenced data)")
+        collection = feature_collection(scene, set(self.options["kinds"]), self.options["precision"])
+        path.write_text(json.dumps(collection, ensure_ascii=False, separators=(",", ":")) + "\n",
+                        encoding="utf-8")

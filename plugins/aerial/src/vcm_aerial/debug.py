@@ -1,0 +1,70 @@
+"""The debug picture: the image with its lines, hypotheses, shadows and final roofs."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import cv2
+import numpy as np
+
+from vcm_aerial.detect import Detection
+from vcm_aerial.image import AerialImage
+from vcm_aerial.lines import as_bytes
+
+#: Colours (B, G, R) of the picture's layers.
+SHADOW_TINT = (180, 90, 0)
+LINE_COLOUR = (0, 200, 255)
+HYPOTHESIS_COLOUR = (0, 120, 255)
+ROOF_COLOUR = (60, 230, 60)
+#: The best this many hypotheses are drawn, so the picture stays readable.
+HYPOTHESES_DRAWN = 400
+
+
+def draw(image: AerialImage, detection: Detection, mask: np.ndarray, labels: list[str],
+         shadow_azimuth_deg: float, path: Path, scale: int = 2) -> None:
+    """Write the picture (PNG) to ``path``: ``scale`` times the image's pixels."""
+    grey = as_bytes(image.grey)
+    picture = cv2.cvtColor(grey, cv2.COLOR_GRAY2BGR).astype(np.float32)
+    tint = np.array(SHADOW_TINT, dtype=np.float32)
+    picture[mask] = 0.55 * picture[mask] + 0.45 * tint
+    picture = cv2.resize(np.clip(picture, 0, 255).astype(np.uint8), None, fx=scale, fy=scale,
+                         interpolation=cv2.INTER_NEAREST)
+
+    def pts(xy: np.ndarray) -> np.ndarray:
+        return np.round(np.asarray(xy) * scale * 16).astype(np.int32)
+
+    for a, b in zip(detection.segments.start, detection.segments.end):
+        cv2.line(picture, tuple(pts(a)), tuple(pts(b)), LINE_COLOUR, 1, cv2.LINE_AA, shift=4)
+    order = np.argsort(-detection.scores, kind="stable")[:HYPOTHESES_DRAWN]
+    for k in order:
+        cv2.polylines(picture, [pts(detection.hypotheses.corners[k])], True, HYPOTHESIS_COLOUR, 1,
+                      cv2.LINE_AA, shift=4)
+    for roof, label in zip(detection.roofs, labels):
+        ring = np.asarray(roof.outline.exterior.coords)
+        cv2.polylines(picture, [pts(ring)], True, ROOF_COLOUR, 2, cv2.LINE_AA, shift=4)
+        x, y = (ring.min(axis=0) * scale).astype(int)
+        cv2.putText(picture, label, (int(x), max(int(y) - 3, 10)), cv2.FONT_HERSHEY_SIMPLEX, 0.4,
+                    ROOF_COLOUR, 1, cv2.LINE_AA)
+    _legend(picture, shadow_azimuth_deg)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    ok, data = cv2.imencode(".png", picture)
+    assert ok
+    path.write_bytes(data.tobytes())
+
+
+def _legend(picture: np.ndarray, shadow_azimuth_deg: float) -> None:
+    items = [("line segments", LINE_COLOUR), ("hypotheses (best)", HYPOTHESIS_COLOUR),
+             ("shadow", SHADOW_TINT), ("roofs: height m, source", ROOF_COLOUR)]
+    cv2.rectangle(picture, (4, 4), (250, 22 + 16 * len(items)), (30, 30, 30), -1)
+    for i, (text, colour) in enumerate(items):
+        y = 18 + 16 * i
+        cv2.rectangle(picture, (10, y - 9), (22, y + 1), colour, -1)
+        cv2.putText(picture, text, (30, y), cv2.FONT_HERSHEY_SIMPLEX, 0.42, (240, 240, 240), 1, cv2.LINE_AA)
+    # The shadow's direction as an arrow.
+    y = 18 + 16 * len(items)
+    a = np.radians(shadow_azimuth_deg)
+    start = np.array([220.0, y - 4.0])
+    end = start + 12 * np.array([np.sin(a), -np.cos(a)])
+    cv2.putText(picture, "shadow falls", (30, y), cv2.FONT_HERSHEY_SIMPLEX, 0.42, (240, 240, 240), 1, cv2.LINE_AA)
+    cv2.arrowedLine(picture, tuple(np.round(start).astype(int)), tuple(np.round(end).astype(int)),
+                    (240, 240, 240), 1, cv2.LINE_AA, tipLength=0.4)

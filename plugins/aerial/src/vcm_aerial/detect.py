@@ -1,0 +1,85 @@
+"""The detector's stages, image to roofs, each timed for the report."""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from vcm_aerial import evidence, hypotheses, lines, select
+from vcm_aerial.image import AerialImage
+from vcm_aerial.kernel import MAX_BUILDING_M, NADIR_DEG
+from vcm_aerial.shadows import pixel_direction
+from vcm_aerial.viewing import Geometry
+from vcm_core.errors import InputError
+
+#: An estimated shadow direction must verify this many times the hypotheses' score the
+#: opposite direction does.
+DIRECTION_RATIO = 1.2
+
+
+@dataclass
+class Detection:
+    """Everything the stages found, kept for the debug picture and the report."""
+
+    segments: lines.Segments
+    hypotheses: hypotheses.Hypotheses
+    scores: np.ndarray
+    roofs: list[select.Roof]
+    geometry: Geometry  # as given, with the sun's azimuth estimated where it was unknown
+    stage_ms: dict[str, float] = field(default_factory=dict)
+    walls: dict[int, int] = field(default_factory=dict)  # roof hypothesis -> its wall's, off nadir
+
+
+def detect(image: AerialImage, geometry: Geometry, mask: np.ndarray, *, detector: str = "fld",
+           min_score: float = select.MIN_SCORE, min_area_m2: float = 20.0, progress=None) -> Detection:
+    """Segments, hypotheses, their evidence, the selection and the composite roofs."""
+    stage_ms: dict[str, float] = {}
+    clock = time.perf_counter()
+
+    def lap(name: str) -> None:
+        nonlocal clock
+        now = time.perf_counter()
+        stage_ms[name] = round((now - clock) * 1000.0, 1)
+        clock = now
+        if progress is not None:
+            progress.advance(1)
+
+    segments = lines.detect_segments(image, detector)
+    lap("lines")
+    gradients = hypotheses.Gradients.of(image.grey)
+    found = hypotheses.grow(image, segments, geometry, gradients)
+    lap("hypotheses")
+    maps = evidence.make_maps(image, gradients.gx, gradients.gy, mask)
+    edges = evidence.edge_support(found.corners, maps)
+    found = found.subset(edges >= min_score)  # the score cannot exceed the edge support
+    measured = evidence.measure(found.corners, maps, image, edges[edges >= min_score])
+    if math.isnan(geometry.sun_azimuth_deg):
+        geometry = _with_estimated_sun(geometry, measured, min_score, image)
+    scores = measured.score(pixel_direction(geometry.shadow_azimuth_deg))
+    lap("evidence")
+    chosen = select.select(found.corners, scores, min_score)
+    lean = pixel_direction(geometry.lean_azimuth_deg)
+    max_wall = image.px(MAX_BUILDING_M * math.tan(math.radians(geometry.off_nadir_deg)))
+    chosen, walls = select.drop_walls(found.corners, chosen, lean, max_wall if geometry.off_nadir_deg >= NADIR_DEG
+                                      else 0.0)
+    roofs = select.join(found.corners, chosen, scores, measured.brightness, select.join_gap_px(image.gsd))
+    min_area_px = min_area_m2 / image.gsd ** 2
+    roofs = [r for r in roofs if r.outline.area >= min_area_px]
+    lap("selection")
+    return Detection(segments, found, scores, roofs, geometry, stage_ms, walls)
+
+
+def _with_estimated_sun(geometry: Geometry, measured: evidence.Evidence, min_score: float,
+                        image: AerialImage) -> Geometry:
+    """The geometry with the sun's azimuth the image's shadows give (see
+    :func:`vcm_aerial.evidence.best_shadow_direction`)."""
+    shadow_az, ratio = evidence.best_shadow_direction(measured, min_score)
+    if ratio < DIRECTION_RATIO:
+        raise InputError(f"{image.path}: the sun is unknown (no sun or acquired time in the recipe, none in the "
+                         "image's metadata) and the image's shadows do not show which way they fall; "
+                         "give sun: {azimuth_deg, elevation_deg} or acquired: <ISO time>")
+    return dataclasses.replace(geometry, sun_azimuth_deg=(shadow_az + 180.0) % 360.0)

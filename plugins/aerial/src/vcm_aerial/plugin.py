@@ -1,0 +1,18 @@
+"""vcm-aerial's hook implementations."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from typing import TYPE_CHECKING
+
+from vcm_core.plugin import hookimpl
+
+if TYPE_CHECKING:
+    from vcm_core.components import SceneGenerator
+
+
+@hookimpl
+def vcm_scene_generators() -> Sequence[type[SceneGenerator]]:
+    from vcm_aerial.rooftops import Rooftops
+
+    return [Rooftops]

@@ -1,0 +1,23 @@
+"""Sampling images at many points at once (the detector's speed helper)."""
+
+from __future__ import annotations
+
+import cv2
+import numpy as np
+
+
+def sample(grid: np.ndarray, points: np.ndarray, outside: float | None = None) -> np.ndarray:
+    """Bilinear samples of ``grid`` at (..., 2) (col, row) points, pixel centres at the
+    integers. Outside the grid: the nearest edge value, or ``outside`` where given.
+
+    One ``cv2.remap`` call takes every point: they are laid out as a square map.
+    """
+    flat = points.reshape(-1, 2).astype(np.float32)
+    side = int(np.ceil(np.sqrt(len(flat)))) or 1
+    padded = np.zeros((side * side, 2), dtype=np.float32)
+    padded[:len(flat)] = flat
+    maps = padded.reshape(side, side, 2)
+    border = cv2.BORDER_REPLICATE if outside is None else cv2.BORDER_CONSTANT
+    out = cv2.remap(np.ascontiguousarray(grid, dtype=np.float32), maps[..., 0], maps[..., 1], cv2.INTER_LINEAR,
+                    borderMode=border, borderValue=0.0 if outside is None else float(outside))
+    return out.reshape(-1)[:len(flat)].reshape(points.shape[:-1])

@@ -1,0 +1,118 @@
+"""Shadows: where they are, which way they fall, and how wide they are beside a roof."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import cv2
+import numpy as np
+from skimage.filters import threshold_multiotsu
+from skimage.morphology import disk, opening
+
+from vcm_aerial.image import AerialImage
+from vcm_aerial.kernel import MAX_SHADOW_M, SHADOW_FOUND_SHARE, SHADOW_SPREAD, SHADOW_START_M
+from vcm_aerial.raster import sample
+
+
+def shadow_mask(image: AerialImage) -> np.ndarray:
+    """Dark pixels: the darkest of three classes by Otsu's method (shadow, the mid tones of
+    ground and vegetation, bright roofs and paving) of the smoothed image, opened by a
+    1-pixel disk. Two classes would put dark vegetation with the shadows."""
+    smooth = cv2.GaussianBlur(image.grey, (0, 0), 1.0)
+    level = float(threshold_multiotsu(smooth[image.valid], classes=3)[0])
+    dark = (smooth < level) & image.valid
+    return opening(dark, disk(1)).astype(bool)
+
+
+def pixel_direction(azimuth_deg: float) -> np.ndarray:
+    a = np.radians(azimuth_deg)
+    return np.array([np.sin(a), -np.cos(a)])
+
+
+@dataclass
+class ShadowWidth:
+    """A roof's shadow measured along the shadow's direction, ray by ray."""
+
+    width_m: float | None  # the median ray; None: no usable shadow
+    reliable: bool
+    why: str  # what made it unreliable, or "flat ground"
+    samples: int
+    rays_m: np.ndarray = field(default_factory=lambda: np.zeros(0))  # each good ray's length
+    normals: np.ndarray = field(default_factory=lambda: np.zeros((0, 2)))  # its edge's normal (east, north)
+
+
+def measure_width(outline_px: np.ndarray, image: AerialImage, mask: np.ndarray, shadow_dir_px: np.ndarray,
+                  others: np.ndarray, step_px: float = 0.5) -> ShadowWidth:
+    """March from the roof's shadow-side edges along the shadow until the shadow ends.
+
+    ``outline_px`` is the roof (k, 2) in pixels; ``others`` is an int label image of the
+    other roofs (0 where none). A march that ends on another roof, or reaches the
+    longest shadow there can be, says the shadow is not on open flat ground.
+    """
+    ring = np.asarray(outline_px, dtype=np.float64)
+    centre = ring.mean(axis=0)
+    starts, edge_normals = [], []
+    for a, b in zip(ring, np.roll(ring, -1, axis=0)):
+        side = b - a
+        length = float(np.hypot(*side))
+        if length < 1.0:
+            continue
+        normal = np.array([side[1], -side[0]]) / length
+        if np.dot((a + b) / 2 - centre, normal) < 0:
+            normal = -normal
+        if np.dot(normal, shadow_dir_px) <= 0.3:
+            continue
+        t = (np.arange(max(int(length / 2), 1)) + 0.5) / max(int(length / 2), 1)
+        starts.append(a + side * t[:, None] + normal * 0.75)
+        edge_normals.append(np.tile([normal[0], -normal[1]], (len(t), 1)))  # rows grow south
+    if not starts:
+        return ShadowWidth(None, False, "no side faces the shadow", 0)
+    points, normals = np.concatenate(starts), np.concatenate(edge_normals)
+    # Only points whose march leaves the roof at once: skip the parts of the edge that
+    # the roof itself shades (the march would cross the roof).
+    limit = int(image.px(MAX_SHADOW_M) / step_px)
+    steps = np.arange(limit + 1) * step_px
+    rays = points[:, None, :] + steps[None, :, None] * shadow_dir_px[None, None, :]
+    dark = sample(mask.astype(np.float32), rays) > 0.5
+    start_within = int(np.ceil(image.px(SHADOW_START_M) / step_px))
+    found = dark[:, :start_within + 1].any(axis=1)
+    if found.mean() < SHADOW_FOUND_SHARE:
+        return ShadowWidth(None, False, "no shadow beside the roof", len(points))
+    first = np.argmax(dark, axis=1)
+    lengths = np.zeros(len(points))
+    ended_on_roof = np.zeros(len(points), dtype=bool)
+    unbounded = np.zeros(len(points), dtype=bool)
+    labels = sample(others.astype(np.float32), rays)
+    for i in np.nonzero(found)[0]:
+        after = np.nonzero(~dark[i, first[i]:])[0]
+        if len(after) == 0:
+            unbounded[i] = True
+            continue
+        end = first[i] + after[0]
+        lengths[i] = steps[end] + 0.75
+        ended_on_roof[i] = labels[i, min(end + 1, limit)] > 0.5
+    good = found & ~unbounded
+    if good.sum() < 3:
+        return ShadowWidth(None, False, "the shadow does not end (dark ground or a larger shadow)", len(points))
+    rays = lengths[good] * image.gsd
+    median = float(np.median(rays))
+    measured = dict(rays_m=rays, normals=normals[good])
+    if ended_on_roof[good].mean() > 0.3:
+        return ShadowWidth(median, False, "the shadow falls on another building", len(points), **measured)
+    if unbounded[found].mean() > 0.3:
+        return ShadowWidth(median, False, "the shadow runs into a larger dark area", len(points), **measured)
+    return ShadowWidth(median, True, "flat ground", len(points), **measured)
+
+
+def robust_height(heights: np.ndarray) -> tuple[float, bool]:
+    """One height from the rays' heights, and whether they agree.
+
+    Rays from near a side's ends may leave the shadow sideways when the roof is shifted
+    across it by its lean, and run short: the full-length rays are the upper half. They
+    agree when their interquartile range is within SHADOW_SPREAD / 2 of their median.
+    """
+    ordered = np.sort(heights)
+    upper = ordered[len(ordered) // 2:]
+    median = float(np.median(upper))
+    q1, q3 = np.percentile(upper, [25, 75])
+    return median, bool(median > 0 and (q3 - q1) / median <= SHADOW_SPREAD / 2)

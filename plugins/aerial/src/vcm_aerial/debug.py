@@ -21,8 +21,9 @@ HYPOTHESES_DRAWN = 400
 
 
 def draw(image: AerialImage, detection: Detection, mask: np.ndarray, labels: list[str],
-         shadow_azimuth_deg: float, path: Path, scale: int = 2) -> None:
-    """Write the picture (PNG) to ``path``: ``scale`` times the image's pixels."""
+         shadow_azimuth_deg: float, path: Path, scale: int = 2, min_score: float = 0.0) -> None:
+    """Write the picture (PNG) to ``path``: ``scale`` times the image's pixels. The
+    hypotheses drawn are the best HYPOTHESES_DRAWN of those scoring ``min_score``."""
     grey = as_bytes(image.grey)
     picture = cv2.cvtColor(grey, cv2.COLOR_GRAY2BGR).astype(np.float32)
     tint = np.array(SHADOW_TINT, dtype=np.float32)
@@ -36,15 +37,16 @@ def draw(image: AerialImage, detection: Detection, mask: np.ndarray, labels: lis
     for a, b in zip(detection.segments.start, detection.segments.end):
         cv2.line(picture, tuple(pts(a)), tuple(pts(b)), LINE_COLOUR, 1, cv2.LINE_AA, shift=4)
     order = np.argsort(-detection.scores, kind="stable")[:HYPOTHESES_DRAWN]
-    for k in order:
+    for k in order[detection.scores[order] >= max(min_score, 1e-9)]:
         cv2.polylines(picture, [pts(detection.hypotheses.corners[k])], True, HYPOTHESIS_COLOUR, 1,
                       cv2.LINE_AA, shift=4)
     for roof, label in zip(detection.roofs, labels):
         ring = np.asarray(roof.outline.exterior.coords)
         cv2.polylines(picture, [pts(ring)], True, ROOF_COLOUR, 2, cv2.LINE_AA, shift=4)
         x, y = (ring.min(axis=0) * scale).astype(int)
-        cv2.putText(picture, label, (int(x), max(int(y) - 3, 10)), cv2.FONT_HERSHEY_SIMPLEX, 0.4,
-                    ROOF_COLOUR, 1, cv2.LINE_AA)
+        at = (int(x), max(int(y) - 4, 10))
+        cv2.putText(picture, label, at, cv2.FONT_HERSHEY_SIMPLEX, 0.4, (0, 0, 0), 3, cv2.LINE_AA)
+        cv2.putText(picture, label, at, cv2.FONT_HERSHEY_SIMPLEX, 0.4, ROOF_COLOUR, 1, cv2.LINE_AA)
     _legend(picture, shadow_azimuth_deg)
     path.parent.mkdir(parents=True, exist_ok=True)
     ok, data = cv2.imencode(".png", picture)

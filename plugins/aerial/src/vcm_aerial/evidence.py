@@ -23,9 +23,12 @@ INSIDE_SAMPLES = 6
 #: percentile of the image's gradient magnitudes.
 EDGE_PERCENTILE = 80.0
 #: A roof's inside is smooth next to its outline's contrast: where the inside's texture
-#: (local standard deviation) reaches this share of the contrast across its sides, as in
-#: a tree crown, smoothness scores 0.
+#: (local standard deviation, or the spread of its grey as a whole) reaches this share of
+#: the contrast across its sides, as in a tree crown or a roof taken with its shadow,
+#: smoothness scores 0.
 ROUGH_SHARE = 0.5
+#: The grey's spread counts at this weight: a gabled roof's two lit halves differ too.
+COARSE_WEIGHT = 0.5
 #: A side whose inside and outside differ by this much grey (0-1 scale) counts as fully
 #: contrasted; less scales the contrast score down.
 FULL_CONTRAST = 0.15
@@ -109,6 +112,8 @@ def best_shadow_direction(evidence: Evidence, min_score: float, step_deg: float 
         totals[i] = scores[scores >= min_score].sum()
     best = int(np.argmax(totals))
     opposite = totals[(best + len(azimuths) // 2) % len(azimuths)]
+    if totals[best] <= 0:
+        return float(azimuths[best]), 0.0
     return float(azimuths[best]), float(totals[best] / opposite) if opposite > 0 else float("inf")
 
 
@@ -161,7 +166,10 @@ def measure(corners: np.ndarray, maps: Maps, image: AerialImage, edges: np.ndarr
     o, e1, e2 = corners[:, 0], corners[:, 1] - corners[:, 0], corners[:, 3] - corners[:, 0]
     inside = o[:, None, :] + gu.reshape(1, -1, 1) * e1[:, None, :] + gv.reshape(1, -1, 1) * e2[:, None, :]
     roughness = np.median(sample(maps.texture, inside), axis=1)
-    brightness = sample(maps.grey, inside).mean(axis=1)
+    grey_inside = sample(maps.grey, inside)
+    brightness = grey_inside.mean(axis=1)
+    # Fine texture (a crown's leaves) and coarse (a roof and its shadow taken together).
+    roughness = np.maximum(roughness, COARSE_WEIGHT * grey_inside.std(axis=1))
 
     # Shadow beside the sides that face away from the sun, none beside those facing it.
     band = np.linspace(0.5, image.px(SHADOW_BAND_M), 4)

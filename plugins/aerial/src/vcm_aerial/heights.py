@@ -32,8 +32,8 @@ class GisFootprint:
     height_m: float
 
 
-def roof_labels(outlines_px: list[np.ndarray], shape: tuple[int, int]) -> np.ndarray:
-    """An image holding, for each pixel, 1 + the index of the roof covering it (0: none)."""
+def building_labels(outlines_px: list[np.ndarray], shape: tuple[int, int]) -> np.ndarray:
+    """An image holding, for each pixel, 1 + the index of the outline covering it (0: none)."""
     labels = np.zeros(shape, dtype=np.int32)
     for i, ring in enumerate(outlines_px):
         cv2.fillPoly(labels, [np.round(ring * 16).astype(np.int32)], i + 1, shift=4)
@@ -43,14 +43,17 @@ def roof_labels(outlines_px: list[np.ndarray], shape: tuple[int, int]) -> np.nda
 def heights_for(outlines_px: list[np.ndarray], image: AerialImage, mask: np.ndarray, geometry: Geometry,
                 gis: list[GisFootprint], default_m: float, ground=None) -> list[Height]:
     """Heights for every roof (pixel outlines), with where each came from."""
-    labels = roof_labels(outlines_px, image.shape)
+    # The other buildings a shadow may end on: the roofs found, and GIS footprints.
+    gis_px = [_to_pixels(g.shape, image) for g in gis]
+    labels = building_labels(outlines_px + gis_px, image.shape)
     direction = pixel_direction(geometry.shadow_azimuth_deg)
     case = shadow_case(geometry) if geometry.sun_elevation_deg is not None else "no sun elevation"
     tree = shapely.STRtree([g.shape for g in gis]) if gis else None
     out = []
     for i, ring in enumerate(outlines_px):
-        others = np.where((labels > 0) & (labels != i + 1), 1, 0)
-        width = measure_width(ring, image, mask, direction, others)
+        match = _gis_match(ring, image, gis, tree)
+        own = (i + 1,) if match is None else (i + 1, len(outlines_px) + 1 + gis.index(match))
+        width = measure_width(ring, image, mask, direction, labels, own)
         note = width.why
         height = None
         if width.reliable and width.width_m is not None:
@@ -63,12 +66,19 @@ def heights_for(outlines_px: list[np.ndarray], image: AerialImage, mask: np.ndar
         if height is not None:
             out.append(Height(height, "shadow", width, case, ""))
             continue
-        match = _gis_match(ring, image, gis, tree)
         if match is not None:
             out.append(Height(match.height_m, f"gis:{match.id}", width, case, note))
         else:
             out.append(Height(default_m, "default", width, case, note))
     return out
+
+
+def _to_pixels(shape: shapely.Geometry, image: AerialImage) -> np.ndarray:
+    """A footprint's exterior (its largest part's) in pixel coordinates."""
+    polygon = max(shape.geoms, key=lambda g: g.area) if hasattr(shape, "geoms") else shape
+    xy = np.asarray(polygon.exterior.coords)
+    cols, rows = image.to_pixels(xy[:, 0], xy[:, 1])
+    return np.column_stack([cols, rows])
 
 
 def _from_rays(width: ShadowWidth, geometry: Geometry) -> tuple[float | None, str]:

@@ -88,7 +88,7 @@ def _native_gsd(src, frame: GeoFrame) -> float:
     mean of a pixel's two sides there, so a rotation or a scale factor is taken out)."""
     t = src.transform
     col, row = src.width / 2.0, src.height / 2.0
-    points = [t * (col, row), t * (col + 1.0, row), t * (col, row + 1.0)]
+    points = [t @ (col, row), t @ (col + 1.0, row), t @ (col, row + 1.0)]
     east, north = frame.to_local(src.crs, np.array([p[0] for p in points]), np.array([p[1] for p in points]))
     across = math.hypot(east[1] - east[0], north[1] - north[0])
     down = math.hypot(east[2] - east[0], north[2] - north[0])

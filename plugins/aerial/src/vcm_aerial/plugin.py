@@ -8,6 +8,7 @@ from typing import TYPE_CHECKING
 from vcm_core.plugin import hookimpl
 
 if TYPE_CHECKING:
+    from vcm_core.cli_command import Command
     from vcm_core.components import SceneGenerator
 
 
@@ -16,3 +17,10 @@ def vcm_scene_generators() -> Sequence[type[SceneGenerator]]:
     from vcm_aerial.rooftops import Rooftops
 
     return [Rooftops]
+
+
+@hookimpl
+def vcm_cli_commands() -> Sequence[Command]:
+    from vcm_aerial.cli import COMMAND
+
+    return [COMMAND]

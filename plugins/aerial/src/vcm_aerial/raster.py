@@ -6,9 +6,10 @@ import cv2
 import numpy as np
 
 
-def sample(grid: np.ndarray, points: np.ndarray, outside: float | None = None) -> np.ndarray:
-    """Bilinear samples of ``grid`` at (..., 2) (col, row) points, pixel centres at the
-    integers. Outside the grid: the nearest edge value, or ``outside`` where given.
+def sample(grid: np.ndarray, points: np.ndarray, outside: float | None = None, *, nearest: bool = False) -> np.ndarray:
+    """Bilinear (or ``nearest``: labels) samples of ``grid`` at (..., 2) (col, row) points,
+    pixel centres at the integers. Outside the grid: the nearest edge value, or
+    ``outside`` where given.
 
     One ``cv2.remap`` call takes every point: they are laid out as a square map.
     """
@@ -18,6 +19,7 @@ def sample(grid: np.ndarray, points: np.ndarray, outside: float | None = None) -
     padded[:len(flat)] = flat
     maps = padded.reshape(side, side, 2)
     border = cv2.BORDER_REPLICATE if outside is None else cv2.BORDER_CONSTANT
-    out = cv2.remap(np.ascontiguousarray(grid, dtype=np.float32), maps[..., 0], maps[..., 1], cv2.INTER_LINEAR,
+    interpolation = cv2.INTER_NEAREST if nearest else cv2.INTER_LINEAR
+    out = cv2.remap(np.ascontiguousarray(grid, dtype=np.float32), maps[..., 0], maps[..., 1], interpolation,
                     borderMode=border, borderValue=0.0 if outside is None else float(outside))
     return out.reshape(-1)[:len(flat)].reshape(points.shape[:-1])

@@ -111,7 +111,8 @@ class Rooftops(SceneGenerator):
             _drape(scene, image)
         if o["debug_picture"] is not None:
             labels = [f"{h.height_m:.1f} {h.source.split(':')[0]}" for h in measured]
-            debug.draw(image, found, mask, labels, geometry.shadow_azimuth_deg, o["debug_picture"])
+            debug.draw(image, found, mask, labels, geometry.shadow_azimuth_deg, o["debug_picture"],
+                       min_score=o["min_score"])
         progress.close()
         if terrain is not None:
             from vcm_core.ground import settle

@@ -42,12 +42,13 @@ class ShadowWidth:
 
 
 def measure_width(outline_px: np.ndarray, image: AerialImage, mask: np.ndarray, shadow_dir_px: np.ndarray,
-                  others: np.ndarray, step_px: float = 0.5) -> ShadowWidth:
+                  roofs: np.ndarray, own: tuple[int, ...], step_px: float = 0.5) -> ShadowWidth:
     """March from the roof's shadow-side edges along the shadow until the shadow ends.
 
-    ``outline_px`` is the roof (k, 2) in pixels; ``others`` is an int label image of the
-    other roofs (0 where none). A march that ends on another roof, or reaches the
-    longest shadow there can be, says the shadow is not on open flat ground.
+    ``outline_px`` is the roof (k, 2) in pixels; ``roofs`` labels every building's
+    pixels (0 where none), this one's with the labels in ``own``. A march that ends on
+    another building, or reaches the longest shadow there can be, says the shadow is
+    not on open flat ground.
     """
     ring = np.asarray(outline_px, dtype=np.float64)
     centre = ring.mean(axis=0)
@@ -82,7 +83,7 @@ def measure_width(outline_px: np.ndarray, image: AerialImage, mask: np.ndarray, 
     lengths = np.zeros(len(points))
     ended_on_roof = np.zeros(len(points), dtype=bool)
     unbounded = np.zeros(len(points), dtype=bool)
-    labels = sample(others.astype(np.float32), rays)
+    labels = sample(roofs, rays, 0.0, nearest=True)
     for i in np.nonzero(found)[0]:
         after = np.nonzero(~dark[i, first[i]:])[0]
         if len(after) == 0:
@@ -90,7 +91,8 @@ def measure_width(outline_px: np.ndarray, image: AerialImage, mask: np.ndarray, 
             continue
         end = first[i] + after[0]
         lengths[i] = steps[end] + 0.75
-        ended_on_roof[i] = labels[i, min(end + 1, limit)] > 0.5
+        beyond = labels[i, end:min(end + start_within + 1, limit + 1)]
+        ended_on_roof[i] = bool(np.any((beyond > 0) & ~np.isin(beyond, own)))
     good = found & ~unbounded
     if good.sum() < 3:
         return ShadowWidth(None, False, "the shadow does not end (dark ground or a larger shadow)", len(points))

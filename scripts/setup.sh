@@ -30,3 +30,4 @@ fi
 
 .venv/bin/vcm gis fetch-sample
 .venv/bin/vcm face fetch-assets
+.venv/bin/vcm aerial render

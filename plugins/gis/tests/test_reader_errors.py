@@ -85,3 +85,15 @@ def test_a_cut_osm_extract_fails_the_run_with_its_counts(tmp_path):
         run_recipe_text(tmp_path, text, allow_empty=False)
     assert "gis.buildings: buildings 0, read.features 0" in str(exc.value)
     assert not list(tmp_path.glob("**/*.glb"))
+
+
+def test_geojson_in_metres_without_a_crs_member_is_named(tmp_path):
+    from vcm_core.errors import InputError
+    from vcm_gis.readers.geojson import read_geojson
+
+    path = tmp_path / "metres.geojson"
+    ring = [[385000, 6671500], [385010, 6671500], [385010, 6671510], [385000, 6671500]]
+    path.write_text('{"type": "FeatureCollection", "features": [{"type": "Feature", "id": "a", "properties": {}, '
+                    '"geometry": {"type": "Polygon", "coordinates": [' + str(ring) + ']}}]}')
+    with pytest.raises(InputError, match=r"metres.geojson: feature a has coordinates beyond longitude and latitude"):
+        read_geojson(path)

@@ -21,6 +21,7 @@ class Height:
     shadow: ShadowWidth
     case: str  # formula 2's case
     note: str  # why the shadow was not used, where it was not
+    gis_id: str | None = None  # the GIS footprint the roof overlaps most, if any
 
 
 @dataclass
@@ -63,11 +64,11 @@ def heights_for(outlines_px: list[np.ndarray], image: AerialImage, mask: np.ndar
                 note = "the sun's elevation is unknown"
             else:
                 height, note = _from_rays(width, geometry)
+        gis_id = None if match is None else match.id
         if height is not None:
-            out.append(Height(height, "shadow", width, case, ""))
-            continue
-        if match is not None:
-            out.append(Height(match.height_m, f"gis:{match.id}", width, case, note))
+            out.append(Height(height, "shadow", width, case, "", gis_id))
+        elif match is not None:
+            out.append(Height(match.height_m, f"gis:{match.id}", width, case, note, gis_id))
         else:
             out.append(Height(default_m, "default", width, case, note))
     return out

@@ -72,6 +72,14 @@ def _check_georeference(src, path: Path) -> None:
                          "ground sampling distance is unknown")
 
 
+def check_image(path: Path, band: int | None = None) -> None:
+    """Raise :class:`InputError` unless ``path`` is a georeferenced raster with ``band``."""
+    with _open(path) as src:
+        _check_georeference(src, path)
+        if band is not None and not 1 <= band <= src.count:
+            raise InputError(f"{path}: band {band} does not exist (the image has {src.count})")
+
+
 def image_centre(path: Path) -> GeoPoint:
     """The WGS 84 point at the image's centre, for a scene without a location."""
     from rasterio.warp import transform

@@ -69,8 +69,14 @@ class Rooftops(SceneGenerator):
 
     @classmethod
     def check(cls, options: dict[str, Any]) -> list[Issue]:
+        """The image is a georeferenced raster, and ``acquired`` a time with its offset."""
         from vcm_aerial.geometry_setup import parse_time
+        from vcm_aerial.image import check_image
 
+        try:
+            check_image(options["image"], options.get("band"))
+        except InputError as exc:
+            return [Issue(("image",), str(exc))]
         if options.get("acquired"):
             try:
                 parse_time(options["acquired"], "acquired")
@@ -103,7 +109,7 @@ class Rooftops(SceneGenerator):
         measured = heights.heights_for(outlines, image, mask, geometry, gis, o["default_height_m"], terrain)
         progress.advance(1)
 
-        replaced = {h.source[4:] for h in measured if h.source.startswith("gis:")}
+        replaced = {h.gis_id for h in measured if h.gis_id is not None}
         if replaced:
             scene.nodes = [n for n in scene.nodes if not (n.kind == "building" and n.name in replaced)]
         nodes = _buildings(scene, image, found, outlines, measured, geometry, ctx)
@@ -180,6 +186,8 @@ def _buildings(scene: Scene, image, found, outlines: list[np.ndarray], measured:
             meta["shadow_width_m"] = round(h.shadow.width_m, 3)
         if h.note and h.source != "shadow":
             meta["shadow_note"] = h.note
+        if h.gis_id is not None:
+            meta["gis_id"] = h.gis_id
         node = Node(name=meta["id"], primitives=solids.primitives(k, WALL_MATERIAL, ROOF_MATERIAL),
                     kind="building", metadata=meta, footprint=[[ring]])
         nodes.append(scene.add(node))

@@ -68,4 +68,19 @@ def read_geojson(path: Path, *, id_field: str | None = None) -> Layer:
             fid = str(item.get("id", i))
         role = "part" if str(props.get("building:part", "no")) != "no" and "building:part" in props else "building"
         features.append(Feature(fid, polygons, props, role))
+    if not legacy and features:
+        _check_degrees(path, features)
     return Layer(path, "geojson", crs, features, counts)
+
+
+def _check_degrees(path: Path, features: list[Feature]) -> None:
+    """RFC 7946 coordinates are longitude and latitude: metres from a projected CRS written
+    without a ``crs`` member would otherwise fail deep inside the run."""
+    for f in features:
+        for polygon in f.polygons:
+            ring = polygon[0]
+            if (abs(ring[:, 0]) > 180.0).any() or (abs(ring[:, 1]) > 90.0).any():
+                raise InputError(f"{path}: feature {f.id} has coordinates beyond longitude and latitude "
+                                 f"({ring[0, 0]:.1f}, {ring[0, 1]:.1f}); RFC 7946 GeoJSON is in WGS 84 degrees. "
+                                 "Projected coordinates need a crs member, e.g. "
+                                 '"crs": {"type": "name", "properties": {"name": "EPSG:32635"}}')

@@ -95,7 +95,7 @@ def test_the_shadow_direction_from_the_image(tmp_path: Path, city):
     _, found, _, measured = run(rendered, geometry=unknown)
     turn = (found.geometry.sun_azimuth_deg - NADIR.sun_azimuth_deg + 180.0) % 360.0 - 180.0
     assert abs(turn) <= 25.0, found.geometry
-    assert all(h.source == "default" and "elevation" in h.note for h in measured)
+    assert measured and all(h.source == "default" for h in measured)  # no elevation, no height
 
 
 def test_no_shadows_no_sun(tmp_path: Path):

@@ -105,8 +105,9 @@ def test_the_same_city_in_another_crs_lands_in_the_same_place(tmp_path, city):
 
 
 def test_the_sun_from_the_acquisition_time(tmp_path, city):
-    from vcm_environment.solar import solar_position
     from datetime import datetime
+
+    from vcm_environment.solar import solar_position
 
     moment = datetime.fromisoformat("2026-06-21T09:00:00+00:00")
     sun = solar_position(moment.timestamp(), 60.166, 24.95)
@@ -120,7 +121,8 @@ def test_the_sun_from_the_acquisition_time(tmp_path, city):
     heights = [n.metadata["height_source"] for n in scene.nodes if n.kind == "building"]
     assert heights.count("shadow") >= 0.8 * len(heights)
     # The recipe's time wins over the tag's.
-    scene, _ = run(tmp_path, "  - use: aerial.rooftops\n    with: {image: city.tif, acquired: '2026-06-21T12:00:00+03:00'}\n")
+    scene, _ = run(tmp_path, "  - use: aerial.rooftops\n"
+                   "    with: {image: city.tif, acquired: '2026-06-21T12:00:00+03:00'}\n")
     assert scene.extras["aerial"]["sun"]["from"] == "acquired 2026-06-21T12:00:00+03:00"
 
 
@@ -138,7 +140,8 @@ def test_a_gis_step_gives_heights_where_shadows_cannot_and_is_replaced(tmp_path)
     geojson = json.dumps({"type": "FeatureCollection", "crs": {"type": "name", "properties": {"name": UTM}},
                           "features": features})
     scene, report = run(tmp_path, "  - use: gis.buildings\n    with: {source: plan.geojson, "
-                        "id_field: name, height_field: height}\n  - use: aerial.rooftops\n    with: {image: tower.tif}\n",
+                        "id_field: name, height_field: height}\n"
+                        "  - use: aerial.rooftops\n    with: {image: tower.tif}\n",
                         files={"plan.geojson": geojson})
     buildings = [n for n in scene.nodes if n.kind == "building"]
     assert all(n.metadata["source"] == "aerial" for n in buildings), "the GIS buildings the roofs overlap are replaced"

@@ -7,8 +7,15 @@ import math
 import numpy as np
 import pytest
 
-from vcm_aerial.viewing import (Geometry, height_from_shadow, lean_ratio, perpendicular_image_angle, shadow_case,
-                                shadow_width, unit)
+from vcm_aerial.viewing import (
+    Geometry,
+    height_from_shadow,
+    lean_ratio,
+    perpendicular_image_angle,
+    shadow_case,
+    shadow_width,
+    unit,
+)
 
 
 class TestFormula1:

@@ -12,13 +12,15 @@ import numpy as np
 from vcm_aerial import evidence, hypotheses, lines, select
 from vcm_aerial.image import AerialImage
 from vcm_aerial.kernel import MAX_BUILDING_M, NADIR_DEG
-from vcm_aerial.shadows import pixel_direction
+from vcm_aerial.shadows import direction_beside, pixel_direction
 from vcm_aerial.viewing import Geometry
 from vcm_core.errors import InputError
 
 #: An estimated shadow direction must verify this many times the hypotheses' score the
 #: opposite direction does.
 DIRECTION_RATIO = 1.2
+#: How far around a roof its shadow is looked for when refining the direction (metres).
+DIRECTION_REACH_M = 8.0
 
 
 @dataclass
@@ -58,7 +60,7 @@ def detect(image: AerialImage, geometry: Geometry, mask: np.ndarray, *, detector
     found = found.subset(edges >= min_score)  # the score cannot exceed the edge support
     measured = evidence.measure(found.corners, maps, image, edges[edges >= min_score])
     if math.isnan(geometry.sun_azimuth_deg):
-        geometry = _with_estimated_sun(geometry, measured, min_score, image)
+        geometry = _with_estimated_sun(geometry, measured, found.corners, min_score, image, mask)
     scores = measured.score(pixel_direction(geometry.shadow_azimuth_deg))
     lap("evidence")
     chosen = select.select(found.corners, scores, min_score)
@@ -73,13 +75,26 @@ def detect(image: AerialImage, geometry: Geometry, mask: np.ndarray, *, detector
     return Detection(segments, found, scores, roofs, geometry, stage_ms, walls)
 
 
-def _with_estimated_sun(geometry: Geometry, measured: evidence.Evidence, min_score: float,
-                        image: AerialImage) -> Geometry:
-    """The geometry with the sun's azimuth the image's shadows give (see
-    :func:`vcm_aerial.evidence.best_shadow_direction`)."""
+def _with_estimated_sun(geometry: Geometry, measured: evidence.Evidence, corners: np.ndarray, min_score: float,
+                        image: AerialImage, mask: np.ndarray) -> Geometry:
+    """The geometry with the sun's azimuth the image's shadows give: the direction in which
+    the most hypotheses find their shadow (:func:`vcm_aerial.evidence.best_shadow_direction`),
+    refined by where the dark lies around the roofs that direction selects
+    (:func:`vcm_aerial.shadows.direction_beside`)."""
     shadow_az, ratio = evidence.best_shadow_direction(measured, min_score)
+    if ratio >= DIRECTION_RATIO:
+        scores = measured.score(pixel_direction(shadow_az))
+        chosen = select.select(corners, scores, min_score)
+        refined = direction_beside([corners[k] for k in chosen], scores[chosen], mask,
+                                   image.px(DIRECTION_REACH_M))
+        if refined is not None and _turn(refined, shadow_az) <= 45.0:
+            shadow_az = refined
     if ratio < DIRECTION_RATIO:
         raise InputError(f"{image.path}: the sun is unknown (no sun or acquired time in the recipe, none in the "
                          "image's metadata) and the image's shadows do not show which way they fall; "
                          "give sun: {azimuth_deg, elevation_deg} or acquired: <ISO time>")
     return dataclasses.replace(geometry, sun_azimuth_deg=(shadow_az + 180.0) % 360.0)
+
+
+def _turn(a: float, b: float) -> float:
+    return abs((a - b + 180.0) % 360.0 - 180.0)

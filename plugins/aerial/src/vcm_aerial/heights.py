@@ -46,7 +46,8 @@ def heights_for(outlines_px: list[np.ndarray], image: AerialImage, mask: np.ndar
     """Heights for every roof (pixel outlines), with where each came from."""
     # The other buildings a shadow may end on: the roofs found, and GIS footprints.
     gis_px = [_to_pixels(g.shape, image) for g in gis]
-    labels = building_labels(outlines_px + gis_px, image.shape)
+    labels = building_labels(outlines_px + gis_px, image.shape).astype(np.float32)
+    dark = mask.astype(np.float32)
     direction = pixel_direction(geometry.shadow_azimuth_deg)
     case = shadow_case(geometry) if geometry.sun_elevation_deg is not None else "no sun elevation"
     tree = shapely.STRtree([g.shape for g in gis]) if gis else None
@@ -54,7 +55,7 @@ def heights_for(outlines_px: list[np.ndarray], image: AerialImage, mask: np.ndar
     for i, ring in enumerate(outlines_px):
         match = _gis_match(ring, image, gis, tree)
         own = (i + 1,) if match is None else (i + 1, len(outlines_px) + 1 + gis.index(match))
-        width = measure_width(ring, image, mask, direction, labels, own)
+        width = measure_width(ring, image, dark, direction, labels, own)
         note = width.why
         height = None
         if width.reliable and width.width_m is not None:

@@ -26,12 +26,12 @@ from vcm_aerial.viewing import Geometry, perpendicular_image_angle
 
 #: Closing sides and ends tried per seed and side.
 CLOSING_SIDES = 2
-ENDS = 2
+ENDS = 1
 #: A closing side's edge must be at least this share of its seed's edge strength.
 CLOSING_STRENGTH = 0.3
 #: Samples along a seed (for its closing sides' profile) and across a band (for its ends).
-SAMPLES_ALONG = 8
-SAMPLES_ACROSS = 6
+SAMPLES_ALONG = 6
+SAMPLES_ACROSS = 4
 
 
 @dataclass

@@ -16,7 +16,7 @@ NADIR_DEG = 1.0
 ACROSS_COS = 0.1
 
 #: Shortest line segment kept, in metres.
-MIN_SEGMENT_M = 4.0
+MIN_SEGMENT_M = 5.0
 #: A roof hypothesis's sides, in metres: narrowest and widest.
 MIN_ROOF_SIDE_M = 4.0
 MAX_ROOF_SIDE_M = 45.0

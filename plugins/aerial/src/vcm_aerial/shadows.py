@@ -29,6 +29,37 @@ def pixel_direction(azimuth_deg: float) -> np.ndarray:
     return np.array([np.sin(a), -np.cos(a)])
 
 
+def direction_beside(roofs_px: list[np.ndarray], weights: np.ndarray, mask: np.ndarray,
+                     reach_px: float) -> float | None:
+    """The image azimuth shadows fall towards, from where the dark lies around roofs: for
+    each roof, the direction from its centre to the centre of the dark pixels within
+    ``reach_px`` outside it; their circular mean, weighted by ``weights`` and the dark
+    found. None where no roof has dark around it."""
+    rows, cols = mask.shape
+    total = np.zeros(2)
+    for ring, weight in zip(roofs_px, weights):
+        ring = np.asarray(ring, dtype=np.float64)
+        lo = np.maximum(np.floor(ring.min(axis=0) - reach_px).astype(int), 0)
+        hi = np.minimum(np.ceil(ring.max(axis=0) + reach_px).astype(int) + 1, (cols, rows))
+        if (hi - lo).min() < 2:
+            continue
+        roof = np.zeros((hi[1] - lo[1], hi[0] - lo[0]), dtype=np.uint8)
+        cv2.fillPoly(roof, [np.round((ring - lo) * 16).astype(np.int32)], 1, shift=4)
+        size = int(2 * np.ceil(reach_px) + 1)
+        near = cv2.dilate(roof, cv2.getStructuringElement(cv2.MORPH_ELLIPSE, (size, size))) > 0
+        dark = near & (roof == 0) & mask[lo[1]:hi[1], lo[0]:hi[0]]
+        r, c = np.nonzero(dark)
+        if len(r) == 0:
+            continue
+        offset = np.array([c.mean() + lo[0], r.mean() + lo[1]]) - ring.mean(axis=0)
+        length = float(np.hypot(*offset))
+        if length > 0:
+            total += weight * len(r) * offset / length
+    if not total.any():
+        return None
+    return float(np.degrees(np.arctan2(total[0], -total[1])) % 360.0)
+
+
 @dataclass
 class ShadowWidth:
     """A roof's shadow measured along the shadow's direction, ray by ray."""
@@ -45,8 +76,9 @@ def measure_width(outline_px: np.ndarray, image: AerialImage, mask: np.ndarray, 
                   roofs: np.ndarray, own: tuple[int, ...], step_px: float = 0.5) -> ShadowWidth:
     """March from the roof's shadow-side edges along the shadow until the shadow ends.
 
-    ``outline_px`` is the roof (k, 2) in pixels; ``roofs`` labels every building's
-    pixels (0 where none), this one's with the labels in ``own``. A march that ends on
+    ``outline_px`` is the roof (k, 2) in pixels; ``mask`` the shadows (float32, 0/1);
+    ``roofs`` labels every building's pixels (float32, 0 where none), this one's with
+    the labels in ``own``. A march that ends on
     another building, or reaches the longest shadow there can be, says the shadow is
     not on open flat ground.
     """
@@ -74,25 +106,20 @@ def measure_width(outline_px: np.ndarray, image: AerialImage, mask: np.ndarray, 
     limit = int(image.px(MAX_SHADOW_M) / step_px)
     steps = np.arange(limit + 1) * step_px
     rays = points[:, None, :] + steps[None, :, None] * shadow_dir_px[None, None, :]
-    dark = sample(mask.astype(np.float32), rays) > 0.5
+    dark = sample(mask, rays) > 0.5
     start_within = int(np.ceil(image.px(SHADOW_START_M) / step_px))
     found = dark[:, :start_within + 1].any(axis=1)
     if found.mean() < SHADOW_FOUND_SHARE:
         return ShadowWidth(None, False, "no shadow beside the roof", len(points))
+    index = np.arange(limit + 1)[None, :]
     first = np.argmax(dark, axis=1)
-    lengths = np.zeros(len(points))
-    ended_on_roof = np.zeros(len(points), dtype=bool)
-    unbounded = np.zeros(len(points), dtype=bool)
-    labels = sample(roofs, rays, 0.0, nearest=True)
-    for i in np.nonzero(found)[0]:
-        after = np.nonzero(~dark[i, first[i]:])[0]
-        if len(after) == 0:
-            unbounded[i] = True
-            continue
-        end = first[i] + after[0]
-        lengths[i] = steps[end] + 0.75
-        beyond = labels[i, end:min(end + start_within + 1, limit + 1)]
-        ended_on_roof[i] = bool(np.any((beyond > 0) & ~np.isin(beyond, own)))
+    lit_after = ~dark & (index >= first[:, None])
+    unbounded = found & ~lit_after.any(axis=1)
+    end = np.argmax(lit_after, axis=1)  # the first lit step after the shadow began
+    lengths = steps[end] + 0.75
+    window = np.minimum(end[:, None] + np.arange(start_within + 1)[None, :], limit)
+    beyond = np.take_along_axis(sample(roofs, rays, 0.0, nearest=True), window, axis=1)
+    ended_on_roof = ((beyond > 0) & ~np.isin(beyond, own)).any(axis=1)
     good = found & ~unbounded
     if good.sum() < 3:
         return ShadowWidth(None, False, "the shadow does not end (dark ground or a larger shadow)", len(points))

@@ -10,8 +10,8 @@ steps:
   - use: aerial.rooftops
     with:
       image: ../../shared/data/aerial/sample_geotiff.tif
-      debug_picture: out/aerial_debug.png
 outputs:
+  - {format: aerial_debug, path: out/aerial_debug.png}
   - {format: geojson, path: out/aerial_roofs.geojson}
   - {format: glb, path: out/aerial.glb}
   - {format: png, path: out/aerial.png, with: {width: 1600, height: 1000, azimuth_deg: 200, elevation_deg: 45}}

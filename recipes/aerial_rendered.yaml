@@ -9,8 +9,8 @@ steps:
   - use: aerial.rooftops
     with:
       image: data/aerial_city.tif
-      debug_picture: out/aerial_rendered_debug.png
 outputs:
+  - {format: aerial_debug, path: out/aerial_rendered_debug.png}
   - {format: geojson, path: out/aerial_rendered.geojson}
   - {format: glb, path: out/aerial_rendered.glb}
   - {format: png, path: out/aerial_rendered.png, with: {width: 1600, height: 1000, azimuth_deg: 200, elevation_deg: 40}}

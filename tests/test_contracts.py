@@ -53,6 +53,37 @@ class TestPng(ExporterContract):
         assert struct.unpack(">I", path.read_bytes()[16:20])[0] == 160
 
 
+class TestGeoJson(ExporterContract):
+    component = "core.geojson"
+
+    def make_scene(self, tmp_path):
+        import numpy as np
+
+        from vcm_core.testing.contracts import sample_scene
+
+        scene = sample_scene()
+        for i, node in enumerate(scene.nodes):
+            node.kind = "building"
+            square = np.array([[0.0, 0.0], [10.0, 0.0], [10.0, 10.0], [0.0, 10.0]]) + 20.0 * i
+            hole = np.array([[2.0, 2.0], [2.0, 4.0], [4.0, 4.0], [4.0, 2.0]]) + 20.0 * i
+            node.footprint = [[square, hole]] if i == 0 else [[square], [square + 12.0]]
+            node.metadata["height_m"] = np.float64(9.5)
+        return scene
+
+    def check_file(self, path):
+        import shapely
+
+        doc = json.loads(path.read_text())
+        assert doc["type"] == "FeatureCollection" and len(doc["features"]) == 2
+        first, second = doc["features"]
+        assert first["geometry"]["type"] == "Polygon" and second["geometry"]["type"] == "MultiPolygon"
+        exterior, hole = first["geometry"]["coordinates"]
+        assert shapely.LinearRing(exterior).is_ccw and not shapely.LinearRing(hole).is_ccw  # RFC 7946
+        lon, lat = exterior[0]
+        assert lon == pytest.approx(24.94, abs=1e-3) and lat == pytest.approx(60.17, abs=1e-3)
+        assert first["properties"]["height_m"] == 9.5 and first["properties"]["kind"] == "building"
+
+
 class _WithExamples:
     @pytest.fixture
     def registry(self, vcm_registry) -> Registry:

@@ -160,9 +160,9 @@ def _record(report: RunReport, label: str, seconds: float, ctx: StepContext) -> 
 
 def _branch(scene: Scene, out: Output, recipe: Recipe, report: RunReport, stream: TextIO,
             tty: bool | None) -> Scene:
-    """A copy of the finished scene with ``out``'s own steps run on it (the scene's ground,
-    read-only, is shared)."""
-    copy = deepcopy(scene, {id(scene.ground): scene.ground})
+    """A copy of the finished scene with ``out``'s own steps run on it (the scene's ground
+    and products, read-only, are shared)."""
+    copy = deepcopy(scene, {id(scene.ground): scene.ground, id(scene.products): scene.products})
     for n, step in enumerate(out.steps):
         ctx = StepContext(label=f"[outputs[{out.index}] {n + 1}/{len(out.steps)}] {step.use}",
                           base_dir=recipe.base_dir, location=recipe.location, stream=stream, tty=tty)

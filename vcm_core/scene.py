@@ -383,6 +383,10 @@ class Scene:
     #: The ground things stand on, set by a terrain step (:mod:`vcm_core.ground`); None is
     #: the plane at height 0. Not exported.
     ground: Ground | None = None
+    #: What a step leaves for an exporter of its own plugin to write on request (an aerial
+    #: step's detections, for its debug picture), keyed by the step's name. Not exported
+    #: into the scene's own formats; shared, read-only, with outputs' copies of the scene.
+    products: dict[str, Any] = field(default_factory=dict)
 
     def material(self, id: int, name: str, **kwargs: Any) -> Material:
         """Return material ``id``, creating it with ``name`` and ``kwargs`` if new."""

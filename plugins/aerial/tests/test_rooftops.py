@@ -17,7 +17,7 @@ from vcm_core.geo import GeoFrame, GeoPoint
 from vcm_core.recipe.load import load_recipe
 from vcm_core.registry import Registry
 from vcm_core.run import run_recipe
-from vcm_core.testing import GeneratorContract, recipe_error
+from vcm_core.testing import CommandContract, ExporterContract, GeneratorContract, recipe_error
 from vcm_core.testing.data import shared_file
 from vcm_core.testing.gltf import assert_valid_gltf
 
@@ -54,8 +54,9 @@ def city():
 
 def test_geojson_and_glb_out(tmp_path, city):
     render_to(tmp_path / "city.tif", city, OFF_NADIR, tags=sun_tags(OFF_NADIR))
-    scene, _ = run(tmp_path, "  - use: aerial.rooftops\n    with: {image: city.tif, debug_picture: debug.png}\n",
-                   "  - {format: geojson, path: roofs.geojson}\n  - {format: glb, path: roofs.glb}\n")
+    scene, _ = run(tmp_path, "  - use: aerial.rooftops\n    with: {image: city.tif}\n",
+                   "  - {format: geojson, path: roofs.geojson}\n  - {format: glb, path: roofs.glb}\n"
+                   "  - {format: aerial_debug, path: debug.png}\n")
     assert_valid_gltf(tmp_path / "roofs.glb")
     collection = json.loads((tmp_path / "roofs.geojson").read_text())
     features = collection["features"]
@@ -156,8 +157,9 @@ def test_runs_are_byte_identical(tmp_path, city):
     render_to(tmp_path / "city.tif", city, NADIR, tags=sun_tags(NADIR))
     outputs = []
     for _ in range(2):
-        run(tmp_path, "  - use: aerial.rooftops\n    with: {image: city.tif, debug_picture: d.png}\n",
-            "  - {format: glb, path: o.glb}\n  - {format: geojson, path: o.geojson}\n")
+        run(tmp_path, "  - use: aerial.rooftops\n    with: {image: city.tif}\n",
+            "  - {format: glb, path: o.glb}\n  - {format: geojson, path: o.geojson}\n"
+            "  - {format: aerial_debug, path: d.png}\n")
         outputs.append([(tmp_path / name).read_bytes() for name in ("o.glb", "o.geojson", "d.png")])
     assert outputs[0] == outputs[1]
 
@@ -219,3 +221,74 @@ def test_the_atlanta_recipe(tmp_path):
     assert scene.extras["aerial"]["sun"]["from"].startswith("estimated from the image")
     assert (tmp_path / "out" / "aerial_debug.png").stat().st_size > 100_000
     assert math.isfinite(scene.extras["aerial"]["sun"]["azimuth_deg"])
+
+
+def test_a_debug_picture_needs_an_aerial_step(tmp_path):
+    from vcm_core.errors import VcmError
+
+    with pytest.raises(VcmError, match="aerial_debug draws what an aerial.rooftops step found"):
+        run(tmp_path, "  - use: gis.buildings\n    with: {source: b.geojson}\n",
+            "  - {format: aerial_debug, path: d.png}\n",
+            files={"b.geojson": json.dumps({"type": "FeatureCollection", "features": [
+                {"type": "Feature", "properties": {"height": 9}, "geometry": {"type": "Polygon", "coordinates": [
+                    [[24.94, 60.17], [24.9402, 60.17], [24.9402, 60.1701], [24.94, 60.17]]]}}]})})
+    assert not (tmp_path / "d.png").exists()
+
+
+class TestDebugPictureContract(ExporterContract):
+    component = "aerial.debug"
+
+    def make_scene(self, tmp_path):
+        from vcm_core.components import run_step
+        from vcm_core.context import StepContext
+        from vcm_core.scene import Scene
+
+        path = tmp_path / "small.tif"
+        if not path.exists():
+            render_to(path, synthetic.random_city(160.0, 4, seed=11), NADIR, tags=sun_tags(NADIR))
+        info = Registry().components["aerial.rooftops"]
+        options, _ = info.cls.params.validate({"image": str(path)}, (), tmp_path)
+        scene = Scene(name="debug")
+        run_step(info.cls.configured(options), scene, StepContext(label="t", base_dir=tmp_path, tty=False))
+        return scene
+
+    def valid_params(self, tmp_path):
+        return {"scale": 1}
+
+    def check_file(self, path):
+        from PIL import Image
+
+        picture = Image.open(path)
+        assert picture.size[0] >= 300 and picture.mode == "RGB"
+
+
+class TestAerialCommand(CommandContract):
+    command = "aerial"
+
+
+def test_the_rendered_recipe_against_its_answers(tmp_path):
+    """recipes/aerial_rendered.yaml on a fresh `vcm aerial render`: its GeoJSON against the truth."""
+    from pyproj import Transformer
+
+    from vcm_aerial.cli import render_sample
+    from vcm_aerial.scoring import score
+
+    (tmp_path / "data").mkdir()
+    image, truth_path = render_sample(tmp_path / "data" / "aerial_city.tif")
+    (tmp_path / "aerial_rendered.yaml").write_text((ROOT / "recipes" / "aerial_rendered.yaml").read_text())
+    registry = Registry()
+    run_recipe(load_recipe(tmp_path / "aerial_rendered.yaml", registry, []), registry, stream=io.StringIO(),
+               tty=False)
+    assert_valid_gltf(tmp_path / "out" / "aerial_rendered.glb")
+    found = json.loads((tmp_path / "out" / "aerial_rendered.geojson").read_text())["features"]
+    truth = json.loads(truth_path.read_text())
+    to_utm = Transformer.from_crs("EPSG:4326", truth["crs"]["properties"]["name"], always_xy=True)
+    detected = [shapely.Polygon(np.column_stack(to_utm.transform(*np.asarray(f["geometry"]["coordinates"][0]).T)))
+                for f in found]
+    labelled = [shapely.Polygon(f["geometry"]["coordinates"][0]) for f in truth["features"]]
+    scores = score(detected, labelled)
+    assert scores.f1 >= 0.85 and scores.median_iou >= 0.8, scores
+    errors = [abs(found[d]["properties"]["height_m"] - truth["features"][t]["properties"]["height_m"])
+              / truth["features"][t]["properties"]["height_m"]
+              for d, t, _ in scores.pairs if found[d]["properties"]["height_source"] == "shadow"]
+    assert len(errors) >= 0.8 * scores.matched and np.median(errors) < 0.05

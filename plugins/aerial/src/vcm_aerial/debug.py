@@ -1,13 +1,23 @@
-"""The debug picture: the image with its lines, hypotheses, shadows and final roofs."""
+"""The debug picture: the image with its lines, hypotheses, shadows and final roofs.
+
+The step leaves what it found in ``scene.products``; the ``aerial_debug`` output draws it.
+"""
 
 from __future__ import annotations
 
+from dataclasses import dataclass
 from pathlib import Path
+from typing import Any, ClassVar
 
 import cv2
 import numpy as np
 
 from vcm_aerial.detect import Detection
+from vcm_core.components import Exporter
+from vcm_core.context import StepContext
+from vcm_core.errors import InputError
+from vcm_core.params import Param, Schema
+from vcm_core.scene import Scene
 from vcm_aerial.image import AerialImage
 from vcm_aerial.lines import as_bytes
 
@@ -20,10 +30,44 @@ ROOF_COLOUR = (60, 230, 60)
 HYPOTHESES_DRAWN = 400
 
 
+@dataclass
+class DebugData:
+    """What the picture shows, as the step found it."""
+
+    image: AerialImage
+    detection: Detection
+    mask: np.ndarray
+    labels: list[str]  # per roof: its height and where that came from
+    min_score: float
+
+
+class DebugExporter(Exporter):
+    """The aerial step's debug picture (PNG): the image, its shadows tinted, its line
+    segments, the best roof hypotheses, and the roofs found with their heights."""
+
+    name = "aerial.debug"
+    format = "aerial_debug"
+    params: ClassVar[Schema] = Schema(
+        scale=Param("int", 2, "picture pixels per image pixel", min=1, max=4),
+    )
+
+    def write(self, scene: Scene, path: Path, ctx: StepContext) -> None:
+        data: Any = scene.products.get("aerial.rooftops")
+        if data is None:
+            raise InputError("outputs: aerial_debug draws what an aerial.rooftops step found; the recipe has none")
+        path.write_bytes(picture(data, self.options["scale"]))
+
+
+def picture(data: DebugData, scale: int = 2) -> bytes:
+    """The picture as PNG bytes."""
+    return draw(data.image, data.detection, data.mask, data.labels, data.detection.geometry.shadow_azimuth_deg,
+                scale, data.min_score)
+
+
 def draw(image: AerialImage, detection: Detection, mask: np.ndarray, labels: list[str],
-         shadow_azimuth_deg: float, path: Path, scale: int = 2, min_score: float = 0.0) -> None:
-    """Write the picture (PNG) to ``path``: ``scale`` times the image's pixels. The
-    hypotheses drawn are the best HYPOTHESES_DRAWN of those scoring ``min_score``."""
+         shadow_azimuth_deg: float, scale: int = 2, min_score: float = 0.0) -> bytes:
+    """The picture (PNG bytes), ``scale`` times the image's pixels. The hypotheses drawn
+    are the best HYPOTHESES_DRAWN of those scoring ``min_score``."""
     grey = as_bytes(image.grey)
     picture = cv2.cvtColor(grey, cv2.COLOR_GRAY2BGR).astype(np.float32)
     tint = np.array(SHADOW_TINT, dtype=np.float32)
@@ -48,10 +92,9 @@ def draw(image: AerialImage, detection: Detection, mask: np.ndarray, labels: lis
         cv2.putText(picture, label, at, cv2.FONT_HERSHEY_SIMPLEX, 0.4, (0, 0, 0), 3, cv2.LINE_AA)
         cv2.putText(picture, label, at, cv2.FONT_HERSHEY_SIMPLEX, 0.4, ROOF_COLOUR, 1, cv2.LINE_AA)
     _legend(picture, shadow_azimuth_deg)
-    path.parent.mkdir(parents=True, exist_ok=True)
     ok, data = cv2.imencode(".png", picture)
     assert ok
-    path.write_bytes(data.tobytes())
+    return data.tobytes()
 
 
 def _legend(picture: np.ndarray, shadow_azimuth_deg: float) -> None:

@@ -11,7 +11,7 @@ import numpy as np
 
 from vcm_aerial import evidence, hypotheses, lines, select
 from vcm_aerial.image import AerialImage
-from vcm_aerial.kernel import MAX_BUILDING_M, NADIR_DEG
+from vcm_aerial.kernel import MAX_BUILDING_M, NADIR_DEG, SHADOW_START_M
 from vcm_aerial.shadows import direction_beside, pixel_direction
 from vcm_aerial.viewing import Geometry
 from vcm_core.errors import InputError
@@ -61,7 +61,10 @@ def detect(image: AerialImage, geometry: Geometry, mask: np.ndarray, *, detector
     measured = evidence.measure(found.corners, maps, image, edges[edges >= min_score])
     if math.isnan(geometry.sun_azimuth_deg):
         geometry = _with_estimated_sun(geometry, measured, found.corners, min_score, image, mask)
-    scores = measured.score(pixel_direction(geometry.shadow_azimuth_deg))
+    shadow_dir = pixel_direction(geometry.shadow_azimuth_deg)
+    sides = evidence.shadow_lines(found.corners, segments.start, segments.end, shadow_dir,
+                                  image.px(SHADOW_START_M))
+    scores = measured.score(shadow_dir, sides)
     lap("evidence")
     chosen = select.select(found.corners, scores, min_score)
     lean = pixel_direction(geometry.lean_azimuth_deg)

@@ -13,7 +13,7 @@ import cv2
 import numpy as np
 
 from vcm_aerial.image import AerialImage
-from vcm_aerial.kernel import SHADOW_BAND_M
+from vcm_aerial.kernel import PARALLEL_DEG, SHADOW_BAND_M
 from vcm_aerial.raster import sample
 
 #: Samples per side of an outline, and per axis of a hypothesis's inside.
@@ -32,6 +32,8 @@ COARSE_WEIGHT = 0.5
 #: A side whose inside and outside differ by this much grey (0-1 scale) counts as fully
 #: contrasted; less scales the contrast score down.
 FULL_CONTRAST = 0.15
+#: Shadow evidence without a line along the sun's projection at a corner counts this much.
+SHADOW_LINE_ABSENT = 0.75
 #: A side faces the shadow (or the sun) when its outward normal is within this cosine.
 FACING_COS = 0.3
 
@@ -87,12 +89,40 @@ class Evidence:
     def without_shadow(self) -> np.ndarray:
         return self.edges * self.smooth * self.contrast
 
-    def score(self, shadow_dir_px: np.ndarray) -> np.ndarray:
+    def score(self, shadow_dir_px: np.ndarray, lines: np.ndarray | None = None) -> np.ndarray:
         """Edges, smoothness and contrast, times the shadow evidence: 0-1.
 
         As in Lin and Nevatia, a hypothesis with no shadow beside it is no building.
+        ``lines`` (:func:`shadow_lines`, 0 or 1 each) raises those whose shadow's sides
+        were seen: without one, the shadow counts SHADOW_LINE_ABSENT of itself.
         """
-        return self.without_shadow() * np.clip(self.shadow(shadow_dir_px), 0.0, 1.0)
+        shadow = np.clip(self.shadow(shadow_dir_px), 0.0, 1.0)
+        if lines is not None:
+            shadow = shadow * (SHADOW_LINE_ABSENT + (1.0 - SHADOW_LINE_ABSENT) * lines)
+        return self.without_shadow() * shadow
+
+
+def shadow_lines(corners: np.ndarray, starts: np.ndarray, ends: np.ndarray, shadow_dir_px: np.ndarray,
+                 near_px: float) -> np.ndarray:
+    """Per hypothesis, 1 where a line segment parallel to the shadow's direction (within
+    PARALLEL_DEG) leaves one of its corners (within ``near_px``) towards the shadow: the
+    side of a cast shadow, which runs along the sun's projection. 0 elsewhere."""
+    from scipy.spatial import cKDTree
+
+    out = np.zeros(len(corners))
+    if len(corners) == 0 or len(starts) == 0:
+        return out
+    d = ends - starts
+    length = np.maximum(np.hypot(*d.T), 1e-9)
+    along = (d @ shadow_dir_px) / length
+    parallel = np.abs(along) >= np.cos(np.radians(PARALLEL_DEG))
+    if not parallel.any():
+        return out
+    # The end of each parallel segment nearer the sun, where a shadow's side begins.
+    near_end = np.where((along[parallel] > 0)[:, None], starts[parallel], ends[parallel])
+    tree = cKDTree(near_end)
+    hits = tree.query_ball_point(corners.reshape(-1, 2), r=near_px, return_length=True).reshape(-1, 4)
+    return (hits.sum(axis=1) > 0).astype(np.float64)
 
 
 def best_shadow_direction(evidence: Evidence, min_score: float, step_deg: float = 5.0) -> tuple[float, float]:

@@ -9,7 +9,7 @@ from vcm_core.plugin import hookimpl
 
 if TYPE_CHECKING:
     from vcm_core.cli_command import Command
-    from vcm_core.components import SceneGenerator
+    from vcm_core.components import Exporter, SceneGenerator
 
 
 @hookimpl
@@ -17,6 +17,13 @@ def vcm_scene_generators() -> Sequence[type[SceneGenerator]]:
     from vcm_aerial.rooftops import Rooftops
 
     return [Rooftops]
+
+
+@hookimpl
+def vcm_exporters() -> Sequence[type[Exporter]]:
+    from vcm_aerial.debug import DebugExporter
+
+    return [DebugExporter]
 
 
 @hookimpl

@@ -63,8 +63,6 @@ class Rooftops(SceneGenerator):
         default_height_m=Param("float", 6.0, "height where neither the shadow nor GIS gives one",
                                unit="m", min=1.0, max=500.0),
         drape=Param("bool", True, "lay the image on the ground under the buildings"),
-        debug_picture=Param("path", None, "write the debug picture here (PNG): lines, hypotheses, "
-                            "shadows and roofs"),
     )
 
     @classmethod
@@ -115,10 +113,8 @@ class Rooftops(SceneGenerator):
         nodes = _buildings(scene, image, found, outlines, measured, geometry, ctx)
         if o["drape"]:
             _drape(scene, image)
-        if o["debug_picture"] is not None:
-            labels = [f"{h.height_m:.1f} {h.source.split(':')[0]}" for h in measured]
-            debug.draw(image, found, mask, labels, geometry.shadow_azimuth_deg, o["debug_picture"],
-                       min_score=o["min_score"])
+        labels = [f"{h.height_m:.1f} {h.source.split(':')[0]}" for h in measured]
+        scene.products[self.name] = debug.DebugData(image, found, mask, labels, o["min_score"])
         progress.close()
         if terrain is not None:
             from vcm_core.ground import settle

@@ -13,13 +13,13 @@ import cv2
 import numpy as np
 
 from vcm_aerial.detect import Detection
+from vcm_aerial.image import AerialImage
+from vcm_aerial.lines import as_bytes
 from vcm_core.components import Exporter
 from vcm_core.context import StepContext
 from vcm_core.errors import InputError
 from vcm_core.params import Param, Schema
 from vcm_core.scene import Scene
-from vcm_aerial.image import AerialImage
-from vcm_aerial.lines import as_bytes
 
 #: Colours (B, G, R) of the picture's layers.
 SHADOW_TINT = (180, 90, 0)

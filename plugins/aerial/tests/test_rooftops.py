@@ -26,14 +26,19 @@ from .conftest import NADIR, OFF_NADIR, UTM, render_to, sun_tags
 ROOT = Path(__file__).resolve().parents[3]
 
 
+def small_image(tmp_path: Path) -> Path:
+    """A rendered image of four buildings with the sun in its metadata (made once per folder)."""
+    path = tmp_path / "small.tif"
+    if not path.exists():
+        render_to(path, synthetic.random_city(160.0, 4, seed=11), NADIR, tags=sun_tags(NADIR))
+    return path
+
+
 class TestRooftopsContract(GeneratorContract):
     component = "aerial.rooftops"
 
     def valid_params(self, tmp_path):
-        path = tmp_path / "small.tif"
-        if not path.exists():
-            render_to(path, synthetic.random_city(160.0, 4, seed=11), NADIR, tags=sun_tags(NADIR))
-        return {"image": str(path), "drape": False}
+        return {"image": str(small_image(tmp_path)), "drape": False}
 
 
 def run(tmp_path: Path, steps: str, outputs: str = "", files: dict | None = None):
@@ -243,11 +248,8 @@ class TestDebugPictureContract(ExporterContract):
         from vcm_core.context import StepContext
         from vcm_core.scene import Scene
 
-        path = tmp_path / "small.tif"
-        if not path.exists():
-            render_to(path, synthetic.random_city(160.0, 4, seed=11), NADIR, tags=sun_tags(NADIR))
         info = Registry().components["aerial.rooftops"]
-        options, _ = info.cls.params.validate({"image": str(path)}, (), tmp_path)
+        options, _ = info.cls.params.validate({"image": str(small_image(tmp_path))}, (), tmp_path)
         scene = Scene(name="debug")
         run_step(info.cls.configured(options), scene, StepContext(label="t", base_dir=tmp_path, tty=False))
         return scene

@@ -121,24 +121,36 @@ class Rooftops(SceneGenerator):
 
             settle(terrain, nodes)
 
-        for h in measured:
-            ctx.count("height_source." + h.source.split(":")[0])
-        ctx.count("aerial.segments", len(found.segments))
-        ctx.count("aerial.hypotheses", len(found.hypotheses))
-        ctx.count("buildings", len(nodes))
-        ctx.count("aerial.gis_buildings_replaced", len(replaced))
-        if geometry.sun_elevation_deg is None:
-            ctx.warn(f"{path.name}: the sun's direction was estimated from the image (shadows fall towards "
-                     f"{geometry.shadow_azimuth_deg:.0f} deg); without its elevation no height comes from a "
-                     "shadow: give sun or acquired")
-        ctx.facts["aerial"] = {"image": path.name, "gsd_m": round(image.gsd, 4), "pixels": list(image.shape),
-                               "sun": {"azimuth_deg": round(geometry.sun_azimuth_deg, 2),
-                                       "elevation_deg": None if geometry.sun_elevation_deg is None
-                                       else round(geometry.sun_elevation_deg, 2), "from": resolved.sun_from},
-                               "view": {"off_nadir_deg": geometry.off_nadir_deg,
-                                        "azimuth_deg": geometry.view_azimuth_deg, "from": resolved.view_from},
-                               "stage_ms": found.stage_ms}
-        scene.extras["aerial"] = {k: v for k, v in ctx.facts["aerial"].items() if k != "stage_ms"}
+        _report(ctx, scene, image, found, resolved, measured, len(nodes), len(replaced))
+
+
+def _report(ctx: StepContext, scene: Scene, image, found, resolved, measured: list, buildings: int,
+            replaced: int) -> None:
+    """The run report's counts, warnings and facts; the sun and view in the scene extras."""
+    from vcm_aerial.geometry_setup import ESTIMATED
+
+    geometry = found.geometry
+    for h in measured:
+        ctx.count("height_source." + h.source.split(":")[0])
+    ctx.count("aerial.segments", len(found.segments))
+    ctx.count("aerial.hypotheses", len(found.hypotheses))
+    ctx.count("buildings", buildings)
+    ctx.count("aerial.gis_buildings_replaced", replaced)
+    name = image.path.name
+    if resolved.sun_from == ESTIMATED:
+        ctx.warn(f"{name}: the sun's direction was estimated from the image (shadows fall towards "
+                 f"{geometry.shadow_azimuth_deg:.0f} deg); without its elevation no height comes from a "
+                 "shadow: give sun or acquired")
+    elif geometry.sun_elevation_deg is None:
+        ctx.warn(f"{name}: the sun's elevation is unknown, so no height comes from a shadow: give "
+                 "sun.elevation_deg or acquired")
+    sun = {"azimuth_deg": round(geometry.sun_azimuth_deg, 2), "from": resolved.sun_from,
+           "elevation_deg": None if geometry.sun_elevation_deg is None else round(geometry.sun_elevation_deg, 2)}
+    view = {"off_nadir_deg": geometry.off_nadir_deg, "azimuth_deg": geometry.view_azimuth_deg,
+            "from": resolved.view_from}
+    facts = {"image": name, "gsd_m": round(image.gsd, 4), "pixels": list(image.shape), "sun": sun, "view": view}
+    scene.extras["aerial"] = facts
+    ctx.facts["aerial"] = {**facts, "stage_ms": found.stage_ms}
 
 
 def _gis_footprints(scene: Scene) -> list:

@@ -50,7 +50,8 @@ def chip_truth(frame, labels: Path) -> list:
 
 def vcm_detect(path: Path, geometry=None, gis=None):
     """The step's pipeline: footprints in the scene frame, heights, stage times."""
-    from vcm_aerial import detect, heights, shadows
+    from vcm_aerial import shadows
+    from vcm_aerial.find import find_buildings
     from vcm_aerial.geometry_setup import resolve
     from vcm_aerial.image import image_centre, read_aerial
     from vcm_core.geo import GeoFrame
@@ -61,18 +62,13 @@ def vcm_detect(path: Path, geometry=None, gis=None):
     mask = shadows.shadow_mask(image)
     read_s = time.perf_counter() - t0
     g = geometry or resolve(image, frame, None, None, None, True).geometry
-    found = detect.detect(image, g, mask)
     t1 = time.perf_counter()
-    outlines = [np.asarray(r.outline.exterior.coords)[:-1] for r in found.roofs]
-    measured = heights.heights_for(outlines, image, mask, found.geometry, gis or [], 6.0)
-    heights_s = time.perf_counter() - t1
-    polygons = []
-    for ring, h in zip(outlines, measured):
-        east, north = image.to_local(ring[:, 0], ring[:, 1])
-        shift = found.geometry.roof_shift_m(h.height_m)
-        polygons.append(shapely.Polygon(np.column_stack([east - shift[0], north - shift[1]])))
-    stages = {"read+shadow mask": read_s * 1000, **found.stage_ms, "heights": heights_s * 1000}
-    return frame, polygons, measured, stages, found
+    found = find_buildings(image, g, mask, gis=gis)
+    total_s = time.perf_counter() - t1
+    stages = {"read+shadow mask": read_s * 1000, **found.detection.stage_ms}
+    stages["heights"] = total_s * 1000 - sum(found.detection.stage_ms.values())
+    polygons = [shapely.Polygon(f) for f in found.footprints]
+    return frame, polygons, found.heights, stages, found.detection
 
 
 def peer_detect(path: Path):
@@ -135,12 +131,13 @@ def heights_table(args) -> None:
     from vcm_core.geo import GeoFrame
 
     print("\nRendered cities (400 m, 30 buildings, 0.5 m, sun 150/40 deg): detection and heights")
-    print("| view | seed | F1 | median IoU | from shadow | fell back | median height error | 90th pct |")
-    print("|---|---:|---:|---:|---:|---:|---:|---:|")
-    for name, g in (("nadir", Geometry(150.0, 40.0)),
-                    ("15 deg off nadir", Geometry(150.0, 40.0, off_nadir_deg=15.0, view_azimuth_deg=100.0))):
-        for seed in range(1, args.seeds + 1):
-            city = synthetic.random_city(400.0, 30, seed=seed)
+    print("| city | view | seed | F1 | median IoU | from shadow | fell back | median height error | 90th pct |")
+    print("|---|---|---:|---:|---:|---:|---:|---:|---:|")
+    views = (("nadir", Geometry(150.0, 40.0)),
+             ("15 deg off nadir", Geometry(150.0, 40.0, off_nadir_deg=15.0, view_azimuth_deg=100.0)))
+    for clutter, (name, g), seed in ((c, v, s) for c in (0.0, 0.5) for v in views for s in range(1, args.seeds + 1)):
+        if True:
+            city = synthetic.random_city(400.0, 30, seed=seed, clutter=clutter)
             with tempfile.TemporaryDirectory() as tmp:
                 path = Path(tmp) / "city.tif"
                 synthetic.write_geotiff(path, synthetic.render(city, g, 0.5, seed=seed), 0.5, "EPSG:32635",
@@ -151,7 +148,8 @@ def heights_table(args) -> None:
             errors = [abs(measured[d].height_m - truth[t][1]) / truth[t][1] for d, t, _ in s.pairs
                       if measured[d].source == "shadow"]
             fell = sum(measured[d].source != "shadow" for d, _, _ in s.pairs)
-            print(f"| {name} | {seed} | {s.f1:.2f} | {s.median_iou:.2f} | {len(errors)} | {fell} | "
+            kind = "clean" if clutter == 0 else f"cluttered ({len(city.trees)} trees)"
+            print(f"| {kind} | {name} | {seed} | {s.f1:.2f} | {s.median_iou:.2f} | {len(errors)} | {fell} | "
                   f"{100 * np.median(errors):.1f}% | {100 * np.percentile(errors, 90):.1f}% |")
     del GeoFrame
 

@@ -11,6 +11,7 @@ import pytest
 import shapely
 
 from vcm_aerial import detect, heights, scoring, shadows, synthetic
+from vcm_aerial.find import find_buildings
 from vcm_aerial.geometry_setup import resolve
 from vcm_aerial.image import image_centre, read_aerial
 from vcm_aerial.viewing import Geometry
@@ -22,16 +23,8 @@ from .conftest import NADIR, OFF_NADIR, render_to
 def run(rendered, geometry: Geometry | None = None, gis=None):
     frame = GeoFrame(image_centre(rendered.path))
     image = read_aerial(rendered.path, frame)
-    mask = shadows.shadow_mask(image)
-    found = detect.detect(image, geometry or rendered.geometry, mask)
-    outlines = [np.asarray(r.outline.exterior.coords)[:-1] for r in found.roofs]
-    measured = heights.heights_for(outlines, image, mask, found.geometry, gis or [], 6.0)
-    footprints = []
-    for ring, h in zip(outlines, measured):
-        east, north = image.to_local(ring[:, 0], ring[:, 1])
-        shift = found.geometry.roof_shift_m(h.height_m)
-        footprints.append(shapely.Polygon(np.column_stack([east - shift[0], north - shift[1]])))
-    return frame, found, footprints, measured
+    result = find_buildings(image, geometry or rendered.geometry, shadows.shadow_mask(image), gis=gis)
+    return frame, result.detection, [shapely.Polygon(f) for f in result.footprints], result.heights
 
 
 def evaluate(rendered, **kw):

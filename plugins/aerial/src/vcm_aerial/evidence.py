@@ -27,11 +27,13 @@ EDGE_PERCENTILE = 80.0
 #: the contrast across its sides, as in a tree crown or a roof taken with its shadow,
 #: smoothness scores 0.
 ROUGH_SHARE = 0.5
-#: The grey's spread counts at this weight: a gabled roof's two lit halves differ too.
+#: The grey's spread counts at this weight (and a gable's halves each on their own).
 COARSE_WEIGHT = 0.5
 #: A side whose inside and outside differ by this much grey (0-1 scale) counts as fully
 #: contrasted; less scales the contrast score down.
 FULL_CONTRAST = 0.15
+#: A shadow this many times darker than the roof beside it counts fully; less, in part.
+SHADOW_RATIO = 1.5
 #: Shadow evidence without a line along the sun's projection at a corner counts this much.
 SHADOW_LINE_ABSENT = 0.75
 #: A side faces the shadow (or the sun) when its outward normal is within this cosine.
@@ -199,21 +201,37 @@ def measure(corners: np.ndarray, maps: Maps, image: AerialImage, edges: np.ndarr
     grey_inside = sample(maps.grey, inside)
     brightness = grey_inside.mean(axis=1)
     # Fine texture (a crown's leaves) and coarse (a roof and its shadow taken together).
-    roughness = np.maximum(roughness, COARSE_WEIGHT * grey_inside.std(axis=1))
+    roughness = np.maximum(roughness, COARSE_WEIGHT * _coarse_spread(grey_inside, e1, e2))
 
     # Shadow beside the sides that face away from the sun, none beside those facing it.
     band = np.linspace(0.5, image.px(SHADOW_BAND_M), 4)
     beside = on_side[:, :, :, None, :] + normals[:, :, None, None, :] * band[None, None, None, :, None]
     dark = sample(maps.shadow, beside).mean(axis=(2, 3))  # (n, 4)
     within = on_side[:, :, :, None, :] - normals[:, :, None, None, :] * band[None, None, None, :, None]
-    step = sample(maps.grey, within).mean(axis=(2, 3)) - sample(maps.grey, beside).mean(axis=(2, 3))
-    side_contrast = np.abs(step)
-    # A shadow is darker than the roof that casts it.
-    dark = dark * np.clip(step / FULL_CONTRAST, 0.0, 1.0)
+    grey_within, grey_beside = sample(maps.grey, within).mean(axis=(2, 3)), sample(maps.grey, beside).mean(axis=(2, 3))
+    side_contrast = np.abs(grey_within - grey_beside)
+    # A shadow is darker than the roof that casts it, by a ratio: a dark roof's shadow is
+    # darker still, if by little in grey.
+    ratio = np.log(np.maximum(grey_within, 1e-3) / np.maximum(grey_beside, 1e-3))
+    dark = dark * np.clip(ratio / np.log(SHADOW_RATIO), 0.0, 1.0)
     contrast_grey = np.sort(side_contrast, axis=1)[:, 1:].mean(axis=1)
     contrast = np.clip(contrast_grey / FULL_CONTRAST, 0.0, 1.0)
     smooth = np.clip(1.0 - roughness / (ROUGH_SHARE * np.maximum(contrast_grey, 1e-3)), 0.0, 1.0)
     return Evidence(edges, smooth, contrast, brightness, normals, dark)
+
+
+def _coarse_spread(grey_inside: np.ndarray, e1: np.ndarray, e2: np.ndarray) -> np.ndarray:
+    """The inside's spread of grey, allowing a gable: a roof whose two halves either side of a
+    ridge along its longer sides are each even is as smooth as the halves are."""
+    k = INSIDE_SAMPLES
+    grid = grey_inside.reshape(-1, k, k)  # [hypothesis, along e2, along e1]
+    whole = grid.reshape(len(grid), -1).std(axis=1)
+    across_e2 = (grid[:, :k // 2].reshape(len(grid), -1).std(axis=1)
+                 + grid[:, k // 2:].reshape(len(grid), -1).std(axis=1)) / 2
+    across_e1 = (grid[:, :, :k // 2].reshape(len(grid), -1).std(axis=1)
+                 + grid[:, :, k // 2:].reshape(len(grid), -1).std(axis=1)) / 2
+    ridge_along_e1 = np.linalg.norm(e1, axis=1) >= np.linalg.norm(e2, axis=1)
+    return np.minimum(whole, np.where(ridge_along_e1, across_e2, across_e1))
 
 
 def _weighted(values: np.ndarray, mask: np.ndarray) -> np.ndarray:

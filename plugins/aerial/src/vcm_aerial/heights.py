@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import cv2
@@ -89,7 +90,10 @@ def _from_rays(width: ShadowWidth, geometry: Geometry) -> tuple[float | None, st
     usable = per_metre > 0
     if not usable.any():
         return None, "the roof hides its shadow (formula 2's hidden case)"
-    height, agree = robust_height(width.rays_m[usable] / per_metre[usable])
+    lean, shadow = geometry.lean_direction(), geometry.shadow_direction()
+    sideways = math.tan(math.radians(geometry.off_nadir_deg)) * abs(float(lean[0] * shadow[1] - lean[1] * shadow[0]))
+    height, agree = robust_height(width.rays_m[usable] / per_metre[usable], width.across_m[usable],
+                                  width.roof_across_m, sideways)
     if not agree:
         return None, "the shadow's width varies (uneven ground or clutter)"
     return height, ""

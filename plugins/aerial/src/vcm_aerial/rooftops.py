@@ -83,7 +83,8 @@ class Rooftops(SceneGenerator):
         return []
 
     def generate(self, scene: Scene, ctx: StepContext) -> None:
-        from vcm_aerial import debug, detect, geometry_setup, heights
+        from vcm_aerial import debug, geometry_setup
+        from vcm_aerial.find import find_buildings
         from vcm_aerial.image import image_centre, read_aerial
         from vcm_aerial.shadows import shadow_mask
 
@@ -98,19 +99,17 @@ class Rooftops(SceneGenerator):
         resolved = geometry_setup.resolve(image, scene.frame, o["sun"], o["acquired"], o["view"],
                                           o["image_geometry"] == "orthorectified")
         progress.advance(1)
-        found = detect.detect(image, resolved.geometry, mask, detector=o["detector"], min_score=o["min_score"],
-                              min_area_m2=o["min_area_m2"], progress=progress)
-        geometry = found.geometry
-        outlines = [np.asarray(r.outline.exterior.coords)[:-1] for r in found.roofs]
-        gis = _gis_footprints(scene)
         terrain = scene.ground  # an earlier terrain step's, or None
-        measured = heights.heights_for(outlines, image, mask, geometry, gis, o["default_height_m"], terrain)
+        result = find_buildings(image, resolved.geometry, mask, gis=_gis_footprints(scene),
+                                default_height_m=o["default_height_m"], terrain=terrain, detector=o["detector"],
+                                min_score=o["min_score"], min_area_m2=o["min_area_m2"], progress=progress)
+        found, measured = result.detection, result.heights
         progress.advance(1)
 
         replaced = {h.gis_id for h in measured if h.gis_id is not None}
         if replaced:
             scene.nodes = [n for n in scene.nodes if not (n.kind == "building" and n.name in replaced)]
-        nodes = _buildings(scene, image, found, outlines, measured, geometry, ctx)
+        nodes = _buildings(scene, image, result, ctx)
         if o["drape"]:
             _drape(scene, image)
         labels = [f"{h.height_m:.1f} {h.source.split(':')[0]}" for h in measured]
@@ -168,23 +167,17 @@ def _gis_footprints(scene: Scene) -> list:
     return out
 
 
-def _buildings(scene: Scene, image, found, outlines: list[np.ndarray], measured: list, geometry,
-               ctx: StepContext) -> list[Node]:
+def _buildings(scene: Scene, image, result, ctx: StepContext) -> list[Node]:
     """One node per roof: its footprint (the roof moved back by its lean), extruded."""
-    rings = []
-    for ring, h in zip(outlines, measured):
-        east, north = image.to_local(ring[:, 0], ring[:, 1])
-        shift = geometry.roof_shift_m(h.height_m)
-        rings.append(np.column_stack([east - shift[0], north - shift[1]]))
-    if not rings:
+    if not result.footprints:
         ctx.warn(f"{image.path.name}: no rooftops were found")
         return []
-    footprints = Footprints.from_rings([[r] for r in rings])
-    solids = extrude(footprints, np.zeros(len(rings)), np.array([h.height_m for h in measured]))
+    footprints = Footprints.from_rings([[r] for r in result.footprints])
+    solids = extrude(footprints, np.zeros(len(result.footprints)), np.array([h.height_m for h in result.heights]))
     scene.material(WALL_MATERIAL, "wall", color=(0.82, 0.74, 0.60, 1.0), roughness=0.9)
     scene.material(ROOF_MATERIAL, "roof", color=(0.30, 0.31, 0.34, 1.0), roughness=0.8)
     nodes = []
-    for k, (roof, h) in enumerate(zip(found.roofs, measured)):
+    for k, (roof, h) in enumerate(zip(result.detection.roofs, result.heights)):
         ring = footprints.coords[footprints.ring_offsets[k]:footprints.ring_offsets[k + 1]]
         meta = {"id": f"aerial-{k + 1}", "source": "aerial", "height_m": round(h.height_m, 3),
                 "height_source": h.source, "confidence": round(roof.score, 3),

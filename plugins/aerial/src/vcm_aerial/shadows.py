@@ -70,6 +70,8 @@ class ShadowWidth:
     samples: int
     rays_m: np.ndarray = field(default_factory=lambda: np.zeros(0))  # each good ray's length
     normals: np.ndarray = field(default_factory=lambda: np.zeros((0, 2)))  # its edge's normal (east, north)
+    across_m: np.ndarray = field(default_factory=lambda: np.zeros(0))  # where it starts, across the shadow
+    roof_across_m: tuple[float, float] = (0.0, 0.0)  # the roof's extent across the shadow
 
 
 def measure_width(outline_px: np.ndarray, image: AerialImage, mask: np.ndarray, shadow_dir_px: np.ndarray,
@@ -125,7 +127,10 @@ def measure_width(outline_px: np.ndarray, image: AerialImage, mask: np.ndarray, 
         return ShadowWidth(None, False, "the shadow does not end (dark ground or a larger shadow)", len(points))
     rays = lengths[good] * image.gsd
     median = float(np.median(rays))
-    measured = dict(rays_m=rays, normals=normals[good])
+    # Where each good ray starts across the shadow's direction (metres, in the image's frame).
+    across = np.array([-shadow_dir_px[1], shadow_dir_px[0]])
+    measured = dict(rays_m=rays, normals=normals[good], across_m=(points[good] @ across) * image.gsd,
+                    roof_across_m=(float((ring @ across).min() * image.gsd), float((ring @ across).max() * image.gsd)))
     if ended_on_roof[good].mean() > 0.3:
         return ShadowWidth(median, False, "the shadow falls on another building", len(points), **measured)
     if unbounded[found].mean() > 0.3:
@@ -133,15 +138,23 @@ def measure_width(outline_px: np.ndarray, image: AerialImage, mask: np.ndarray, 
     return ShadowWidth(median, True, "flat ground", len(points), **measured)
 
 
-def robust_height(heights: np.ndarray) -> tuple[float, bool]:
+def robust_height(heights: np.ndarray, across_m: np.ndarray, roof_across_m: tuple[float, float],
+                  sideways_per_metre: float) -> tuple[float, bool]:
     """One height from the rays' heights, and whether they agree.
 
-    Rays from near a side's ends may leave the shadow sideways when the roof is shifted
-    across it by its lean, and run short: the full-length rays are the upper half. They
-    agree when their interquartile range is within SHADOW_SPREAD / 2 of their median.
+    Off nadir the lean shifts the roof across its shadow by ``sideways_per_metre`` per
+    metre of height, and rays starting that close to the roof's sides (across the
+    shadow) leave it sideways and run short. A first height from the upper half of the
+    rays (the full-length ones) says how far that is; the height is then the median of
+    the rays clear of it. At nadir every ray is full length and all are used. They agree
+    when their interquartile range is within SHADOW_SPREAD / 2 of their median.
     """
     ordered = np.sort(heights)
-    upper = ordered[len(ordered) // 2:]
-    median = float(np.median(upper))
-    q1, q3 = np.percentile(upper, [25, 75])
+    first = float(np.median(ordered[len(ordered) // 2:]))
+    margin = first * sideways_per_metre
+    lo, hi = roof_across_m
+    clear = (across_m >= lo + margin) & (across_m <= hi - margin)
+    kept = heights[clear] if clear.sum() >= 3 else ordered[len(ordered) // 2:]
+    median = float(np.median(kept))
+    q1, q3 = np.percentile(kept, [25, 75])
     return median, bool(median > 0 and (q3 - q1) / median <= SHADOW_SPREAD / 2)

@@ -12,6 +12,11 @@ GeoTIFF is). Everything is horizontal or vertical, so the picture is exact geome
   between footprint and roof are drawn lit or shaded by the side they face.
 
 Taller buildings are drawn after lower ones. Noise and a slight blur make it an image.
+
+A cluttered city (``random_city(clutter=...)``) adds what real suburbs have: roofs as
+dark as shadows or darker than the ground, gabled roofs whose two halves the sun lights
+differently, and trees (textured crowns lit on their sun side) with their shadows, drawn
+last so that they overhang roofs.
 """
 
 from __future__ import annotations
@@ -26,8 +31,8 @@ import shapely.affinity
 
 from vcm_aerial.viewing import Geometry
 
-AMBIENT = 0.25
-DIRECT = 0.75
+AMBIENT = 0.15
+DIRECT = 0.85
 
 
 @dataclass
@@ -37,9 +42,18 @@ class Building:
     parts: list[tuple[float, float, float, float]]  # (west, south, east, north) each
     height_m: float
     albedo: float = 0.7
+    gable: bool = False  # a ridge along the first part's longer side, pitched GABLE_PITCH_DEG
 
     def footprint(self) -> shapely.Polygon:
         return shapely.union_all([shapely.box(*p) for p in self.parts])
+
+
+@dataclass
+class Tree:
+    east: float
+    north: float
+    radius_m: float
+    height_m: float
 
 
 @dataclass
@@ -48,11 +62,23 @@ class City:
     size_m: float  # the square image covers (0, 0) to (size_m, size_m)
     ground_albedo: float = 0.45
     extras: dict = field(default_factory=dict)
+    trees: list[Tree] = field(default_factory=list)
+
+
+#: A gabled roof's pitch, degrees.
+GABLE_PITCH_DEG = 30.0
+#: Trees per 1,000 m2 of a fully cluttered city, and their crowns' albedo.
+TREES_PER_1000_M2 = 2.0
+CROWN_ALBEDO = (0.3, 0.55)
 
 
 def random_city(size_m: float, count: int, seed: int, *, l_share: float = 0.25,
-                heights: tuple[float, float] = (4.0, 25.0), spacing_m: float = 14.0) -> City:
-    """``count`` buildings at random, apart from each other by at least ``spacing_m``."""
+                heights: tuple[float, float] = (4.0, 25.0), spacing_m: float = 14.0, clutter: float = 0.0) -> City:
+    """``count`` buildings at random, apart from each other by at least ``spacing_m``.
+
+    ``clutter`` (0-1) makes that share of roofs dark (albedo 0.12-0.3) and of box roofs
+    gabled, and plants ``clutter * TREES_PER_1000_M2`` trees per 1,000 m2.
+    """
     rng = np.random.default_rng(seed)
     placed: list[shapely.Polygon] = []
     buildings: list[Building] = []
@@ -69,8 +95,14 @@ def random_city(size_m: float, count: int, seed: int, *, l_share: float = 0.25,
         if any(shape.distance(p) < spacing_m for p in placed):
             continue
         placed.append(shape)
-        buildings.append(Building(parts, float(rng.uniform(*heights)), float(rng.uniform(0.6, 0.9))))
-    return City(buildings, size_m)
+        dark = rng.random() < clutter
+        albedo = float(rng.uniform(0.12, 0.3) if dark else rng.uniform(0.6, 0.9))
+        gable = len(parts) == 1 and rng.random() < clutter
+        buildings.append(Building(parts, float(rng.uniform(*heights)), albedo, gable))
+    trees = [Tree(float(rng.uniform(0, size_m)), float(rng.uniform(0, size_m)), float(rng.uniform(3.0, 7.0)),
+                  float(rng.uniform(6.0, 20.0)))
+             for _ in range(int(round(clutter * TREES_PER_1000_M2 * size_m * size_m / 1000.0)))]
+    return City(buildings, size_m, trees=trees)
 
 
 def render(city: City, geometry: Geometry, gsd: float, seed: int = 0, noise: float = 0.02) -> np.ndarray:
@@ -91,6 +123,8 @@ def render(city: City, geometry: Geometry, gsd: float, seed: int = 0, noise: flo
     in_shadow = np.zeros((size, size), dtype=np.uint8)
     for b in city.buildings:
         _fill(in_shadow, _sweep(b.footprint(), shadow_dir * b.height_m * cot), size, gsd)
+    for t in city.trees:
+        _fill(in_shadow, _sweep(_crown(t), shadow_dir * t.height_m * cot), size, gsd)
     image = np.where(in_shadow > 0, albedo * AMBIENT, image)
 
     for b in sorted(city.buildings, key=lambda b: b.height_m):
@@ -108,7 +142,14 @@ def render(city: City, geometry: Geometry, gsd: float, seed: int = 0, noise: flo
                 continue
             facing_sun = max(float(np.dot(outward, sun_dir)), 0.0) * math.cos(elevation)
             _paint(image, wall, b.albedo * 0.8 * (AMBIENT + DIRECT * facing_sun), size, gsd)
-        _paint(image, roof, b.albedo * lit, size, gsd)
+        if b.gable:
+            for half, normal in _gable_halves(roof, b):
+                light = AMBIENT + DIRECT * max(float(np.dot(normal, [sun_dir[0] * math.cos(elevation),
+                                                                     sun_dir[1] * math.cos(elevation),
+                                                                     math.sin(elevation)])), 0.0)
+                _paint(image, half, b.albedo * light, size, gsd)
+        else:
+            _paint(image, roof, b.albedo * lit, size, gsd)
         # Taller buildings' shadows on this roof.
         for other in city.buildings:
             rise = other.height_m - b.height_m
@@ -118,9 +159,51 @@ def render(city: City, geometry: Geometry, gsd: float, seed: int = 0, noise: flo
             on_roof = shapely.affinity.translate(on_roof, *shift).intersection(roof)
             if not on_roof.is_empty:
                 _paint(image, on_roof, b.albedo * AMBIENT, size, gsd)
+    if city.trees:
+        image = _paint_trees(image, city.trees, sun_dir, lit, size, gsd, rng)
     image = cv2.GaussianBlur(image.astype(np.float32), (0, 0), 0.7)
     image = image + rng.normal(0, noise, image.shape).astype(np.float32)
     return np.clip(image, 0, 1).astype(np.float32)
+
+
+def _crown(tree: Tree) -> shapely.Geometry:
+    return shapely.Point(tree.east, tree.north).buffer(tree.radius_m, quad_segs=8)
+
+
+def _gable_halves(roof: shapely.Polygon, b: Building) -> list[tuple[shapely.Geometry, np.ndarray]]:
+    """The two halves of a gabled roof either side of its ridge, with their normals (E, N, up)."""
+    west, south, east, north = b.parts[0]
+    along_x = (east - west) >= (north - south)
+    minx, miny, maxx, maxy = roof.bounds
+    pitch = math.radians(GABLE_PITCH_DEG)
+    if along_x:  # the ridge runs east-west: halves face south and north
+        mid = (miny + maxy) / 2
+        halves = [(shapely.box(minx, miny, maxx, mid), (0.0, -1.0)), (shapely.box(minx, mid, maxx, maxy), (0.0, 1.0))]
+    else:
+        mid = (minx + maxx) / 2
+        halves = [(shapely.box(minx, miny, mid, maxy), (-1.0, 0.0)), (shapely.box(mid, miny, maxx, maxy), (1.0, 0.0))]
+    return [(half, np.array([d[0] * math.sin(pitch), d[1] * math.sin(pitch), math.cos(pitch)]))
+            for half, d in halves]
+
+
+def _paint_trees(image: np.ndarray, trees: list[Tree], sun_dir: np.ndarray, lit: float, size: int, gsd: float,
+                 rng: np.random.Generator) -> np.ndarray:
+    """Crowns: leafy texture, brighter on the side towards the sun."""
+    leaves = cv2.GaussianBlur(rng.normal(0, 1, (size, size)).astype(np.float32), (0, 0), 1.2)
+    leaves = 0.35 * leaves / max(float(np.abs(leaves).std()), 1e-6) / 3.0
+    rows, cols = np.mgrid[0:size, 0:size]
+    for t in trees:
+        crown = np.zeros((size, size), dtype=np.uint8)
+        _fill(crown, _crown(t), size, gsd)
+        inside = crown > 0
+        if not inside.any():
+            continue
+        east = (cols[inside] + 0.5) * gsd - t.east
+        north = (size - rows[inside] - 0.5) * gsd - t.north
+        towards = (east * sun_dir[0] + north * sun_dir[1]) / t.radius_m  # -1 (far side) .. 1 (sun side)
+        albedo = float(rng.uniform(*CROWN_ALBEDO))
+        image[inside] = albedo * lit * (0.55 + 0.45 * np.clip(towards, -1, 1)) + leaves[inside]
+    return image
 
 
 def _sweep(shape: shapely.Geometry, offset: np.ndarray) -> shapely.Geometry:

@@ -187,3 +187,21 @@ def test_unknown_hook_is_refused(vcm_plugin_manager):
 
     with pytest.raises(PluginValidationError):
         vcm_plugin_manager("core", extra=[("typo", Typo())])
+
+
+def test_entry_points_load_once_each_with_their_distribution(monkeypatch):
+    """Each plugin's entry point is imported directly: pluggy's loader, which scans every
+    installed distribution again for each plugin, is not used (it was most of a short
+    command's start-up)."""
+    import pluggy
+
+    from vcm_core.plugin.manager import Hooks, get_plugin_manager
+
+    def refuse(*args, **kwargs):
+        raise AssertionError("load_setuptools_entrypoints scans every distribution")
+
+    monkeypatch.setattr(pluggy.PluginManager, "load_setuptools_entrypoints", refuse)
+    pm = get_plugin_manager()
+    assert not pm.broken
+    dists = Hooks(pm).distributions()
+    assert dists["gis"][0] == "vcm-gis" and dists["aerial"][0] == "vcm-aerial"

@@ -49,6 +49,19 @@ class VcmPluginManager(pluggy.PluginManager):
     def __init__(self) -> None:
         super().__init__(NAME)
         self.broken: dict[str, BrokenPlugin] = {}
+        #: Entry-point plugin name -> the distribution that installed it.
+        self.entry_point_dists: dict[str, importlib.metadata.Distribution] = {}
+
+    def load_entry_point(self, ep: importlib.metadata.EntryPoint) -> None:
+        """Import and register one entry point, as ``load_setuptools_entrypoints`` does for
+        each, without scanning every installed distribution again per plugin (that scan
+        was most of a short command's start-up)."""
+        if self.has_plugin(ep.name) or self.is_blocked(ep.name):
+            return
+        plugin = ep.load()
+        self.register(plugin, name=ep.name)
+        if ep.dist is not None:
+            self.entry_point_dists[ep.name] = ep.dist
 
 
 def describe_exception(exc: BaseException) -> str:
@@ -87,7 +100,7 @@ def get_plugin_manager(*, entry_points: bool = True, plugins: Iterable[tuple[str
             if only is not None and ep.name not in only:
                 continue
             try:
-                pm.load_setuptools_entrypoints(ENTRY_POINT_GROUP, name=ep.name)
+                pm.load_entry_point(ep)
                 pm.check_pending()
             except Exception as exc:  # noqa: BLE001 - any error in a plugin's import leaves it out
                 plugin = pm.get_plugin(ep.name)
@@ -174,10 +187,14 @@ class Hooks:
     def distributions(self) -> dict[str, tuple[str, str]]:
         """Plugin name -> (distribution name, version), for entry-point plugins."""
         out = {}
-        for plugin, dist in self.pm.list_plugin_distinfo():
+        dists = self.pm.entry_point_dists if isinstance(self.pm, VcmPluginManager) else {}
+        for name, dist in dists.items():
+            if self.pm.has_plugin(name):
+                out[name] = (dist.metadata["name"], dist.version)
+        for plugin, dist in self.pm.list_plugin_distinfo():  # plugins loaded by pluggy itself
             name = self.pm.get_name(plugin)
             if name is not None:
-                out[name] = (dist.metadata["name"], dist.version)
+                out.setdefault(name, (dist.metadata["name"], dist.version))
         return out
 
     def hook_names(self) -> dict[str, list[str]]:

@@ -8,8 +8,6 @@ from __future__ import annotations
 
 #: Two segments are parallel within this angle (degrees).
 PARALLEL_DEG = 8.0
-#: A roof's corner is a right angle on the ground within this (degrees).
-RIGHT_ANGLE_DEG = 10.0
 #: Below this off-nadir angle (degrees) an image counts as nadir (formula 2's first case).
 NADIR_DEG = 1.0
 #: The roof's lean counts as across the shadow when |cos| of their angle is below this.
@@ -20,10 +18,6 @@ MIN_SEGMENT_M = 5.0
 #: A roof hypothesis's sides, in metres: narrowest and widest.
 MIN_ROOF_SIDE_M = 4.0
 MAX_ROOF_SIDE_M = 45.0
-#: Two parallel segments must overlap along their direction by this share of the shorter.
-MIN_OVERLAP = 0.5
-#: An edge pixel supports a hypothesis's side within this distance, in metres.
-EDGE_SUPPORT_M = 1.0
 
 #: The band beside a roof where its shadow is looked for, in metres.
 SHADOW_BAND_M = 2.0
@@ -33,7 +27,7 @@ MAX_SHADOW_M = 160.0
 SHADOW_START_M = 1.5
 #: A shadow width is unreliable when its samples spread (interquartile range over
 #: median) more than this, or when fewer than this share of them found a shadow.
-SHADOW_SPREAD = 0.35
+SHADOW_SPREAD = 0.175
 SHADOW_FOUND_SHARE = 0.5
 #: Ground under a shadow counts as uneven above this slope (rise over run).
 UNEVEN_SLOPE = 0.05

@@ -147,7 +147,7 @@ def robust_height(heights: np.ndarray, across_m: np.ndarray, roof_across_m: tupl
     shadow) leave it sideways and run short. A first height from the upper half of the
     rays (the full-length ones) says how far that is; the height is then the median of
     the rays clear of it. At nadir every ray is full length and all are used. They agree
-    when their interquartile range is within SHADOW_SPREAD / 2 of their median.
+    when their interquartile range is within SHADOW_SPREAD of their median.
     """
     ordered = np.sort(heights)
     first = float(np.median(ordered[len(ordered) // 2:]))
@@ -157,4 +157,4 @@ def robust_height(heights: np.ndarray, across_m: np.ndarray, roof_across_m: tupl
     kept = heights[clear] if clear.sum() >= 3 else ordered[len(ordered) // 2:]
     median = float(np.median(kept))
     q1, q3 = np.percentile(kept, [25, 75])
-    return median, bool(median > 0 and (q3 - q1) / median <= SHADOW_SPREAD / 2)
+    return median, bool(median > 0 and (q3 - q1) / median <= SHADOW_SPREAD)

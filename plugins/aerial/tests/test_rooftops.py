@@ -295,3 +295,18 @@ def test_the_rendered_recipe_against_its_answers(tmp_path):
               / truth["features"][t]["properties"]["height_m"]
               for d, t, _ in scores.pairs if found[d]["properties"]["height_source"] == "shadow"]
     assert len(errors) >= 0.8 * scores.matched and np.median(errors) < 0.05
+
+
+def test_over_a_terrain_the_image_is_not_laid_flat(tmp_path):
+    path = small_image(tmp_path)
+    recipe = tmp_path / "t.yaml"
+    recipe.write_text("vcm: 1\nscene: {name: t, location: {lat: 60.1658, lon: 24.9312, radius_m: 150}}\nsteps:\n"
+                      "  - use: terrain.ground\n    with: {segments: 8}\n"
+                      f"  - use: aerial.rooftops\n    with: {{image: {path.name}}}\n"
+                      "outputs:\n  - {format: glb, path: o.glb}\n")
+    registry = Registry()
+    scene, report = run_recipe(load_recipe(recipe, registry, []), registry, stream=io.StringIO(), tty=False)
+    assert not [n for n in scene.nodes if n.name == "aerial-image"]
+    warnings = [w for _, _, _, ws in report.entries for w in ws]
+    assert any("not laid on the ground" in w for w in warnings), warnings
+    assert any(n.kind == "building" for n in scene.nodes)

@@ -62,7 +62,8 @@ class Rooftops(SceneGenerator):
         min_area_m2=Param("float", 20.0, "roofs smaller than this are dropped", unit="m2", min=1.0),
         default_height_m=Param("float", 6.0, "height where neither the shadow nor GIS gives one",
                                unit="m", min=1.0, max=500.0),
-        drape=Param("bool", True, "lay the image on the ground under the buildings"),
+        drape=Param("bool", True, "lay the image on the ground under the buildings (flat ground only: "
+                    "over a terrain, give terrain.ground the image as its texture)"),
     )
 
     @classmethod
@@ -110,8 +111,11 @@ class Rooftops(SceneGenerator):
         if replaced:
             scene.nodes = [n for n in scene.nodes if not (n.kind == "building" and n.name in replaced)]
         nodes = _buildings(scene, image, result, ctx)
-        if o["drape"]:
+        if o["drape"] and terrain is None:
             _drape(scene, image)
+        elif o["drape"]:  # a flat picture would cut through the terrain
+            ctx.warn(f"{path.name}: not laid on the ground, which an earlier terrain step made; give "
+                     "terrain.ground the image as its texture instead")
         labels = [f"{h.height_m:.1f} {h.source.split(':')[0]}" for h in measured]
         scene.products[self.name] = debug.DebugData(image, found, mask, labels, o["min_score"])
         progress.close()

@@ -6,6 +6,7 @@ from typing import Any
 
 import numpy as np
 
+from vcm_core.geometry.extrude import wound
 from vcm_core.scene import Scene
 
 #: Node attributes too bulky or nested for a GeoJSON property table.
@@ -13,10 +14,8 @@ LEFT_OUT = frozenset({"attributes"})
 
 
 def _ring(lon: np.ndarray, lat: np.ndarray, exterior: bool, digits: int) -> list[list[float]]:
-    twice_area = float(np.dot(lon, np.roll(lat, -1)) - np.dot(np.roll(lon, -1), lat))
-    if (twice_area > 0) != exterior:
-        lon, lat = lon[::-1], lat[::-1]
-    points = [[round(float(x), digits), round(float(y), digits)] for x, y in zip(lon, lat)]
+    ring = wound(np.column_stack([lon, lat]), exterior=exterior)
+    points = [[round(float(x), digits), round(float(y), digits)] for x, y in ring]
     return points + [points[0]]
 
 

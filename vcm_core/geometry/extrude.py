@@ -42,7 +42,7 @@ class Footprints:
         (exteriors counter-clockwise, holes clockwise), since a ring the wrong way round
         would give a solid that does not close.
         """
-        rings = [_wound(np.asarray(r, dtype=np.float64).reshape(-1, 2), exterior=k == 0)
+        rings = [wound(np.asarray(r, dtype=np.float64).reshape(-1, 2), exterior=k == 0)
                  for poly in polygons for k, r in enumerate(poly)]
         ring_sizes = np.array([len(r) for r in rings], dtype=np.int64)
         poly_sizes = np.array([len(p) for p in polygons], dtype=np.int64)
@@ -51,7 +51,7 @@ class Footprints:
                    np.concatenate([[0], np.cumsum(poly_sizes)]))
 
 
-def _wound(ring: np.ndarray, *, exterior: bool) -> np.ndarray:
+def wound(ring: np.ndarray, *, exterior: bool) -> np.ndarray:
     """``ring`` counter-clockwise for an exterior, clockwise for a hole (shoelace sign)."""
     x, y = ring[:, 0], ring[:, 1]
     twice_area = float(np.dot(x, np.roll(y, -1)) - np.dot(np.roll(x, -1), y))

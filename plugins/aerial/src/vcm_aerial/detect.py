@@ -10,9 +10,9 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from vcm_aerial import evidence, hypotheses, lines, select
-from vcm_aerial.image import AerialImage
+from vcm_aerial.image import AerialImage, pixel_direction
 from vcm_aerial.kernel import MAX_BUILDING_M, NADIR_DEG, SHADOW_START_M
-from vcm_aerial.shadows import direction_beside, pixel_direction
+from vcm_aerial.shadows import direction_beside
 from vcm_aerial.viewing import Geometry
 from vcm_core.errors import InputError
 
@@ -33,7 +33,6 @@ class Detection:
     roofs: list[select.Roof]
     geometry: Geometry  # as given, with the sun's azimuth estimated where it was unknown
     stage_ms: dict[str, float] = field(default_factory=dict)
-    walls: dict[int, int] = field(default_factory=dict)  # roof hypothesis -> its wall's, off nadir
 
 
 def detect(image: AerialImage, geometry: Geometry, mask: np.ndarray, *, detector: str = "fld",
@@ -69,13 +68,13 @@ def detect(image: AerialImage, geometry: Geometry, mask: np.ndarray, *, detector
     chosen = select.select(found.corners, scores, min_score)
     lean = pixel_direction(geometry.lean_azimuth_deg)
     max_wall = image.px(MAX_BUILDING_M * math.tan(math.radians(geometry.off_nadir_deg)))
-    chosen, walls = select.drop_walls(found.corners, chosen, lean, max_wall if geometry.off_nadir_deg >= NADIR_DEG
-                                      else 0.0)
+    chosen = select.drop_walls(found.corners, chosen, lean, max_wall if geometry.off_nadir_deg >= NADIR_DEG
+                               else 0.0)
     roofs = select.join(found.corners, chosen, scores, measured.brightness, select.join_gap_px(image.gsd))
     min_area_px = min_area_m2 / image.gsd ** 2
     roofs = [r for r in roofs if r.outline.area >= min_area_px]
     lap("selection")
-    return Detection(segments, found, scores, roofs, geometry, stage_ms, walls)
+    return Detection(segments, found, scores, roofs, geometry, stage_ms)
 
 
 def _with_estimated_sun(geometry: Geometry, measured: evidence.Evidence, corners: np.ndarray, min_score: float,
@@ -85,17 +84,15 @@ def _with_estimated_sun(geometry: Geometry, measured: evidence.Evidence, corners
     refined by where the dark lies around the roofs that direction selects
     (:func:`vcm_aerial.shadows.direction_beside`)."""
     shadow_az, ratio = evidence.best_shadow_direction(measured, min_score)
-    if ratio >= DIRECTION_RATIO:
-        scores = measured.score(pixel_direction(shadow_az))
-        chosen = select.select(corners, scores, min_score)
-        refined = direction_beside([corners[k] for k in chosen], scores[chosen], mask,
-                                   image.px(DIRECTION_REACH_M))
-        if refined is not None and _turn(refined, shadow_az) <= 45.0:
-            shadow_az = refined
     if ratio < DIRECTION_RATIO:
         raise InputError(f"{image.path}: the sun is unknown (no sun or acquired time in the recipe, none in the "
                          "image's metadata) and the image's shadows do not show which way they fall; "
                          "give sun: {azimuth_deg, elevation_deg} or acquired: <ISO time>")
+    scores = measured.score(pixel_direction(shadow_az))
+    chosen = select.select(corners, scores, min_score)
+    refined = direction_beside([corners[k] for k in chosen], scores[chosen], mask, image.px(DIRECTION_REACH_M))
+    if refined is not None and _turn(refined, shadow_az) <= 45.0:
+        shadow_az = refined
     return dataclasses.replace(geometry, sun_azimuth_deg=(shadow_az + 180.0) % 360.0)
 
 

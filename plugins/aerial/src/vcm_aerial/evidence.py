@@ -12,7 +12,7 @@ from dataclasses import dataclass
 import cv2
 import numpy as np
 
-from vcm_aerial.image import AerialImage
+from vcm_aerial.image import AerialImage, pixel_direction
 from vcm_aerial.kernel import PARALLEL_DEG, SHADOW_BAND_M
 from vcm_aerial.raster import sample
 
@@ -82,6 +82,10 @@ class Evidence:
     def __len__(self) -> int:
         return len(self.edges)
 
+    def subset(self, keep: np.ndarray) -> Evidence:
+        return Evidence(self.edges[keep], self.smooth[keep], self.contrast[keep], self.brightness[keep],
+                        self.normals[keep], self.dark_beside[keep])
+
     def shadow(self, shadow_dir_px: np.ndarray) -> np.ndarray:
         """Shadow beside the sides that face away from the sun, less that beside the sides
         facing it."""
@@ -135,12 +139,9 @@ def best_shadow_direction(evidence: Evidence, min_score: float, step_deg: float 
     azimuths = np.arange(0.0, 360.0, step_deg)
     totals = np.zeros(len(azimuths))
     base = evidence.without_shadow()
-    strong = base >= min_score  # only those that can pass at all
-    sub = Evidence(evidence.edges[strong], evidence.smooth[strong], evidence.contrast[strong],
-                   evidence.brightness[strong], evidence.normals[strong], evidence.dark_beside[strong])
+    sub = evidence.subset(base >= min_score)  # only those that can pass at all
     for i, az in enumerate(azimuths):
-        a = np.radians(az)
-        scores = sub.score(np.array([np.sin(a), -np.cos(a)]))
+        scores = sub.score(pixel_direction(float(az)))
         totals[i] = scores[scores >= min_score].sum()
     best = int(np.argmax(totals))
     opposite = totals[(best + len(azimuths) // 2) % len(azimuths)]

@@ -10,10 +10,10 @@ from dataclasses import dataclass
 
 import numpy as np
 import shapely
-import shapely.affinity
 
 from vcm_aerial import detect, heights
-from vcm_aerial.image import AerialImage
+from vcm_aerial.image import AerialImage, pixel_direction
+from vcm_aerial.select import swept_hull
 from vcm_aerial.viewing import Geometry
 
 #: A found roof lying this share inside another's measured shadow, and darker, is that shadow.
@@ -64,14 +64,13 @@ def _not_shadows(outlines: list[np.ndarray], measured: list, found: detect.Detec
         return keep
     polygons = [shapely.Polygon(o) for o in outlines]
     tree = shapely.STRtree(polygons)
-    direction = np.array([math.sin(math.radians(g.shadow_azimuth_deg)), -math.cos(math.radians(g.shadow_azimuth_deg))])
+    direction = pixel_direction(g.shadow_azimuth_deg)
     cot = 1.0 / math.tan(math.radians(g.sun_elevation_deg))
     for i, (roof, h) in enumerate(zip(polygons, measured)):
         if h.source != "shadow":
             continue
         reach = direction * image.px(h.height_m * cot)
-        cast = shapely.difference(shapely.convex_hull(shapely.union(roof, shapely.affinity.translate(roof, *reach))),
-                                  roof)
+        cast = shapely.difference(swept_hull(roof, reach), roof)
         for j in tree.query(cast, predicate="intersects"):
             if j == i or not keep[j]:
                 continue

@@ -5,13 +5,13 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-import cv2
 import numpy as np
 import shapely
 
-from vcm_aerial.image import AerialImage
+from vcm_aerial.image import AerialImage, pixel_direction
 from vcm_aerial.kernel import UNEVEN_SLOPE
-from vcm_aerial.shadows import ShadowWidth, measure_width, pixel_direction, robust_height
+from vcm_aerial.raster import fill_polygon
+from vcm_aerial.shadows import ShadowWidth, measure_width, robust_height
 from vcm_aerial.viewing import Geometry, shadow_case, visible_shadow_per_metre
 
 
@@ -38,7 +38,7 @@ def building_labels(outlines_px: list[np.ndarray], shape: tuple[int, int]) -> np
     """An image holding, for each pixel, 1 + the index of the outline covering it (0: none)."""
     labels = np.zeros(shape, dtype=np.int32)
     for i, ring in enumerate(outlines_px):
-        cv2.fillPoly(labels, [np.round(ring * 16).astype(np.int32)], i + 1, shift=4)
+        fill_polygon(labels, ring, i + 1)
     return labels
 
 

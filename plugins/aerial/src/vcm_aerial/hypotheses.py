@@ -12,13 +12,12 @@ directly, which keeps roofs whose far side is weak (a dark roof next to its shad
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 
 import cv2
 import numpy as np
 
-from vcm_aerial.image import AerialImage
+from vcm_aerial.image import AerialImage, pixel_direction
 from vcm_aerial.kernel import MAX_ROOF_SIDE_M, MIN_ROOF_SIDE_M
 from vcm_aerial.lines import Segments
 from vcm_aerial.raster import sample
@@ -52,12 +51,6 @@ class Gradients:
         return self.gx[box] * float(normal[0]) + self.gy[box] * float(normal[1])
 
 
-def pixel_vector(azimuth_deg: float) -> np.ndarray:
-    """The (col, row) unit vector of an image azimuth (up is north, rows grow south)."""
-    a = math.radians(azimuth_deg)
-    return np.array([math.sin(a), -math.cos(a)])
-
-
 def normal_of(direction: np.ndarray) -> np.ndarray:
     return np.array([-direction[1], direction[0]])
 
@@ -67,13 +60,12 @@ class Hypotheses:
     """Parallelograms in pixel coordinates, corners (n, 4, 2) in order round the outline."""
 
     corners: np.ndarray
-    seed: np.ndarray  # the segment each grew from
 
     def __len__(self) -> int:
         return len(self.corners)
 
     def subset(self, keep: np.ndarray) -> Hypotheses:
-        return Hypotheses(self.corners[keep], self.seed[keep])
+        return Hypotheses(self.corners[keep])
 
 
 def grow(image: AerialImage, segments: Segments, geometry: Geometry, gradients: Gradients,
@@ -85,25 +77,22 @@ def grow(image: AerialImage, segments: Segments, geometry: Geometry, gradients: 
     directions = segments.direction
     closing = np.array([_closing_direction(float(a), d, geometry) for a, d in zip(angles, directions)]
                        ).reshape(-1, 2)
-    corners, seeds = [], []
+    corners = []
     for first in range(0, len(segments), batch):
-        k = np.arange(first, min(first + batch, len(segments)))
-        found, seed = _from_seeds(segments.start[k], directions[k], closing[k], segments.length[k],
-                                  min_side, max_side, gradients)
-        corners.append(found)
-        seeds.append(k[seed])
+        k = slice(first, first + batch)
+        corners.append(_from_seeds(segments.start[k], directions[k], closing[k], segments.length[k],
+                                   min_side, max_side, gradients))
     if not corners:
-        return Hypotheses(np.zeros((0, 4, 2)), np.zeros(0, dtype=np.int64))
-    all_corners, all_seeds = np.concatenate(corners), np.concatenate(seeds)
+        return Hypotheses(np.zeros((0, 4, 2)))
+    all_corners = np.concatenate(corners)
     # The same parallelogram grown from two segments of its outline counts once.
     _, first_of = np.unique(np.round(all_corners.reshape(len(all_corners), -1)), axis=0, return_index=True)
-    first_of = np.sort(first_of)
-    return Hypotheses(all_corners[first_of], all_seeds[first_of])
+    return Hypotheses(all_corners[np.sort(first_of)])
 
 
 def _closing_direction(angle_deg: float, direction: np.ndarray, geometry: Geometry) -> np.ndarray:
     """Formula 1's image direction for the roof's other sides, on the segment's left."""
-    v = pixel_vector(perpendicular_image_angle(angle_deg, geometry.foreshortening_deg(),
+    v = pixel_direction(perpendicular_image_angle(angle_deg, geometry.foreshortening_deg(),
                                                geometry.view_azimuth_deg))
     return -v if float(np.dot(v, normal_of(direction))) < 0 else v
 
@@ -114,8 +103,8 @@ def _across(gradients: Gradients, points: np.ndarray, normal: np.ndarray) -> np.
 
 
 def _from_seeds(start: np.ndarray, u: np.ndarray, v: np.ndarray, length: np.ndarray, min_side: float,
-                max_side: float, gradients: Gradients) -> tuple[np.ndarray, np.ndarray]:
-    """Hypotheses grown from a batch of segments: corners (m, 4, 2) and each one's seed."""
+                max_side: float, gradients: Gradients) -> np.ndarray:
+    """Hypotheses grown from a batch of segments: corners (m, 4, 2)."""
     n = len(start)
     reach = int(np.ceil(max_side))
     nu = np.stack([-u[:, 1], u[:, 0]], axis=1)  # the segment's normal
@@ -145,7 +134,7 @@ def _from_seeds(start: np.ndarray, u: np.ndarray, v: np.ndarray, length: np.ndar
             closings.append(np.stack([np.nonzero(ok)[0], best[ok, j]], axis=1))
     pairs = np.concatenate(closings) if closings else np.zeros((0, 2), dtype=np.int64)
     if len(pairs) == 0:
-        return np.zeros((0, 4, 2)), np.zeros(0, dtype=np.int64)
+        return np.zeros((0, 4, 2))
     k, off = pairs[:, 0], offsets[pairs[:, 1]]
 
     # Ends: across the band between the two sides, the gradient along the segment peaks
@@ -165,7 +154,7 @@ def _from_seeds(start: np.ndarray, u: np.ndarray, v: np.ndarray, length: np.ndar
     firsts = np.argsort(-np.where(peak & first_zone, ends, -np.inf), axis=1, kind="stable")[:, :ENDS]
     seconds = np.argsort(-np.where(peak & second_zone, ends, -np.inf), axis=1, kind="stable")[:, :ENDS]
     rows = np.arange(len(k))
-    out, out_seed = [], []
+    out = []
     for i in range(ENDS):
         for j in range(ENDS):
             t1, t2 = ts[firsts[:, i]], ts[seconds[:, j]]
@@ -178,5 +167,4 @@ def _from_seeds(start: np.ndarray, u: np.ndarray, v: np.ndarray, length: np.ndar
             w = v[k] * off[:, None]
             quad = np.stack([a, b, b + w, a + w], axis=1)
             out.append(quad[ok])
-            out_seed.append(k[ok])
-    return np.concatenate(out), np.concatenate(out_seed)
+    return np.concatenate(out)

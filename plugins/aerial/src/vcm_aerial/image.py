@@ -52,6 +52,12 @@ class AerialImage:
         return metres / self.gsd
 
 
+def pixel_direction(azimuth_deg: float) -> np.ndarray:
+    """The (col, row) unit vector of an azimuth in the image: up is north, rows grow south."""
+    a = math.radians(azimuth_deg)
+    return np.array([math.sin(a), -math.cos(a)])
+
+
 def _open(path: Path):
     import rasterio
     from rasterio.errors import RasterioIOError
@@ -72,12 +78,16 @@ def _check_georeference(src, path: Path) -> None:
                          "ground sampling distance is unknown")
 
 
+def _check(src, path: Path, band: int | None) -> None:
+    _check_georeference(src, path)
+    if band is not None and not 1 <= band <= src.count:
+        raise InputError(f"{path}: band {band} does not exist (the image has {src.count})")
+
+
 def check_image(path: Path, band: int | None = None) -> None:
     """Raise :class:`InputError` unless ``path`` is a georeferenced raster with ``band``."""
     with _open(path) as src:
-        _check_georeference(src, path)
-        if band is not None and not 1 <= band <= src.count:
-            raise InputError(f"{path}: band {band} does not exist (the image has {src.count})")
+        _check(src, path, band)
 
 
 def image_centre(path: Path) -> GeoPoint:
@@ -114,9 +124,7 @@ def read_aerial(path: Path, frame: GeoFrame, band: int | None = None) -> AerialI
     from rasterio.warp import Resampling, reproject, transform_bounds
 
     with _open(path) as src:
-        _check_georeference(src, path)
-        if band is not None and not 1 <= band <= src.count:
-            raise InputError(f"{path}: band {band} does not exist (the image has {src.count})")
+        _check(src, path, band)
         dst_crs = CRS.from_wkt(frame.crs.to_wkt())
         west, south, east, north = transform_bounds(src.crs, dst_crs, *src.bounds, densify_pts=21)
         gsd = _native_gsd(src, frame)

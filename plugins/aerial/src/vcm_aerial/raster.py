@@ -6,6 +6,12 @@ import cv2
 import numpy as np
 
 
+def fill_polygon(grid: np.ndarray, ring: np.ndarray, value: float) -> None:
+    """Set the pixels of ``grid`` inside ``ring`` ((k, 2) col, row, centres at the
+    integers) to ``value``, the ring placed to a sixteenth of a pixel."""
+    cv2.fillPoly(grid, [np.round(np.asarray(ring) * 16).astype(np.int32)], value, shift=4)
+
+
 def sample(grid: np.ndarray, points: np.ndarray, outside: float | None = None, *, nearest: bool = False) -> np.ndarray:
     """Bilinear (or ``nearest``: labels) samples of ``grid`` at (..., 2) (col, row) points,
     pixel centres at the integers. Outside the grid: the nearest edge value, or

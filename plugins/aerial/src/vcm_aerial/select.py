@@ -23,8 +23,7 @@ class Roof:
     outline: shapely.Polygon
     parts: list[int]  # the hypotheses it is made of
     score: float
-    orientation_deg: float  # of its first part's first side, modulo 90
-    brightness: float = 0.0  # mean grey inside, over its parts
+    brightness: float  # mean grey inside, over its parts
 
 
 def orientation_deg(corners: np.ndarray) -> np.ndarray:
@@ -109,9 +108,15 @@ def join(corners: np.ndarray, chosen: list[int], scores: np.ndarray, brightness:
         if shape.is_empty:
             continue
         outline = shapely.Polygon(shape.exterior)
-        roofs.append(Roof(outline, parts, float(max(scores[p] for p in parts)), float(angles[members[0]]),
+        roofs.append(Roof(outline, parts, float(max(scores[p] for p in parts)),
                           float(np.mean([brightness[p] for p in parts]))))
     return roofs
+
+
+def swept_hull(shape: shapely.Geometry, offset: np.ndarray) -> shapely.Geometry:
+    """The convex hull of ``shape`` and its copy moved by ``offset``: where a roof's shadow
+    falls, or where its walls show, along that offset."""
+    return shapely.convex_hull(shapely.union(shape, shapely.affinity.translate(shape, *offset)))
 
 
 def join_gap_px(gsd: float) -> float:
@@ -119,29 +124,25 @@ def join_gap_px(gsd: float) -> float:
 
 
 def drop_walls(corners: np.ndarray, chosen: list[int], lean_px: np.ndarray, max_wall_px: float,
-               share: float = WALL_SHARE) -> tuple[list[int], dict[int, int]]:
+               share: float = WALL_SHARE) -> list[int]:
     """Off nadir, the walls facing the sensor show between a roof and its footprint: on the
     roof's sensor side, within ``max_wall_px`` (the tallest building's lean). A kept
     hypothesis smaller than a roof and lying there (``share`` of its area) is that roof's
-    wall, not a roof, whichever scored better. Returns the roofs kept, best first, and for
-    each the wall found beside it."""
+    wall, not a roof, whichever scored better. Returns the roofs kept, best first."""
     if max_wall_px <= 0 or not chosen:
-        return chosen, {}
+        return chosen
     polygons = shapely.polygons(corners[chosen])
     areas = shapely.area(polygons)
     tree = shapely.STRtree(polygons)
-    walls: dict[int, int] = {}
     dropped = np.zeros(len(chosen), dtype=bool)
     towards_sensor = -np.asarray(lean_px, dtype=np.float64) * max_wall_px
     for i, roof in enumerate(polygons):  # best first, as select() returns them
         if dropped[i]:
             continue
-        moved = shapely.affinity.translate(roof, *towards_sensor)
-        wall_zone = shapely.difference(shapely.convex_hull(shapely.union(roof, moved)), roof)
+        wall_zone = shapely.difference(swept_hull(roof, towards_sensor), roof)
         for j in tree.query(wall_zone, predicate="intersects"):
             if j == i or dropped[j] or areas[j] >= areas[i]:
                 continue
             if polygons[j].intersection(wall_zone).area >= share * areas[j]:
                 dropped[j] = True
-                walls.setdefault(chosen[i], chosen[int(j)])
-    return [c for c, d in zip(chosen, dropped) if not d], walls
+    return [c for c, d in zip(chosen, dropped) if not d]

@@ -11,7 +11,7 @@ from skimage.morphology import disk, opening
 
 from vcm_aerial.image import AerialImage
 from vcm_aerial.kernel import MAX_SHADOW_M, SHADOW_FOUND_SHARE, SHADOW_SPREAD, SHADOW_START_M
-from vcm_aerial.raster import sample
+from vcm_aerial.raster import fill_polygon, sample
 
 
 def shadow_mask(image: AerialImage) -> np.ndarray:
@@ -22,11 +22,6 @@ def shadow_mask(image: AerialImage) -> np.ndarray:
     level = float(threshold_multiotsu(smooth[image.valid], classes=3)[0])
     dark = (smooth < level) & image.valid
     return opening(dark, disk(1)).astype(bool)
-
-
-def pixel_direction(azimuth_deg: float) -> np.ndarray:
-    a = np.radians(azimuth_deg)
-    return np.array([np.sin(a), -np.cos(a)])
 
 
 def direction_beside(roofs_px: list[np.ndarray], weights: np.ndarray, mask: np.ndarray,
@@ -44,7 +39,7 @@ def direction_beside(roofs_px: list[np.ndarray], weights: np.ndarray, mask: np.n
         if (hi - lo).min() < 2:
             continue
         roof = np.zeros((hi[1] - lo[1], hi[0] - lo[0]), dtype=np.uint8)
-        cv2.fillPoly(roof, [np.round((ring - lo) * 16).astype(np.int32)], 1, shift=4)
+        fill_polygon(roof, ring - lo, 1)
         size = int(2 * np.ceil(reach_px) + 1)
         near = cv2.dilate(roof, cv2.getStructuringElement(cv2.MORPH_ELLIPSE, (size, size))) > 0
         dark = near & (roof == 0) & mask[lo[1]:hi[1], lo[0]:hi[0]]
@@ -67,7 +62,6 @@ class ShadowWidth:
     width_m: float | None  # the median ray; None: no usable shadow
     reliable: bool
     why: str  # what made it unreliable, or "flat ground"
-    samples: int
     rays_m: np.ndarray = field(default_factory=lambda: np.zeros(0))  # each good ray's length
     normals: np.ndarray = field(default_factory=lambda: np.zeros((0, 2)))  # its edge's normal (east, north)
     across_m: np.ndarray = field(default_factory=lambda: np.zeros(0))  # where it starts, across the shadow
@@ -101,10 +95,9 @@ def measure_width(outline_px: np.ndarray, image: AerialImage, mask: np.ndarray, 
         starts.append(a + side * t[:, None] + normal * 0.75)
         edge_normals.append(np.tile([normal[0], -normal[1]], (len(t), 1)))  # rows grow south
     if not starts:
-        return ShadowWidth(None, False, "no side faces the shadow", 0)
+        return ShadowWidth(None, False, "no side faces the shadow")
     points, normals = np.concatenate(starts), np.concatenate(edge_normals)
-    # Only points whose march leaves the roof at once: skip the parts of the edge that
-    # the roof itself shades (the march would cross the roof).
+    # Each ray marches in half-pixel steps, at most as far as the longest shadow there can be.
     limit = int(image.px(MAX_SHADOW_M) / step_px)
     steps = np.arange(limit + 1) * step_px
     rays = points[:, None, :] + steps[None, :, None] * shadow_dir_px[None, None, :]
@@ -112,7 +105,7 @@ def measure_width(outline_px: np.ndarray, image: AerialImage, mask: np.ndarray, 
     start_within = int(np.ceil(image.px(SHADOW_START_M) / step_px))
     found = dark[:, :start_within + 1].any(axis=1)
     if found.mean() < SHADOW_FOUND_SHARE:
-        return ShadowWidth(None, False, "no shadow beside the roof", len(points))
+        return ShadowWidth(None, False, "no shadow beside the roof")
     index = np.arange(limit + 1)[None, :]
     first = np.argmax(dark, axis=1)
     lit_after = ~dark & (index >= first[:, None])
@@ -124,7 +117,7 @@ def measure_width(outline_px: np.ndarray, image: AerialImage, mask: np.ndarray, 
     ended_on_roof = ((beyond > 0) & ~np.isin(beyond, own)).any(axis=1)
     good = found & ~unbounded
     if good.sum() < 3:
-        return ShadowWidth(None, False, "the shadow does not end (dark ground or a larger shadow)", len(points))
+        return ShadowWidth(None, False, "the shadow does not end (dark ground or a larger shadow)")
     rays = lengths[good] * image.gsd
     median = float(np.median(rays))
     # Where each good ray starts across the shadow's direction (metres, in the image's frame).
@@ -132,10 +125,10 @@ def measure_width(outline_px: np.ndarray, image: AerialImage, mask: np.ndarray, 
     measured = dict(rays_m=rays, normals=normals[good], across_m=(points[good] @ across) * image.gsd,
                     roof_across_m=(float((ring @ across).min() * image.gsd), float((ring @ across).max() * image.gsd)))
     if ended_on_roof[good].mean() > 0.3:
-        return ShadowWidth(median, False, "the shadow falls on another building", len(points), **measured)
+        return ShadowWidth(median, False, "the shadow falls on another building", **measured)
     if unbounded[found].mean() > 0.3:
-        return ShadowWidth(median, False, "the shadow runs into a larger dark area", len(points), **measured)
-    return ShadowWidth(median, True, "flat ground", len(points), **measured)
+        return ShadowWidth(median, False, "the shadow runs into a larger dark area", **measured)
+    return ShadowWidth(median, True, "flat ground", **measured)
 
 
 def robust_height(heights: np.ndarray, across_m: np.ndarray, roof_across_m: tuple[float, float],

@@ -29,6 +29,7 @@ import numpy as np
 import shapely
 import shapely.affinity
 
+from vcm_aerial.raster import fill_polygon
 from vcm_aerial.viewing import Geometry
 
 AMBIENT = 0.15
@@ -235,7 +236,7 @@ def _to_px(shape: shapely.Geometry, size: int, gsd: float) -> list[np.ndarray]:
 
 def _fill(mask: np.ndarray, shape: shapely.Geometry, size: int, gsd: float) -> None:
     for ring in _to_px(shape, size, gsd):
-        cv2.fillPoly(mask, [np.round(ring * 16).astype(np.int32)], 1, lineType=cv2.LINE_8, shift=4)
+        fill_polygon(mask, ring, 1)
 
 
 def _paint(image: np.ndarray, shape: shapely.Geometry, value: float, size: int, gsd: float) -> None:

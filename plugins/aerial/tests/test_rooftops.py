@@ -310,3 +310,26 @@ def test_over_a_terrain_the_image_is_not_laid_flat(tmp_path):
     warnings = [w for _, _, _, ws in report.entries for w in ws]
     assert any("not laid on the ground" in w for w in warnings), warnings
     assert any(n.kind == "building" for n in scene.nodes)
+
+
+def test_the_recipes_acquisition_time_wins_over_the_images_sun(tmp_path, small_city):
+    from datetime import datetime
+
+    from vcm_environment.solar import solar_position
+
+    render_to(tmp_path / "c.tif", small_city, NADIR, tags=sun_tags(NADIR))  # the tags say 150/40 deg
+    scene, _ = run(tmp_path, "  - use: aerial.rooftops\n    with: {image: c.tif, acquired: '2026-06-21T09:00:00Z'}\n")
+    sun = scene.extras["aerial"]["sun"]
+    assert sun["from"] == "acquired 2026-06-21T09:00:00Z"
+    frame = scene.frame
+    expected = solar_position(datetime.fromisoformat("2026-06-21T09:00:00+00:00").timestamp(),
+                              frame.origin.lat, frame.origin.lon)
+    assert sun["azimuth_deg"] == pytest.approx(float(expected.azimuth_deg[0]), abs=0.05)
+
+
+def test_a_bad_time_in_the_metadata_is_named(tmp_path, small_city):
+    from vcm_core.errors import VcmError
+
+    render_to(tmp_path / "c.tif", small_city, NADIR, tags={"TIFFTAG_DATETIME": "yesterday"})
+    with pytest.raises(VcmError, match=r"c.tif: metadata acquisition time: 'yesterday' is not an ISO 8601 time"):
+        run(tmp_path, "  - use: aerial.rooftops\n    with: {image: c.tif}\n")

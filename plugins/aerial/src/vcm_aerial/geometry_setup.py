@@ -8,6 +8,8 @@ from dataclasses import dataclass
 from datetime import datetime
 from pathlib import Path
 
+import numpy as np
+
 from vcm_aerial.image import AerialImage
 from vcm_aerial.viewing import Geometry
 from vcm_core.errors import InputError
@@ -85,15 +87,17 @@ def resolve(image: AerialImage, frame: GeoFrame, sun: dict | None, acquired: str
 
     if sun:
         azimuth, elevation, sun_from = sun["azimuth_deg"], sun.get("elevation_deg"), "recipe"
+    elif acquired:
+        azimuth, elevation = _sun_at(parse_time(acquired, "acquired"), image, frame)
+        sun_from = "acquired " + acquired
     else:
         azimuth = _tag_float(tags, SUN_AZIMUTH_TAGS, path)
         elevation = _tag_float(tags, SUN_ELEVATION_TAGS, path)
         sun_from = "image metadata"
-        when = acquired or _tag(tags, TIME_TAGS)
-        if azimuth is None and when is not None:
-            azimuth, elevation = _sun_at(parse_time(when, f"{path}: acquired" if acquired is None
-                                                    else "acquired"), frame, path)
-            sun_from = "acquired " + when
+        tagged_time = _tag(tags, TIME_TAGS)
+        if azimuth is None and tagged_time is not None:
+            azimuth, elevation = _sun_at(parse_time(tagged_time, f"{path}: metadata acquisition time"), image, frame)
+            sun_from = "acquired " + tagged_time
         if azimuth is None:  # the detector finds the direction from the image's own shadows
             azimuth, elevation = math.nan, None
             sun_from = ESTIMATED
@@ -105,9 +109,12 @@ def resolve(image: AerialImage, frame: GeoFrame, sun: dict | None, acquired: str
     return Resolved(geometry, sun_from, view_from)
 
 
-def _sun_at(moment: datetime, frame: GeoFrame, path: Path) -> tuple[float, float]:
+def _sun_at(moment: datetime, image: AerialImage, frame: GeoFrame) -> tuple[float, float]:
+    """The sun's azimuth and elevation at ``moment`` seen from the image's centre."""
     from vcm_environment.solar import solar_position
 
-    origin = frame.origin
-    position = solar_position(moment.timestamp(), origin.lat, origin.lon, origin.height or 0.0)
+    rows, cols = image.shape
+    east, north = image.to_local(np.array([(cols - 1) / 2.0]), np.array([(rows - 1) / 2.0]))
+    lon, lat = frame.local_to_lonlat(east, north)
+    position = solar_position(moment.timestamp(), float(lat[0]), float(lon[0]), frame.origin.height or 0.0)
     return float(position.azimuth_deg[0]), float(position.elevation_deg[0])

@@ -184,41 +184,46 @@ def edge_support(corners: np.ndarray, maps: Maps) -> np.ndarray:
 def measure(corners: np.ndarray, maps: Maps, image: AerialImage, edges: np.ndarray | None = None) -> Evidence:
     """The evidence for every hypothesis (corners (n, 4, 2) in pixels); ``edges`` as
     :func:`edge_support` gives them, where already measured."""
-    n = len(corners)
-    if n == 0:
+    if len(corners) == 0:
         empty = np.zeros(0)
         return Evidence(empty, empty, empty, empty, np.zeros((0, 4, 2)), np.zeros((0, 4)))
-    normals = outward_normals(corners)
-    on_side = _sides(corners)
     if edges is None:
         edges = edge_support(corners, maps)
+    normals = outward_normals(corners)
+    roughness, brightness = _inside(corners, maps)
+    dark, contrast_grey = _beside(corners, normals, maps, image)
+    contrast = np.clip(contrast_grey / FULL_CONTRAST, 0.0, 1.0)
+    smooth = np.clip(1.0 - roughness / (ROUGH_SHARE * np.maximum(contrast_grey, 1e-3)), 0.0, 1.0)
+    return Evidence(edges, smooth, contrast, brightness, normals, dark)
 
-    # The inside, on a grid away from the outline.
+
+def _inside(corners: np.ndarray, maps: Maps) -> tuple[np.ndarray, np.ndarray]:
+    """Each hypothesis's roughness and mean grey, on a grid away from its outline."""
     g = 0.15 + 0.7 * (np.arange(INSIDE_SAMPLES) + 0.5) / INSIDE_SAMPLES
     gu, gv = np.meshgrid(g, g)
     o, e1, e2 = corners[:, 0], corners[:, 1] - corners[:, 0], corners[:, 3] - corners[:, 0]
     inside = o[:, None, :] + gu.reshape(1, -1, 1) * e1[:, None, :] + gv.reshape(1, -1, 1) * e2[:, None, :]
-    roughness = np.median(sample(maps.texture, inside), axis=1)
+    fine = np.median(sample(maps.texture, inside), axis=1)  # a crown's leaves
     grey_inside = sample(maps.grey, inside)
-    brightness = grey_inside.mean(axis=1)
-    # Fine texture (a crown's leaves) and coarse (a roof and its shadow taken together).
-    roughness = np.maximum(roughness, COARSE_WEIGHT * _coarse_spread(grey_inside, e1, e2))
+    coarse = COARSE_WEIGHT * _coarse_spread(grey_inside, e1, e2)  # a roof and its shadow taken together
+    return np.maximum(fine, coarse), grey_inside.mean(axis=1)
 
-    # Shadow beside the sides that face away from the sun, none beside those facing it.
+
+def _beside(corners: np.ndarray, normals: np.ndarray, maps: Maps, image: AerialImage) -> tuple[np.ndarray, np.ndarray]:
+    """Per side (n, 4): the shadow beside it, darker than the roof; and per hypothesis the
+    grey contrast across its sides (the best three: one may be hidden)."""
+    on_side = _sides(corners)
     band = np.linspace(0.5, image.px(SHADOW_BAND_M), 4)
-    beside = on_side[:, :, :, None, :] + normals[:, :, None, None, :] * band[None, None, None, :, None]
-    dark = sample(maps.shadow, beside).mean(axis=(2, 3))  # (n, 4)
-    within = on_side[:, :, :, None, :] - normals[:, :, None, None, :] * band[None, None, None, :, None]
+    offsets = normals[:, :, None, None, :] * band[None, None, None, :, None]
+    beside, within = on_side[:, :, :, None, :] + offsets, on_side[:, :, :, None, :] - offsets
+    dark = sample(maps.shadow, beside).mean(axis=(2, 3))
     grey_within, grey_beside = sample(maps.grey, within).mean(axis=(2, 3)), sample(maps.grey, beside).mean(axis=(2, 3))
-    side_contrast = np.abs(grey_within - grey_beside)
     # A shadow is darker than the roof that casts it, by a ratio: a dark roof's shadow is
     # darker still, if by little in grey.
     ratio = np.log(np.maximum(grey_within, 1e-3) / np.maximum(grey_beside, 1e-3))
     dark = dark * np.clip(ratio / np.log(SHADOW_RATIO), 0.0, 1.0)
-    contrast_grey = np.sort(side_contrast, axis=1)[:, 1:].mean(axis=1)
-    contrast = np.clip(contrast_grey / FULL_CONTRAST, 0.0, 1.0)
-    smooth = np.clip(1.0 - roughness / (ROUGH_SHARE * np.maximum(contrast_grey, 1e-3)), 0.0, 1.0)
-    return Evidence(edges, smooth, contrast, brightness, normals, dark)
+    contrast_grey = np.sort(np.abs(grey_within - grey_beside), axis=1)[:, 1:].mean(axis=1)
+    return dark, contrast_grey
 
 
 def _coarse_spread(grey_inside: np.ndarray, e1: np.ndarray, e2: np.ndarray) -> np.ndarray:

@@ -399,6 +399,12 @@ class Scene:
         self.nodes.append(node)
         return node
 
+    def building_materials(self) -> None:
+        """The shared wall and roof materials (WALL_MATERIAL, ROOF_MATERIAL) in their default
+        colours, where no step has made them yet: what extruded buildings are drawn with."""
+        self.material(WALL_MATERIAL, "wall", color=(0.82, 0.74, 0.60, 1.0), roughness=0.9)
+        self.material(ROOF_MATERIAL, "roof", color=(0.30, 0.31, 0.34, 1.0), roughness=0.8)
+
     def stats(self) -> dict[str, int]:
         """Counts of nodes, triangles, vertices and materials."""
         tris = verts = 0

@@ -178,8 +178,7 @@ def _buildings(scene: Scene, image, result, ctx: StepContext) -> list[Node]:
         return []
     footprints = Footprints.from_rings([[r] for r in result.footprints])
     solids = extrude(footprints, np.zeros(len(result.footprints)), np.array([h.height_m for h in result.heights]))
-    scene.material(WALL_MATERIAL, "wall", color=(0.82, 0.74, 0.60, 1.0), roughness=0.9)
-    scene.material(ROOF_MATERIAL, "roof", color=(0.30, 0.31, 0.34, 1.0), roughness=0.8)
+    scene.building_materials()
     nodes = []
     for k, (roof, h) in enumerate(zip(result.detection.roofs, result.heights)):
         ring = footprints.coords[footprints.ring_offsets[k]:footprints.ring_offsets[k + 1]]

@@ -179,8 +179,7 @@ def build_nodes(scene: Scene, layer: Layer, opt: dict, ctx: StepContext) -> None
         counts["extrusion.left_to_a_later_step"] += len(feature_of_poly)
     progress.advance(1)
 
-    scene.material(WALL_MATERIAL, "wall", color=(0.82, 0.74, 0.60, 1.0), roughness=0.9)
-    scene.material(ROOF_MATERIAL, "roof", color=(0.30, 0.31, 0.34, 1.0), roughness=0.8)
+    scene.building_materials()
     polys_of_feature: dict[int, list[int]] = collections.defaultdict(list)
     for p, fi in enumerate(feature_of_poly):
         polys_of_feature[int(fi)].append(p)

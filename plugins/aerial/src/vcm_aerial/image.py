@@ -16,7 +16,7 @@ from pathlib import Path
 import numpy as np
 
 from vcm_core.errors import InputError
-from vcm_core.geo import GeoFrame, GeoPoint
+from vcm_core.geo import GeoFrame, GeoPoint, lonlat_centre
 
 #: Pixel values are stretched to [0, 1] between these percentiles of the valid pixels.
 STRETCH_PERCENTILES = (1.0, 99.0)
@@ -92,13 +92,11 @@ def check_image(path: Path, band: int | None = None) -> None:
 
 def image_centre(path: Path) -> GeoPoint:
     """The WGS 84 point at the image's centre, for a scene without a location."""
-    from rasterio.warp import transform
+    from pyproj import CRS
 
     with _open(path) as src:
         _check_georeference(src, path)
-        b = src.bounds
-        lon, lat = transform(src.crs, "EPSG:4326", [(b.left + b.right) / 2], [(b.bottom + b.top) / 2])
-    return GeoPoint(lat=float(lat[0]), lon=float(lon[0]))
+        return lonlat_centre(CRS.from_wkt(src.crs.to_wkt()), *src.bounds)
 
 
 def _native_gsd(src, frame: GeoFrame) -> float:

@@ -128,41 +128,27 @@ def heights_table(args) -> None:
     from vcm_aerial import synthetic
     from vcm_aerial.scoring import score
     from vcm_aerial.viewing import Geometry
-    from vcm_core.geo import GeoFrame
 
     print("\nRendered cities (400 m, 30 buildings, 0.5 m, sun 150/40 deg): detection and heights")
     print("| city | view | seed | F1 | median IoU | from shadow | fell back | median height error | 90th pct |")
     print("|---|---|---:|---:|---:|---:|---:|---:|---:|")
     views = (("nadir", Geometry(150.0, 40.0)),
              ("15 deg off nadir", Geometry(150.0, 40.0, off_nadir_deg=15.0, view_azimuth_deg=100.0)))
-    for clutter, (name, g), seed in ((c, v, s) for c in (0.0, 0.5) for v in views for s in range(1, args.seeds + 1)):
-        if True:
-            city = synthetic.random_city(400.0, 30, seed=seed, clutter=clutter)
-            with tempfile.TemporaryDirectory() as tmp:
-                path = Path(tmp) / "city.tif"
-                synthetic.write_geotiff(path, synthetic.render(city, g, 0.5, seed=seed), 0.5, "EPSG:32635",
-                                        (385_000.0, 6_671_500.0))
-                frame, found, measured, _, _ = vcm_detect(path, geometry=g)
-            truth = _truth(city, frame)
-            s = score(found, [t[0] for t in truth])
-            errors = [abs(measured[d].height_m - truth[t][1]) / truth[t][1] for d, t, _ in s.pairs
-                      if measured[d].source == "shadow"]
-            fell = sum(measured[d].source != "shadow" for d, _, _ in s.pairs)
-            kind = "clean" if clutter == 0 else f"cluttered ({len(city.trees)} trees)"
-            print(f"| {kind} | {name} | {seed} | {s.f1:.2f} | {s.median_iou:.2f} | {len(errors)} | {fell} | "
-                  f"{100 * np.median(errors):.1f}% | {100 * np.percentile(errors, 90):.1f}% |")
-    del GeoFrame
-
-
-def _truth(city, frame):
-    from pyproj import CRS
-
-    out = []
-    for b in city.buildings:
-        xy = np.asarray(b.footprint().exterior.coords)
-        e, n = frame.to_local(CRS.from_user_input("EPSG:32635"), xy[:, 0] + 385_000.0, xy[:, 1] + 6_671_500.0)
-        out.append((shapely.Polygon(np.column_stack([e, n])), b.height_m))
-    return out
+    cases = [(clutter, view, seed) for clutter in (0.0, 0.5) for view in views for seed in range(1, args.seeds + 1)]
+    for clutter, (name, g), seed in cases:
+        city = synthetic.random_city(400.0, 30, seed=seed, clutter=clutter)
+        with tempfile.TemporaryDirectory() as tmp:
+            path = Path(tmp) / "city.tif"
+            synthetic.write_geotiff(path, synthetic.render(city, g, 0.5, seed=seed), 0.5)
+            frame, found, measured, _, _ = vcm_detect(path, geometry=g)
+        truth = synthetic.footprints_in(city, frame)
+        s = score(found, [t[0] for t in truth])
+        errors = [abs(measured[d].height_m - truth[t][1]) / truth[t][1] for d, t, _ in s.pairs
+                  if measured[d].source == "shadow"]
+        fell = sum(measured[d].source != "shadow" for d, _, _ in s.pairs)
+        kind = "clean" if clutter == 0 else f"cluttered ({len(city.trees)} trees)"
+        print(f"| {kind} | {name} | {seed} | {s.f1:.2f} | {s.median_iou:.2f} | {len(errors)} | {fell} | "
+              f"{100 * np.median(errors):.1f}% | {100 * np.percentile(errors, 90):.1f}% |")
 
 
 def speed(args) -> None:
@@ -178,8 +164,7 @@ def speed(args) -> None:
     with tempfile.TemporaryDirectory() as tmp:
         city = synthetic.random_city(1000.0, 400, seed=1, spacing_m=10.0)
         path = Path(tmp) / "km.tif"
-        synthetic.write_geotiff(path, synthetic.render(city, g, 0.5, seed=1), 0.5, "EPSG:32635",
-                                (385_000.0, 6_671_500.0))
+        synthetic.write_geotiff(path, synthetic.render(city, g, 0.5, seed=1), 0.5)
         cases.append((f"rendered city, {len(city.buildings)} buildings", path, g))
         shared = shared_data_dir()
         chip = shared / "aerial" / "sample_geotiff.tif" if shared else None

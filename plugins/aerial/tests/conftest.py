@@ -6,7 +6,6 @@ import math
 from dataclasses import dataclass
 from pathlib import Path
 
-import numpy as np
 import pytest
 import shapely
 
@@ -15,8 +14,7 @@ from vcm_aerial.viewing import Geometry
 from vcm_core.geo import GeoFrame
 from vcm_core.registry import Registry
 
-UTM = "EPSG:32635"
-ORIGIN = (385_000.0, 6_671_500.0)
+UTM, ORIGIN = synthetic.CRS, synthetic.ORIGIN
 
 
 @dataclass
@@ -27,14 +25,7 @@ class Rendered:
 
     def truth(self, frame: GeoFrame) -> list[tuple[shapely.Polygon, float]]:
         """Footprints in the scene frame, with heights."""
-        from pyproj import CRS
-
-        out = []
-        for b in self.city.buildings:
-            xy = np.asarray(b.footprint().exterior.coords)
-            e, n = frame.to_local(CRS.from_user_input(UTM), xy[:, 0] + ORIGIN[0], xy[:, 1] + ORIGIN[1])
-            out.append((shapely.Polygon(np.column_stack([e, n])), b.height_m))
-        return out
+        return synthetic.footprints_in(self.city, frame)
 
 
 def render_to(path: Path, city: synthetic.City, geometry: Geometry, *, tags: dict | None = None,

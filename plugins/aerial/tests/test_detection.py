@@ -123,7 +123,9 @@ def test_raw_images_use_formula_1(tmp_path: Path):
     matrix = np.column_stack([affine, centre - affine @ centre]).astype(np.float32)
     raw = cv2.warpAffine(image, matrix, image.shape[::-1], flags=cv2.INTER_LINEAR, borderValue=0.45 * 0.73)
     path = tmp_path / "raw.tif"
-    synthetic.write_geotiff(path, raw, 0.5)
+    # On a UTM zone's central meridian the image's grid is the scene's, pixel for pixel, so
+    # the truth can stay in the source's pixels.
+    synthetic.write_geotiff(path, raw, 0.5, "EPSG:32633", (500_000.0, 6_000_000.0))
     frame = GeoFrame(image_centre(path))
     img = read_aerial(path, frame)
     mask = shadows.shadow_mask(img)

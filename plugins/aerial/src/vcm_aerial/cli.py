@@ -14,16 +14,13 @@ from pathlib import Path
 from vcm_core.cli_command import Command
 
 DEFAULT_DEST = Path("recipes/data/aerial_city.tif")
-#: Where the rendered city stands: a square in central Helsinki (UTM 35N).
-CRS = "EPSG:32635"
-ORIGIN = (385_000.0, 6_671_500.0)
 
 
 def render_sample(dest: Path, *, size_m: float = 500.0, count: int = 60, seed: int = 1, gsd: float = 0.5,
                   sun_azimuth_deg: float = 150.0, sun_elevation_deg: float = 40.0, off_nadir_deg: float = 12.0,
                   view_azimuth_deg: float = 100.0) -> tuple[Path, Path]:
     """Write the image and its truth; returns both paths."""
-    from vcm_aerial.synthetic import random_city, render, write_geotiff
+    from vcm_aerial.synthetic import CRS, ORIGIN, random_city, render, write_geotiff
     from vcm_aerial.viewing import Geometry
 
     geometry = Geometry(sun_azimuth_deg, sun_elevation_deg, off_nadir_deg, view_azimuth_deg)

@@ -66,6 +66,10 @@ class City:
     trees: list[Tree] = field(default_factory=list)
 
 
+#: Where rendered cities stand unless told: the image's south-west corner, in central
+#: Helsinki (UTM 35N).
+CRS = "EPSG:32635"
+ORIGIN = (385_000.0, 6_671_500.0)
 #: A gabled roof's pitch, degrees.
 GABLE_PITCH_DEG = 30.0
 #: Trees per 1,000 m2 of a fully cluttered city, and their crowns' albedo.
@@ -245,8 +249,22 @@ def _paint(image: np.ndarray, shape: shapely.Geometry, value: float, size: int, 
     image[mask > 0] = value
 
 
-def write_geotiff(path, image: np.ndarray, gsd: float, crs: str = "EPSG:32633",
-                  origin: tuple[float, float] = (500_000.0, 6_000_000.0), tags: dict | None = None) -> None:
+def footprints_in(city: City, frame, crs: str = CRS, origin: tuple[float, float] = ORIGIN) -> list:
+    """The city's footprints in a scene frame, with their heights: (polygon, height_m) each,
+    for a city rendered with its south-west corner at ``origin`` in ``crs``."""
+    from pyproj import CRS as ProjCRS
+
+    source = ProjCRS.from_user_input(crs)
+    out = []
+    for b in city.buildings:
+        xy = np.asarray(b.footprint().exterior.coords)
+        east, north = frame.to_local(source, xy[:, 0] + origin[0], xy[:, 1] + origin[1])
+        out.append((shapely.Polygon(np.column_stack([east, north])), b.height_m))
+    return out
+
+
+def write_geotiff(path, image: np.ndarray, gsd: float, crs: str = CRS, origin: tuple[float, float] = ORIGIN,
+                  tags: dict | None = None) -> None:
     """The image as a 16-bit GeoTIFF whose south-west corner is ``origin`` in ``crs``."""
     import rasterio
     from rasterio.transform import from_origin

@@ -191,8 +191,8 @@ def test_unknown_hook_is_refused(vcm_plugin_manager):
 
 def test_entry_points_load_once_each_with_their_distribution(monkeypatch):
     """Each plugin's entry point is imported directly: pluggy's loader, which scans every
-    installed distribution again for each plugin, is not used (it was most of a short
-    command's start-up)."""
+    installed distribution again for each plugin, is not used (those scans would be most of
+    a short command's start-up)."""
     import pluggy
 
     from vcm_core.plugin.manager import Hooks, get_plugin_manager

@@ -54,8 +54,8 @@ class VcmPluginManager(pluggy.PluginManager):
 
     def load_entry_point(self, ep: importlib.metadata.EntryPoint) -> None:
         """Import and register one entry point, as ``load_setuptools_entrypoints`` does for
-        each, without scanning every installed distribution again per plugin (that scan
-        was most of a short command's start-up)."""
+        each, without scanning every installed distribution again per plugin: with a hundred
+        distributions installed, those scans would be most of a short command's start-up."""
         if self.has_plugin(ep.name) or self.is_blocked(ep.name):
             return
         plugin = ep.load()

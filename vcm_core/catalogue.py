@@ -17,4 +17,5 @@ FIRST_PARTY: dict[str, tuple[str, str]] = {
     "environment": ("vcm-environment", "./plugins/environment"),
     "city_shader": ("vcm-city-shader", "./plugins/city_shader"),
     "aerial": ("vcm-aerial", "./plugins/aerial"),
+    "tiles": ("vcm-tiles", "./plugins/tiles"),
 }

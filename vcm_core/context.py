@@ -17,6 +17,36 @@ if TYPE_CHECKING:
 
 
 @dataclass
+class TileWindow:
+    """One tile of a tiled run (vcm-tiles): the features a source step reads, and those it owns.
+
+    A region is built tile by tile; each building belongs to exactly one tile, the
+    one its plan assigned it to. ``records`` gives, per source (its resolved path as a
+    string), the record numbers to read: the tile's own features and its neighbours'
+    within the margin, which later steps may need to see (trees keep clear of them).
+    ``owned`` gives the ones the tile owns. A step that builds a node of a neighbour's
+    feature appends it to ``borrowed``; the runner takes those out before the outputs.
+    A source the window does not name is read whole, as in a run without tiles.
+    """
+
+    key: str
+    records: dict[str, np.ndarray]
+    owned: dict[str, np.ndarray]
+    borrowed: list[Any] = field(default_factory=list)
+
+    def records_for(self, path: Path) -> np.ndarray | None:
+        return self.records.get(str(Path(path).resolve()))
+
+    def owns(self, path: Path, numbers: np.ndarray) -> np.ndarray:
+        """Which of the record ``numbers`` of ``path`` this tile owns (all of a source it does not name)."""
+        owned = self.owned.get(str(Path(path).resolve()))
+        numbers = np.asarray(numbers, dtype=np.int64)
+        if owned is None:
+            return np.ones(len(numbers), dtype=bool)
+        return np.isin(numbers, owned)
+
+
+@dataclass
 class StepContext:
     """Handed to each step and exporter by the runner.
 
@@ -38,6 +68,8 @@ class StepContext:
     #: (:attr:`SceneGenerator.rebuilds`): a generator may give such nodes their
     #: footprints and attributes only, since their geometry would be thrown away.
     rebuilt_later: frozenset[str] = frozenset()
+    #: The tile this run builds, in a tiled run; None otherwise.
+    window: TileWindow | None = None
 
     def progress(self, total: int, label: str | None = None) -> Progress:
         """A progress display for ``total`` units of work."""

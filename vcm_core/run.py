@@ -14,7 +14,7 @@ from typing import TextIO
 
 from vcm_core.atomic import staged_outputs
 from vcm_core.components import run_step
-from vcm_core.context import StepContext
+from vcm_core.context import StepContext, TileWindow
 from vcm_core.errors import LocationError, StepError, VcmError
 from vcm_core.framing import frame_camera
 from vcm_core.geo import GeoFrame, GeoPoint
@@ -116,14 +116,17 @@ class EmptySceneError(VcmError):
 
 
 def run_recipe(recipe: Recipe, registry: Registry, *, stream: TextIO | None = None,
-               tty: bool | None = None, allow_empty: bool = False) -> tuple[Scene, RunReport]:
+               tty: bool | None = None, allow_empty: bool = False,
+               window: TileWindow | None = None) -> tuple[Scene, RunReport]:
     """Run ``recipe``; outputs appear only if every step and every exporter succeeds.
 
     A scene with no geometry after the steps fails the run before any output is
-    written (``allow_empty`` writes it, with a warning in the report).
+    written (``allow_empty`` writes it, with a warning in the report). With a
+    ``window`` (one tile of a tiled run) the steps read and keep that tile's features,
+    and the nodes they borrowed from its neighbours are taken out before the outputs.
     """
     with gc_paused():
-        return _run(recipe, registry, stream=stream, tty=tty, allow_empty=allow_empty)
+        return _run(recipe, registry, stream=stream, tty=tty, allow_empty=allow_empty, window=window)
 
 
 def _explain_empty(report: RunReport) -> str:
@@ -171,7 +174,7 @@ def _branch(scene: Scene, out: Output, recipe: Recipe, report: RunReport, stream
 
 
 def _run(recipe: Recipe, registry: Registry, *, stream: TextIO | None, tty: bool | None,
-         allow_empty: bool) -> tuple[Scene, RunReport]:
+         allow_empty: bool, window: TileWindow | None) -> tuple[Scene, RunReport]:
     stream = stream if stream is not None else sys.stderr
     started = time.perf_counter()
     report = RunReport(str(recipe.path))
@@ -188,8 +191,12 @@ def _run(recipe: Recipe, registry: Registry, *, stream: TextIO | None, tty: bool
     for n, step in enumerate(recipe.steps, start=1):
         later = frozenset().union(*(getattr(s.component, "rebuilds", frozenset()) for s in recipe.steps[n:]))
         ctx = StepContext(label=f"[{n}/{total}] {step.label}", base_dir=recipe.base_dir,
-                          location=recipe.location, stream=stream, tty=tty, rebuilt_later=later)
+                          location=recipe.location, stream=stream, tty=tty, rebuilt_later=later, window=window)
         _run_step(step, scene, ctx, f"steps[{step.index}]", report)
+    if window is not None and window.borrowed:
+        borrowed = {id(node) for node in window.borrowed}
+        scene.nodes = [node for node in scene.nodes if id(node) not in borrowed]
+        report.entries.append(("tile", 0.0, {"borrowed_from_neighbours": len(borrowed)}, []))
 
     stats = scene.stats()
     report.stats = stats

@@ -53,11 +53,20 @@ OUTPUT = Schema(**{
                    "style, say), so one recipe writes several versions of one city; outputs with the same "
                    "steps share one copy", item=Param("mapping")),
 })
+TILING = Schema(
+    max_buildings=Param("int", 2000, "split a tile in four while it holds more buildings than this",
+                        min=1, max=1_000_000),
+    margin_m=Param("float", 30.0, "how far beyond its edges a tile reads its neighbours' features, for "
+                   "steps that need to see them", unit="m", min=0, max=10_000),
+    max_depth=Param("int", 16, "the deepest level of the quadtree", min=0, max=30),
+)
 TOP = Schema(
     vcm=Param("int", help=f"the recipe schema version (this vcm reads {SCHEMA_VERSION})"),
     scene=Param("mapping", {}, "the scene's name and place", fields=SCENE),
     steps=Param("list", help="the components that build the scene, in order", item=Param("mapping")),
     outputs=Param("list", [], "the files to write", item=Param("mapping")),
+    tiling=Param("mapping", None, "build the area tile by tile (vcm tiles run): a quadtree split by "
+                 "the buildings' density", fields=TILING),
 )
 
 
@@ -150,7 +159,8 @@ def load_recipe(path: str | Path, registry: Registry, overrides: list[str] | Non
     if location is not None:
         location.sources = tuple(_input_files(steps))
     return Recipe(path=path, base_dir=base, name=scene.get("name") or "scene", location=location,
-                  steps=steps, outputs=outputs, digest=digest, sun=scene.get("sun"), data=data)
+                  steps=steps, outputs=outputs, digest=digest, sun=scene.get("sun"), data=data,
+                  tiling=top.get("tiling"))
 
 
 def _steps(raws: list[Any], at: tuple[str | int, ...], registry: Registry, base: Path, found: _Collector,

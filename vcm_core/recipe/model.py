@@ -72,3 +72,5 @@ class Recipe:
     digest: str
     sun: dict[str, float] | None = None
     data: dict[str, Any] = field(default_factory=dict, repr=False)
+    #: The ``tiling:`` section, validated (vcm tiles run reads it); None when absent.
+    tiling: dict[str, Any] | None = None

@@ -29,7 +29,8 @@ def read_glb(data: bytes) -> tuple[dict, bytes]:
 
 
 #: The npm packages the checks run, at the versions the project tests with (package.json).
-NODE_PACKAGES = {"gltf-validator": "2.0.0-dev.3.10", "three": "0.187.0", "@vladmandic/face-api": "1.7.15"}
+NODE_PACKAGES = {"gltf-validator": "2.0.0-dev.3.10", "three": "0.187.0", "@vladmandic/face-api": "1.7.15",
+                 "cesium": "1.148.0", "3d-tiles-tools": "0.5.4"}
 
 #: Environment variable naming a ``node_modules`` folder to take the packages from.
 NODE_MODULES_ENV = "VCM_NODE_MODULES"
@@ -63,14 +64,9 @@ def node_tool_problem(package: str) -> str | None:
     return None
 
 
-def _node_tool(script: str, package: str, what: str, paths: tuple[Path, ...]) -> list[dict]:
-    """Run the packaged ``node/<script>`` under node on ``paths``; one JSON report per file.
-
-    The script is fed to node on standard input from the folder holding
-    ``node_modules``, so its imports resolve there wherever vcm-core is installed.
-    Skips the test when node or the npm package is missing, except under CI
-    (``CI=true``), where a missing tool is a failure.
-    """
+def require_node_package(package: str, what: str) -> Path:
+    """The ``node_modules`` folder holding ``package``; the test is skipped where it is
+    missing, except under CI (``CI=true``), where a missing tool is a failure."""
     missing = node_tool_problem(package)
     if missing:
         if os.environ.get("CI", "").lower() == "true":
@@ -78,6 +74,17 @@ def _node_tool(script: str, package: str, what: str, paths: tuple[Path, ...]) ->
         pytest.skip(missing)
     modules = node_modules_with(package)
     assert modules is not None
+    return modules
+
+
+def _node_tool(script: str, package: str, what: str, paths: tuple[Path, ...]) -> list[dict]:
+    """Run the packaged ``node/<script>`` under node on ``paths``; one JSON report per file.
+
+    The script is fed to node on standard input from the folder holding
+    ``node_modules``, so its imports resolve there wherever vcm-core is installed.
+    Skips the test when node or the npm package is missing (:func:`require_node_package`).
+    """
+    modules = require_node_package(package, what)
     files = [str(Path(p).resolve()) for p in paths]
     done = subprocess.run([shutil.which("node") or "node", "--input-type=module", "-", *files],
                           input=(_SCRIPTS / script).read_text(encoding="utf-8"), capture_output=True,

@@ -71,7 +71,11 @@ class Buildings(SceneGenerator):
 
     def generate(self, scene: Scene, ctx: StepContext) -> None:
         opt = self.options
-        layer = read_source(opt["source"], layer=opt["layer"], id_field=opt["id_field"], crs=opt["crs"])
+        # In a tiled run, the tile's own features and its margin's, located through the
+        # source's index (a shapefile's .shx) where it has one.
+        records = ctx.window.records_for(opt["source"]) if ctx.window is not None else None
+        layer = read_source(opt["source"], layer=opt["layer"], id_field=opt["id_field"], crs=opt["crs"],
+                            records=records)
         counts = ctx.counts
         for key, value in layer.counts.items():
             counts[key] += value
@@ -155,7 +159,10 @@ def build_nodes(scene: Scene, layer: Layer, opt: dict, ctx: StepContext) -> None
     # Which features survive: at least one footprint left, inside the selected area.
     alive = np.zeros(len(features), dtype=bool)
     alive[feature_of_poly] = True
-    area = _selection(scene, ctx)
+    # A tile's window has chosen the features already: each is kept whole by the tile
+    # that owns it, wherever its outline reaches.
+    windowed = ctx.window is not None and ctx.window.records_for(layer.path) is not None
+    area = None if windowed else _selection(scene, ctx)
     if area is not None and len(geoms_present):
         hit = shapely.intersects(geoms_present, area)
         inside = np.zeros(len(features), dtype=bool)
@@ -200,6 +207,11 @@ def build_nodes(scene: Scene, layer: Layer, opt: dict, ctx: StepContext) -> None
                                   for p in polys_of_feature[fi]]))
         if k % step == step - 1:
             progress.advance(1)
+    if windowed and polys_of_feature:
+        built = scene.nodes[-len(polys_of_feature):]
+        owned = ctx.window.owns(layer.path, [features[fi].record for fi in sorted(polys_of_feature)])
+        ctx.window.borrowed.extend(node for node, own in zip(built, owned) if not own)
+        counts["buildings.borrowed_from_neighbours"] += int((~owned).sum())
     counts["buildings"] += len(polys_of_feature)
     progress.close()
     if scene.ground is not None:  # a terrain step came first: stand the buildings on it

@@ -18,13 +18,16 @@ class Feature:
     ``polygons`` is a list of polygons, each a list of rings, exterior first; every
     ring is an (k, 2) array of x, y (easting, northing or lon, lat) without the closing
     repeat. ``role`` is ``"building"`` for an outline, ``"part"`` for a
-    ``building:part``.
+    ``building:part``. ``record`` numbers it in its source: a shapefile's record
+    number, otherwise its place among the features the reader returns for the whole
+    source (a tiled run's plan names the features of each tile by it).
     """
 
     id: str
     polygons: list[list[np.ndarray]]
     attributes: dict[str, Any]
     role: str = "building"
+    record: int = -1
 
 
 @dataclass

@@ -4,6 +4,8 @@ from __future__ import annotations
 
 from pathlib import Path
 
+import numpy as np
+
 from vcm_core.errors import InputError
 from vcm_gis.features import Layer
 
@@ -22,23 +24,34 @@ def source_kind(path: Path) -> str:
 
 
 def read_source(path: Path, *, layer: str | None = None, id_field: str | None = None,
-                crs: str | None = None) -> Layer:
-    """Read building footprints from ``path``."""
+                crs: str | None = None, records: np.ndarray | None = None) -> Layer:
+    """Read building footprints from ``path``; with ``records`` (their
+    :attr:`Feature.record` numbers), only those, in that order.
+
+    A shapefile reads those records alone; the other formats are read whole and the
+    rest dropped.
+    """
     if not path.exists():
         raise InputError(f"{path}: file not found")
     kind = source_kind(path)
-    if kind == "osm":
-        from vcm_gis.readers.osm import read_osm
-
-        return read_osm(path)
     if kind == "shapefile":
         from vcm_gis.readers.shapefile import read_shapefile
 
-        return read_shapefile(path, id_field=id_field, crs=crs)
-    if kind == "geopackage":
+        return read_shapefile(path, id_field=id_field, crs=crs, records=records)
+    if kind == "osm":
+        from vcm_gis.readers.osm import read_osm
+
+        whole = read_osm(path)
+    elif kind == "geopackage":
         from vcm_gis.readers.geopackage import read_geopackage
 
-        return read_geopackage(path, layer=layer, id_field=id_field)
-    from vcm_gis.readers.geojson import read_geojson
+        whole = read_geopackage(path, layer=layer, id_field=id_field)
+    else:
+        from vcm_gis.readers.geojson import read_geojson
 
-    return read_geojson(path, id_field=id_field)
+        whole = read_geojson(path, id_field=id_field)
+    for number, feature in enumerate(whole.features):
+        feature.record = number
+    if records is not None:
+        whole.features = [whole.features[int(i)] for i in records]
+    return whole

@@ -94,7 +94,10 @@ def check_parts(path: Path) -> None:
                          ".shp with its .dbf (attributes) and .shx, and buildings need the attributes")
 
 
-def read_shapefile(path: Path, *, id_field: str | None = None, crs: str | None = None) -> Layer:
+def read_shapefile(path: Path, *, id_field: str | None = None, crs: str | None = None,
+                   records: np.ndarray | None = None) -> Layer:
+    """The footprints of ``path``, or of its record numbers ``records`` only (a tiled
+    run's tile): those are located through the .shx and read alone, shapes and attributes."""
     counts: collections.Counter = collections.Counter()
     check_parts(path)
     layer_crs = read_crs(path, crs)
@@ -115,22 +118,27 @@ def read_shapefile(path: Path, *, id_field: str | None = None, crs: str | None =
         if id_field is not None and id_field not in names:
             raise InputError(f"{path}: no field {id_field!r} for id_field; fields: {', '.join(names)}")
         try:
-            coords, ring_offsets, record_rings, null = read_polygons(path)
-            records = [[_value(v) for v in rec] for rec in reader.iterRecords()]
+            coords, ring_offsets, record_rings, null = read_polygons(path, records)
+            if records is None:
+                rows = [[_value(v) for v in rec] for rec in reader.iterRecords()]
+                numbers = np.arange(len(rows))
+            else:
+                rows = [[_value(v) for v in reader.record(int(i))] for i in records]
+                numbers = np.asarray(records, dtype=np.int64)
         except (ShpFormatError, shapefile.ShapefileException, struct.error, IndexError, ValueError,
                 UnicodeDecodeError, OSError) as exc:
             raise InputError(f"{path}: corrupt or truncated shapefile ({type(exc).__name__}: {exc})") from None
-    if len(records) != len(null):
-        raise InputError(f"{path}: {len(null)} shapes but {len(records)} attribute records; "
+    if records is None and len(rows) != len(null):
+        raise InputError(f"{path}: {len(null)} shapes but {len(rows)} attribute records; "
                          "the .shp, .shx and .dbf do not belong together")
     counts["skipped.null_shape"] += int(null.sum())
     if not counts["skipped.null_shape"]:
         del counts["skipped.null_shape"]
-    features = _features(path, coords, ring_offsets, record_rings, records, names, id_field, counts)
+    features = _features(path, coords, ring_offsets, record_rings, rows, numbers, names, id_field, counts)
     return Layer(path, "shapefile", layer_crs, features, counts)
 
 
-def _features(path, coords, ring_offsets, record_rings, records, names, id_field, counts) -> list[Feature]:
+def _features(path, coords, ring_offsets, record_rings, records, numbers, names, id_field, counts) -> list[Feature]:
     n_records = len(records)
     coords, ring_offsets, kept = clean_rings(coords, ring_offsets, counts)
     ring_record = np.repeat(np.arange(n_records), np.diff(record_rings))[kept]
@@ -159,6 +167,7 @@ def _features(path, coords, ring_offsets, record_rings, records, names, id_field
         polygons = [rings] if k == 1 else assemble(rings, counts, exterior_ccw=False)
         rec = records[i]
         attrs = dict(zip(names, rec))
-        fid = str(rec[id_col]) if id_col is not None else str(int(i))
-        features.append(Feature(fid, polygons, attrs))
+        number = int(numbers[i])
+        fid = str(rec[id_col]) if id_col is not None else str(number)
+        features.append(Feature(fid, polygons, attrs, record=number))
     return features

@@ -28,23 +28,55 @@ def _take(data: np.ndarray, offsets: np.ndarray, dtype: str) -> np.ndarray:
     return data[idx].copy().view(dtype).reshape(-1)
 
 
-def read_polygons(shp: Path) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-    """Return (coords, ring_offsets, record_ring_offsets, null) for every record.
-
-    Record ``i`` owns rings ``record_ring_offsets[i]:record_ring_offsets[i+1]``;
-    ``null[i]`` marks a Null shape (no rings). Rings keep the file's closing point.
-    """
+def _index(shp: Path) -> tuple[np.ndarray, np.ndarray]:
+    """The .shp's bytes and its .shx's (offset, length) entries, both mapped rather than
+    read: a reader of a few records touches only their pages."""
     shx = shp.with_suffix(".shx")
     if not shx.exists():
         shx = shp.with_suffix(".SHX")
-    data = np.fromfile(shp, dtype=np.uint8)
-    index = np.fromfile(shx, dtype=np.uint8)
-    if len(data) < 100 or len(index) < 100:
+    if shp.stat().st_size < 100 or shx.stat().st_size < 100:
         raise ShpFormatError("file shorter than its 100-byte header")
+    data = np.memmap(shp, dtype=np.uint8, mode="r")
     declared = int(np.frombuffer(data[24:28].tobytes(), ">i4")[0]) * 2
     if declared > len(data):
         raise ShpFormatError(f"header declares {declared} bytes but the file has {len(data)}")
-    entries = np.frombuffer(index[100:].tobytes()[: (len(index) - 100) // 8 * 8], ">i4").reshape(-1, 2)
+    n_entries = (shx.stat().st_size - 100) // 8
+    if not n_entries:
+        return data, np.zeros((0, 2), dtype=">i4")
+    return data, np.memmap(shx, dtype=">i4", mode="r", offset=100, shape=(n_entries, 2))
+
+
+def record_count(shp: Path) -> int:
+    """How many records the .shx indexes."""
+    return len(_index(shp)[1])
+
+
+def record_boxes(shp: Path) -> np.ndarray:
+    """Every record's bounding box from its header, (n, 4) as xmin, ymin, xmax, ymax in
+    the file's CRS; NaN for a Null shape. The planner of a tiled run indexes with it."""
+    data, entries = _index(shp)
+    starts = entries[:, 0].astype(np.int64) * 2 + 8
+    if len(starts) and int(starts.max()) + 36 > len(data):
+        raise ShpFormatError("the .shx points past the end of the .shp")
+    boxes = _take(data, np.repeat(starts + 4, 4) + np.tile(np.arange(4) * 8, len(starts)), "<f8").reshape(-1, 4)
+    boxes[_take(data, starts, "<i4") == 0] = np.nan
+    return boxes
+
+
+def read_polygons(shp: Path, records: np.ndarray | None = None
+                  ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """Return (coords, ring_offsets, record_ring_offsets, null) for every record, or for
+    the record numbers ``records`` only (in their order).
+
+    Record ``i`` (the ``i``-th returned) owns rings ``record_ring_offsets[i]:record_ring_offsets[i+1]``;
+    ``null[i]`` marks a Null shape (no rings). Rings keep the file's closing point.
+    """
+    data, entries = _index(shp)
+    if records is not None:
+        if len(records) and (int(np.max(records)) >= len(entries) or int(np.min(records)) < 0):
+            raise ShpFormatError(f"record {int(np.max(records))} asked for, but the .shx holds {len(entries)}")
+        entries = entries[np.asarray(records, dtype=np.int64)]
+    entries = np.asarray(entries)
     starts = entries[:, 0].astype(np.int64) * 2 + 8  # record contents, past the record header
     lengths = entries[:, 1].astype(np.int64) * 2
     if len(starts) and int((starts + lengths).max()) > len(data):

@@ -1,0 +1,57 @@
+"""``vcm tiles run`` (a recipe built tile by tile into a 3D Tiles folder) and
+``vcm tiles serve`` (that folder in CesiumJS)."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+import time
+from pathlib import Path
+
+from vcm_core.cli_command import Command
+
+
+def _configure(p: argparse.ArgumentParser) -> None:
+    sub = p.add_subparsers(dest="action", required=True, metavar="ACTION")
+    r = sub.add_parser("run", help="build a recipe's area tile by tile on Dask, as a 3D Tiles 1.1 tileset")
+    r.add_argument("recipe", type=Path)
+    r.add_argument("--out", type=Path, required=True, help="the tileset's folder (shared with every worker)")
+    r.add_argument("--set", dest="overrides", action="append", default=[], metavar="PATH=VALUE",
+                   help="override a recipe value, e.g. tiling.max_buildings=500")
+    r.add_argument("--workers", type=int, default=0, help="local worker processes (default: one per core)")
+    r.add_argument("--scheduler", default=None, metavar="tcp://HOST:PORT",
+                   help="run on an existing Dask cluster instead of a local one")
+    r.add_argument("--restart", action="store_true",
+                   help="build afresh where the folder holds tiles of another version of the recipe")
+    r.add_argument("--report-json", type=Path, default=None, help="also write the run report as JSON")
+    s = sub.add_parser("serve", help="show a tileset in CesiumJS in the browser")
+    s.add_argument("out", type=Path, help="the folder vcm tiles run wrote")
+    s.add_argument("--host", default="127.0.0.1")
+    s.add_argument("--port", type=int, default=8765)
+
+
+def _run(args: argparse.Namespace) -> int:
+    if args.action == "serve":
+        from vcm_tiles.serve import TileServer
+
+        server = TileServer(args.out, args.host, args.port).start()
+        print(f"serving {args.out} at {server.url}/ (Ctrl-C stops)", file=sys.stderr)
+        try:
+            while True:
+                time.sleep(3600)
+        except KeyboardInterrupt:
+            server.stop()
+        return 0
+    from vcm_tiles.region import run_region
+
+    report = run_region(args.recipe, args.out, overrides=args.overrides, workers=args.workers,
+                        scheduler=args.scheduler, restart=args.restart, stream=sys.stderr)
+    print(report.format())
+    if args.report_json:
+        args.report_json.write_text(json.dumps(report.as_dict(), indent=2))
+    return 0
+
+
+COMMAND = Command("tiles", "build a region tile by tile on Dask into 3D Tiles, and serve it to CesiumJS",
+                  _configure, _run)

@@ -1,0 +1,224 @@
+"""Tile content: the GLB of a tile, its bounding region, and the buildings it passes up.
+
+A leaf's content is its scene as the core writes it in the merged layout (one
+primitive per material, a feature ID per vertex, the buildings' attributes in an
+``EXT_structural_metadata`` property table), in the tile's own east-north-up frame.
+A parent's content is a coarser view of its children: the most prominent of their
+buildings (by the diagonal of their boxes), each at the Polygon Reductor's coarsest
+level; its geometric error is the larger of the reductor's measured error for those
+and the size of the largest building it leaves out. Buildings travel up the tree in
+ECEF, so that each parent lays them out exactly in its own frame.
+"""
+
+from __future__ import annotations
+
+import json
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from vcm_core.export.gltf_scene import build
+from vcm_core.scene import SKY_KIND, Material, Node, Primitive, Scene
+from vcm_polygon_reductor.reduce import KindOptions, reduce_node
+from vcm_tiles import kernel
+from vcm_tiles.ecef import enu_to_ecef, to_ecef
+
+#: A box bigger than any region: the merged layout then makes one tile of the content.
+ONE_TILE_M = 1e9
+_COARSEST = KindOptions(solid=True, building=True)
+
+
+@dataclass
+class Candidates:
+    """Buildings a tile passes to its parent: coarse meshes in ECEF, with what ranks them."""
+
+    names: np.ndarray  # (b,) str
+    heights: np.ndarray  # (b,) m
+    prominence: np.ndarray  # (b,) m: the diagonal of each building's box
+    error_m: np.ndarray  # (b,) m: the reductor's measured deviation of the coarse mesh
+    vertex_ends: np.ndarray  # (b,) cumulative vertex counts
+    face_ends: np.ndarray  # (b,) cumulative face counts
+    positions: np.ndarray  # (v, 3) ECEF float64
+    faces: np.ndarray  # (f, 3) int64, per building from 0
+    materials: np.ndarray  # (f,) material id per face
+    #: The largest prominence among the buildings below the tile that it does not pass up.
+    left_out_m: float = 0.0
+
+    @classmethod
+    def empty(cls) -> Candidates:
+        z = np.zeros(0)
+        return cls(z.astype(str), z, z, z, z.astype(np.int64), z.astype(np.int64), np.zeros((0, 3)),
+                   np.zeros((0, 3), np.int64), z.astype(np.int64))
+
+    def save(self, path: Path) -> None:
+        tmp = path.with_suffix(".tmp.npz")
+        np.savez(tmp, names=self.names, heights=self.heights, prominence=self.prominence, error_m=self.error_m,
+                 vertex_ends=self.vertex_ends, face_ends=self.face_ends, positions=self.positions,
+                 faces=self.faces, materials=self.materials, left_out_m=np.array(self.left_out_m))
+        tmp.replace(path)
+
+    @classmethod
+    def load(cls, path: Path) -> Candidates:
+        with np.load(path) as d:
+            return cls(d["names"], d["heights"], d["prominence"], d["error_m"], d["vertex_ends"], d["face_ends"],
+                       d["positions"], d["faces"], d["materials"], float(d["left_out_m"]))
+
+    def __len__(self) -> int:
+        return len(self.names)
+
+    def building(self, i: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        v0 = int(self.vertex_ends[i - 1]) if i else 0
+        f0 = int(self.face_ends[i - 1]) if i else 0
+        return (self.positions[v0:int(self.vertex_ends[i])], self.faces[f0:int(self.face_ends[i])],
+                self.materials[f0:int(self.face_ends[i])])
+
+    def best(self, budget: int) -> Candidates:
+        """The ``budget`` most prominent (ties by name), the rest counted in ``left_out_m``."""
+        order = np.lexsort((self.names, -self.prominence))
+        keep, drop = np.sort(order[:budget]), order[budget:]
+        left_out = max(self.left_out_m, float(self.prominence[drop].max()) if len(drop) else 0.0)
+        return _gather(self, keep, left_out)
+
+
+def merge(parts: list[Candidates]) -> Candidates:
+    """The children's candidates as one set."""
+    parts = [p for p in parts if len(p)] or [Candidates.empty()]
+    out = Candidates.empty()
+    fields = ("names", "heights", "prominence", "error_m", "positions", "faces", "materials")
+    for name in fields:
+        setattr(out, name, np.concatenate([getattr(p, name) for p in parts]))
+    vshift = np.cumsum([0] + [int(p.vertex_ends[-1]) if len(p) else 0 for p in parts])[:-1]
+    fshift = np.cumsum([0] + [int(p.face_ends[-1]) if len(p) else 0 for p in parts])[:-1]
+    out.vertex_ends = np.concatenate([p.vertex_ends + s for p, s in zip(parts, vshift)]).astype(np.int64)
+    out.face_ends = np.concatenate([p.face_ends + s for p, s in zip(parts, fshift)]).astype(np.int64)
+    out.left_out_m = max(p.left_out_m for p in parts)
+    return out
+
+
+def _gather(c: Candidates, keep: np.ndarray, left_out: float) -> Candidates:
+    pieces = [c.building(int(i)) for i in keep]
+    vcount = np.array([len(p[0]) for p in pieces], dtype=np.int64)
+    fcount = np.array([len(p[1]) for p in pieces], dtype=np.int64)
+    return Candidates(c.names[keep], c.heights[keep], c.prominence[keep], c.error_m[keep], np.cumsum(vcount),
+                      np.cumsum(fcount),
+                      np.concatenate([p[0] for p in pieces]) if pieces else np.zeros((0, 3)),
+                      np.concatenate([p[1] for p in pieces]) if pieces else np.zeros((0, 3), np.int64),
+                      np.concatenate([p[2] for p in pieces]) if pieces else np.zeros(0, np.int64), left_out)
+
+
+def buildings_of(scene: Scene) -> list[Node]:
+    return [n for n in scene.nodes if n.kind == "building" and n.primitives]
+
+
+def leaf_candidates(scene: Scene, budget: int) -> Candidates:
+    """The ``budget`` most prominent buildings of a leaf's scene, coarsened, in ECEF."""
+    nodes = buildings_of(scene)
+    if not nodes or scene.frame is None:
+        return Candidates.empty()
+    prominence = np.array([_diagonal(n) for n in nodes])
+    order = np.lexsort((np.array([n.name for n in nodes]), -prominence))
+    keep = np.sort(order[:budget])
+    left_out = float(prominence[order[budget:]].max()) if len(order) > budget else 0.0
+    names, heights, errors, positions, faces, materials, vcount, fcount = [], [], [], [], [], [], [], []
+    origin_h = scene.frame.origin.height
+    for i in keep:
+        node = nodes[int(i)]
+        reduced = reduce_node(node, _COARSEST)
+        prims = reduced.primitives(0)
+        verts = np.concatenate([p.vertices for p in prims]) + np.asarray(node.translation)
+        base = np.cumsum([0] + [len(p.vertices) for p in prims])[:-1]
+        lon, lat = scene.frame.local_to_lonlat(verts[:, 0], verts[:, 1])
+        positions.append(to_ecef(lon, lat, verts[:, 2] + origin_h))
+        faces.append(np.concatenate([p.faces.astype(np.int64) + b for p, b in zip(prims, base)]))
+        materials.append(np.concatenate([np.full(len(p.faces), p.material) for p in prims]))
+        names.append(node.name)
+        heights.append(float(node.metadata.get("height_m", verts[:, 2].max())))
+        errors.append(float(reduced.record.error_m[0]))
+        vcount.append(len(verts))
+        fcount.append(len(faces[-1]))
+    return Candidates(np.array(names, dtype=str), np.array(heights), prominence[keep], np.array(errors),
+                      np.cumsum(vcount).astype(np.int64), np.cumsum(fcount).astype(np.int64),
+                      np.concatenate(positions), np.concatenate(faces), np.concatenate(materials), left_out)
+
+
+def _diagonal(node: Node) -> float:
+    verts = np.concatenate([p.vertices for p in node.primitives])
+    return float(np.linalg.norm(verts.max(axis=0) - verts.min(axis=0)))
+
+
+def leaf_glb(scene: Scene) -> bytes | None:
+    """The leaf's content: its scene in the merged layout, without sky or cameras."""
+    content = Scene(name=scene.name, frame=scene.frame, materials=scene.materials, sun=scene.sun,
+                    extras=dict(scene.extras))
+    content.nodes = [n for n in scene.nodes if n.kind != SKY_KIND and n.triangle_count]
+    if not content.nodes:
+        return None
+    return build(content, layout="merged", tile_size_m=ONE_TILE_M).glb()
+
+
+def leaf_region(scene: Scene) -> list[float] | None:
+    """The 3D Tiles ``region`` (radians, metres) holding the leaf's content as placed by
+    its ENU transform (a straight frame, whose far corners stand above the ellipsoid)."""
+    bounds = scene.bounds()
+    if bounds is None or scene.frame is None:
+        return None
+    (e0, n0, u0), (e1, n1, u1) = bounds
+    es = np.array([e0, e1, e1, e0, (e0 + e1) / 2, e1, (e0 + e1) / 2, e0])
+    ns = np.array([n0, n0, n1, n1, n0, (n0 + n1) / 2, n1, (n0 + n1) / 2])
+    lon, lat = scene.frame.local_to_lonlat(es, ns)
+    reach = float(np.max(np.hypot(es, ns)))
+    rise = reach * reach / (2.0 * kernel.WGS84_A)
+    h0 = scene.frame.origin.height
+    return _region(lon.min(), lat.min(), lon.max(), lat.max(), u0 + h0, u1 + h0 + rise)
+
+
+def _region(west, south, east, north, low, high) -> list[float]:
+    pad = kernel.REGION_PAD_DEG
+    return [float(np.radians(west - pad)), float(np.radians(south - pad)), float(np.radians(east + pad)),
+            float(np.radians(north + pad)), float(low - kernel.REGION_PAD_M), float(high + kernel.REGION_PAD_M)]
+
+
+def union(regions: list[list[float]]) -> list[float]:
+    r = np.array(regions)
+    return [float(r[:, 0].min()), float(r[:, 1].min()), float(r[:, 2].max()), float(r[:, 3].max()),
+            float(r[:, 4].min()), float(r[:, 5].max())]
+
+
+def parent_glb(chosen: Candidates, centre: tuple[float, float], materials: list[dict], name: str) -> bytes | None:
+    """A parent's content: the chosen buildings in the parent's east-north-up frame."""
+    if not len(chosen):
+        return None
+    m = enu_to_ecef(centre[0], centre[1])
+    rotation, origin = m[:3, :3], m[:3, 3]
+    scene = Scene(name=name)
+    for mat in materials:
+        scene.materials[mat["id"]] = Material(id=mat["id"], name=mat["name"], color=tuple(mat["color"]))
+    scene.building_materials()
+    for i in range(len(chosen)):
+        positions, faces, face_materials = chosen.building(i)
+        local = (positions - origin) @ rotation
+        prims = []
+        for material in np.unique(face_materials):
+            sub = faces[face_materials == material]
+            used, remapped = np.unique(sub, return_inverse=True)
+            prims.append(Primitive(local[used], remapped.reshape(-1, 3).astype(np.uint32), int(material)))
+        scene.add(Node(str(chosen.names[i]), prims, kind="building",
+                       metadata={"id": str(chosen.names[i]), "height_m": round(float(chosen.heights[i]), 4)}))
+    scene.extras["frame"] = "ENU metres at the tile's centre, placed on the globe by the tileset's transform"
+    return build(scene, layout="merged", tile_size_m=ONE_TILE_M).glb()
+
+
+def materials_of(scene: Scene) -> list[dict]:
+    return [{"id": m.id, "name": m.name, "color": list(m.color)} for m in sorted(scene.materials.values(),
+                                                                                key=lambda m: m.id)]
+
+
+def write_atomic(path: Path, data: bytes) -> None:
+    tmp = path.with_name(path.name + ".tmp")
+    tmp.write_bytes(data)
+    tmp.replace(path)
+
+
+def write_json_atomic(path: Path, doc: dict) -> None:
+    write_atomic(path, json.dumps(doc, indent=1, sort_keys=True).encode())

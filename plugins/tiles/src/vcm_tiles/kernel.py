@@ -1,0 +1,20 @@
+"""The tiler's named constants, in one place."""
+
+#: WGS 84 ellipsoid: semi-major axis (m) and flattening.
+WGS84_A = 6378137.0
+WGS84_F = 1.0 / 298.257223563
+
+#: Metres per degree of latitude (a mean; margins only need it roughly).
+METRES_PER_DEGREE = 111_320.0
+
+#: A parent tile shows at most this share of its children's combined budget from each
+#: child: the most prominent buildings of each, so four children fill one parent.
+CHILDREN_PER_PARENT = 4
+
+#: Padding of a tile's bounding region beyond its content: heights (m) and degrees.
+REGION_PAD_M = 1.0
+REGION_PAD_DEG = 1e-7
+
+#: The root's geometric error when the whole region fits one tile (nothing is left
+#: out at any distance): small, so that CesiumJS refines to it at once.
+SINGLE_TILE_ERROR_M = 1.0

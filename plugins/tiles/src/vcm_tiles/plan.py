@@ -1,0 +1,224 @@
+"""The tile plan: a quadtree over the region, split by the buildings' density.
+
+The buildings of the recipe's ``gis.buildings`` steps are indexed first
+(:func:`vcm_gis.index.index_source`: record numbers and boxes, no geometry). A tile
+splits in four at its centre while it holds more than ``max_buildings``; every
+building goes to exactly one child (the quadrant its owner point falls in, the
+lower edges closed and the upper ones open), so the leaves partition the buildings
+with no duplicate and no gap. Each leaf also reads the features whose boxes reach
+within ``margin_m`` of it: its neighbours', which later steps may need to see and the
+runner takes out before the outputs (:class:`vcm_core.context.TileWindow`).
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from dataclasses import asdict, dataclass
+from pathlib import Path
+
+import numpy as np
+import shapely
+
+from vcm_core.context import TileWindow
+from vcm_core.errors import VcmError
+from vcm_core.geo import GeoFrame
+from vcm_core.recipe.model import Recipe
+from vcm_core.registry import Registry
+from vcm_core.run import resolve_origin
+from vcm_gis.index import SourceIndex, index_source
+from vcm_tiles import kernel
+
+#: The generator whose buildings the plan indexes and tiles.
+SOURCE_STEP = "gis.buildings"
+PLAN_FILE = "plan.json"
+
+
+@dataclass(frozen=True)
+class Tile:
+    """One node of the quadtree: its key ``z/x/y``, its box in degrees, its buildings
+    (owned by it if it is a leaf, by its descendants otherwise) and its children."""
+
+    key: str
+    z: int
+    x: int
+    y: int
+    bbox: tuple[float, float, float, float]  # west, south, east, north
+    buildings: int
+    children: tuple[str, ...] = ()
+
+    @property
+    def is_leaf(self) -> bool:
+        return not self.children
+
+    @property
+    def file_stem(self) -> str:
+        return self.key.replace("/", "_")
+
+    @property
+    def centre(self) -> tuple[float, float]:
+        west, south, east, north = self.bbox
+        return (west + east) / 2.0, (south + north) / 2.0
+
+
+@dataclass
+class Plan:
+    """The whole quadtree, and where each leaf's window is kept."""
+
+    folder: Path
+    recipe_digest: str
+    sources: list[str]
+    tiles: dict[str, Tile]
+    root: str
+    max_buildings: int
+
+    def leaves(self) -> list[Tile]:
+        return [t for t in self.tiles.values() if t.is_leaf]
+
+    def parents_deepest_first(self) -> list[list[Tile]]:
+        """The tiles with children, one list per level, the deepest level first."""
+        by_level: dict[int, list[Tile]] = {}
+        for t in self.tiles.values():
+            if not t.is_leaf:
+                by_level.setdefault(t.z, []).append(t)
+        return [sorted(by_level[z], key=lambda t: t.key) for z in sorted(by_level, reverse=True)]
+
+    def window(self, key: str) -> TileWindow:
+        """The leaf's records to read and to own, per source."""
+        with np.load(self.folder / f"{self.tiles[key].file_stem}.npz") as data:
+            records = {src: data[f"read_{i}"] for i, src in enumerate(self.sources)}
+            owned = {src: data[f"own_{i}"] for i, src in enumerate(self.sources)}
+        return TileWindow(key=key, records=records, owned=owned)
+
+    def save(self) -> None:
+        doc = {"recipe_digest": self.recipe_digest, "sources": self.sources, "root": self.root,
+               "max_buildings": self.max_buildings,
+               "tiles": [{**asdict(t), "bbox": list(t.bbox), "children": list(t.children)}
+                         for t in sorted(self.tiles.values(), key=lambda t: (t.z, t.x, t.y))]}
+        tmp = self.folder / (PLAN_FILE + ".tmp")
+        tmp.write_text(json.dumps(doc, indent=1))
+        tmp.replace(self.folder / PLAN_FILE)
+
+    @classmethod
+    def load(cls, folder: Path) -> Plan | None:
+        path = folder / PLAN_FILE
+        if not path.exists():
+            return None
+        doc = json.loads(path.read_text())
+        tiles = {t["key"]: Tile(t["key"], t["z"], t["x"], t["y"], tuple(t["bbox"]), t["buildings"],
+                                tuple(t["children"])) for t in doc["tiles"]}
+        return cls(folder, doc["recipe_digest"], doc["sources"], tiles, doc["root"], doc["max_buildings"])
+
+
+def make_plan(recipe: Recipe, registry: Registry, folder: Path) -> Plan:
+    """Index the recipe's building sources and split its area into tiles; the leaves'
+    windows are written to ``folder``."""
+    tiling = recipe.tiling or {}
+    max_buildings = int(tiling.get("max_buildings", 2000))
+    max_depth = int(tiling.get("max_depth", 16))
+    margin_m = float(tiling.get("margin_m", 30.0))
+    steps = [s for s in recipe.steps if s.use == SOURCE_STEP]
+    if not steps:
+        raise VcmError(f"{recipe.path}: a tiled run splits the area by its buildings, and the recipe has no "
+                       f"{SOURCE_STEP} step")
+    indexes: list[SourceIndex] = []
+    for step in steps:
+        o = step.options
+        indexes.append(index_source(o["source"], layer=o.get("layer"), id_field=o.get("id_field"), crs=o.get("crs")))
+    sources = [str(Path(ix.path).resolve()) for ix in indexes]
+    if len(set(sources)) != len(sources):
+        raise VcmError(f"{recipe.path}: two {SOURCE_STEP} steps read the same source; a tiled run needs each "
+                       "source once")
+    inside = [_in_area(recipe, registry, ix) for ix in indexes]
+    points = np.concatenate([ix.points[keep] for ix, keep in zip(indexes, inside)])
+    which = np.concatenate([np.full(int(keep.sum()), i) for i, keep in enumerate(inside)]).astype(np.int64)
+    records = np.concatenate([ix.records[keep] for ix, keep in zip(indexes, inside)])
+    if not len(points):
+        raise VcmError(f"{recipe.path}: no building of {', '.join(Path(s).name for s in sources)} lies in the "
+                       "recipe's area, so there is nothing to tile")
+    root_box = _root_box(recipe, points)
+    tiles, members = split(points, root_box, max_buildings, max_depth)
+    folder.mkdir(parents=True, exist_ok=True)
+    trees = [shapely.STRtree(shapely.box(*ix.boxes.T)) for ix in indexes]
+    for tile in tiles.values():
+        if not tile.is_leaf:
+            continue
+        idx = members[tile.key]
+        arrays = {}
+        for i, (ix, tree) in enumerate(zip(indexes, trees)):
+            own = np.sort(records[idx][which[idx] == i])
+            near = tree.query(shapely.box(*_grown(tile.bbox, margin_m)))
+            arrays[f"own_{i}"] = own
+            arrays[f"read_{i}"] = np.union1d(own, ix.records[near])
+        np.savez(folder / f"{tile.file_stem}.npz", **arrays)
+    plan = Plan(folder, recipe.digest, sources, tiles, "0/0/0", max_buildings)
+    plan.save()
+    return plan
+
+
+def split(points: np.ndarray, box: tuple[float, float, float, float], max_buildings: int,
+          max_depth: int) -> tuple[dict[str, Tile], dict[str, np.ndarray]]:
+    """The quadtree over ``points`` (lon, lat) in ``box``, and each leaf's point indices."""
+    tiles: dict[str, Tile] = {}
+    members: dict[str, np.ndarray] = {}
+    stack = [(0, 0, 0, box, np.arange(len(points)))]
+    while stack:
+        z, x, y, (west, south, east, north), idx = stack.pop()
+        key = f"{z}/{x}/{y}"
+        if len(idx) <= max_buildings or z >= max_depth:
+            tiles[key] = Tile(key, z, x, y, (west, south, east, north), len(idx))
+            members[key] = idx
+            continue
+        mid_lon, mid_lat = (west + east) / 2.0, (south + north) / 2.0
+        quadrant = (points[idx, 0] >= mid_lon).astype(np.int64) + 2 * (points[idx, 1] >= mid_lat)
+        children = []
+        for q in range(4):
+            part = idx[quadrant == q]
+            if not len(part):
+                continue
+            east_half, north_half = q & 1, q >> 1
+            child_box = (mid_lon if east_half else west, mid_lat if north_half else south,
+                         east if east_half else mid_lon, north if north_half else mid_lat)
+            cx, cy = 2 * x + east_half, 2 * y + north_half
+            children.append(f"{z + 1}/{cx}/{cy}")
+            stack.append((z + 1, cx, cy, child_box, part))
+        tiles[key] = Tile(key, z, x, y, (west, south, east, north), len(idx), tuple(sorted(children)))
+    return tiles, members
+
+
+def _in_area(recipe: Recipe, registry: Registry, ix: SourceIndex) -> np.ndarray:
+    """Which features' owner points lie in the recipe's area (all where it names none)."""
+    keep = np.ones(len(ix.points), dtype=bool)
+    loc = recipe.location
+    if loc is None:
+        return keep
+    lon, lat = ix.points[:, 0], ix.points[:, 1]
+    if loc.bbox is not None:
+        west, south, east, north = loc.bbox
+        keep &= (lon >= west) & (lon <= east) & (lat >= south) & (lat <= north)
+    if loc.radius_m is not None:
+        origin = resolve_origin(recipe, registry)
+        if origin is not None:
+            e, n = GeoFrame(origin).lonlat_to_local(lon, lat)
+            keep &= np.hypot(e, n) <= loc.radius_m
+    return keep
+
+
+def _root_box(recipe: Recipe, points: np.ndarray) -> tuple[float, float, float, float]:
+    """The recipe's box where it gives one, else the buildings' extent (its upper edges
+    nudged out, since a tile's upper edges are open)."""
+    loc = recipe.location
+    if loc is not None and loc.bbox is not None:
+        west, south, east, north = loc.bbox
+        return (float(west), float(south), math.nextafter(float(east), math.inf),
+                math.nextafter(float(north), math.inf))
+    lo, hi = points.min(axis=0), points.max(axis=0)
+    pad = kernel.REGION_PAD_DEG
+    return float(lo[0] - pad), float(lo[1] - pad), float(hi[0] + pad), float(hi[1] + pad)
+
+
+def _grown(bbox: tuple[float, float, float, float], margin_m: float) -> tuple[float, float, float, float]:
+    west, south, east, north = bbox
+    dlat = margin_m / kernel.METRES_PER_DEGREE
+    dlon = dlat / max(math.cos(math.radians((south + north) / 2.0)), 1e-6)
+    return west - dlon, south - dlat, east + dlon, north + dlat

@@ -1,0 +1,182 @@
+"""A tiled run end to end: every building once, the same buildings as a plain run,
+placed right on the globe, valid content and tileset, resumable."""
+
+from __future__ import annotations
+
+import json
+import shutil
+import subprocess
+
+import numpy as np
+import pytest
+import trimesh
+from pyproj import Transformer
+
+from vcm_core.errors import VcmError
+from vcm_core.recipe import load_recipe
+from vcm_core.registry import Registry
+from vcm_core.run import run_recipe
+from vcm_core.testing.gltf import assert_valid_gltf, require_node_package
+from vcm_tiles.region import run_region
+
+from .conftest import property_names, tiles_of
+
+pytestmark = pytest.mark.slow
+
+
+def leaf_features(region) -> dict[str, dict]:
+    """Every building of every leaf's own GeoJSON output, by id; duplicates fail."""
+    found: dict[str, dict] = {}
+    for path in sorted((region.out / "tiles").glob("*/buildings.geojson")):
+        for f in json.loads(path.read_text())["features"]:
+            assert f["id"] not in found, f"building {f['id']} in two tiles"
+            found[f["id"]] = f
+    return found
+
+
+def test_every_building_is_in_exactly_one_leaf(region):
+    leaves = [t for t, _ in tiles_of(region.tileset) if "children" not in t]
+    names = [n for t in leaves for n in property_names(region.out / t["content"]["uri"])]
+    assert len(names) == len(set(names)) == 2500
+    assert region.report.buildings == 2500
+    assert len(leaf_features(region)) == 2500
+
+
+def test_the_tiles_hold_what_a_plain_run_builds(region, tmp_path):
+    """No gap and no clipping at tile borders: each footprint whole, where a run without tiles puts it."""
+    registry = Registry()
+    recipe = load_recipe(region.recipe, registry, out_dir=tmp_path)
+    run_recipe(recipe, registry, stream=open("/dev/null", "w"))  # noqa: SIM115
+    plain = {f["id"]: f for f in json.loads((tmp_path / "buildings.geojson").read_text())["features"]}
+    tiled = leaf_features(region)
+    assert tiled.keys() == plain.keys()
+    worst = 0.0
+    for key, f in plain.items():
+        a = np.array(f["geometry"]["coordinates"][0])
+        b = np.array(tiled[key]["geometry"]["coordinates"][0])
+        assert a.shape == b.shape
+        worst = max(worst, float(np.abs(a - b).max()))
+        assert f["properties"]["height_m"] == tiled[key]["properties"]["height_m"]
+    assert worst < 1e-7  # degrees: about a centimetre
+
+
+def test_content_is_placed_on_the_globe_where_its_buildings_are(region):
+    """Each leaf's GLB, through the tileset's composed transforms and glTF's y-up to
+    z-up turn, lands on its buildings' longitudes, latitudes and heights."""
+    to_geodetic = Transformer.from_crs("EPSG:4978", "EPSG:4979", always_xy=True)
+    features = leaf_features(region)
+    checked = 0
+    for tile, above in tiles_of(region.tileset):
+        if "children" in tile:
+            continue
+        world = np.eye(4)
+        for t in [*above, tile]:
+            world = world @ np.array(t["transform"]).reshape(4, 4).T
+        mesh = trimesh.load(region.out / tile["content"]["uri"], force="mesh")
+        gltf = np.asarray(mesh.vertices)
+        enu = np.column_stack([gltf[:, 0], -gltf[:, 2], gltf[:, 1], np.ones(len(gltf))])
+        ecef = enu @ world.T
+        lon, lat, h = to_geodetic.transform(ecef[:, 0], ecef[:, 1], ecef[:, 2])
+        names = property_names(region.out / tile["content"]["uri"])
+        rings = np.concatenate([np.array(features[n]["geometry"]["coordinates"][0]) for n in names])
+        assert lon.min() == pytest.approx(rings[:, 0].min(), abs=2e-7)
+        assert lon.max() == pytest.approx(rings[:, 0].max(), abs=2e-7)
+        assert lat.min() == pytest.approx(rings[:, 1].min(), abs=2e-7)
+        assert lat.max() == pytest.approx(rings[:, 1].max(), abs=2e-7)
+        top = max(features[n]["properties"]["height_m"] for n in names)
+        assert h.min() == pytest.approx(0.0, abs=0.1) and h.max() == pytest.approx(top, abs=0.1)
+        region_rad = tile["boundingVolume"]["region"]
+        assert np.radians(lon.min()) >= region_rad[0] and np.radians(lon.max()) <= region_rad[2]
+        assert np.radians(lat.min()) >= region_rad[1] and np.radians(lat.max()) <= region_rad[3]
+        assert h.min() >= region_rad[4] and h.max() <= region_rad[5]
+        checked += 1
+    assert checked >= 8
+
+
+def test_every_tile_content_passes_the_khronos_validator(region):
+    contents = sorted((region.out / "content").glob("*.glb"))
+    assert len(contents) == region.report.tiles
+    assert_valid_gltf(*contents)
+
+
+def test_the_tileset_follows_3d_tiles_1_1(region):
+    """The rules of the 3D Tiles 1.1 tileset schema and spec that this tileset exercises."""
+    doc = region.tileset
+    assert doc["asset"]["version"] == "1.1"
+    assert doc["geometricError"] >= doc["root"]["geometricError"] > 0
+    for tile, above in tiles_of(doc):
+        assert set(tile) <= {"boundingVolume", "geometricError", "refine", "content", "children", "transform"}
+        assert tile["refine"] in ("ADD", "REPLACE")
+        assert len(tile["transform"]) == 16 and tile["transform"][15] == 1.0
+        west, south, east, north, low, high = tile["boundingVolume"]["region"]
+        assert -np.pi <= west < east <= np.pi and -np.pi / 2 <= south < north <= np.pi / 2 and low < high
+        assert (region.out / tile["content"]["uri"]).exists()
+        if above:
+            parent = above[-1]
+            assert tile["geometricError"] <= parent["geometricError"]
+            p = parent["boundingVolume"]["region"]
+            assert p[0] <= west and p[1] <= south and east <= p[2] and north <= p[3] and p[4] <= low and high <= p[5]
+    leaves = [t for t, _ in tiles_of(doc) if "children" not in t]
+    assert all(t["geometricError"] == 0.0 for t in leaves)
+
+
+def test_parents_show_the_most_prominent_buildings_coarsened(region):
+    """A parent holds at most max_buildings of its descendants' buildings, and its
+    geometric error is at least the size of the largest one it leaves out."""
+    summaries = {p.stem: json.loads(p.read_text()) for p in (region.out / "content").glob("*.json")}
+    parents = [s for s in summaries.values() if not s["leaf"]]
+    assert parents
+    for s in parents:
+        assert 0 < s["buildings"] <= 250
+        assert s["geometric_error_m"] >= s["left_out_m"] >= 0.0
+    root = region.tileset["root"]
+    assert root["geometricError"] > 0  # 2,500 buildings do not fit 250: some are left out at the top
+
+
+def test_3d_tiles_tools_read_the_tileset_without_complaint(region, tmp_path):
+    modules = require_node_package("3d-tiles-tools", "3d-tiles-tools")
+    tool = modules / ".bin" / "3d-tiles-tools"
+    done = subprocess.run([str(tool), "convert", "-i", str(region.out / "tileset.json"), "-o",
+                           str(tmp_path / "region.3tz"), "-f"], capture_output=True, text=True, timeout=300)
+    assert done.returncode == 0, done.stderr + done.stdout
+    assert "WARN" not in done.stdout + done.stderr and "ERROR" not in done.stdout + done.stderr
+    assert (tmp_path / "region.3tz").stat().st_size > region.report.content_bytes // 2
+    done = subprocess.run([str(tool), "upgrade", "-i", str(region.out / "tileset.json"), "-o",
+                           str(tmp_path / "up" / "tileset.json"), "--targetVersion", "1.1", "-f"],
+                          capture_output=True, text=True, timeout=300)
+    assert done.returncode == 0, done.stderr + done.stdout
+    # Nothing to upgrade: the tools find it 3D Tiles 1.1 already.
+    assert json.loads((tmp_path / "up" / "tileset.json").read_text()) == region.tileset
+
+
+def test_an_interrupted_run_builds_only_the_missing_tiles(region, tmp_path):
+    copy = tmp_path / "out"
+    shutil.copytree(region.out, copy)
+    (copy / "tileset.json").unlink()
+    summaries = sorted((copy / "content").glob("*.json"))
+    leaf = next(p for p in summaries if json.loads(p.read_text())["leaf"])
+    root = copy / "content" / "0_0_0.json"
+    leaf.unlink()
+    root.unlink()
+    report = run_region(region.recipe, copy, workers=1)
+    assert report.built == 2 and report.reused == report.tiles - 2
+    assert json.loads((copy / "tileset.json").read_text()) == region.tileset
+    glb = leaf.with_suffix(".glb").name
+    assert (copy / "content" / glb).read_bytes() == (region.out / "content" / glb).read_bytes()
+
+
+def test_the_output_of_another_recipe_is_not_mixed_in(region, tmp_path):
+    copy = tmp_path / "out"
+    shutil.copytree(region.out, copy)
+    with pytest.raises(VcmError, match="holds the tiles of another recipe"):
+        run_region(region.recipe, copy, overrides=["tiling.max_buildings=400"], workers=1)
+    report = run_region(region.recipe, copy, overrides=["tiling.max_buildings=400"], workers=1, restart=True)
+    assert report.reused == 0 and report.buildings == 2500
+
+
+def test_tiles_are_byte_identical_across_runs(region, tmp_path):
+    report = run_region(region.recipe, tmp_path / "again", workers=1)
+    assert report.built == region.report.tiles
+    for path in sorted((region.out / "content").glob("*.glb")):
+        assert (tmp_path / "again" / "content" / path.name).read_bytes() == path.read_bytes(), path.name
+    assert (tmp_path / "again" / "tileset.json").read_text() == (region.out / "tileset.json").read_text()

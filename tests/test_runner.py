@@ -185,3 +185,60 @@ def test_an_outputs_steps_are_checked_before_anything_runs(tmp_path, registry):
     assert "outputs[1].steps[0].use" in text and "example.tint" in text  # the closest name
     assert "outputs[3].steps[0].with.red" in text
     assert not (tmp_path / "out").exists()
+
+
+class Borrowing(SceneGenerator):
+    """Builds boxes numbered 0-5, and tells a tile's window which are its neighbours'."""
+
+    name = "seen.borrowing"
+    params: ClassVar[Schema] = Schema()
+
+    def generate(self, scene, ctx):
+        import numpy as np
+
+        from vcm_core.scene import Node, Primitive
+
+        box = Primitive(np.array([[0, 0, 0], [1, 0, 0], [0, 1, 0]], float), np.array([[0, 1, 2]]))
+        nodes = [scene.add(Node(f"b{i}", [box], kind="building")) for i in range(6)]
+        if ctx.window is not None:
+            owned = ctx.window.owns(ctx.base_dir / "src", np.arange(6))
+            ctx.window.borrowed.extend(n for n, own in zip(nodes, owned) if not own)
+
+
+def test_a_tile_window_s_borrowed_nodes_are_taken_out_before_the_outputs(tmp_path, vcm_registry):
+    import numpy as np
+
+    from vcm_core.context import TileWindow
+    from vcm_core.testing.gltf import read_glb
+
+    class Plugin:
+        @hookimpl
+        def vcm_scene_generators(self):
+            return [Borrowing]
+
+    registry = vcm_registry("core", extra=[("borrowing", Plugin())])
+    path = tmp_path / "r.yaml"
+    path.write_text("vcm: 1\nscene: {name: t}\nsteps:\n  - use: seen.borrowing\n"
+                    "outputs:\n  - {format: glb, path: out/t.glb}\n")
+    key = str((tmp_path / "src").resolve())
+    window = TileWindow("1/0/1", records={key: np.arange(6)}, owned={key: np.array([1, 4])})
+    scene, report = run_recipe(load_recipe(path, registry), registry, stream=io.StringIO(), tty=False,
+                               allow_empty=True, window=window)
+    assert [n.name for n in scene.nodes] == ["b1", "b4"]
+    assert ("tile", 0.0, {"borrowed_from_neighbours": 4}, []) in report.entries
+    assert report.stats["nodes"] == 2
+    doc, _ = read_glb((tmp_path / "out" / "t.glb").read_bytes())
+    assert [n["name"] for n in doc["nodes"] if "mesh" in n] == ["b1", "b4"]
+
+
+def test_the_tiling_section_is_validated_with_the_recipe(tmp_path, registry):
+    from vcm_core.recipe.errors import RecipeError
+
+    path = tmp_path / "r.yaml"
+    path.write_text("vcm: 1\nscene: {name: t}\ntiling: {max_buildings: 50, margin: 3}\n"
+                    "steps:\n  - use: example.boxes\n")
+    with pytest.raises(RecipeError) as err:
+        load_recipe(path, registry)
+    assert "r.yaml:3:" in str(err.value) and "margin" in str(err.value)
+    path.write_text("vcm: 1\nscene: {name: t}\ntiling: {max_buildings: 50}\nsteps:\n  - use: example.boxes\n")
+    assert load_recipe(path, registry).tiling == {"max_buildings": 50, "margin_m": 30.0, "max_depth": 16}

@@ -4,13 +4,13 @@ workers, for the tests of the tiled run, its tileset and the browser."""
 from __future__ import annotations
 
 import json
-import struct
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 import pytest
 
+from vcm_core.testing.gltf import read_glb
 from vcm_tiles.region import RegionReport, run_region
 from vcm_tiles.synthetic import write_region
 
@@ -53,17 +53,9 @@ def region(tmp_path_factory) -> Region:
     return Region(recipe, out, run_region(recipe, out, workers=2))
 
 
-def glb_json(path: Path) -> tuple[dict, bytes]:
-    data = path.read_bytes()
-    (json_len,) = struct.unpack_from("<I", data, 12)
-    doc = json.loads(data[20:20 + json_len])
-    bin_start = 20 + json_len + 8
-    return doc, data[bin_start:]
-
-
 def property_names(path: Path) -> list[str]:
     """The ``name`` column of a content GLB's property table: its buildings."""
-    doc, blob = glb_json(path)
+    doc, blob = read_glb(path.read_bytes())
     table = doc["extensions"]["EXT_structural_metadata"]["propertyTables"][0]
     column = table["properties"]["name"]
     views = doc["bufferViews"]

@@ -207,12 +207,14 @@ def build_nodes(scene: Scene, layer: Layer, opt: dict, ctx: StepContext) -> None
                                   for p in polys_of_feature[fi]]))
         if k % step == step - 1:
             progress.advance(1)
+    borrowed = 0
     if windowed and polys_of_feature:
         built = scene.nodes[-len(polys_of_feature):]
         owned = ctx.window.owns(layer.path, [features[fi].record for fi in sorted(polys_of_feature)])
         ctx.window.borrowed.extend(node for node, own in zip(built, owned) if not own)
-        counts["buildings.borrowed_from_neighbours"] += int((~owned).sum())
-    counts["buildings"] += len(polys_of_feature)
+        borrowed = int((~owned).sum())
+        counts["buildings.borrowed_from_neighbours"] += borrowed
+    counts["buildings"] += len(polys_of_feature) - borrowed
     progress.close()
     if scene.ground is not None:  # a terrain step came first: stand the buildings on it
         from vcm_core.ground import settle

@@ -1,0 +1,73 @@
+"""The tileset in CesiumJS, in real headless Chromium (Debian's ``chromium``, driven by
+Playwright through its ``executable_path``), served by ``vcm tiles serve``'s server."""
+
+from __future__ import annotations
+
+import io
+import os
+import shutil
+
+import numpy as np
+import pytest
+
+from vcm_core.testing.gltf import require_node_package
+from vcm_tiles.serve import TileServer
+
+playwright = pytest.importorskip("playwright.sync_api", reason="Playwright is not installed (pip install playwright)")
+
+CHROMIUM = os.environ.get("VCM_CHROMIUM") or shutil.which("chromium") or shutil.which("chromium-browser")
+pytestmark = [pytest.mark.slow, pytest.mark.skipif(CHROMIUM is None, reason="Debian's chromium is not installed "
+                                                                          "(apt install chromium)")]
+#: Software WebGL (SwiftShader): the test machines have no GPU.
+ARGS = ["--use-angle=swiftshader", "--enable-unsafe-swiftshader", "--no-sandbox", "--disable-dev-shm-usage"]
+
+
+def test_cesium_streams_and_shows_the_tiles(region, tmp_path):
+    from PIL import Image
+
+    require_node_package("cesium", "CesiumJS")
+    with TileServer(region.out) as server, playwright.sync_playwright() as p:
+        browser = p.chromium.launch(executable_path=CHROMIUM, args=ARGS)
+        page = browser.new_page(viewport={"width": 1000, "height": 650})
+        errors: list[str] = []
+        page.on("pageerror", lambda e: errors.append(str(e)))
+        page.on("console", lambda m: errors.append(m.text) if m.type == "error" else None)
+        page.goto(f"{server.url}/")
+        page.wait_for_function("window.vcmTiles && (window.vcmTiles.ready || window.vcmTiles.error)",
+                               timeout=120_000)
+        state = page.evaluate("({error: window.vcmTiles.error, loaded: window.vcmTiles.loaded,"
+                              " shown: Object.keys(window.vcmTiles.shown)})")
+        shot = page.screenshot()
+        # The same view with the tileset hidden: what differs is what the tiles drew.
+        page.evaluate("window.vcmTiles.tileset.show = false")
+        page.wait_for_timeout(1000)
+        bare = page.screenshot()
+        browser.close()
+    assert state["error"] is None and not errors, (state["error"], errors)
+    asked = [r.split("?")[0] for r in server.requests]
+    assert "/tileset.json" in asked
+    glbs = {r for r in asked if r.endswith(".glb")}
+    assert len(glbs) >= 2 and all(r.startswith("/content/") for r in glbs)
+    assert len(state["shown"]) >= 2 and len(state["loaded"]) >= len(state["shown"])
+    (tmp_path / "cesium.png").write_bytes(shot)
+    def pixels(png: bytes) -> np.ndarray:
+        return np.asarray(Image.open(io.BytesIO(png)).convert("RGB")).astype(int)
+
+    drawn = np.abs(pixels(shot) - pixels(bare)).sum(axis=2) > 30
+    assert drawn.mean() > 0.005  # the buildings cover part of the view
+
+
+def test_serving_a_folder_without_a_tileset_says_what_to_do(tmp_path):
+    from vcm_core.errors import VcmError
+
+    with pytest.raises(VcmError, match="no tileset.json; build one with `vcm tiles run"):
+        TileServer(tmp_path)
+
+
+def test_without_cesium_the_server_says_how_to_install_it(region, monkeypatch, tmp_path):
+    from vcm_core.errors import VcmError
+    from vcm_tiles import serve
+
+    monkeypatch.setenv("VCM_CESIUM", str(tmp_path))
+    with pytest.raises(VcmError, match="no Cesium.js there"):
+        serve.TileServer(region.out)

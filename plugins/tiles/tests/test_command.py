@@ -1,0 +1,38 @@
+"""``vcm tiles`` as a command: its contract, and its errors at the command line."""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+from pathlib import Path
+
+from vcm_core.testing import CommandContract
+
+from .conftest import write_recipe
+
+VCM = str(Path(sys.executable).with_name("vcm"))
+
+
+class TestTilesCommand(CommandContract):
+    command = "tiles"
+
+
+def test_a_bad_tiling_option_is_named_with_its_line(tmp_path):
+    recipe = write_recipe(tmp_path, 10, 5)
+    recipe.write_text(recipe.read_text().replace("max_buildings: 5", "max_buildings: 0"))
+    done = subprocess.run([VCM, "tiles", "run", str(recipe), "--out", str(tmp_path / "out")],
+                          capture_output=True, text=True, timeout=120)
+    assert done.returncode == 1
+    assert "region.yaml:3:" in done.stderr and "==> At key: tiling.max_buildings" in done.stderr
+    assert "Traceback" not in done.stderr
+    assert not (tmp_path / "out").exists()
+
+
+def test_the_run_report_sums_the_tiles(tmp_path):
+    recipe = write_recipe(tmp_path, 400, 100)
+    done = subprocess.run([VCM, "tiles", "run", str(recipe), "--out", str(tmp_path / "out"), "--workers", "1"],
+                          capture_output=True, text=True, timeout=300)
+    assert done.returncode == 0, done.stderr[-2000:]
+    assert "buildings 400" in done.stdout
+    assert "gis.buildings: buildings " in done.stdout and " 400\n" in done.stdout
+    assert "tiles (400 buildings)" in done.stderr  # the progress counts tiles and buildings

@@ -154,6 +154,9 @@ def _run_configure(p: argparse.ArgumentParser) -> None:
     p.add_argument("--report-json", type=Path, default=None, help="also write the run report as JSON")
     p.add_argument("--allow-empty", action="store_true",
                    help="write the outputs even when the steps added nothing to draw")
+    p.add_argument("--tiles", type=Path, default=None, metavar="DIR",
+                   help="build the area tile by tile into DIR, a 3D Tiles tileset (the vcm-tiles plugin's "
+                        "`vcm tiles run RECIPE --out DIR`, with its defaults)")
 
 
 def _run_run(args: argparse.Namespace) -> int:
@@ -163,7 +166,12 @@ def _run_run(args: argparse.Namespace) -> int:
     from vcm_core.run import gc_paused, run_recipe
 
     registry = _registry(args)
+    if args.tiles is not None:
+        return _run_tiled(args, registry)
     recipe = load_recipe(args.recipe, registry, args.overrides, out_dir=args.out_dir)
+    if recipe.tiling is not None:
+        print(f"vcm: note: {args.recipe} has a tiling section; `vcm run` builds it whole, "
+              "`vcm run --tiles DIR` tile by tile", file=sys.stderr)
     if args.report_json is not None:
         problem = destination_problem(args.report_json)
         if problem is not None:
@@ -175,6 +183,25 @@ def _run_run(args: argparse.Namespace) -> int:
     if args.report_json:
         write_bytes_atomic(args.report_json, json.dumps(report.as_dict(), indent=2).encode())
     return 0
+
+
+def _run_tiled(args: argparse.Namespace, registry) -> int:
+    """``vcm run --tiles DIR``: handed to the ``tiles`` command of the plugin that has one."""
+    from vcm_core.errors import VcmError
+
+    if "tiles" not in registry.commands:
+        raise VcmError("--tiles needs the vcm-tiles plugin, which is not installed (pip install vcm-tiles)")
+    if args.out_dir is not None or args.allow_empty:
+        raise VcmError("--tiles writes everything under its own DIR; leave out -o and --allow-empty")
+    entry = registry.commands["tiles"][1]
+    parser = argparse.ArgumentParser(prog="vcm tiles")
+    entry.configure(parser)
+    argv = ["run", str(args.recipe), "--out", str(args.tiles)]
+    for override in args.overrides:
+        argv += ["--set", override]
+    if args.report_json is not None:
+        argv += ["--report-json", str(args.report_json)]
+    return entry.run(parser.parse_args(argv))
 
 
 COMMANDS = [

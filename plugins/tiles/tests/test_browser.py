@@ -11,49 +11,32 @@ import numpy as np
 import pytest
 
 from vcm_core.testing.gltf import require_node_package
-from vcm_tiles.serve import TileServer
+from vcm_tiles.serve import TileServer, snapshot
 
 playwright = pytest.importorskip("playwright.sync_api", reason="Playwright is not installed (pip install playwright)")
 
 CHROMIUM = os.environ.get("VCM_CHROMIUM") or shutil.which("chromium") or shutil.which("chromium-browser")
 pytestmark = [pytest.mark.slow, pytest.mark.skipif(CHROMIUM is None, reason="Debian's chromium is not installed "
                                                                           "(apt install chromium)")]
-#: Software WebGL (SwiftShader): the test machines have no GPU.
-ARGS = ["--use-angle=swiftshader", "--enable-unsafe-swiftshader", "--no-sandbox", "--disable-dev-shm-usage"]
 
 
 def test_cesium_streams_and_shows_the_tiles(region, tmp_path):
     from PIL import Image
 
     require_node_package("cesium", "CesiumJS")
-    with TileServer(region.out) as server, playwright.sync_playwright() as p:
-        browser = p.chromium.launch(executable_path=CHROMIUM, args=ARGS)
-        page = browser.new_page(viewport={"width": 1000, "height": 650})
-        errors: list[str] = []
-        page.on("pageerror", lambda e: errors.append(str(e)))
-        page.on("console", lambda m: errors.append(m.text) if m.type == "error" else None)
-        page.goto(f"{server.url}/")
-        page.wait_for_function("window.vcmTiles && (window.vcmTiles.ready || window.vcmTiles.error)",
-                               timeout=120_000)
-        state = page.evaluate("({error: window.vcmTiles.error, loaded: window.vcmTiles.loaded,"
-                              " shown: Object.keys(window.vcmTiles.shown)})")
-        shot = page.screenshot()
-        # The same view with the tileset hidden: what differs is what the tiles drew.
-        page.evaluate("window.vcmTiles.tileset.show = false")
-        page.wait_for_timeout(1000)
-        bare = page.screenshot()
-        browser.close()
-    assert state["error"] is None and not errors, (state["error"], errors)
-    asked = [r.split("?")[0] for r in server.requests]
+    shot = snapshot(region.out, width=1000, height=650, chromium=CHROMIUM, with_bare=True)
+    assert not shot.errors, shot.errors
+    asked = [r.split("?")[0] for r in shot.requests]
     assert "/tileset.json" in asked
     glbs = {r for r in asked if r.endswith(".glb")}
     assert len(glbs) >= 2 and all(r.startswith("/content/") for r in glbs)
-    assert len(state["shown"]) >= 2 and len(state["loaded"]) >= len(state["shown"])
-    (tmp_path / "cesium.png").write_bytes(shot)
+    assert len(shot.shown) >= 2 and len(shot.loaded) >= len(shot.shown)
+    (tmp_path / "cesium.png").write_bytes(shot.png)
+
     def pixels(png: bytes) -> np.ndarray:
         return np.asarray(Image.open(io.BytesIO(png)).convert("RGB")).astype(int)
 
-    drawn = np.abs(pixels(shot) - pixels(bare)).sum(axis=2) > 30
+    drawn = np.abs(pixels(shot.png) - pixels(shot.bare_png)).sum(axis=2) > 30
     assert drawn.mean() > 0.005  # the buildings cover part of the view
 
 

@@ -36,3 +36,14 @@ def test_the_run_report_sums_the_tiles(tmp_path):
     assert "buildings 400" in done.stdout
     assert "gis.buildings: buildings " in done.stdout and " 400\n" in done.stdout
     assert "tiles (400 buildings)" in done.stderr  # the progress counts tiles and buildings
+
+
+def test_vcm_run_with_tiles_hands_the_recipe_to_the_tiler(tmp_path):
+    recipe = write_recipe(tmp_path, 300, 100)
+    done = subprocess.run([VCM, "run", str(recipe), "--tiles", str(tmp_path / "out"),
+                           "--set", "tiling.max_buildings=150"], capture_output=True, text=True, timeout=300)
+    assert done.returncode == 0, done.stderr[-2000:]
+    assert (tmp_path / "out" / "tileset.json").exists() and "buildings 300" in done.stdout
+    plain = subprocess.run([VCM, "run", str(recipe), "-o", str(tmp_path / "plain")], capture_output=True,
+                           text=True, timeout=300)
+    assert plain.returncode == 0 and "has a tiling section" in plain.stderr

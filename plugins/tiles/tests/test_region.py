@@ -180,3 +180,23 @@ def test_tiles_are_byte_identical_across_runs(region, tmp_path):
     for path in sorted((region.out / "content").glob("*.glb")):
         assert (tmp_path / "again" / "content" / path.name).read_bytes() == path.read_bytes(), path.name
     assert (tmp_path / "again" / "tileset.json").read_text() == (region.out / "tileset.json").read_text()
+
+
+def test_the_region_recipe_tiles_the_embedded_helsinki_extract(tmp_path):
+    """recipes/region.yaml: the sample extract's buildings, roofs included, once each."""
+    from pathlib import Path
+
+    root = Path(__file__).resolve().parents[3]
+    recipe = root / "recipes" / "region.yaml"
+    if not (root / "recipes" / "data" / "helsinki.osm.pbf").exists():
+        pytest.skip("the sample extract is not fetched (vcm gis fetch-sample)")
+    report = run_region(recipe, tmp_path / "out", workers=2)
+    registry = Registry()
+    scene, _ = run_recipe(load_recipe(recipe, registry, out_dir=tmp_path / "plain"), registry,
+                          stream=open("/dev/null", "w"))  # noqa: SIM115
+    plain = sorted(n.name for n in scene.nodes if n.kind == "building")
+    tileset = json.loads((tmp_path / "out" / "tileset.json").read_text())
+    tiled = sorted(n for t, _ in tiles_of(tileset) if "children" not in t
+                   for n in property_names(tmp_path / "out" / t["content"]["uri"]))
+    assert tiled == plain and report.buildings == len(plain) > 400
+    assert report.leaves > 4 and report.counts["building_creator.roofs: roof.gabled"] > 300

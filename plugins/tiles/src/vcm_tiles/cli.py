@@ -29,9 +29,26 @@ def _configure(p: argparse.ArgumentParser) -> None:
     s.add_argument("out", type=Path, help="the folder vcm tiles run wrote")
     s.add_argument("--host", default="127.0.0.1")
     s.add_argument("--port", type=int, default=8765)
+    s.add_argument("--screenshot", type=Path, default=None, metavar="PNG",
+                   help="instead of serving, take the page's picture in headless Chromium and write it")
+    s.add_argument("--size", default="1200x750", help="the picture's width x height in pixels")
 
 
 def _run(args: argparse.Namespace) -> int:
+    if args.action == "serve" and args.screenshot is not None:
+        from vcm_core.atomic import write_bytes_atomic
+        from vcm_core.errors import VcmError
+        from vcm_tiles.serve import snapshot
+
+        width, _, height = args.size.partition("x")
+        if not (width.isdigit() and height.isdigit()):
+            raise VcmError(f"--size {args.size!r}: give WIDTHxHEIGHT, e.g. 1200x750")
+        shot = snapshot(args.out, width=int(width), height=int(height))
+        if shot.errors:
+            raise VcmError("the page failed: " + "; ".join(shot.errors[:3]))
+        write_bytes_atomic(args.screenshot, shot.png)
+        print(f"wrote {args.screenshot} ({len(shot.shown)} tiles shown)", file=sys.stderr)
+        return 0
     if args.action == "serve":
         from vcm_tiles.serve import TileServer
 

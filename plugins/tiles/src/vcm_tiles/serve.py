@@ -10,7 +10,9 @@ from __future__ import annotations
 
 import functools
 import os
+import shutil
 import threading
+from dataclasses import dataclass, field
 from http.server import SimpleHTTPRequestHandler, ThreadingHTTPServer
 from importlib import resources
 from pathlib import Path
@@ -99,3 +101,59 @@ class TileServer:
 
     def __exit__(self, *exc: object) -> None:
         self.stop()
+
+
+#: Software WebGL (SwiftShader), for machines without a GPU.
+CHROMIUM_ARGS = ["--use-angle=swiftshader", "--enable-unsafe-swiftshader", "--no-sandbox", "--disable-dev-shm-usage"]
+
+
+@dataclass
+class Snapshot:
+    """What the page showed: its picture (and the same view without the tiles, when
+    asked for), the tiles CesiumJS loaded and showed, the paths the server was asked
+    for, and the page's errors."""
+
+    png: bytes
+    bare_png: bytes | None
+    loaded: list[str]
+    shown: list[str]
+    requests: list[str]
+    errors: list[str] = field(default_factory=list)
+
+
+def snapshot(tiles: Path, *, width: int = 1200, height: int = 750, chromium: str | None = None,
+             with_bare: bool = False, timeout_s: float = 120.0) -> Snapshot:
+    """Serve ``tiles``, open the page in headless Chromium (Playwright, driving the
+    browser at ``chromium`` or Debian's ``chromium``), wait until every tile of the view
+    has loaded, and take its picture."""
+    try:
+        from playwright.sync_api import sync_playwright
+    except ImportError:
+        raise VcmError("a picture needs Playwright (pip install playwright) and Chromium") from None
+    chromium = (chromium or os.environ.get("VCM_CHROMIUM") or shutil.which("chromium")
+                or shutil.which("chromium-browser"))
+    if chromium is None:
+        raise VcmError("a picture needs Chromium (Debian: apt install chromium), or VCM_CHROMIUM naming one")
+    errors: list[str] = []
+    with TileServer(tiles) as server, sync_playwright() as p:
+        browser = p.chromium.launch(executable_path=chromium, args=CHROMIUM_ARGS)
+        try:
+            page = browser.new_page(viewport={"width": width, "height": height})
+            page.on("pageerror", lambda e: errors.append(str(e)))
+            page.on("console", lambda m: errors.append(m.text) if m.type == "error" else None)
+            page.goto(f"{server.url}/")
+            page.wait_for_function("window.vcmTiles && (window.vcmTiles.ready || window.vcmTiles.error)",
+                                   timeout=timeout_s * 1000)
+            state = page.evaluate("({error: window.vcmTiles.error, loaded: window.vcmTiles.loaded,"
+                                  " shown: Object.keys(window.vcmTiles.shown)})")
+            if state["error"]:
+                errors.append(state["error"])
+            png = page.screenshot()
+            bare = None
+            if with_bare:  # the same view with the tileset hidden: what differs is what the tiles drew
+                page.evaluate("window.vcmTiles.tileset.show = false")
+                page.wait_for_timeout(1000)
+                bare = page.screenshot()
+        finally:
+            browser.close()
+    return Snapshot(png, bare, state["loaded"], state["shown"], list(server.requests), errors)

@@ -20,7 +20,7 @@ echo "installing vcm-core and $plugins plugin(s) into .venv" >&2
 .venv/bin/python -m pip install --quiet --disable-pip-version-check "${editables[@]}"
 
 if command -v npm >/dev/null 2>&1; then
-  echo "installing the Node test tools (npm gltf-validator, three, @vladmandic/face-api)" >&2
+  echo "installing the Node tools (npm gltf-validator, three, @vladmandic/face-api, cesium, 3d-tiles-tools)" >&2
   npm install --silent
   # The chat's web page loads three.js from the chat server itself, copied in here.
   .venv/bin/python -m vcm_chat.vendor

@@ -47,3 +47,20 @@ def test_vcm_run_with_tiles_hands_the_recipe_to_the_tiler(tmp_path):
     plain = subprocess.run([VCM, "run", str(recipe), "-o", str(tmp_path / "plain")], capture_output=True,
                            text=True, timeout=300)
     assert plain.returncode == 0 and "has a tiling section" in plain.stderr
+
+
+def test_a_tile_that_fails_fails_the_run_with_the_step_s_own_message(tmp_path):
+    """The shapefile's .dbf gone after planning: the tiles' error names it, and no tileset is written."""
+    from vcm_core.errors import VcmError
+    from vcm_tiles.region import prepare, run_region
+
+    recipe = write_recipe(tmp_path, 200, 100)
+    prepare(recipe, tmp_path / "out", [])
+    (tmp_path / "region.dbf").unlink()
+    try:
+        run_region(recipe, tmp_path / "out", workers=1)
+    except VcmError as exc:
+        assert "region.shp" in str(exc) and "region.dbf" in str(exc)
+    else:
+        raise AssertionError("the run did not fail")
+    assert not (tmp_path / "out" / "tileset.json").exists()

@@ -16,6 +16,7 @@ import resource
 import time
 from pathlib import Path
 
+from vcm_core.errors import VcmError
 from vcm_core.recipe import load_recipe
 from vcm_core.recipe.model import LocationQuery
 from vcm_core.registry import Registry
@@ -38,6 +39,9 @@ class Job:
     overrides: tuple[str, ...]
     out: str
     key: str
+    #: The plan's recipe digest: a worker that outlives a run (on a shared cluster)
+    #: reloads the plan when it changes.
+    digest: str
 
 
 @functools.lru_cache(maxsize=1)
@@ -46,9 +50,10 @@ def _registry() -> Registry:
 
 
 @functools.lru_cache(maxsize=4)
-def _plan(out: str) -> Plan:
+def _plan(out: str, digest: str) -> Plan:
     plan = Plan.load(Path(out) / PLAN)
-    assert plan is not None, f"{out}: no tile plan"
+    if plan is None or plan.recipe_digest != digest:
+        raise VcmError(f"{out}: its tile plan is gone or was replaced while the run went on")
     return plan
 
 
@@ -65,7 +70,7 @@ def build_leaf(job: Job) -> dict:
     """Run the recipe on one leaf's window; write its content, its candidates and its summary."""
     started = time.perf_counter()
     out = Path(job.out)
-    plan = _plan(job.out)
+    plan = _plan(job.out, job.digest)
     tile = plan.tiles[job.key]
     registry = _registry()
     recipe = load_recipe(job.recipe, registry, list(job.overrides), out_dir=out / OUTPUTS / tile.file_stem)
@@ -99,7 +104,7 @@ def build_parent(job: Job) -> dict:
     """Gather the children's candidates, keep the most prominent, write the coarse content."""
     started = time.perf_counter()
     out = Path(job.out)
-    plan = _plan(job.out)
+    plan = _plan(job.out, job.digest)
     tile = plan.tiles[job.key]
     children = [plan.tiles[k] for k in tile.children]
     summaries = [tc.json.loads(summary_path(out, c).read_text()) for c in children]

@@ -81,7 +81,7 @@ def _client(scheduler: str | None, workers: int):
         return
     n = workers or os.cpu_count() or 1
     with LocalCluster(n_workers=n, threads_per_worker=1, processes=True, dashboard_address=None,
-                      silence_logs=logging.ERROR) as cluster, Client(cluster) as client:
+                      silence_logs=logging.CRITICAL) as cluster, Client(cluster) as client:
         yield client, n
 
 
@@ -141,7 +141,7 @@ def _run_level(client, task, level, plan, recipe, overrides, out, summaries, pro
 
     if not level:
         return
-    jobs = [build.Job(recipe, tuple(overrides), str(out), t.key) for t in level]
+    jobs = [build.Job(recipe, tuple(overrides), str(out), t.key, plan.recipe_digest) for t in level]
     keys = [f"{task.__name__}-{plan.recipe_digest[:12]}-{t.file_stem}" for t in level]
     futures = client.map(task, jobs, key=keys, retries=RETRIES, pure=False)
     buildings = 0

@@ -121,13 +121,13 @@ def test_the_tileset_follows_3d_tiles_1_1(region):
 
 
 def test_parents_show_the_most_prominent_buildings_coarsened(region):
-    """A parent holds at most max_buildings of its descendants' buildings, and its
-    geometric error is at least the size of the largest one it leaves out."""
+    """A parent holds at most a quarter of max_buildings of its descendants' buildings,
+    and its geometric error is at least the size of the largest one it leaves out."""
     summaries = {p.stem: json.loads(p.read_text()) for p in (region.out / "content").glob("*.json")}
     parents = [s for s in summaries.values() if not s["leaf"]]
     assert parents
     for s in parents:
-        assert 0 < s["buildings"] <= 250
+        assert 0 < s["buildings"] <= 250 // 4
         assert s["geometric_error_m"] >= s["left_out_m"] >= 0.0
     root = region.tileset["root"]
     assert root["geometricError"] > 0  # 2,500 buildings do not fit 250: some are left out at the top

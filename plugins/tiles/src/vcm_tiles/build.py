@@ -57,6 +57,11 @@ def _plan(out: str, digest: str) -> Plan:
     return plan
 
 
+def parent_budget(plan: Plan) -> int:
+    """How many buildings a parent holds, and each child offers it."""
+    return max(plan.max_buildings // kernel.PARENT_SHARE, 1)
+
+
 def summary_path(out: Path, tile: Tile) -> Path:
     return out / CONTENT / f"{tile.file_stem}.json"
 
@@ -87,8 +92,7 @@ def build_leaf(job: Job) -> dict:
     stem = out / CONTENT / tile.file_stem
     if glb is not None:
         tc.write_atomic(stem.with_suffix(".glb"), glb)
-    budget = max(plan.max_buildings // kernel.CHILDREN_PER_PARENT, 1)
-    tc.leaf_candidates(scene, budget).save(stem.with_suffix(".candidates.npz"))
+    tc.leaf_candidates(scene, parent_budget(plan)).save(stem.with_suffix(".candidates.npz"))
     summary = {
         "key": tile.key, "leaf": True, "buildings": len(tc.buildings_of(scene)),
         "triangles": scene.stats()["triangles"], "content": f"{CONTENT}/{tile.file_stem}.glb" if glb else None,
@@ -109,15 +113,14 @@ def build_parent(job: Job) -> dict:
     children = [plan.tiles[k] for k in tile.children]
     summaries = [tc.json.loads(summary_path(out, c).read_text()) for c in children]
     merged = tc.merge([tc.Candidates.load(out / CONTENT / f"{c.file_stem}.candidates.npz") for c in children])
-    chosen = merged.best(plan.max_buildings)
+    chosen = tc.coarsened(merged.best(parent_budget(plan)))
     materials = {m["id"]: m for s in summaries for m in s["materials"]}
     lon, lat = tile.centre
     glb = tc.parent_glb(chosen, (lon, lat), [materials[k] for k in sorted(materials)], f"tile {tile.key}")
     stem = out / CONTENT / tile.file_stem
     if glb is not None:
         tc.write_atomic(stem.with_suffix(".glb"), glb)
-    budget = max(plan.max_buildings // kernel.CHILDREN_PER_PARENT, 1)
-    chosen.best(budget).save(stem.with_suffix(".candidates.npz"))
+    chosen.save(stem.with_suffix(".candidates.npz"))
     reduction = float(chosen.error_m.max()) if len(chosen) else 0.0
     error = max([chosen.left_out_m, reduction] + [s["geometric_error_m"] for s in summaries])
     regions = [s["region"] for s in summaries if s["region"]]

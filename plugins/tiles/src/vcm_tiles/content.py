@@ -7,7 +7,8 @@ A parent's content is a coarser view of its children: the most prominent of thei
 buildings (by the diagonal of their boxes), each at the Polygon Reductor's coarsest
 level; its geometric error is the larger of the reductor's measured error for those
 and the size of the largest building it leaves out. Buildings travel up the tree in
-ECEF, so that each parent lays them out exactly in its own frame.
+ECEF, so that each parent lays them out exactly in its own frame; a leaf offers its
+full meshes, and a building is coarsened once, by the first parent that keeps it.
 """
 
 from __future__ import annotations
@@ -20,6 +21,7 @@ import numpy as np
 
 from vcm_core.export.gltf_scene import build
 from vcm_core.scene import SKY_KIND, Material, Node, Primitive, Scene
+from vcm_polygon_reductor import kernel as reductor_kernel
 from vcm_polygon_reductor.reduce import KindOptions, reduce_node
 from vcm_tiles import kernel
 from vcm_tiles.ecef import enu_to_ecef, to_ecef
@@ -27,6 +29,8 @@ from vcm_tiles.ecef import enu_to_ecef, to_ecef
 #: A box bigger than any region: the merged layout then makes one tile of the content.
 ONE_TILE_M = 1e9
 _COARSEST = KindOptions(solid=True, building=True)
+#: The first eccentricity squared of WGS 84: latitude from ECEF, near the surface.
+_E2_APPROX = kernel.WGS84_F * (2.0 - kernel.WGS84_F)
 
 
 @dataclass
@@ -36,7 +40,7 @@ class Candidates:
     names: np.ndarray  # (b,) str
     heights: np.ndarray  # (b,) m
     prominence: np.ndarray  # (b,) m: the diagonal of each building's box
-    error_m: np.ndarray  # (b,) m: the reductor's measured deviation of the coarse mesh
+    error_m: np.ndarray  # (b,) m: the reductor's measured deviation of the coarse mesh; NaN: not coarsened yet
     vertex_ends: np.ndarray  # (b,) cumulative vertex counts
     face_ends: np.ndarray  # (b,) cumulative face counts
     positions: np.ndarray  # (v, 3) ECEF float64
@@ -111,35 +115,82 @@ def buildings_of(scene: Scene) -> list[Node]:
     return [n for n in scene.nodes if n.kind == "building" and n.primitives]
 
 
-def leaf_candidates(scene: Scene, budget: int) -> Candidates:
-    """The ``budget`` most prominent buildings of a leaf's scene, coarsened, in ECEF."""
+def leaf_candidates(scene: Scene, offer: int) -> Candidates:
+    """The ``offer`` most prominent buildings of a leaf's scene, in ECEF, as they are."""
     nodes = buildings_of(scene)
     if not nodes or scene.frame is None:
         return Candidates.empty()
     prominence = np.array([_diagonal(n) for n in nodes])
     order = np.lexsort((np.array([n.name for n in nodes]), -prominence))
-    keep = np.sort(order[:budget])
-    left_out = float(prominence[order[budget:]].max()) if len(order) > budget else 0.0
-    names, heights, errors, positions, faces, materials, vcount, fcount = [], [], [], [], [], [], [], []
-    origin_h = scene.frame.origin.height
-    for i in keep:
-        node = nodes[int(i)]
-        reduced = reduce_node(node, _COARSEST)
-        prims = reduced.primitives(0)
-        verts = np.concatenate([p.vertices for p in prims]) + np.asarray(node.translation)
-        base = np.cumsum([0] + [len(p.vertices) for p in prims])[:-1]
-        lon, lat = scene.frame.local_to_lonlat(verts[:, 0], verts[:, 1])
-        positions.append(to_ecef(lon, lat, verts[:, 2] + origin_h))
-        faces.append(np.concatenate([p.faces.astype(np.int64) + b for p, b in zip(prims, base)]))
-        materials.append(np.concatenate([np.full(len(p.faces), p.material) for p in prims]))
-        names.append(node.name)
-        heights.append(float(node.metadata.get("height_m", verts[:, 2].max())))
-        errors.append(float(reduced.record.error_m[0]))
-        vcount.append(len(verts))
-        fcount.append(len(faces[-1]))
-    return Candidates(np.array(names, dtype=str), np.array(heights), prominence[keep], np.array(errors),
-                      np.cumsum(vcount).astype(np.int64), np.cumsum(fcount).astype(np.int64),
-                      np.concatenate(positions), np.concatenate(faces), np.concatenate(materials), left_out)
+    keep = np.sort(order[:offer])
+    left_out = float(prominence[order[offer:]].max()) if len(order) > offer else 0.0
+    meshes = [_mesh(nodes[int(i)]) for i in keep]
+    verts = np.concatenate([m[0] for m in meshes])
+    lon, lat = scene.frame.local_to_lonlat(verts[:, 0], verts[:, 1])
+    return Candidates(np.array([nodes[int(i)].name for i in keep], dtype=str),
+                      np.array([float(nodes[int(i)].metadata.get("height_m", np.ptp(m[0][:, 2])))
+                                for i, m in zip(keep, meshes)]),
+                      prominence[keep], np.full(len(keep), np.nan),
+                      np.cumsum([len(m[0]) for m in meshes]).astype(np.int64),
+                      np.cumsum([len(m[1]) for m in meshes]).astype(np.int64),
+                      to_ecef(lon, lat, verts[:, 2] + scene.frame.origin.height),
+                      np.concatenate([m[1] for m in meshes]), np.concatenate([m[2] for m in meshes]), left_out)
+
+
+def _mesh(node: Node) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """A node's triangles as one mesh: vertices (scene frame), faces, material per face."""
+    verts = np.concatenate([p.vertices for p in node.primitives]) + np.asarray(node.translation)
+    base = np.cumsum([0] + [len(p.vertices) for p in node.primitives])[:-1]
+    faces = np.concatenate([p.faces.astype(np.int64) + b for p, b in zip(node.primitives, base)])
+    materials = np.concatenate([np.full(len(p.faces), p.material, dtype=np.int64) for p in node.primitives])
+    return verts, faces, materials
+
+
+def coarsened(c: Candidates) -> Candidates:
+    """Every building at the Polygon Reductor's coarsest level, reduced in its own
+    east-north-up frame (the reductor's building rules read z as up); those coarsened
+    already are kept as they are."""
+    pieces, errors = [], c.error_m.copy()
+    for i in range(len(c)):
+        positions, faces, materials = c.building(i)
+        if not np.isnan(errors[i]):
+            pieces.append((positions, faces, materials))
+            continue
+        if already_coarsest(positions):
+            errors[i] = 0.0
+            pieces.append((positions, faces, materials))
+            continue
+        centre = positions.mean(axis=0)
+        frame = _enu_at(centre)
+        local = (positions - centre) @ frame
+        prims = [Primitive(local, faces[materials == m].astype(np.uint32), int(m)) for m in np.unique(materials)]
+        reduced = reduce_node(Node(str(c.names[i]), prims, kind="building"), _COARSEST)
+        verts, new_faces, new_materials = _mesh(Node("", reduced.primitives(0)))
+        errors[i] = float(reduced.record.error_m[0])
+        pieces.append((verts @ frame.T + centre, new_faces, new_materials))
+    return Candidates(c.names, c.heights, c.prominence, errors,
+                      np.cumsum([len(p[0]) for p in pieces]).astype(np.int64),
+                      np.cumsum([len(p[1]) for p in pieces]).astype(np.int64),
+                      np.concatenate([p[0] for p in pieces]) if pieces else np.zeros((0, 3)),
+                      np.concatenate([p[1] for p in pieces]) if pieces else np.zeros((0, 3), np.int64),
+                      np.concatenate([p[2] for p in pieces]) if pieces else np.zeros(0, np.int64), c.left_out_m)
+
+
+def already_coarsest(positions: np.ndarray) -> bool:
+    """A speed helper: a building of no more distinct corners than the reductor's floor
+    (a quadrilateral prism, ``MIN_CORNERS`` at its base and as many above) has nothing
+    the reductor may collapse, and is its own coarsest level (error 0)."""
+    return len(np.unique(np.round(positions, 4), axis=0)) <= 2 * reductor_kernel.MIN_CORNERS
+
+
+def _enu_at(ecef: np.ndarray) -> np.ndarray:
+    """The rotation whose columns are east, north and up at an ECEF point."""
+    x, y, z = ecef
+    lon = np.arctan2(y, x)
+    lat = np.arctan2(z, np.hypot(x, y) * (1.0 - _E2_APPROX))
+    return np.array([[-np.sin(lon), -np.sin(lat) * np.cos(lon), np.cos(lat) * np.cos(lon)],
+                     [np.cos(lon), -np.sin(lat) * np.sin(lon), np.cos(lat) * np.sin(lon)],
+                     [0.0, np.cos(lat), np.sin(lat)]])
 
 
 def _diagonal(node: Node) -> float:

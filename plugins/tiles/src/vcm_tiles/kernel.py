@@ -7,9 +7,9 @@ WGS84_F = 1.0 / 298.257223563
 #: Metres per degree of latitude (a mean; margins only need it roughly).
 METRES_PER_DEGREE = 111_320.0
 
-#: A parent tile shows at most this share of its children's combined budget from each
-#: child: the most prominent buildings of each, so four children fill one parent.
-CHILDREN_PER_PARENT = 4
+#: A parent tile holds at most ``max_buildings // PARENT_SHARE`` buildings, the most
+#: prominent of its children's; each child offers that many of its own.
+PARENT_SHARE = 4
 
 #: Padding of a tile's bounding region beyond its content: heights (m) and degrees.
 REGION_PAD_M = 1.0

@@ -6,14 +6,17 @@
   (``vcm_tiles.synthetic``), the same generator at ``--also`` buildings (to show that
   the memory per worker does not grow with the region), and the largest real
   sources in ``../shared/data``: the Helsinki OpenStreetMap extract and the
-  Washington DC shapefile. Buildings are extruded boxes with their heights
-  (``gis.buildings``), tiled at ``max_buildings: 2000``.
+  Washington DC shapefile. Buildings are extruded with their heights
+  (``gis.buildings``), tiled at ``max_buildings: 2000`` (100 for the real sources,
+  which are small: a few thousand buildings).
 - **Peers**: the ideal two-worker speed-up (2x) for the ratio of 1 to 2 workers, and a
   plain ``vcm run`` of the same recipe (one process, one GLB) for time and memory, up
   to ``--plain-limit`` buildings.
 - Every run is a fresh process into a fresh folder; the figures are medians of
   ``--repeat`` runs. Peak memory per worker is the largest peak resident set of any
-  worker process (``ru_maxrss``), as each tile's summary records it.
+  worker process (Linux's ``VmHWM``), as each tile's summary records it; the
+  planner's (the ``vcm tiles run`` process, which indexes every building) is shown
+  apart.
 """
 
 from __future__ import annotations
@@ -33,23 +36,23 @@ VCM = str(Path(sys.executable).with_name("vcm"))
 RECIPE = """\
 vcm: 1
 scene: {{name: {name}}}
-tiling: {{max_buildings: 2000, margin_m: 30}}
+tiling: {{max_buildings: {max_buildings}, margin_m: 30}}
 steps:
   - use: gis.buildings
     with: {{source: {source}{extra}}}
 """
 
 
-def recipe(folder: Path, name: str, source: Path, extra: str = "") -> Path:
+def recipe(folder: Path, name: str, source: Path, extra: str = "", max_buildings: int = 2000) -> Path:
     path = folder / f"{name}.yaml"
-    path.write_text(RECIPE.format(name=name, source=source, extra=extra))
+    path.write_text(RECIPE.format(name=name, source=source, extra=extra, max_buildings=max_buildings))
     return path
 
 
 def plain_recipe(folder: Path, tiled: Path) -> Path:
     """The same recipe run whole, writing one GLB."""
     path = tiled.with_name(tiled.stem + "-plain.yaml")
-    text = tiled.read_text().replace("tiling: {max_buildings: 2000, margin_m: 30}\n", "")
+    text = "".join(line for line in tiled.read_text().splitlines(keepends=True) if not line.startswith("tiling:"))
     path.write_text(text + "outputs:\n  - {format: glb, path: plain.glb, with: {layout: merged}}\n")
     return path
 
@@ -79,7 +82,8 @@ def tiled(path: Path, workers: int, scratch: Path) -> dict:
     report = json.loads(report_path.read_text())
     subprocess.run(["rm", "-rf", str(out)], check=True)
     return {"wall_s": wall, "tiles": report["tiles"], "buildings": report["buildings"],
-            "worker_peak_mb": max(report["peak_rss_mb_per_worker"].values()), "main_peak_mb": main_mb,
+            "worker_peak_mb": max(report["peak_rss_mb_per_worker"].values()),
+            "planner_peak_mb": report["planner_peak_mb"], "all_peak_mb": main_mb,
             "content_mb": report["content_bytes"] / 1e6}
 
 
@@ -139,16 +143,17 @@ def main() -> None:
                 source = shared / rel
                 if source.exists():
                     count = len(index_source(source).records)
-                    rows.append(measure(name, recipe(scratch, name.replace(" ", "_"), source), count, args, scratch))
+                    rows.append(measure(name, recipe(scratch, name.replace(" ", "_"), source, max_buildings=100),
+                                        count, args, scratch))
     print()
     print("| region | buildings | tiles | 1 worker s | 2 workers s | speed-up (ideal 2x) | tiles/s (2 w) "
-          "| peak MB/worker | plain `vcm run` s | plain peak MB |")
-    print("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|")
+          "| peak MB/worker | planner peak MB | plain `vcm run` s | plain peak MB |")
+    print("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|")
     for r in rows:
         p = r.get("plain", {})
         print(f"| {r['region']} | {r['buildings']:,} | {r['w2']['tiles']:.0f} | {r['w1']['wall_s']:.1f} | "
               f"{r['w2']['wall_s']:.1f} | {r['speedup']:.2f}x | {r['tiles_per_s_2w']:.1f} | "
-              f"{max(r['w1']['worker_peak_mb'], r['w2']['worker_peak_mb']):.0f} | "
+              f"{max(r['w1']['worker_peak_mb'], r['w2']['worker_peak_mb']):.0f} | {r['w2']['planner_peak_mb']:.0f} | "
               f"{p.get('wall_s', float('nan')):.1f} | {p.get('peak_mb', float('nan')):.0f} |")
     if args.json:
         args.json.write_text(json.dumps(rows, indent=2))

@@ -79,3 +79,20 @@ def test_an_interrupted_run_started_again_finishes_the_rest(tmp_path):
     assert report["reused"] >= done >= 5 and report["built"] == report["tiles"] - report["reused"]
     names = _buildings(out)
     assert len(names) == len(set(names)) == 24_000
+
+
+def test_an_existing_cluster_runs_the_tiles(tmp_path):
+    """--scheduler tcp://HOST:PORT: the tasks go to a cluster this run did not start."""
+    from distributed import LocalCluster
+
+    from vcm_tiles.region import run_region
+
+    recipe = write_recipe(tmp_path, 600, 150, seed=7)
+    with LocalCluster(n_workers=1, threads_per_worker=1, processes=True, dashboard_address=None) as cluster:
+        report = run_region(recipe, tmp_path / "out", scheduler=cluster.scheduler_address)
+        assert report.workers == 1 and report.buildings == 600
+        again = run_region(recipe, tmp_path / "out2", scheduler=cluster.scheduler_address,
+                           overrides=["tiling.max_buildings=300"])  # the same workers, another plan
+        assert again.buildings == 600
+    names = _buildings(tmp_path / "out2")
+    assert len(names) == len(set(names)) == 600

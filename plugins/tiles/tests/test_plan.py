@@ -96,3 +96,19 @@ def test_an_area_without_buildings_is_a_clear_error(tmp_path):
     registry = Registry()
     with pytest.raises(VcmError, match="no building of region.shp lies in the recipe's area"):
         make_plan(load_recipe(recipe_path, registry), registry, tmp_path / "plan")
+
+
+def test_the_box_index_finds_what_a_plain_test_finds():
+    from vcm_tiles.plan import BoxIndex
+
+    rng = np.random.default_rng(9)
+    centre = rng.uniform([8.0, 47.0], [8.2, 47.2], (4000, 2))
+    half = rng.uniform(0.00001, 0.0002, (4000, 2))
+    half[:5] = 0.01  # a few large ones
+    boxes = np.column_stack([centre - half, centre + half])
+    index = BoxIndex(boxes)
+    for query in rng.uniform([8.0, 47.0], [8.2, 47.2], (50, 2)):
+        box = (query[0], query[1], query[0] + 0.003, query[1] + 0.002)
+        plain = np.flatnonzero((boxes[:, 0] <= box[2]) & (boxes[:, 2] >= box[0]) & (boxes[:, 1] <= box[3])
+                               & (boxes[:, 3] >= box[1]))
+        assert np.array_equal(index.meeting(box), plain)

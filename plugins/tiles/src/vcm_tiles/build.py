@@ -67,7 +67,16 @@ def summary_path(out: Path, tile: Tile) -> Path:
 
 
 def peak_rss_mb() -> float:
-    """This process's peak resident memory so far."""
+    """This process's peak resident memory so far: Linux's high-water mark of its own
+    address space (``VmHWM``). ``ru_maxrss`` would do elsewhere, but on Linux a process
+    started by fork and exec inherits its parent's peak in it (a worker would report the
+    planner's)."""
+    try:
+        for line in Path("/proc/self/status").read_text().splitlines():
+            if line.startswith("VmHWM:"):
+                return int(line.split()[1]) / 1024.0
+    except OSError:
+        pass
     return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
 
 

@@ -18,3 +18,8 @@ REGION_PAD_DEG = 1e-7
 #: The root's geometric error when the whole region fits one tile (nothing is left
 #: out at any distance): small, so that CesiumJS refines to it at once.
 SINGLE_TILE_ERROR_M = 1.0
+
+#: Footprints whose boxes reach further than this from their centres (degrees, about
+#: 200 m) are few; the plan's neighbour search tests them against every tile, and the
+#: rest through one sort by longitude.
+LARGE_HALF_EXTENT_DEG = 0.002

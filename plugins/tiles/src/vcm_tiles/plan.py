@@ -18,11 +18,11 @@ from dataclasses import asdict, dataclass
 from pathlib import Path
 
 import numpy as np
-import shapely
 
 from vcm_core.context import TileWindow
 from vcm_core.errors import VcmError
 from vcm_core.geo import GeoFrame
+from vcm_core.recipe.load import TILING
 from vcm_core.recipe.model import Recipe
 from vcm_core.registry import Registry
 from vcm_core.run import resolve_origin
@@ -113,10 +113,8 @@ class Plan:
 def make_plan(recipe: Recipe, registry: Registry, folder: Path) -> Plan:
     """Index the recipe's building sources and split its area into tiles; the leaves'
     windows are written to ``folder``."""
-    tiling = recipe.tiling or {}
-    max_buildings = int(tiling.get("max_buildings", 2000))
-    max_depth = int(tiling.get("max_depth", 16))
-    margin_m = float(tiling.get("margin_m", 30.0))
+    tiling = recipe.tiling or TILING.validate({})[0]  # no tiling section: its defaults
+    max_buildings, max_depth, margin_m = tiling["max_buildings"], tiling["max_depth"], tiling["margin_m"]
     steps = [s for s in recipe.steps if s.use == SOURCE_STEP]
     if not steps:
         raise VcmError(f"{recipe.path}: a tiled run splits the area by its buildings, and the recipe has no "
@@ -139,21 +137,47 @@ def make_plan(recipe: Recipe, registry: Registry, folder: Path) -> Plan:
     root_box = _root_box(recipe, points)
     tiles, members = split(points, root_box, max_buildings, max_depth)
     folder.mkdir(parents=True, exist_ok=True)
-    trees = [shapely.STRtree(shapely.box(*ix.boxes.T)) for ix in indexes]
+    boxes = [BoxIndex(ix.boxes) for ix in indexes]
     for tile in tiles.values():
         if not tile.is_leaf:
             continue
         idx = members[tile.key]
         arrays = {}
-        for i, (ix, tree) in enumerate(zip(indexes, trees)):
+        for i, (ix, box_index) in enumerate(zip(indexes, boxes)):
             own = np.sort(records[idx][which[idx] == i])
-            near = tree.query(shapely.box(*_grown(tile.bbox, margin_m)))
             arrays[f"own_{i}"] = own
-            arrays[f"read_{i}"] = np.union1d(own, ix.records[near])
+            arrays[f"read_{i}"] = np.union1d(own, ix.records[box_index.meeting(_grown(tile.bbox, margin_m))])
         np.savez(folder / f"{tile.file_stem}.npz", **arrays)
     plan = Plan(folder, recipe.digest, sources, tiles, "0/0/0", max_buildings)
     plan.save()
     return plan
+
+
+class BoxIndex:
+    """Which of many small boxes meet a given box: the boxes sorted by the longitude of
+    their centres, searched in the strip the query box widens by the largest half
+    extent; the few large boxes are tested every time."""
+
+    def __init__(self, boxes: np.ndarray) -> None:
+        self.boxes = boxes
+        half = (boxes[:, 2:] - boxes[:, :2]) / 2.0
+        large = (half > kernel.LARGE_HALF_EXTENT_DEG).any(axis=1)
+        small = np.flatnonzero(~large)
+        centre_lon = (boxes[small, 0] + boxes[small, 2]) / 2.0
+        order = np.argsort(centre_lon, kind="stable")
+        self.small, self.centre_lon = small[order], centre_lon[order]
+        self.reach = float(half[small, 0].max()) if len(small) else 0.0
+        self.large = np.flatnonzero(large)
+
+    def meeting(self, box: tuple[float, float, float, float]) -> np.ndarray:
+        """Indices (sorted) of the boxes that meet ``box`` (west, south, east, north)."""
+        west, south, east, north = box
+        lo = np.searchsorted(self.centre_lon, west - self.reach, side="left")
+        hi = np.searchsorted(self.centre_lon, east + self.reach, side="right")
+        candidates = np.concatenate([self.small[lo:hi], self.large])
+        b = self.boxes[candidates]
+        hit = (b[:, 0] <= east) & (b[:, 2] >= west) & (b[:, 1] <= north) & (b[:, 3] >= south)
+        return np.sort(candidates[hit])
 
 
 def split(points: np.ndarray, box: tuple[float, float, float, float], max_buildings: int,

@@ -47,6 +47,8 @@ class RegionReport:
     seconds: float = 0.0
     workers: int = 0
     peak_rss_mb_per_worker: dict[int, float] = field(default_factory=dict)
+    #: This process's peak: the plan's index of every building (it grows with the region).
+    planner_peak_mb: float = 0.0
     counts: collections.Counter = field(default_factory=collections.Counter)
     warnings: collections.Counter = field(default_factory=collections.Counter)
 
@@ -56,7 +58,8 @@ class RegionReport:
                  f"  buildings {self.buildings}, triangles {self.triangles}, "
                  f"content {self.content_bytes / 1e6:.1f} MB",
                  f"  workers {self.workers}, peak memory per worker "
-                 + (f"{max(self.peak_rss_mb_per_worker.values()):.0f} MB" if self.peak_rss_mb_per_worker else "n/a"),
+                 + (f"{max(self.peak_rss_mb_per_worker.values()):.0f} MB" if self.peak_rss_mb_per_worker else "n/a")
+                 + f", of the planner {self.planner_peak_mb:.0f} MB",
                  "  steps, summed over the leaves:"]
         lines += [f"      {k:<44} {v:>10}" for k, v in sorted(self.counts.items())]
         lines += [f"      warning ({n} tiles): {w}" for w, n in sorted(self.warnings.items())]
@@ -68,6 +71,7 @@ class RegionReport:
                 "reused": self.reused, "buildings": self.buildings, "triangles": self.triangles,
                 "content_bytes": self.content_bytes, "seconds": self.seconds, "workers": self.workers,
                 "peak_rss_mb_per_worker": {str(k): v for k, v in sorted(self.peak_rss_mb_per_worker.items())},
+                "planner_peak_mb": self.planner_peak_mb,
                 "counts": dict(sorted(self.counts.items())), "warnings": dict(self.warnings)}
 
 
@@ -132,6 +136,7 @@ def run_region(recipe_path: Path, out: Path, *, overrides: list[str] | None = No
     if summaries[plan.root]["region"] is None:
         raise VcmError(f"{recipe_path}: the tiles hold nothing to draw (see {out / build.LOGS})")
     tileset.write(plan, summaries, out)
+    report.planner_peak_mb = build.peak_rss_mb()
     report.seconds = time.perf_counter() - started
     return report
 

@@ -56,3 +56,25 @@ def test_other_formats_number_their_features_in_reading_order(tmp_path):
     assert [f.record for f in whole.features] == [0, 1, 2, 3, 4]
     some = read_source(path, records=np.array([3, 1]))
     assert [f.id for f in some.features] == ["b3", "b1"]
+
+
+@pytest.mark.shared
+def test_a_geopackage_s_rows_read_by_key_are_those_of_a_whole_read():
+    from vcm_gis.readers.geopackage import rtree_boxes
+
+    path = shared_file("shp/bubenec.gpkg")
+    whole = read_source(path)
+    by_record = {f.record: f for f in whole.features}
+    pick = np.array(sorted(by_record)[::11][:40])
+    some = read_source(path, records=pick)
+    assert sorted(f.record for f in some.features) == pick.tolist()
+    for f in some.features:
+        _same(f, by_record[f.record])
+    keys, boxes, _ = rtree_boxes(path)  # the R-tree names the same rows, and holds their footprints
+    assert set(by_record) <= set(keys.tolist())
+    box_of = dict(zip(keys.tolist(), boxes))
+    for f in whole.features[:100]:
+        ring = np.concatenate([r for p in f.polygons for r in p])
+        x0, y0, x1, y1 = box_of[f.record]
+        assert x0 - 1e-3 <= ring[:, 0].min() and ring[:, 0].max() <= x1 + 1e-3
+        assert y0 - 1e-3 <= ring[:, 1].min() and ring[:, 1].max() <= y1 + 1e-3

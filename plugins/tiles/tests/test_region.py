@@ -200,3 +200,23 @@ def test_the_region_recipe_tiles_the_embedded_helsinki_extract(tmp_path):
                    for n in property_names(tmp_path / "out" / t["content"]["uri"]))
     assert tiled == plain and report.buildings == len(plain) > 400
     assert report.leaves > 4 and report.counts["building_creator.roofs: roof.gabled"] > 300
+
+
+@pytest.mark.shared
+def test_a_geopackage_is_tiled_through_its_r_tree(tmp_path):
+    from vcm_core.testing.data import shared_file
+
+    source = shared_file("shp/bubenec.gpkg")
+    recipe = tmp_path / "gpkg.yaml"
+    recipe.write_text(f"vcm: 1\nscene: {{name: bubenec}}\ntiling: {{max_buildings: 40}}\nsteps:\n"
+                      f"  - use: gis.buildings\n    with: {{source: {source}}}\n")
+    report = run_region(recipe, tmp_path / "out", workers=1)
+    registry = Registry()
+    scene, _ = run_recipe(load_recipe(recipe, registry), registry, stream=open("/dev/null", "w"))  # noqa: SIM115
+    plain = sorted(n.name for n in scene.nodes if n.kind == "building")
+    tileset = json.loads((tmp_path / "out" / "tileset.json").read_text())
+    tiled = sorted(n for t, _ in tiles_of(tileset) if "children" not in t
+                   for n in property_names(tmp_path / "out" / t["content"]["uri"]))
+    assert tiled == plain and report.leaves > 3
+    reads = [len(np.load(w)["read_0"]) for w in (tmp_path / "out" / "plan").glob("*.npz")]
+    assert max(reads) < len(plain) / 2  # each tile read its own rows and a margin's, not the table

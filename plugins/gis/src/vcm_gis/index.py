@@ -4,8 +4,9 @@ run plans its tiles with (vcm-tiles).
 Each feature is known by its :attr:`~vcm_gis.features.Feature.record` number and
 placed by the centre of its bounding box in the source's own CRS, in WGS 84: the
 point that decides which tile owns it. A shapefile's boxes come from its record
-headers, located through the .shx, so a region of a million footprints is indexed
-without reading one; the other formats are read once, whole.
+headers, located through the .shx, and a GeoPackage's from its R-tree, so a region of
+a million footprints is indexed without reading one; the other formats are read once,
+whole.
 """
 
 from __future__ import annotations
@@ -34,6 +35,7 @@ def index_source(path: Path, *, layer: str | None = None, id_field: str | None =
                  crs: str | None = None) -> SourceIndex:
     """The :class:`SourceIndex` of a building source, as ``gis.buildings`` reads it."""
     from vcm_gis.readers import read_source, source_kind
+    from vcm_gis.readers.geopackage import rtree_boxes
 
     if source_kind(path) == "shapefile":
         from vcm_gis.readers.shapefile import check_parts, read_crs
@@ -47,6 +49,8 @@ def index_source(path: Path, *, layer: str | None = None, id_field: str | None =
             raise InputError(f"{path}: corrupt or truncated shapefile ({exc})") from None
         records = np.flatnonzero(np.isfinite(boxes).all(axis=1))
         boxes = boxes[records]
+    elif source_kind(path) == "geopackage" and (found := rtree_boxes(path, layer)) is not None:
+        records, boxes, source_crs = found
     else:
         whole = read_source(path, layer=layer, id_field=id_field, crs=crs)
         source_crs = whole.crs

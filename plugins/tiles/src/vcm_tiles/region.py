@@ -100,6 +100,7 @@ def prepare(recipe_path: Path, out: Path, overrides: list[str], *, restart: bool
                            "give another folder, or --restart to build it afresh")
         plan = None
     if plan is None:
+        (out / "tileset.json").unlink(missing_ok=True)
         for sub in (build.PLAN, build.CONTENT, build.LOGS, build.OUTPUTS):
             shutil.rmtree(out / sub, ignore_errors=True)
         plan = make_plan(recipe, registry, out / build.PLAN)
@@ -124,13 +125,14 @@ def run_region(recipe_path: Path, out: Path, *, overrides: list[str] | None = No
     report.reused = len(summaries)
     levels = [[t for t in plan.leaves()]] + plan.parents_deepest_first()
     todo = [[t for t in level if t.key not in summaries] for level in levels]
-    with _client(scheduler, workers) as (client, n_workers):
-        report.workers = n_workers
-        progress = Progress("tiles", sum(len(level) for level in todo), stream=stream, tty=tty)
-        for level, task in zip(todo, [build.build_leaf] + [build.build_parent] * (len(todo) - 1)):
-            _run_level(client, task, level, plan, str(recipe_path.resolve()), overrides, out, summaries,
-                       progress, report)
-        progress.close()
+    if any(todo):
+        with _client(scheduler, workers) as (client, n_workers):
+            report.workers = n_workers
+            progress = Progress("tiles", sum(len(level) for level in todo), stream=stream, tty=tty)
+            for level, task in zip(todo, [build.build_leaf] + [build.build_parent] * (len(todo) - 1)):
+                _run_level(client, task, level, plan, str(recipe_path.resolve()), overrides, out, summaries,
+                           progress, report)
+            progress.close()
     for s in summaries.values():
         _add(report, s)
     if summaries[plan.root]["region"] is None:

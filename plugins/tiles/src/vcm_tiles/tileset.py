@@ -47,8 +47,6 @@ def _tile(plan: Plan, key: str, summaries: dict[str, dict], parent_world: np.nda
                            if summaries[k]["region"] is not None]
         if not out["children"]:
             del out["children"]
-    if tile.is_leaf and not tile.children:
-        out["geometricError"] = 0.0
     return out
 
 

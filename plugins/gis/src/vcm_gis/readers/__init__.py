@@ -26,10 +26,10 @@ def source_kind(path: Path) -> str:
 def read_source(path: Path, *, layer: str | None = None, id_field: str | None = None,
                 crs: str | None = None, records: np.ndarray | None = None) -> Layer:
     """Read building footprints from ``path``; with ``records`` (their
-    :attr:`Feature.record` numbers), only those, in that order.
+    :attr:`Feature.record` numbers), only those.
 
-    A shapefile reads those records alone; the other formats are read whole and the
-    rest dropped.
+    A shapefile reads those records alone (through its .shx), a GeoPackage those rows
+    (by primary key); GeoJSON and OSM files are read whole and the rest dropped.
     """
     if not path.exists():
         raise InputError(f"{path}: file not found")
@@ -38,14 +38,14 @@ def read_source(path: Path, *, layer: str | None = None, id_field: str | None = 
         from vcm_gis.readers.shapefile import read_shapefile
 
         return read_shapefile(path, id_field=id_field, crs=crs, records=records)
+    if kind == "geopackage":
+        from vcm_gis.readers.geopackage import read_geopackage
+
+        return read_geopackage(path, layer=layer, id_field=id_field, records=records)
     if kind == "osm":
         from vcm_gis.readers.osm import read_osm
 
         whole = read_osm(path)
-    elif kind == "geopackage":
-        from vcm_gis.readers.geopackage import read_geopackage
-
-        whole = read_geopackage(path, layer=layer, id_field=id_field)
     else:
         from vcm_gis.readers.geojson import read_geojson
 

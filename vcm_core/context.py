@@ -27,15 +27,23 @@ class TileWindow:
     ``owned`` gives the ones the tile owns. A step that builds a node of a neighbour's
     feature appends it to ``borrowed``; the runner takes those out before the outputs.
     A source the window does not name is read whole, as in a run without tiles.
+    ``extracts`` names, per source, a smaller file to read in its place, cut to the
+    tile by the planner (an OSM extract), whose features keep their record numbers.
     """
 
     key: str
     records: dict[str, np.ndarray]
     owned: dict[str, np.ndarray]
     borrowed: list[Any] = field(default_factory=list)
+    extracts: dict[str, str] = field(default_factory=dict)
 
     def records_for(self, path: Path) -> np.ndarray | None:
         return self.records.get(str(Path(path).resolve()))
+
+    def file_for(self, path: Path) -> Path:
+        """The file to read for the source ``path``: the tile's extract of it, or itself."""
+        extract = self.extracts.get(str(Path(path).resolve()))
+        return Path(extract) if extract is not None else Path(path)
 
     def owns(self, path: Path, numbers: np.ndarray) -> np.ndarray:
         """Which of the record ``numbers`` of ``path`` this tile owns (all of a source it does not name)."""

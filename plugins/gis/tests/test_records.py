@@ -55,7 +55,7 @@ def test_other_formats_number_their_features_in_reading_order(tmp_path):
     whole = read_source(path)
     assert [f.record for f in whole.features] == [0, 1, 2, 3, 4]
     some = read_source(path, records=np.array([3, 1]))
-    assert [f.id for f in some.features] == ["b3", "b1"]
+    assert [f.id for f in some.features] == ["b1", "b3"]  # in the file's order
 
 
 @pytest.mark.shared

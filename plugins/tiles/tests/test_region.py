@@ -17,6 +17,7 @@ from vcm_core.recipe import load_recipe
 from vcm_core.registry import Registry
 from vcm_core.run import run_recipe
 from vcm_core.testing.gltf import assert_valid_gltf, require_node_package
+from vcm_tiles.plan import Plan
 from vcm_tiles.region import run_region
 
 from .conftest import property_names, tiles_of
@@ -200,6 +201,29 @@ def test_the_region_recipe_tiles_the_embedded_helsinki_extract(tmp_path):
                    for n in property_names(tmp_path / "out" / t["content"]["uri"]))
     assert tiled == plain and report.buildings == len(plain) > 400
     assert report.leaves > 4 and report.counts["building_creator.roofs: roof.gabled"] > 300
+    if shutil.which("osmium"):  # each leaf read an extract cut to it, not the whole file
+        plan = Plan.load(tmp_path / "out" / "plan")
+        assert plan.extracted == [True] and not report.notes
+        extracts = sorted((tmp_path / "out" / "plan").glob("*.osm.pbf"))
+        assert len(extracts) == report.leaves
+        source = root / "recipes" / "data" / "helsinki.osm.pbf"
+        assert all(e.stat().st_size < source.stat().st_size for e in extracts)
+
+
+def test_without_osmium_every_tile_reads_the_whole_osm_file(tmp_path, monkeypatch):
+    from pathlib import Path
+
+    from vcm_tiles import plan as plan_module
+
+    root = Path(__file__).resolve().parents[3]
+    if not (root / "recipes" / "data" / "helsinki.osm.pbf").exists():
+        pytest.skip("the sample extract is not fetched (vcm gis fetch-sample)")
+    monkeypatch.setattr(plan_module.shutil, "which", lambda name: None)
+    report = run_region(root / "recipes" / "region.yaml", tmp_path / "out", workers=1,
+                        overrides=["tiling.max_buildings=200"])
+    assert report.buildings > 400
+    assert any("osmium-tool is not installed" in note for note in report.notes)
+    assert not list((tmp_path / "out" / "plan").glob("*.osm.pbf"))
 
 
 @pytest.mark.shared

@@ -73,9 +73,11 @@ class Buildings(SceneGenerator):
         opt = self.options
         # In a tiled run, the tile's own features and its margin's, located through the
         # source's index (a shapefile's .shx) where it has one.
-        records = ctx.window.records_for(opt["source"]) if ctx.window is not None else None
-        layer = read_source(opt["source"], layer=opt["layer"], id_field=opt["id_field"], crs=opt["crs"],
-                            records=records)
+        window = ctx.window
+        records = window.records_for(opt["source"]) if window is not None else None
+        path = window.file_for(opt["source"]) if window is not None else opt["source"]
+        layer = read_source(path, layer=opt["layer"], id_field=opt["id_field"], crs=opt["crs"], records=records)
+        layer.path = opt["source"]  # a tile's extract stands in for it: messages name the source
         counts = ctx.counts
         for key, value in layer.counts.items():
             counts[key] += value

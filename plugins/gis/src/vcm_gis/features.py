@@ -19,9 +19,9 @@ class Feature:
     ring is an (k, 2) array of x, y (easting, northing or lon, lat) without the closing
     repeat. ``role`` is ``"building"`` for an outline, ``"part"`` for a
     ``building:part``. ``record`` numbers it in its source: a shapefile's record
-    number, a GeoPackage row's primary key, otherwise its place among the features the
-    reader returns for the whole source (a tiled run's plan names the features of each
-    tile by it).
+    number, a GeoPackage row's primary key, an OSM way's id times two (a relation's
+    plus one), a GeoJSON feature's place in the file (a tiled run's plan names the
+    features of each tile by it).
     """
 
     id: str

@@ -23,3 +23,7 @@ SINGLE_TILE_ERROR_M = 1.0
 #: 200 m) are few; the plan's neighbour search tests them against every tile, and the
 #: rest through one sort by longitude.
 LARGE_HALF_EXTENT_DEG = 0.002
+
+#: Tiles cut from an OSM file in one pass of ``osmium extract`` (each extract costs
+#: osmium memory in proportion to the file's id range).
+OSM_EXTRACTS_PER_PASS = 100

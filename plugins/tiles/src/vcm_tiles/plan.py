@@ -7,13 +7,19 @@ building goes to exactly one child (the quadrant its owner point falls in, the
 lower edges closed and the upper ones open), so the leaves partition the buildings
 with no duplicate and no gap. Each leaf also reads the features whose boxes reach
 within ``margin_m`` of it: its neighbours', which later steps may need to see and the
-runner takes out before the outputs (:class:`vcm_core.context.TileWindow`).
+runner takes out before the outputs (:class:`vcm_core.context.TileWindow`). An OSM
+source is cut into one extract per leaf with osmium's bounding-box extraction
+(``osmium extract``, strategy ``smart``, so multipolygons stay whole), over the boxes
+of every feature the leaf reads; where osmium-tool is not installed, every leaf reads
+the whole file instead, and the report says so.
 """
 
 from __future__ import annotations
 
 import json
 import math
+import shutil
+import subprocess
 from dataclasses import asdict, dataclass
 from pathlib import Path
 
@@ -27,6 +33,7 @@ from vcm_core.recipe.model import Recipe
 from vcm_core.registry import Registry
 from vcm_core.run import resolve_origin
 from vcm_gis.index import SourceIndex, index_source
+from vcm_gis.readers import source_kind
 from vcm_tiles import kernel
 
 #: The generator whose buildings the plan indexes and tiles.
@@ -71,6 +78,10 @@ class Plan:
     tiles: dict[str, Tile]
     root: str
     max_buildings: int
+    #: Per source: whether each leaf has an extract of it (OSM files, with osmium-tool).
+    extracted: list[bool]
+    #: What the report should say about the plan (an extraction it could not make).
+    notes: list[str]
 
     def leaves(self) -> list[Tile]:
         return [t for t in self.tiles.values() if t.is_leaf]
@@ -88,11 +99,14 @@ class Plan:
         with np.load(self.folder / f"{self.tiles[key].file_stem}.npz") as data:
             records = {src: data[f"read_{i}"] for i, src in enumerate(self.sources)}
             owned = {src: data[f"own_{i}"] for i, src in enumerate(self.sources)}
-        return TileWindow(key=key, records=records, owned=owned)
+        stem = self.tiles[key].file_stem
+        extracts = {src: str(self.folder / f"{stem}.src{i}.osm.pbf")
+                    for i, src in enumerate(self.sources) if self.extracted[i]}
+        return TileWindow(key=key, records=records, owned=owned, extracts=extracts)
 
     def save(self) -> None:
         doc = {"recipe_digest": self.recipe_digest, "sources": self.sources, "root": self.root,
-               "max_buildings": self.max_buildings,
+               "max_buildings": self.max_buildings, "extracted": self.extracted, "notes": self.notes,
                "tiles": [{**asdict(t), "bbox": list(t.bbox), "children": list(t.children)}
                          for t in sorted(self.tiles.values(), key=lambda t: (t.z, t.x, t.y))]}
         tmp = self.folder / (PLAN_FILE + ".tmp")
@@ -107,7 +121,8 @@ class Plan:
         doc = json.loads(path.read_text())
         tiles = {t["key"]: Tile(t["key"], t["z"], t["x"], t["y"], tuple(t["bbox"]), t["buildings"],
                                 tuple(t["children"])) for t in doc["tiles"]}
-        return cls(folder, doc["recipe_digest"], doc["sources"], tiles, doc["root"], doc["max_buildings"])
+        return cls(folder, doc["recipe_digest"], doc["sources"], tiles, doc["root"], doc["max_buildings"],
+                   doc["extracted"], doc["notes"])
 
 
 def make_plan(recipe: Recipe, registry: Registry, folder: Path) -> Plan:
@@ -138,6 +153,8 @@ def make_plan(recipe: Recipe, registry: Registry, folder: Path) -> Plan:
     tiles, members = split(points, root_box, max_buildings, max_depth)
     folder.mkdir(parents=True, exist_ok=True)
     boxes = [BoxIndex(ix.boxes) for ix in indexes]
+    osm = [source_kind(ix.path) == "osm" for ix in indexes]
+    cuts: list[dict[str, tuple[float, float, float, float]]] = [{} for _ in indexes]
     for tile in tiles.values():
         if not tile.is_leaf:
             continue
@@ -145,12 +162,45 @@ def make_plan(recipe: Recipe, registry: Registry, folder: Path) -> Plan:
         arrays = {}
         for i, (ix, box_index) in enumerate(zip(indexes, boxes)):
             own = np.sort(records[idx][which[idx] == i])
+            grown = _grown(tile.bbox, margin_m)
             arrays[f"own_{i}"] = own
-            arrays[f"read_{i}"] = np.union1d(own, ix.records[box_index.meeting(_grown(tile.bbox, margin_m))])
+            arrays[f"read_{i}"] = read = np.union1d(own, ix.records[box_index.meeting(grown)])
+            if osm[i]:  # the extract holds every node of every feature the leaf reads
+                b = ix.boxes[np.isin(ix.records, read)]
+                cuts[i][tile.file_stem] = (min(grown[0], *b[:, 0]), min(grown[1], *b[:, 1]),
+                                           max(grown[2], *b[:, 2]), max(grown[3], *b[:, 3]))
         np.savez(folder / f"{tile.file_stem}.npz", **arrays)
-    plan = Plan(folder, recipe.digest, sources, tiles, "0/0/0", max_buildings)
+    notes: list[str] = []
+    extracted = [False] * len(indexes)
+    for i, ix in enumerate(indexes):
+        if osm[i]:
+            extracted[i] = osm_extracts(ix.path, cuts[i], folder, i, notes)
+    plan = Plan(folder, recipe.digest, sources, tiles, "0/0/0", max_buildings, extracted, notes)
     plan.save()
     return plan
+
+
+def osm_extracts(source: Path, cuts: dict[str, tuple[float, float, float, float]], folder: Path, i: int,
+                 notes: list[str]) -> bool:
+    """Cut ``source`` into one ``<tile>.src<i>.osm.pbf`` per leaf with ``osmium extract``;
+    False (and a note) where osmium-tool is not installed."""
+    osmium = shutil.which("osmium")
+    if osmium is None:
+        notes.append(f"{Path(source).name}: osmium-tool is not installed (Debian: apt install osmium-tool), "
+                     "so every tile read the whole file")
+        return False
+    stems = sorted(cuts)
+    for start in range(0, len(stems), kernel.OSM_EXTRACTS_PER_PASS):
+        batch = stems[start:start + kernel.OSM_EXTRACTS_PER_PASS]
+        config = {"directory": str(folder), "extracts": [
+            {"output": f"{stem}.src{i}.osm.pbf", "output_format": "pbf", "bbox": list(cuts[stem])} for stem in batch]}
+        config_path = folder / f"extracts{i}.json"
+        config_path.write_text(json.dumps(config))
+        done = subprocess.run([osmium, "extract", "--config", str(config_path), "--strategy", "smart",
+                               "--overwrite", str(source)], capture_output=True, text=True, check=False)
+        if done.returncode != 0:
+            raise VcmError(f"{source}: osmium extract failed: {done.stderr.strip()[-500:]}")
+    return True
 
 
 class BoxIndex:

@@ -49,6 +49,7 @@ class RegionReport:
     peak_rss_mb_per_worker: dict[int, float] = field(default_factory=dict)
     #: This process's peak: the plan's index of every building (it grows with the region).
     planner_peak_mb: float = 0.0
+    notes: list[str] = field(default_factory=list)
     counts: collections.Counter = field(default_factory=collections.Counter)
     warnings: collections.Counter = field(default_factory=collections.Counter)
 
@@ -63,6 +64,7 @@ class RegionReport:
                  "  steps, summed over the leaves:"]
         lines += [f"      {k:<44} {v:>10}" for k, v in sorted(self.counts.items())]
         lines += [f"      warning ({n} tiles): {w}" for w, n in sorted(self.warnings.items())]
+        lines += [f"  note: {note}" for note in self.notes]
         lines += [f"  wrote {self.out / 'tileset.json'}", f"  total {self.seconds:.2f} s"]
         return "\n".join(lines)
 
@@ -72,7 +74,7 @@ class RegionReport:
                 "content_bytes": self.content_bytes, "seconds": self.seconds, "workers": self.workers,
                 "peak_rss_mb_per_worker": {str(k): v for k, v in sorted(self.peak_rss_mb_per_worker.items())},
                 "planner_peak_mb": self.planner_peak_mb,
-                "counts": dict(sorted(self.counts.items())), "warnings": dict(self.warnings)}
+                "counts": dict(sorted(self.counts.items())), "warnings": dict(self.warnings), "notes": self.notes}
 
 
 @contextlib.contextmanager
@@ -116,7 +118,7 @@ def run_region(recipe_path: Path, out: Path, *, overrides: list[str] | None = No
     overrides = list(overrides or [])
     out = out.resolve()
     plan = prepare(recipe_path, out, overrides, restart=restart)
-    report = RegionReport(out, tiles=len(plan.tiles), leaves=len(plan.leaves()))
+    report = RegionReport(out, tiles=len(plan.tiles), leaves=len(plan.leaves()), notes=list(plan.notes))
     summaries: dict[str, dict] = {}
     for key, tile in plan.tiles.items():
         path = build.summary_path(out, tile)

@@ -29,7 +29,8 @@ def read_source(path: Path, *, layer: str | None = None, id_field: str | None = 
     :attr:`Feature.record` numbers), only those.
 
     A shapefile reads those records alone (through its .shx), a GeoPackage those rows
-    (by primary key); GeoJSON and OSM files are read whole and the rest dropped.
+    (by primary key); GeoJSON and OSM files are read whole and the rest dropped (a tiled
+    run gives each tile an extract of the OSM file cut to it).
     """
     if not path.exists():
         raise InputError(f"{path}: file not found")
@@ -50,8 +51,9 @@ def read_source(path: Path, *, layer: str | None = None, id_field: str | None = 
         from vcm_gis.readers.geojson import read_geojson
 
         whole = read_geojson(path, id_field=id_field)
-    for number, feature in enumerate(whole.features):
-        feature.record = number
+        for number, feature in enumerate(whole.features):
+            feature.record = number
     if records is not None:
-        whole.features = [whole.features[int(i)] for i in records]
+        wanted = set(np.asarray(records).tolist())
+        whole.features = [f for f in whole.features if f.record in wanted]
     return whole

@@ -20,6 +20,12 @@ from vcm_gis.rings import clean_ring, signed_area
 ATTRIBUTION = "© OpenStreetMap contributors, ODbL 1.0"
 
 
+def osm_record(from_way: bool, osm_id: int) -> int:
+    """A building's record number from its OSM id, the same in every file that holds it
+    (an extract of a tile included): ways even, relations odd."""
+    return 2 * osm_id + (0 if from_way else 1)
+
+
 def _is_building(tags) -> str | None:
     part = tags.get("building:part")
     if part is not None and part != "no":
@@ -75,7 +81,8 @@ def read_osm(path: Path) -> Layer:
             if not obj.from_way():
                 relation_buildings -= 1
             fid = f"{'w' if obj.from_way() else 'r'}{obj.orig_id()}"
-            features.append(Feature(fid, polygons, dict(obj.tags), role))
+            record = osm_record(obj.from_way(), obj.orig_id())
+            features.append(Feature(fid, polygons, dict(obj.tags), role, record=record))
     except RuntimeError as exc:
         raise InputError(f"{path}: cannot read OSM data (truncated or corrupt?): {exc}") from None
     if relation_buildings > 0:

@@ -78,3 +78,24 @@ def test_a_geopackage_s_rows_read_by_key_are_those_of_a_whole_read():
         x0, y0, x1, y1 = box_of[f.record]
         assert x0 - 1e-3 <= ring[:, 0].min() and ring[:, 0].max() <= x1 + 1e-3
         assert y0 - 1e-3 <= ring[:, 1].min() and ring[:, 1].max() <= y1 + 1e-3
+
+
+def test_closed_shapefile_readers_are_let_go(tmp_path):
+    """pyshp 3 caches reader methods in functools caches that keep every reader alive; a
+    process reading many windows (a tiled run's worker) must not keep them all."""
+    import gc
+
+    import shapefile
+
+    path = tmp_path / "b.shp"
+    with shapefile.Writer(str(path), shapeType=shapefile.POLYGON) as w:
+        w.field("h", "N", 8, 2)
+        for i in range(20):
+            w.poly([[[i, 0], [i, 1], [i + 1, 1], [i + 1, 0], [i, 0]]])
+            w.record(3.0)
+    path.with_suffix(".prj").write_text('GEOGCS["WGS 84",DATUM["WGS_1984",SPHEROID["WGS 84",6378137,298.257223563]],'
+                                        'PRIMEM["Greenwich",0],UNIT["degree",0.0174532925199433]]')
+    for _ in range(5):
+        read_source(path, records=np.array([1, 2, 3]))
+    gc.collect()
+    assert not [o for o in gc.get_objects() if isinstance(o, shapefile.Reader)]

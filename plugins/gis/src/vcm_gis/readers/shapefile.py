@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import codecs
 import collections
+import contextlib
 import struct
 import warnings
 from pathlib import Path
@@ -61,10 +62,28 @@ def _value(v):
     return v
 
 
+def release_reader_caches() -> None:
+    """Let closed pyshp readers go.
+
+    pyshp 3 caches some of its readers' methods with ``functools.cache``, whose cache
+    holds every reader it has seen, with its sub-readers and record caches, for the
+    life of the process: a tiled run's worker, reading a shapefile for each of
+    thousands of tiles, would grow without end. The caches are emptied once a read is
+    done (they only save work within one reader's life).
+    """
+    for cls in vars(shapefile).values():
+        if isinstance(cls, type) and cls.__module__ == shapefile.__name__:
+            for attr in vars(cls).values():
+                if callable(getattr(attr, "cache_clear", None)) and hasattr(attr, "__wrapped__"):
+                    attr.cache_clear()
+
+
 def read_dbf_table(path: Path) -> tuple[list[str], list[list]]:
     """Field names and rows of a stand-alone .dbf attribute table."""
     try:
-        with shapefile.Reader(dbf=open(path, "rb"), encoding=read_encoding(path)) as r:  # noqa: SIM115
+        with shapefile.Reader(dbf=open(path, "rb"), encoding=read_encoding(path)) as r, \
+                contextlib.ExitStack() as release:  # noqa: SIM115
+            release.callback(release_reader_caches)
             names = [f[0] for f in r.fields[1:]]
             return names, [[_value(v) for v in rec] for rec in r.iterRecords()]
     except (shapefile.ShapefileException, struct.error, UnicodeDecodeError, ValueError) as exc:
@@ -110,7 +129,8 @@ def read_shapefile(path: Path, *, id_field: str | None = None, crs: str | None =
             reader = shapefile.Reader(str(path), encoding=encoding)
     except (shapefile.ShapefileException, struct.error, OSError, ValueError) as exc:
         raise InputError(f"{path}: corrupt or truncated shapefile (cannot open it: {exc})") from None
-    with reader:
+    with reader, contextlib.ExitStack() as release:
+        release.callback(release_reader_caches)
         if reader.shapeType not in _POLYGON_TYPES:
             raise InputError(f"{path}: holds {reader.shapeTypeName} shapes; building footprints "
                              "need a polygon shapefile")

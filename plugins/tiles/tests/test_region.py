@@ -4,6 +4,7 @@ placed right on the globe, valid content and tileset, resumable."""
 from __future__ import annotations
 
 import json
+import os
 import shutil
 import subprocess
 
@@ -201,23 +202,52 @@ def test_the_region_recipe_tiles_the_embedded_helsinki_extract(tmp_path):
                    for n in property_names(tmp_path / "out" / t["content"]["uri"]))
     assert tiled == plain and report.buildings == len(plain) > 400
     assert report.leaves > 4 and report.counts["building_creator.roofs: roof.gabled"] > 300
-    if shutil.which("osmium"):  # each leaf read an extract cut to it, not the whole file
-        plan = Plan.load(tmp_path / "out" / "plan")
-        assert plan.extracted == [True] and not report.notes
-        extracts = sorted((tmp_path / "out" / "plan").glob("*.osm.pbf"))
-        assert len(extracts) == report.leaves
-        source = root / "recipes" / "data" / "helsinki.osm.pbf"
-        assert all(e.stat().st_size < source.stat().st_size for e in extracts)
+    assert not report.notes  # a small OSM file: read whole by every tile, as it should be
+
+
+def test_a_large_osm_file_is_cut_by_osmium_extract(tmp_path, monkeypatch):
+    """The same buildings as a plain run, each leaf reading an extract of its part."""
+    from pathlib import Path
+
+    from vcm_tiles import kernel
+
+    if shutil.which("osmium") is None:
+        if os.environ.get("CI", "").lower() == "true":
+            pytest.fail("osmium-tool is not installed under CI")
+        pytest.skip("osmium-tool is not installed (apt install osmium-tool)")
+    root = Path(__file__).resolve().parents[3]
+    source = root / "recipes" / "data" / "helsinki.osm.pbf"
+    if not source.exists():
+        pytest.skip("the sample extract is not fetched (vcm gis fetch-sample)")
+    monkeypatch.setattr(kernel, "OSM_WHOLE_FILE_BYTES", 0)  # as if it were large
+    monkeypatch.setattr(kernel, "OSM_BUILDINGS_PER_EXTRACT", 150)
+    recipe = tmp_path / "r.yaml"
+    recipe.write_text(f"vcm: 1\nscene: {{name: h}}\ntiling: {{max_buildings: 60}}\nsteps:\n"
+                      f"  - use: gis.buildings\n    with: {{source: {source}}}\n")
+    report = run_region(recipe, tmp_path / "out", workers=1)
+    plan = Plan.load(tmp_path / "out" / "plan")
+    assert len(plan.extract_of[0]) == report.leaves and not report.notes
+    extracts = sorted((tmp_path / "out" / "plan").glob("*.osm.pbf"))
+    assert 1 < len(extracts) < report.leaves
+    assert all(e.stat().st_size < source.stat().st_size for e in extracts)
+    registry = Registry()
+    scene, _ = run_recipe(load_recipe(recipe, registry), registry, stream=open("/dev/null", "w"))  # noqa: SIM115
+    tileset = json.loads((tmp_path / "out" / "tileset.json").read_text())
+    tiled = sorted(n for t, _ in tiles_of(tileset) if "children" not in t
+                   for n in property_names(tmp_path / "out" / t["content"]["uri"]))
+    assert tiled == sorted(n.name for n in scene.nodes if n.kind == "building")
 
 
 def test_without_osmium_every_tile_reads_the_whole_osm_file(tmp_path, monkeypatch):
     from pathlib import Path
 
+    from vcm_tiles import kernel
     from vcm_tiles import plan as plan_module
 
     root = Path(__file__).resolve().parents[3]
     if not (root / "recipes" / "data" / "helsinki.osm.pbf").exists():
         pytest.skip("the sample extract is not fetched (vcm gis fetch-sample)")
+    monkeypatch.setattr(kernel, "OSM_WHOLE_FILE_BYTES", 0)
     monkeypatch.setattr(plan_module.shutil, "which", lambda name: None)
     report = run_region(root / "recipes" / "region.yaml", tmp_path / "out", workers=1,
                         overrides=["tiling.max_buildings=200"])

@@ -24,6 +24,14 @@ SINGLE_TILE_ERROR_M = 1.0
 #: rest through one sort by longitude.
 LARGE_HALF_EXTENT_DEG = 0.002
 
-#: Tiles cut from an OSM file in one pass of ``osmium extract`` (each extract costs
-#: osmium memory in proportion to the file's id range).
+#: Extracts cut from an OSM file in one pass of ``osmium extract`` (each costs osmium
+#: memory in proportion to the file's id range).
 OSM_EXTRACTS_PER_PASS = 100
+
+#: An OSM file smaller than this is read whole by every tile: osmium spends about half a
+#: second on each extract, more than reading a small file takes.
+OSM_WHOLE_FILE_BYTES = 64 * 2**20
+
+#: One extract serves the leaves of the largest tile of at most this many buildings, so
+#: that a region needs few extracts and each leaf reads a file of bounded size.
+OSM_BUILDINGS_PER_EXTRACT = 50_000

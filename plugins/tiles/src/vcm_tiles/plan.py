@@ -7,11 +7,12 @@ building goes to exactly one child (the quadrant its owner point falls in, the
 lower edges closed and the upper ones open), so the leaves partition the buildings
 with no duplicate and no gap. Each leaf also reads the features whose boxes reach
 within ``margin_m`` of it: its neighbours', which later steps may need to see and the
-runner takes out before the outputs (:class:`vcm_core.context.TileWindow`). An OSM
-source is cut into one extract per leaf with osmium's bounding-box extraction
-(``osmium extract``, strategy ``smart``, so multipolygons stay whole), over the boxes
-of every feature the leaf reads; where osmium-tool is not installed, every leaf reads
-the whole file instead, and the report says so.
+runner takes out before the outputs (:class:`vcm_core.context.TileWindow`). A large
+OSM source is cut with osmium's bounding-box extraction (``osmium extract``): one
+extract for each of the largest tiles holding at most ``OSM_BUILDINGS_PER_EXTRACT``
+buildings, over the whole boxes of every feature its leaves read, so that each of
+those features has all its nodes in it. A small one, or any where osmium-tool is not
+installed (the report says so), is read whole by every leaf.
 """
 
 from __future__ import annotations
@@ -78,8 +79,8 @@ class Plan:
     tiles: dict[str, Tile]
     root: str
     max_buildings: int
-    #: Per source: whether each leaf has an extract of it (OSM files, with osmium-tool).
-    extracted: list[bool]
+    #: Per source: the extract (a tile's file stem) each leaf reads in its place, if any.
+    extract_of: list[dict[str, str]]
     #: What the report should say about the plan (an extraction it could not make).
     notes: list[str]
 
@@ -99,14 +100,13 @@ class Plan:
         with np.load(self.folder / f"{self.tiles[key].file_stem}.npz") as data:
             records = {src: data[f"read_{i}"] for i, src in enumerate(self.sources)}
             owned = {src: data[f"own_{i}"] for i, src in enumerate(self.sources)}
-        stem = self.tiles[key].file_stem
-        extracts = {src: str(self.folder / f"{stem}.src{i}.osm.pbf")
-                    for i, src in enumerate(self.sources) if self.extracted[i]}
+        extracts = {src: str(self.folder / f"{self.extract_of[i][key]}.src{i}.osm.pbf")
+                    for i, src in enumerate(self.sources) if key in self.extract_of[i]}
         return TileWindow(key=key, records=records, owned=owned, extracts=extracts)
 
     def save(self) -> None:
         doc = {"recipe_digest": self.recipe_digest, "sources": self.sources, "root": self.root,
-               "max_buildings": self.max_buildings, "extracted": self.extracted, "notes": self.notes,
+               "max_buildings": self.max_buildings, "extract_of": self.extract_of, "notes": self.notes,
                "tiles": [{**asdict(t), "bbox": list(t.bbox), "children": list(t.children)}
                          for t in sorted(self.tiles.values(), key=lambda t: (t.z, t.x, t.y))]}
         tmp = self.folder / (PLAN_FILE + ".tmp")
@@ -122,7 +122,7 @@ class Plan:
         tiles = {t["key"]: Tile(t["key"], t["z"], t["x"], t["y"], tuple(t["bbox"]), t["buildings"],
                                 tuple(t["children"])) for t in doc["tiles"]}
         return cls(folder, doc["recipe_digest"], doc["sources"], tiles, doc["root"], doc["max_buildings"],
-                   doc["extracted"], doc["notes"])
+                   doc["extract_of"], doc["notes"])
 
 
 def make_plan(recipe: Recipe, registry: Registry, folder: Path) -> Plan:
@@ -154,7 +154,7 @@ def make_plan(recipe: Recipe, registry: Registry, folder: Path) -> Plan:
     folder.mkdir(parents=True, exist_ok=True)
     boxes = [BoxIndex(ix.boxes) for ix in indexes]
     osm = [source_kind(ix.path) == "osm" for ix in indexes]
-    cuts: list[dict[str, tuple[float, float, float, float]]] = [{} for _ in indexes]
+    cuts: list[dict[str, np.ndarray]] = [{} for _ in indexes]
     for tile in tiles.values():
         if not tile.is_leaf:
             continue
@@ -165,42 +165,71 @@ def make_plan(recipe: Recipe, registry: Registry, folder: Path) -> Plan:
             grown = _grown(tile.bbox, margin_m)
             arrays[f"own_{i}"] = own
             arrays[f"read_{i}"] = read = np.union1d(own, ix.records[box_index.meeting(grown)])
-            if osm[i]:  # the extract holds every node of every feature the leaf reads
-                b = ix.boxes[np.isin(ix.records, read)]
-                cuts[i][tile.file_stem] = (min(grown[0], *b[:, 0]), min(grown[1], *b[:, 1]),
-                                           max(grown[2], *b[:, 2]), max(grown[3], *b[:, 3]))
+            if osm[i]:  # the box holding every node of every feature the leaf reads
+                b = np.vstack([ix.boxes[np.isin(ix.records, read)], [grown]])
+                cuts[i][tile.key] = np.concatenate([b[:, :2].min(axis=0), b[:, 2:].max(axis=0)])
         np.savez(folder / f"{tile.file_stem}.npz", **arrays)
     notes: list[str] = []
-    extracted = [False] * len(indexes)
+    extract_of: list[dict[str, str]] = [{} for _ in indexes]
     for i, ix in enumerate(indexes):
         if osm[i]:
-            extracted[i] = osm_extracts(ix.path, cuts[i], folder, i, notes)
-    plan = Plan(folder, recipe.digest, sources, tiles, "0/0/0", max_buildings, extracted, notes)
+            extract_of[i] = osm_extracts(ix.path, tiles, cuts[i], folder, i, notes)
+    plan = Plan(folder, recipe.digest, sources, tiles, "0/0/0", max_buildings, extract_of, notes)
     plan.save()
     return plan
 
 
-def osm_extracts(source: Path, cuts: dict[str, tuple[float, float, float, float]], folder: Path, i: int,
-                 notes: list[str]) -> bool:
-    """Cut ``source`` into one ``<tile>.src<i>.osm.pbf`` per leaf with ``osmium extract``;
-    False (and a note) where osmium-tool is not installed."""
+def extract_groups(tiles: dict[str, Tile], root: str = "0/0/0") -> dict[str, str]:
+    """Each leaf's extract tile: its largest ancestor (or itself) of at most
+    ``OSM_BUILDINGS_PER_EXTRACT`` buildings."""
+    groups: dict[str, str] = {}
+    stack = [root]
+    while stack:
+        tile = tiles[stack.pop()]
+        if tile.is_leaf or tile.buildings <= kernel.OSM_BUILDINGS_PER_EXTRACT:
+            below = [tile.key]
+            while below:
+                t = tiles[below.pop()]
+                if t.is_leaf:
+                    groups[t.key] = tile.key
+                below.extend(t.children)
+        else:
+            stack.extend(tile.children)
+    return groups
+
+
+def osm_extracts(source: Path, tiles: dict[str, Tile], cuts: dict[str, np.ndarray], folder: Path, i: int,
+                 notes: list[str]) -> dict[str, str]:
+    """Cut a large OSM ``source`` into ``<tile>.src<i>.osm.pbf`` extracts with ``osmium
+    extract``; each leaf's extract by its key. None for a small file, or (with a note)
+    where osmium-tool is not installed."""
+    if Path(source).stat().st_size < kernel.OSM_WHOLE_FILE_BYTES:
+        return {}
     osmium = shutil.which("osmium")
     if osmium is None:
         notes.append(f"{Path(source).name}: osmium-tool is not installed (Debian: apt install osmium-tool), "
                      "so every tile read the whole file")
-        return False
-    stems = sorted(cuts)
+        return {}
+    groups = extract_groups(tiles)
+    boxes: dict[str, np.ndarray] = {}
+    for leaf, group in groups.items():
+        cut = cuts[leaf]
+        seen = boxes.get(group)
+        boxes[group] = cut if seen is None else np.concatenate([np.minimum(seen[:2], cut[:2]),
+                                                                np.maximum(seen[2:], cut[2:])])
+    stems = sorted(boxes)
     for start in range(0, len(stems), kernel.OSM_EXTRACTS_PER_PASS):
         batch = stems[start:start + kernel.OSM_EXTRACTS_PER_PASS]
         config = {"directory": str(folder), "extracts": [
-            {"output": f"{stem}.src{i}.osm.pbf", "output_format": "pbf", "bbox": list(cuts[stem])} for stem in batch]}
+            {"output": f"{tiles[key].file_stem}.src{i}.osm.pbf", "output_format": "pbf",
+             "bbox": [float(v) for v in boxes[key]]} for key in batch]}
         config_path = folder / f"extracts{i}.json"
         config_path.write_text(json.dumps(config))
-        done = subprocess.run([osmium, "extract", "--config", str(config_path), "--strategy", "smart",
+        done = subprocess.run([osmium, "extract", "--config", str(config_path), "--strategy", "simple",
                                "--overwrite", str(source)], capture_output=True, text=True, check=False)
         if done.returncode != 0:
             raise VcmError(f"{source}: osmium extract failed: {done.stderr.strip()[-500:]}")
-    return True
+    return {leaf: tiles[group].file_stem for leaf, group in groups.items()}
 
 
 class BoxIndex:

@@ -37,17 +37,22 @@ class TileWindow:
     borrowed: list[Any] = field(default_factory=list)
     extracts: dict[str, str] = field(default_factory=dict)
 
+    @staticmethod
+    def source_key(path: Path) -> str:
+        """How the window names a source: its resolved path."""
+        return str(Path(path).resolve())
+
     def records_for(self, path: Path) -> np.ndarray | None:
-        return self.records.get(str(Path(path).resolve()))
+        return self.records.get(self.source_key(path))
 
     def file_for(self, path: Path) -> Path:
         """The file to read for the source ``path``: the tile's extract of it, or itself."""
-        extract = self.extracts.get(str(Path(path).resolve()))
+        extract = self.extracts.get(self.source_key(path))
         return Path(extract) if extract is not None else Path(path)
 
     def owns(self, path: Path, numbers: np.ndarray) -> np.ndarray:
         """Which of the record ``numbers`` of ``path`` this tile owns (all of a source it does not name)."""
-        owned = self.owned.get(str(Path(path).resolve()))
+        owned = self.owned.get(self.source_key(path))
         numbers = np.asarray(numbers, dtype=np.int64)
         if owned is None:
             return np.ones(len(numbers), dtype=bool)

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import dataclasses
 import functools
+import json
 import os
 import resource
 import time
@@ -120,7 +121,7 @@ def build_parent(job: Job) -> dict:
     plan = _plan(job.out, job.digest)
     tile = plan.tiles[job.key]
     children = [plan.tiles[k] for k in tile.children]
-    summaries = [tc.json.loads(summary_path(out, c).read_text()) for c in children]
+    summaries = [json.loads(summary_path(out, c).read_text()) for c in children]
     merged = tc.merge([tc.Candidates.load(out / CONTENT / f"{c.file_stem}.candidates.npz") for c in children])
     chosen = tc.coarsened(merged.best(parent_budget(plan)))
     materials = {m["id"]: m for s in summaries for m in s["materials"]}

@@ -13,6 +13,7 @@ full meshes, and a building is coarsened once, by the first parent that keeps it
 
 from __future__ import annotations
 
+import dataclasses
 import json
 from dataclasses import dataclass
 from pathlib import Path
@@ -24,13 +25,14 @@ from vcm_core.scene import SKY_KIND, Material, Node, Primitive, Scene
 from vcm_polygon_reductor import kernel as reductor_kernel
 from vcm_polygon_reductor.reduce import KindOptions, reduce_node
 from vcm_tiles import kernel
-from vcm_tiles.ecef import enu_to_ecef, to_ecef
+from vcm_tiles.ecef import enu_rotation_at, enu_to_ecef, to_ecef
 
 #: A box bigger than any region: the merged layout then makes one tile of the content.
 ONE_TILE_M = 1e9
 _COARSEST = KindOptions(solid=True, building=True)
-#: The first eccentricity squared of WGS 84: latitude from ECEF, near the surface.
-_E2_APPROX = kernel.WGS84_F * (2.0 - kernel.WGS84_F)
+
+#: One building's mesh: vertices, faces (from 0), material per face.
+Mesh = tuple[np.ndarray, np.ndarray, np.ndarray]
 
 
 @dataclass
@@ -63,6 +65,18 @@ class Candidates:
         tmp.replace(path)
 
     @classmethod
+    def of_meshes(cls, names: np.ndarray, heights: np.ndarray, prominence: np.ndarray, error_m: np.ndarray,
+                  meshes: list[Mesh], left_out_m: float) -> Candidates:
+        """Candidates from one mesh per building (ECEF vertices)."""
+        if not meshes:
+            return dataclasses.replace(cls.empty(), left_out_m=left_out_m)
+        return cls(names, heights, prominence, error_m,
+                   np.cumsum([len(m[0]) for m in meshes]).astype(np.int64),
+                   np.cumsum([len(m[1]) for m in meshes]).astype(np.int64),
+                   np.concatenate([m[0] for m in meshes]), np.concatenate([m[1] for m in meshes]),
+                   np.concatenate([m[2] for m in meshes]), left_out_m)
+
+    @classmethod
     def load(cls, path: Path) -> Candidates:
         with np.load(path) as d:
             return cls(d["names"], d["heights"], d["prominence"], d["error_m"], d["vertex_ends"], d["face_ends"],
@@ -71,7 +85,7 @@ class Candidates:
     def __len__(self) -> int:
         return len(self.names)
 
-    def building(self, i: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    def building(self, i: int) -> Mesh:
         v0 = int(self.vertex_ends[i - 1]) if i else 0
         f0 = int(self.face_ends[i - 1]) if i else 0
         return (self.positions[v0:int(self.vertex_ends[i])], self.faces[f0:int(self.face_ends[i])],
@@ -79,10 +93,17 @@ class Candidates:
 
     def best(self, budget: int) -> Candidates:
         """The ``budget`` most prominent (ties by name), the rest counted in ``left_out_m``."""
-        order = np.lexsort((self.names, -self.prominence))
-        keep, drop = np.sort(order[:budget]), order[budget:]
-        left_out = max(self.left_out_m, float(self.prominence[drop].max()) if len(drop) else 0.0)
-        return _gather(self, keep, left_out)
+        keep, left_out = most_prominent(self.names, self.prominence, budget)
+        return Candidates.of_meshes(self.names[keep], self.heights[keep], self.prominence[keep], self.error_m[keep],
+                                    [self.building(int(i)) for i in keep], max(self.left_out_m, left_out))
+
+
+def most_prominent(names: np.ndarray, prominence: np.ndarray, budget: int) -> tuple[np.ndarray, float]:
+    """The indices (in order) of the ``budget`` most prominent buildings, ties broken by
+    name, and the largest prominence of those left out (0 if none)."""
+    order = np.lexsort((names, -prominence))
+    left_out = float(prominence[order[budget:]].max()) if len(order) > budget else 0.0
+    return np.sort(order[:budget]), left_out
 
 
 def merge(parts: list[Candidates]) -> Candidates:
@@ -100,17 +121,6 @@ def merge(parts: list[Candidates]) -> Candidates:
     return out
 
 
-def _gather(c: Candidates, keep: np.ndarray, left_out: float) -> Candidates:
-    pieces = [c.building(int(i)) for i in keep]
-    vcount = np.array([len(p[0]) for p in pieces], dtype=np.int64)
-    fcount = np.array([len(p[1]) for p in pieces], dtype=np.int64)
-    return Candidates(c.names[keep], c.heights[keep], c.prominence[keep], c.error_m[keep], np.cumsum(vcount),
-                      np.cumsum(fcount),
-                      np.concatenate([p[0] for p in pieces]) if pieces else np.zeros((0, 3)),
-                      np.concatenate([p[1] for p in pieces]) if pieces else np.zeros((0, 3), np.int64),
-                      np.concatenate([p[2] for p in pieces]) if pieces else np.zeros(0, np.int64), left_out)
-
-
 def buildings_of(scene: Scene) -> list[Node]:
     return [n for n in scene.nodes if n.kind == "building" and n.primitives]
 
@@ -121,23 +131,19 @@ def leaf_candidates(scene: Scene, offer: int) -> Candidates:
     if not nodes or scene.frame is None:
         return Candidates.empty()
     prominence = np.array([_diagonal(n) for n in nodes])
-    order = np.lexsort((np.array([n.name for n in nodes]), -prominence))
-    keep = np.sort(order[:offer])
-    left_out = float(prominence[order[offer:]].max()) if len(order) > offer else 0.0
+    names = np.array([n.name for n in nodes], dtype=str)
+    keep, left_out = most_prominent(names, prominence, offer)
     meshes = [_mesh(nodes[int(i)]) for i in keep]
-    verts = np.concatenate([m[0] for m in meshes])
-    lon, lat = scene.frame.local_to_lonlat(verts[:, 0], verts[:, 1])
-    return Candidates(np.array([nodes[int(i)].name for i in keep], dtype=str),
-                      np.array([float(nodes[int(i)].metadata.get("height_m", np.ptp(m[0][:, 2])))
-                                for i, m in zip(keep, meshes)]),
-                      prominence[keep], np.full(len(keep), np.nan),
-                      np.cumsum([len(m[0]) for m in meshes]).astype(np.int64),
-                      np.cumsum([len(m[1]) for m in meshes]).astype(np.int64),
-                      to_ecef(lon, lat, verts[:, 2] + scene.frame.origin.height),
-                      np.concatenate([m[1] for m in meshes]), np.concatenate([m[2] for m in meshes]), left_out)
+    heights = np.array([float(nodes[int(i)].metadata.get("height_m", np.ptp(m[0][:, 2])))
+                        for i, m in zip(keep, meshes)])
+    placed = []
+    for verts, faces, materials in meshes:
+        lon, lat = scene.frame.local_to_lonlat(verts[:, 0], verts[:, 1])
+        placed.append((to_ecef(lon, lat, verts[:, 2] + scene.frame.origin.height), faces, materials))
+    return Candidates.of_meshes(names[keep], heights, prominence[keep], np.full(len(keep), np.nan), placed, left_out)
 
 
-def _mesh(node: Node) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+def _mesh(node: Node) -> Mesh:
     """A node's triangles as one mesh: vertices (scene frame), faces, material per face."""
     verts = np.concatenate([p.vertices for p in node.primitives]) + np.asarray(node.translation)
     base = np.cumsum([0] + [len(p.vertices) for p in node.primitives])[:-1]
@@ -161,19 +167,14 @@ def coarsened(c: Candidates) -> Candidates:
             pieces.append((positions, faces, materials))
             continue
         centre = positions.mean(axis=0)
-        frame = _enu_at(centre)
+        frame = enu_rotation_at(centre)
         local = (positions - centre) @ frame
         prims = [Primitive(local, faces[materials == m].astype(np.uint32), int(m)) for m in np.unique(materials)]
         reduced = reduce_node(Node(str(c.names[i]), prims, kind="building"), _COARSEST)
         verts, new_faces, new_materials = _mesh(Node("", reduced.primitives(0)))
         errors[i] = float(reduced.record.error_m[0])
         pieces.append((verts @ frame.T + centre, new_faces, new_materials))
-    return Candidates(c.names, c.heights, c.prominence, errors,
-                      np.cumsum([len(p[0]) for p in pieces]).astype(np.int64),
-                      np.cumsum([len(p[1]) for p in pieces]).astype(np.int64),
-                      np.concatenate([p[0] for p in pieces]) if pieces else np.zeros((0, 3)),
-                      np.concatenate([p[1] for p in pieces]) if pieces else np.zeros((0, 3), np.int64),
-                      np.concatenate([p[2] for p in pieces]) if pieces else np.zeros(0, np.int64), c.left_out_m)
+    return Candidates.of_meshes(c.names, c.heights, c.prominence, errors, pieces, c.left_out_m)
 
 
 def already_coarsest(positions: np.ndarray) -> bool:
@@ -181,16 +182,6 @@ def already_coarsest(positions: np.ndarray) -> bool:
     (a quadrilateral prism, ``MIN_CORNERS`` at its base and as many above) has nothing
     the reductor may collapse, and is its own coarsest level (error 0)."""
     return len(np.unique(np.round(positions, 4), axis=0)) <= 2 * reductor_kernel.MIN_CORNERS
-
-
-def _enu_at(ecef: np.ndarray) -> np.ndarray:
-    """The rotation whose columns are east, north and up at an ECEF point."""
-    x, y, z = ecef
-    lon = np.arctan2(y, x)
-    lat = np.arctan2(z, np.hypot(x, y) * (1.0 - _E2_APPROX))
-    return np.array([[-np.sin(lon), -np.sin(lat) * np.cos(lon), np.cos(lat) * np.cos(lon)],
-                     [np.cos(lon), -np.sin(lat) * np.sin(lon), np.cos(lat) * np.sin(lon)],
-                     [0.0, np.cos(lat), np.sin(lat)]])
 
 
 def _diagonal(node: Node) -> float:

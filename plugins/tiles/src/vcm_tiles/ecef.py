@@ -31,6 +31,16 @@ def enu_to_ecef(lon_deg: float, lat_deg: float, height_m: float = 0.0) -> np.nda
     return m
 
 
+def enu_rotation_at(point: np.ndarray) -> np.ndarray:
+    """The rotation whose columns are east, north and up at an ECEF point near the
+    surface (its latitude from the ellipsoid's normal there, to well under a
+    milliradian for heights of a few kilometres)."""
+    x, y, z = point
+    lon = np.degrees(np.arctan2(y, x))
+    lat = np.degrees(np.arctan2(z, np.hypot(x, y) * (1.0 - _E2)))
+    return enu_to_ecef(float(lon), float(lat))[:3, :3]
+
+
 def column_major(m: np.ndarray) -> list[float]:
     """A 4x4 matrix as the 16 numbers of a 3D Tiles ``transform``."""
     return [float(v) for v in np.asarray(m).T.reshape(-1)]

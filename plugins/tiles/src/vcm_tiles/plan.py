@@ -138,7 +138,7 @@ def make_plan(recipe: Recipe, registry: Registry, folder: Path) -> Plan:
     for step in steps:
         o = step.options
         indexes.append(index_source(o["source"], layer=o.get("layer"), id_field=o.get("id_field"), crs=o.get("crs")))
-    sources = [str(Path(ix.path).resolve()) for ix in indexes]
+    sources = [TileWindow.source_key(ix.path) for ix in indexes]
     if len(set(sources)) != len(sources):
         raise VcmError(f"{recipe.path}: two {SOURCE_STEP} steps read the same source; a tiled run needs each "
                        "source once")

@@ -158,8 +158,8 @@ def read_shapefile(path: Path, *, id_field: str | None = None, crs: str | None =
     return Layer(path, "shapefile", layer_crs, features, counts)
 
 
-def _features(path, coords, ring_offsets, record_rings, records, numbers, names, id_field, counts) -> list[Feature]:
-    n_records = len(records)
+def _features(path, coords, ring_offsets, record_rings, rows, numbers, names, id_field, counts) -> list[Feature]:
+    n_records = len(rows)
     coords, ring_offsets, kept = clean_rings(coords, ring_offsets, counts)
     ring_record = np.repeat(np.arange(n_records), np.diff(record_rings))[kept]
     areas = ring_areas(coords, ring_offsets)
@@ -185,7 +185,7 @@ def _features(path, coords, ring_offsets, record_rings, records, numbers, names,
         k = int(per_record[i])
         rings = [coords[ring_offsets[r]:ring_offsets[r + 1]] for r in range(r0, r0 + k)]
         polygons = [rings] if k == 1 else assemble(rings, counts, exterior_ccw=False)
-        rec = records[i]
+        rec = rows[i]
         attrs = dict(zip(names, rec))
         number = int(numbers[i])
         fid = str(rec[id_col]) if id_col is not None else str(number)

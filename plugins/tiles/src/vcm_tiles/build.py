@@ -17,6 +17,7 @@ import resource
 import time
 from pathlib import Path
 
+from vcm_core.atomic import write_bytes_atomic
 from vcm_core.errors import VcmError
 from vcm_core.recipe import load_recipe
 from vcm_core.recipe.model import LocationQuery
@@ -101,7 +102,7 @@ def build_leaf(job: Job) -> dict:
     glb = tc.leaf_glb(scene)
     stem = out / CONTENT / tile.file_stem
     if glb is not None:
-        tc.write_atomic(stem.with_suffix(".glb"), glb)
+        write_bytes_atomic(stem.with_suffix(".glb"), glb)
     tc.leaf_candidates(scene, parent_budget(plan)).save(stem.with_suffix(".candidates.npz"))
     summary = {
         "key": tile.key, "leaf": True, "buildings": len(tc.buildings_of(scene)),
@@ -129,7 +130,7 @@ def build_parent(job: Job) -> dict:
     glb = tc.parent_glb(chosen, (lon, lat), [materials[k] for k in sorted(materials)], f"tile {tile.key}")
     stem = out / CONTENT / tile.file_stem
     if glb is not None:
-        tc.write_atomic(stem.with_suffix(".glb"), glb)
+        write_bytes_atomic(stem.with_suffix(".glb"), glb)
     chosen.save(stem.with_suffix(".candidates.npz"))
     reduction = float(chosen.error_m.max()) if len(chosen) else 0.0
     error = max([chosen.left_out_m, reduction] + [s["geometric_error_m"] for s in summaries])

@@ -20,6 +20,7 @@ from pathlib import Path
 
 import numpy as np
 
+from vcm_core.atomic import atomic_write, write_bytes_atomic
 from vcm_core.export.gltf_scene import build
 from vcm_core.scene import SKY_KIND, Material, Node, Primitive, Scene
 from vcm_polygon_reductor import kernel as reductor_kernel
@@ -58,11 +59,10 @@ class Candidates:
                    np.zeros((0, 3), np.int64), z.astype(np.int64))
 
     def save(self, path: Path) -> None:
-        tmp = path.with_suffix(".tmp.npz")
-        np.savez(tmp, names=self.names, heights=self.heights, prominence=self.prominence, error_m=self.error_m,
-                 vertex_ends=self.vertex_ends, face_ends=self.face_ends, positions=self.positions,
-                 faces=self.faces, materials=self.materials, left_out_m=np.array(self.left_out_m))
-        tmp.replace(path)
+        with atomic_write(path) as tmp, open(tmp, "wb") as f:
+            np.savez(f, names=self.names, heights=self.heights, prominence=self.prominence, error_m=self.error_m,
+                     vertex_ends=self.vertex_ends, face_ends=self.face_ends, positions=self.positions,
+                     faces=self.faces, materials=self.materials, left_out_m=np.array(self.left_out_m))
 
     @classmethod
     def of_meshes(cls, names: np.ndarray, heights: np.ndarray, prominence: np.ndarray, error_m: np.ndarray,
@@ -256,11 +256,5 @@ def materials_of(scene: Scene) -> list[dict]:
                                                                                 key=lambda m: m.id)]
 
 
-def write_atomic(path: Path, data: bytes) -> None:
-    tmp = path.with_name(path.name + ".tmp")
-    tmp.write_bytes(data)
-    tmp.replace(path)
-
-
 def write_json_atomic(path: Path, doc: dict) -> None:
-    write_atomic(path, json.dumps(doc, indent=1, sort_keys=True).encode())
+    write_bytes_atomic(path, json.dumps(doc, indent=1, sort_keys=True).encode())

@@ -26,6 +26,7 @@ from pathlib import Path
 
 import numpy as np
 
+from vcm_core.atomic import write_bytes_atomic
 from vcm_core.context import TileWindow
 from vcm_core.errors import VcmError
 from vcm_core.geo import GeoFrame
@@ -109,9 +110,7 @@ class Plan:
                "max_buildings": self.max_buildings, "extract_of": self.extract_of, "notes": self.notes,
                "tiles": [{**asdict(t), "bbox": list(t.bbox), "children": list(t.children)}
                          for t in sorted(self.tiles.values(), key=lambda t: (t.z, t.x, t.y))]}
-        tmp = self.folder / (PLAN_FILE + ".tmp")
-        tmp.write_text(json.dumps(doc, indent=1))
-        tmp.replace(self.folder / PLAN_FILE)
+        write_bytes_atomic(self.folder / PLAN_FILE, json.dumps(doc, indent=1).encode())
 
     @classmethod
     def load(cls, folder: Path) -> Plan | None:

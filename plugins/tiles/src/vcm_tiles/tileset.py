@@ -14,6 +14,7 @@ from pathlib import Path
 
 import numpy as np
 
+from vcm_core.atomic import write_bytes_atomic
 from vcm_tiles import kernel
 from vcm_tiles.ecef import column_major, enu_to_ecef
 from vcm_tiles.plan import Plan
@@ -53,7 +54,5 @@ def _tile(plan: Plan, key: str, summaries: dict[str, dict], parent_world: np.nda
 def write(plan: Plan, summaries: dict[str, dict], out: Path) -> Path:
     doc = tileset(plan, summaries)
     path = out / "tileset.json"
-    tmp = out / "tileset.json.tmp"
-    tmp.write_text(json.dumps(doc, indent=1))
-    tmp.replace(path)
+    write_bytes_atomic(path, json.dumps(doc, indent=1).encode())
     return path

@@ -18,6 +18,10 @@ for plugin in plugins/*/; do
 done
 echo "installing vcm-core and $plugins plugin(s) into .venv" >&2
 .venv/bin/python -m pip install --quiet --disable-pip-version-check "${editables[@]}"
+# Bytecode for the editable sources, as pip writes it for an installed package: where
+# Python may not write it itself (PYTHONDONTWRITEBYTECODE), every command would compile
+# the core and its plugins again at each start.
+.venv/bin/python -m compileall -q vcm_core plugins/*/src >/dev/null
 
 if command -v npm >/dev/null 2>&1; then
   echo "installing the Node tools (npm gltf-validator, three, @vladmandic/face-api, cesium, 3d-tiles-tools)" >&2

@@ -11,8 +11,13 @@ from vcm_core import __version__
 from vcm_core.errors import VcmError
 
 
-def build_parser(registry=None) -> argparse.ArgumentParser:
-    """The ``vcm`` parser over ``registry``'s commands (a Registry or the commands alone)."""
+def build_parser(registry=None, only: str | None = None) -> argparse.ArgumentParser:
+    """The ``vcm`` parser over ``registry``'s commands (a Registry or the commands alone).
+
+    With ``only`` (the command a command line names), the other commands are listed by
+    name and help but not given their arguments: a command's start-up then spends
+    nothing on the others' options.
+    """
     from vcm_core.registry import Commands
 
     registry = registry if registry is not None else Commands()
@@ -23,9 +28,16 @@ def build_parser(registry=None) -> argparse.ArgumentParser:
     for name in sorted(registry.commands):
         _, cmd = registry.commands[name]
         p = sub.add_parser(name, help=cmd.help, description=cmd.help)
-        cmd.configure(p)
+        if only is None or name == only:
+            cmd.configure(p)
         p.set_defaults(_run=cmd.run)
     return parser
+
+
+def _named_command(argv: list[str], commands) -> str | None:
+    """The command the command line names: its first word, where that is a command."""
+    first = next((a for a in argv if not a.startswith("-")), None)
+    return first if first in commands else None
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -38,7 +50,7 @@ def main(argv: list[str] | None = None) -> int:
         commands = Commands()
         for broken in commands.broken.values():
             print(f"vcm: warning: {broken}", file=sys.stderr)
-        parser = build_parser(commands)
+        parser = build_parser(commands, only=_named_command(sys.argv[1:] if argv is None else argv, commands.commands))
         parser.set_defaults(_registry=None, _warned=set(commands.broken))
         args = parser.parse_args(argv)
         if not getattr(args, "_run", None):

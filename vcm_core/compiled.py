@@ -12,7 +12,6 @@ directly.
 
 from __future__ import annotations
 
-import importlib.abc
 import importlib.machinery
 import importlib.util
 import os
@@ -32,8 +31,10 @@ def _built(here: Path, name: str) -> Path | None:
     return None
 
 
-class _FromSource(importlib.abc.MetaPathFinder):
-    """Loads a package's compiled modules from their sources instead of their builds."""
+class _FromSource:
+    """Loads a package's compiled modules from their sources instead of their builds (a
+    meta path finder: ``find_spec`` is all the import system asks of one; subclassing
+    ``importlib.abc.MetaPathFinder`` would import ``importlib.resources`` at every start-up)."""
 
     def __init__(self, package: str, here: Path, modules: tuple[str, ...]) -> None:
         self.package, self.here, self.modules = package, here, modules

@@ -2,19 +2,19 @@
 
 from __future__ import annotations
 
-import difflib
 import re
 from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import pluggy
 
 from vcm_core.catalogue import FIRST_PARTY
-from vcm_core.components import KINDS, Component, Exporter
 from vcm_core.errors import PluginError
-from vcm_core.params import Schema
 from vcm_core.plugin.manager import BrokenPlugin, Hooks, Provided, get_plugin_manager
+
+if TYPE_CHECKING:
+    from vcm_core.components import Component
 
 _NAME = re.compile(r"^[a-z][a-z0-9_]*\.[a-z][a-z0-9_]*$")
 
@@ -80,6 +80,8 @@ class Registry:
     """
 
     def __init__(self, pm: pluggy.PluginManager | None = None, *, strict: bool = False) -> None:
+        from vcm_core.components import KINDS  # not at import: Commands, for every command's start-up, needs none
+
         self.hooks = Hooks(pm if pm is not None else get_plugin_manager())
         self.strict = strict
         self.hooks.configure()
@@ -116,6 +118,8 @@ class Registry:
 
     def _add_plugin(self, plugin: str, infos: list[tuple[ComponentInfo, str]]) -> None:
         """Add all of one plugin's components, or none of them."""
+        from vcm_core.components import Exporter
+
         names: set[str] = set()
         formats: set[str] = set()
         for info, hook in infos:
@@ -133,6 +137,9 @@ class Registry:
 
     def _problem(self, info: ComponentInfo, hook: str, names: set[str], formats: set[str]) -> str | None:
         """What is wrong with one offered component, or None."""
+        from vcm_core.components import Component, Exporter
+        from vcm_core.params import Schema
+
         cls = info.cls
         where = f"plugin {info.plugin!r} ({hook})"
         if not isinstance(cls, type) or not issubclass(cls, Component):
@@ -160,6 +167,8 @@ class Registry:
 
     def suggest(self, name: str, kinds: tuple[str, ...]) -> list[str]:
         """Hints for an unknown component name: close matches, and an install hint."""
+        import difflib
+
         names = [c.name for c in self.of_kind(*kinds)]
         hints = []
         close = difflib.get_close_matches(name, names, n=3, cutoff=0.6)

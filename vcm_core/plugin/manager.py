@@ -6,7 +6,6 @@ package) are found through the same ``vcm`` entry-point group as third-party one
 
 from __future__ import annotations
 
-import importlib.metadata
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
@@ -14,8 +13,11 @@ from typing import TYPE_CHECKING, Any
 import pluggy
 
 from vcm_core.plugin import ENTRY_POINT_GROUP, NAME, spec
+from vcm_core.plugin.entry_points import EntryPoint, entry_points
 
 if TYPE_CHECKING:
+    import importlib.metadata
+
     from vcm_core.geo import GeoPoint
     from vcm_core.recipe.model import LocationQuery
 
@@ -50,9 +52,9 @@ class VcmPluginManager(pluggy.PluginManager):
         super().__init__(NAME)
         self.broken: dict[str, BrokenPlugin] = {}
         #: Entry-point plugin name -> the distribution that installed it.
-        self.entry_point_dists: dict[str, importlib.metadata.Distribution] = {}
+        self.entry_point_dists: dict[str, Any] = {}
 
-    def load_entry_point(self, ep: importlib.metadata.EntryPoint) -> None:
+    def load_entry_point(self, ep: EntryPoint | importlib.metadata.EntryPoint) -> None:
         """Import and register one entry point, as ``load_setuptools_entrypoints`` does for
         each, without scanning every installed distribution again per plugin: with a hundred
         distributions installed, those scans would be most of a short command's start-up."""
@@ -77,9 +79,9 @@ def describe_exception(exc: BaseException) -> str:
     return f"{type(exc).__name__}: {message}{where}"
 
 
-def _entry_points() -> list[importlib.metadata.EntryPoint]:
-    seen: dict[str, importlib.metadata.EntryPoint] = {}
-    for ep in importlib.metadata.entry_points(group=ENTRY_POINT_GROUP):
+def _entry_points() -> list[EntryPoint | importlib.metadata.EntryPoint]:
+    seen: dict[str, EntryPoint | importlib.metadata.EntryPoint] = {}
+    for ep in entry_points(ENTRY_POINT_GROUP):
         seen.setdefault(ep.name, ep)
     return [seen[name] for name in sorted(seen)]
 

@@ -1,6 +1,7 @@
 """``vcm emotion analyse`` loads only what text analysis needs: the commands of the
-installed plugins and the analyser, no geometry, numerics or web stack (what start-up
-costs is measured in benchmarks/, not here)."""
+installed plugins and the analyser, no geometry, numerics or web stack, and none of the
+standard library's slower imports that it has no use for. This is the start-up's import
+budget; what start-up costs in time is measured in benchmarks/, not here."""
 
 from __future__ import annotations
 
@@ -10,7 +11,12 @@ import sys
 
 #: Modules a text analysis has no use for.
 HEAVY = ("numpy", "pyproj", "pyvista", "trimesh", "shapely", "aiohttp", "scipy", "PIL", "mapbox_earcut",
-         "vcm_building_creator.shapes", "vcm_gis.buildings", "vcm_face.head", "vcm_chat.server", "vcm_core.scene")
+         "vcm_building_creator.shapes", "vcm_gis.buildings", "vcm_face.head", "vcm_chat.server", "vcm_core.scene",
+         # The standard library's, each some milliseconds: entry points are read without
+         # importlib.metadata, the lexicon's tables without importlib.resources, and the
+         # other commands' modules defer what only their own runs need.
+         "importlib.metadata", "importlib.resources", "email", "yaml", "csv", "zipfile", "tempfile", "logging",
+         "hashlib", "subprocess")
 
 
 def test_the_analyse_command_imports_no_geometry_numerics_or_web_stack():

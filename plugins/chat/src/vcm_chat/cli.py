@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import argparse
 import json
-import logging
 import os
 import sys
 from dataclasses import replace
@@ -62,6 +61,8 @@ def build_world(recipe_path: Path, work: Path | None, rebuild: bool, stream=sys.
 
 
 def _run(args: argparse.Namespace) -> int:
+    import logging
+
     from aiohttp import web
 
     from vcm_chat.heads import HeadShop

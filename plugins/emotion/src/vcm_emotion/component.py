@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-from importlib import resources
 from pathlib import Path
 from typing import Any, ClassVar
 
@@ -12,10 +11,12 @@ from vcm_core.params import Param, Schema
 from vcm_emotion.analyser import Analyser, Settings
 from vcm_emotion.lexicon import Lexicon
 
+#: The shipped domain dictionaries, beside this module.
+DOMAINS = Path(__file__).resolve().parent / "domains"
+
 
 def shipped_domains() -> list[str]:
-    return sorted(p.name[:-5] for p in resources.files("vcm_emotion").joinpath("domains").iterdir()
-                  if p.name.endswith(".yaml"))
+    return sorted(p.stem for p in DOMAINS.glob("*.yaml"))
 
 
 def resolve_dictionary(name: str | Path | None) -> Path | None:
@@ -24,7 +25,7 @@ def resolve_dictionary(name: str | Path | None) -> Path | None:
         return None
     text = str(name)
     if text in shipped_domains():
-        return Path(str(resources.files("vcm_emotion").joinpath("domains", f"{text}.yaml")))
+        return DOMAINS / f"{text}.yaml"
     path = Path(text)
     if not path.exists():
         raise InputError(f"{path}: dictionary not found (shipped domains: {', '.join(shipped_domains())})")

@@ -8,14 +8,11 @@ base's, and ``none`` removes a word.
 
 from __future__ import annotations
 
-import csv
-from dataclasses import dataclass
+import os
+from collections.abc import Iterator
 from functools import lru_cache
-from importlib import resources
 from pathlib import Path
-from typing import Final
-
-import yaml
+from typing import Final, final
 
 from vcm_core.errors import InputError
 from vcm_emotion.text import words as words_of
@@ -36,16 +33,37 @@ for _rule in _SUFFIXES:
     _SUFFIXES_BY_LAST[_rule[0][-1]] = (*_SUFFIXES_BY_LAST.get(_rule[0][-1], ()), _rule)
 
 
-@dataclass(frozen=True)
+@final
 class Entry:
-    """One lexicon entry."""
+    """One lexicon entry: a word (or phrase, emoticon, acronym), its category and intensity
+    (1-3), whether its usage is mixed, its part of speech and where it came from.
 
-    word: str
-    category: str
-    intensity: int
-    ambiguous: bool = False
-    pos: str = ""
-    source: str = ""
+    Entries are not changed once made. A plain class rather than a dataclass, so that
+    mypyc compiles its constructor too: the base lexicon makes 25,000 at start-up.
+    """
+
+    def __init__(self, word: str, category: str, intensity: int, ambiguous: bool = False, pos: str = "",
+                 source: str = "") -> None:
+        self.word = word
+        self.category = category
+        self.intensity = intensity
+        self.ambiguous = ambiguous
+        self.pos = pos
+        self.source = source
+
+    def _fields(self) -> tuple[str, str, int, bool, str, str]:
+        return self.word, self.category, self.intensity, self.ambiguous, self.pos, self.source
+
+    def __eq__(self, other: object) -> bool:
+        return isinstance(other, Entry) and self._fields() == other._fields()
+
+    def __hash__(self) -> int:
+        return hash(self._fields())
+
+    def __repr__(self) -> str:
+        word, category, intensity, ambiguous, pos, source = self._fields()
+        return (f"Entry(word={word!r}, category={category!r}, intensity={intensity!r}, ambiguous={ambiguous!r}, "
+                f"pos={pos!r}, source={source!r})")
 
     @property
     def depth(self) -> int:
@@ -54,17 +72,76 @@ class Entry:
         return int(depth) if depth.isdigit() else 0
 
 
-def _rows(name: str) -> list[list[str]]:
-    text = resources.files("vcm_emotion").joinpath("data", name).read_text(encoding="utf-8")
-    return [line.split("\t") for line in text.splitlines() if line and not line.startswith("#")]
+#: The shipped tables, beside this module (read as files: importlib.resources would
+#: add its own imports to every start-up).
+DATA: Final = os.path.join(os.path.dirname(os.path.abspath(__file__)), "data")
 
+
+def _lines(name: str) -> list[str]:
+    with open(os.path.join(DATA, name), encoding="utf-8") as fh:
+        text = fh.read()
+    return [line for line in text.splitlines() if line and not line.startswith("#")]
+
+
+def _rows(name: str) -> list[list[str]]:
+    return [line.split("\t") for line in _lines(name)]
+
+
+def _word_entry(line: str) -> Entry:
+    """The entry of one ``lexicon.tsv`` line: word, pos, category, intensity, ambiguous, source."""
+    word, pos, category, intensity, ambiguous, source = line.split("\t")
+    return Entry(word, category, int(intensity), ambiguous == "1", pos, source)
+
+
+class Words:
+    """The lexicon's words: entries by word, each made from its ``lexicon.tsv`` line when
+    first asked for, so that start-up splits no line that an analysis never looks up
+    (most of the 25,000). Entries given as entries take precedence over lines."""
+
+    def __init__(self, lines: dict[str, str], entries: dict[str, Entry]) -> None:
+        self._lines = lines
+        self._entries = entries
+
+    def get(self, word: str) -> Entry | None:
+        entry = self._entries.get(word)
+        if entry is None:
+            line = self._lines.get(word)
+            if line is None:
+                return None
+            entry = self._entries[word] = _word_entry(line)
+        return entry
+
+    def __getitem__(self, word: str) -> Entry:
+        entry = self.get(word)
+        if entry is None:
+            raise KeyError(word)
+        return entry
+
+    def __contains__(self, word: object) -> bool:
+        return word in self._entries or word in self._lines
+
+    def keys(self) -> list[str]:
+        return [*self._lines, *(w for w in self._entries if w not in self._lines)]
+
+    def __iter__(self) -> Iterator[str]:
+        return iter(self.keys())
+
+    def __len__(self) -> int:
+        return len(self._lines) + sum(1 for w in self._entries if w not in self._lines)
+
+    def values(self) -> list[Entry]:
+        return [self[w] for w in self.keys()]
+
+    def items(self) -> list[tuple[str, Entry]]:
+        return [(w, self[w]) for w in self.keys()]
 
 class Lexicon:
     """Word, phrase and emoticon look-ups, with affix handling for unknown words."""
 
-    def __init__(self, words: dict[str, Entry], phrases: dict[tuple[str, ...], Entry],
+    def __init__(self, words: Words | dict[str, Entry], phrases: dict[tuple[str, ...], Entry],
                  emoticons: dict[str, Entry], acronyms: dict[str, Entry]) -> None:
-        self.words, self.phrases, self.emoticons, self.acronyms = words, phrases, emoticons, acronyms
+        self.words = words if isinstance(words, Words) else Words({}, dict(words))
+        self.phrases, self.emoticons, self.acronyms = phrases, emoticons, acronyms
         # First word -> the lengths of the phrases it starts, longest first.
         starts: dict[str, set[int]] = {}
         for key in phrases:
@@ -115,7 +192,7 @@ class Lexicon:
 
     def layered(self, path: Path) -> Lexicon:
         """A copy with a domain dictionary (YAML mapping or CSV rows) on top."""
-        words, phrases = dict(self.words), dict(self.phrases)
+        words, phrases = dict(self.words.items()), dict(self.phrases)
         for word, category, intensity in read_domain(path):
             key = tuple(words_of(word))
             if category is None:
@@ -136,6 +213,8 @@ def read_domain(path: Path) -> list[tuple[str, str | None, int]]:
         raise InputError(f"{path}: dictionary not found")
     rows: list[tuple[str, str | None, int]] = []
     if path.suffix.lower() in (".yaml", ".yml"):
+        import yaml
+
         try:
             doc = yaml.safe_load(path.read_text(encoding="utf-8")) or {}
         except yaml.YAMLError as exc:
@@ -151,6 +230,8 @@ def read_domain(path: Path) -> list[tuple[str, str | None, int]]:
                 spec = {"category": spec}
             rows.append(_checked(path, str(word), spec.get("category"), spec.get("intensity", 2)))
     elif path.suffix.lower() == ".csv":
+        import csv
+
         with path.open(newline="", encoding="utf-8") as fh:
             for n, row in enumerate(csv.reader(fh), start=1):
                 if not row or row[0].startswith("#") or (n == 1 and row[0].lower() == "word"):
@@ -180,9 +261,15 @@ def _checked(path: Path, word: str, category, intensity, line: int | None = None
 
 @lru_cache(maxsize=1)
 def _base() -> Lexicon:
-    words = {}
-    for word, pos, category, intensity, ambiguous, source in _rows("lexicon.tsv"):
-        words[word] = Entry(word, category, int(intensity), ambiguous == "1", pos, source)
+    lines: dict[str, str] = {}
+    lemmas: list[str] = []  # WordNet's multi-word lemmas, which are phrases
+    for line in _lines("lexicon.tsv"):
+        word = line[: line.index("\t")]
+        if " " in word:
+            lemmas.append(line)
+        else:
+            lines[word] = line
+    words: dict[str, Entry] = {}
     phrases = {}
     for phrase, category, intensity in _rows("phrases.tsv"):
         category = "" if category == "none" else category  # an idiom that hides its words
@@ -192,10 +279,9 @@ def _base() -> Lexicon:
             words[key[0]] = entry  # "goodbye": a one-word idiom is a word
         else:
             phrases[key] = entry
-    for word in list(words):
-        if " " in word:  # WordNet's multi-word lemmas are phrases
-            e = words.pop(word)
-            phrases.setdefault(tuple(word.split()), e)
+    for line in lemmas:
+        entry = _word_entry(line)
+        phrases.setdefault(tuple(entry.word.split()), entry)
     emoticons, acronyms = {}, {}
     for token, category, intensity in _rows("emoticons.tsv"):
         if token.isalpha():  # chat acronyms match any case: lol, LOL, xD, XD
@@ -207,4 +293,4 @@ def _base() -> Lexicon:
     # deciding only a sentence whose words say nothing.
     for token, _name, category, intensity, ambiguous in _rows("emoji.tsv"):
         emoticons[token] = Entry(token, category, int(intensity), ambiguous == "1", "emoji", "emoji")
-    return Lexicon(words, phrases, emoticons, acronyms)
+    return Lexicon(Words(lines, words), phrases, emoticons, acronyms)

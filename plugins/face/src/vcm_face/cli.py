@@ -6,13 +6,13 @@ import argparse
 import sys
 from pathlib import Path
 
-from vcm_core.atomic import destination_problem, staged_outputs
 from vcm_core.cli_command import Command
-from vcm_core.components import EMOTIONS
 from vcm_core.errors import InputError, VcmError
 
 
 def _configure(p: argparse.ArgumentParser) -> None:
+    from vcm_core.components import EMOTIONS
+
     sub = p.add_subparsers(dest="action", required=True, metavar="ACTION")
     a = sub.add_parser("animate", help="a message (or several) as a talking-head GLB")
     a.add_argument("--text", action="append",
@@ -65,6 +65,8 @@ def _head(seed: int | None, mesh: Path | None = None, up: str = "y", hair: bool 
 
 def _stage(outputs: list[tuple[Path, object]]) -> None:
     """Write every output to a temporary name, then rename them all: all or nothing."""
+    from vcm_core.atomic import staged_outputs
+
     with staged_outputs() as stage:
         for path, write in outputs:
             write(stage(path))
@@ -72,6 +74,8 @@ def _stage(outputs: list[tuple[Path, object]]) -> None:
 
 def _check_outputs(args: argparse.Namespace) -> None:
     """Every file the command will write can be written, before any work."""
+    from vcm_core.atomic import destination_problem
+
     named = [("-o", getattr(args, "output", None)), ("--sheet", getattr(args, "sheet", None)),
              ("--video", getattr(args, "video", None))]
     for flag, path in named:

@@ -21,4 +21,5 @@ class TestCompiledAnalyser(CompiledContract):
         "Mr. Smith is 3.5 m tall... really? I'd be very very sorry if he left, but I'm glad",
         "rock'n'roll isn't dead, students' papers: 90's music, don't.",
         "Ünïcödé — naïve café; Kelvin \u212a and İstanbul!? e.g. www.example.com. Done",
+        "How are you ? I am A - OK , thanks — at 10:30 : ) İ ’ s fine ... ok",
     ]

@@ -5,6 +5,7 @@ from __future__ import annotations
 import json
 import subprocess
 import sys
+from pathlib import Path
 
 import pytest
 
@@ -103,6 +104,29 @@ def test_lexicon_has_categories_intensities_and_ambiguity():
     assert {e.intensity for e in lex.words.values() if e.source != "phrase"} == {1, 2, 3}
     assert any(e.ambiguous for e in lex.words.values()) and not all(e.ambiguous for e in lex.words.values())
     assert lex.words["furious"].category == "anger" and lex.words["terrified"].intensity == 3
+
+
+def test_the_words_are_made_from_their_lines_when_asked_for():
+    """The base lexicon keeps its words as lexicon.tsv lines until they are looked up; as
+    a mapping it is the table itself, and a layered copy sees the same entries."""
+    from vcm_emotion.lexicon import DATA, Entry, Lexicon
+
+    lex = Lexicon.base()
+    rows = {}
+    for line in (Path(DATA) / "lexicon.tsv").read_text(encoding="utf-8").splitlines():
+        if line and not line.startswith("#"):
+            word, pos, category, intensity, ambiguous, source = line.split("\t")
+            if " " not in word:  # multi-word lemmas are phrases
+                rows[word] = Entry(word, category, int(intensity), ambiguous == "1", pos, source)
+    words = lex.words
+    assert set(rows) <= set(words) and len(words) == len(list(words))
+    for word, entry in rows.items():
+        if words[word].source != "phrase":  # the team's one-word idioms take precedence
+            assert words[word] == entry and words.get(word) is words[word]
+    assert words.get("no-such-word-here") is None and "no-such-word-here" not in words
+    with pytest.raises(KeyError):
+        words["no-such-word-here"]
+    assert words["goodbye"].source == "phrase"
 
 
 def test_cli_stops_quietly_when_the_reader_goes_away(tmp_path):

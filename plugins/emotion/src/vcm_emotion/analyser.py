@@ -204,8 +204,32 @@ def _phrase_at(phrases: dict, starts: dict, tokens: list[str], i: int, sizes: tu
     return None
 
 
-def _strength(result: dict[str, Any]) -> tuple[int, int]:
-    return result["intensity"], result["start"]
+def _strongest(results: list[dict[str, Any]]) -> dict[str, Any] | None:
+    """The sentence result of the highest intensity, the last of equals (None for none)."""
+    best: dict[str, Any] | None = None
+    for result in results:
+        if best is None or result["intensity"] >= best["intensity"]:
+            best = result
+    return best
+
+
+def _best_category(scores: dict[str, float], levels: dict[str, int]) -> str:
+    """The category of the highest score; of equal scores the higher level, then the one
+    first in CATEGORIES."""
+    best = ""
+    for c in scores:
+        if not best or (scores[c], levels[c], -CATEGORIES.index(c)) > (scores[best], levels[best],
+                                                                       -CATEGORIES.index(best)):
+            best = c
+    return best
+
+
+def _decide(out: dict[str, Any], emotion: str, intensity: int, emotions: dict[str, int]) -> dict[str, Any]:
+    """Give a sentence result its emotion, intensity and the emotions it holds."""
+    out["emotion"] = emotion
+    out["intensity"] = intensity
+    out["emotions"] = emotions
+    return out
 
 
 
@@ -230,11 +254,27 @@ def graded(raw: dict[str, float]) -> dict[str, float]:
     out = dict(_NO_SCORES)
     for category, strength in raw.items():
         if strength > 0:
-            out[category] = round(strength / (strength + HALF_SCORE_AT), 4)
+            out[category] = _score(strength)
     return out
 
 
 _NO_SCORES: Final = {c: 0.0 for c in CATEGORIES}
+#: A sentence result before the rules: copying it is cheaper than building a dict key by
+#: key (no insertions, no resizing), and keeps the keys in the same order.
+_NO_RESULT: Final[dict[str, Any]] = {"start": 0, "end": 0, "text": "", "emotion": None, "intensity": 0,
+                                     "emotions": None, "words": None, "rules": None}
+#: Graded scores by strength. A strength is a sum of a few steps, so a few hundred values
+#: recur, and a look-up is cheaper than the rounding.
+_SCORES: dict[float, float] = {}
+
+
+def _score(strength: float) -> float:
+    score = _SCORES.get(strength)
+    if score is None:
+        score = round(strength / (strength + HALF_SCORE_AT), 4)
+        if len(_SCORES) < 4096:
+            _SCORES[strength] = score
+    return score
 
 class Analyser:
     """Emotion markup for messages; keeps a mood per speaker."""
@@ -242,7 +282,7 @@ class Analyser:
     def __init__(self, lexicon: Lexicon | None = None, settings: Settings | None = None) -> None:
         self.lexicon = lexicon or Lexicon.base()
         self.settings = settings or Settings()
-        self.moods: dict[str, Mood] = collections.defaultdict(Mood)
+        self.moods: dict[str, Mood] = {}
         #: Every word classified so far: its _LEAD and _ACRONYM bits, and its (entry, how)
         #: if it carries an emotion. One look-up per token tells the sentence rules and
         #: the hit search all they ask of it.
@@ -259,7 +299,9 @@ class Analyser:
         """Markup for one message: its emotion, its sentences, and the speaker's mood."""
         if len(text) > MAX_TEXT_CHARS:
             raise ValueError(f"text of {len(text):,} characters is over the {MAX_TEXT_CHARS:,} limit")
-        mood = self.moods[speaker]
+        mood = self.moods.get(speaker)
+        if mood is None:
+            mood = self.moods[speaker] = Mood()
         results = []
         totals: dict[str, float] = {}
         for sentence in split_sentences(text, self.lexicon.emoticon_set):
@@ -273,7 +315,7 @@ class Analyser:
             emotion, intensity, _ = mood._state.brief
             result["mood"] = {"emotion": emotion, "intensity": intensity}
             results.append(result)
-        strongest = max(results, key=_strength, default=None)
+        strongest = _strongest(results)
         state = mood._state.state
         return {"text": text, "speaker": speaker,
                 "emotion": strongest["emotion"] if strongest and strongest["emotion"] else None,
@@ -333,18 +375,18 @@ class Analyser:
         strongest = max(deciding, key=lambda e: e.intensity)
         level = min(3, strongest.intensity + (1 if sentence.exclamations else 0))
         out["rules"].append(rule)
-        out.update(emotion=strongest.category, intensity=level, emotions={strongest.category: level},
-                   words=[{"word": e.word, "category": e.category, "intensity": e.intensity,
-                           "strength": float(e.intensity), "rules": []} for e in symbols])
-        return out
+        out["words"] = [{"word": e.word, "category": e.category, "intensity": e.intensity,
+                         "strength": float(e.intensity), "rules": []} for e in symbols]
+        return _decide(out, strongest.category, level, {strongest.category: level})
 
     def _sentence(self, sentence: Sentence, mood: Mood) -> dict[str, Any]:
         lex, cfg = self.lexicon, self.settings
         tokenize(sentence, lex.emoticon_set)
         tokens = sentence.tokens
         rules: list[str] = []
-        out = {"start": sentence.start, "end": sentence.end, "text": sentence.text, "emotion": None,
-               "intensity": 0, "emotions": {}, "words": [], "rules": rules}
+        out = dict(_NO_RESULT)  # the keys in their order; the containers are each result's own
+        out["start"], out["end"], out["text"] = sentence.start, sentence.end, sentence.text
+        out["emotions"], out["words"], out["rules"] = {}, [], rules
         symbols = [lex.emoticons[e] for e in sentence.emoticons]
         lead_at, fresh, acronym = self._scan(tokens)
         if acronym:
@@ -357,9 +399,8 @@ class Analyser:
                 and all(t in SURPRISE_CUES or t in ECHO_WORDS for t in tokens):
             # "Really?", "What?!", "Is that so?": a question that only echoes is surprise.
             rules.append("surprise-question")
-            out.update(emotion="surprise", intensity=1 + min(sentence.exclamations, 2),
-                       emotions={"surprise": 1 + min(sentence.exclamations, 2)})
-            return out
+            level = 1 + min(sentence.exclamations, 2)
+            return _decide(out, "surprise", level, {"surprise": level})
         hits = self._hits(tokens, lead_at, fresh) if lead_at else []
         if sentence.question and cfg.perspective == "any":
             # In posts and articles a question voices curiosity or confusion (GoEmotions
@@ -367,8 +408,7 @@ class Analyser:
             # question itself carries another emotion.
             if not hits:
                 rules.append("curious-question")
-                out.update(emotion="surprise", intensity=1, emotions={"surprise": 1})
-                return out
+                return _decide(out, "surprise", 1, {"surprise": 1})
         elif not hits:
             if symbols:  # only ambiguous emoji (🙂, 😂): they speak where the words say nothing
                 return self._by_symbols(out, sentence, symbols, symbols, "ambiguous-emoticon")
@@ -381,8 +421,7 @@ class Analyser:
                 # their nature, and voice the speaker's surprise.
                 level = min(3, max(h.intensity for h in disbelief) + (1 if sentence.exclamations else 0))
                 rules.append("disbelief-question")
-                out.update(emotion="surprise", intensity=level, emotions={"surprise": level})
-                return out
+                return _decide(out, "surprise", level, {"surprise": level})
             rules.append("question")
             return out
         # One pass over the function words collects what every rule needs, per clause
@@ -496,18 +535,17 @@ class Analyser:
             if m is not None and single:
                 pick = m  # the mood's own category, at the lowest intensity
                 rules.append(f"conflict-resolved-by-mood:{m}")
-                out.update(emotion=pick, intensity=1, emotions={pick: 1})
-                return out
+                return _decide(out, pick, 1, {pick: 1})
             rules.append("conflict-kept")
         elif len(scores) > 1 and any(t in JOINING for t in tokens):
             rules.append("combined")
-        best = max(scores, key=lambda c: (scores[c], levels[c], -CATEGORIES.index(c)))
+        best = _best_category(scores, levels)
         if scores[best] < cfg.threshold:
             rules.append("below-threshold")
             return out
-        out.update(emotion=best, intensity=levels[best],
-                   emotions={c: levels[c] for c in sorted(scores, key=lambda c: -scores[c])})
-        return out
+        if len(scores) == 1:
+            return _decide(out, best, levels[best], {best: levels[best]})
+        return _decide(out, best, levels[best], {c: levels[c] for c in sorted(scores, key=lambda c: -scores[c])})
 
     def _scan(self, tokens: list[str]) -> tuple[list[int], dict[str, tuple[Entry, str | None]], bool]:
         """Where the hit search must stop (tokens that can start a phrase or carry an

@@ -28,7 +28,7 @@ _SUFFIXES: Final = (("ily", "y", "a"), ("ly", "", "a"), ("ness", "", "a"), ("ine
                     ("ies", "y", "nv"))
 #: The suffixes by their last letter, in the order above: a word is tried only against
 #: those it can end with (first sight of a word is most of a fresh analyser's cost).
-_SUFFIXES_BY_LAST: dict[str, tuple] = {}
+_SUFFIXES_BY_LAST: dict[str, tuple[tuple[str, str, str], ...]] = {}
 for _rule in _SUFFIXES:
     _SUFFIXES_BY_LAST[_rule[0][-1]] = (*_SUFFIXES_BY_LAST.get(_rule[0][-1], ()), _rule)
 
@@ -264,7 +264,7 @@ def _base() -> Lexicon:
     lines: dict[str, str] = {}
     lemmas: list[str] = []  # WordNet's multi-word lemmas, which are phrases
     for line in _lines("lexicon.tsv"):
-        word = line[: line.index("\t")]
+        word = line[: line.find("\t")]
         if " " in word:
             lemmas.append(line)
         else:

@@ -15,7 +15,6 @@ from typing import Final
 
 from vcm_emotion.words import ABBREVIATIONS, CONTRACTIONS, TITLES
 
-_CHUNK: Final = re.compile(r"\S+")
 _CLOSERS: Final = "\"')]}»”’"
 _OPENERS: Final = "\"'([{«“‘"
 MAX_TOKEN_CHARS: Final = 64  # longer "words" (base64, floods) are skipped: nobody types an emotion like that
@@ -74,10 +73,13 @@ def _runs(text: str) -> list[tuple[int, int]]:
     n = len(text)
     dot, bang, ask = text.find("."), text.find("!"), text.find("?")
     while True:
-        i = n
-        for k in (dot, bang, ask):
-            if 0 <= k < i:
-                i = k
+        i = n  # the nearest of the three
+        if 0 <= dot < i:
+            i = dot
+        if 0 <= bang < i:
+            i = bang
+        if 0 <= ask < i:
+            i = ask
         if i == n:
             return spans
         j = i + 1
@@ -95,6 +97,23 @@ def _runs(text: str) -> list[tuple[int, int]]:
 _SPACE: Final = frozenset(" \t\n\r\f\v")
 
 
+def _chunk_start(text: str, i: int) -> int:
+    """Where the first chunk (run of non-space characters) at or after ``i`` starts, or
+    the text's length: ``re.search(r"\\S", text[i:])`` without the search."""
+    n = len(text)
+    while i < n and text[i].isspace():
+        i += 1
+    return i
+
+
+def _chunk_end(text: str, i: int) -> int:
+    """Where the chunk starting at ``i`` ends."""
+    n = len(text)
+    while i < n and not text[i].isspace():
+        i += 1
+    return i
+
+
 def split_sentences(text: str, emoticons: frozenset[str] = frozenset()) -> list[Sentence]:
     """Sentences of ``text`` with their terminal punctuation recorded.
 
@@ -103,10 +122,9 @@ def split_sentences(text: str, emoticons: frozenset[str] = frozenset()) -> list[
     """
     sentences: list[Sentence] = []
     n = len(text)
-    first = _CHUNK.search(text)
-    if first is None:
+    begin = n - len(text.lstrip())  # the first chunk's start
+    if begin == n:
         return sentences
-    begin = first.start()
     for run_start, run_end in _runs(text):
         end = run_end
         while end < n and text[end] in _CLOSERS:
@@ -119,14 +137,14 @@ def split_sentences(text: str, emoticons: frozenset[str] = frozenset()) -> list[
         while cs > begin and not text[cs - 1].isspace():
             cs -= 1
         chunk = text[cs:end]
-        nxt_match = _CHUNK.search(text, end)
-        nxt = nxt_match.group() if nxt_match else None
+        nxt_start = _chunk_start(text, end)
+        nxt = text[nxt_start:_chunk_end(text, nxt_start)] if nxt_start < n else None
         run = text[run_start:run_end]
         if _ends_sentence(chunk, run, nxt, emoticons):
             sentences.append(Sentence(begin, end, text[begin:end], exclamations=run.count("!"), question="?" in run))
-            if nxt_match is None:
+            if nxt is None:
                 return sentences
-            begin = nxt_match.start()
+            begin = nxt_start
     last = text.rstrip()
     if len(last) > begin:
         sentences.append(Sentence(begin, len(last), text[begin:len(last)]))
@@ -134,6 +152,9 @@ def split_sentences(text: str, emoticons: frozenset[str] = frozenset()) -> list[
 
 
 _TOKEN: Final = re.compile(r"[a-z0-9]+(?:['’][a-z]+)?|[,;:—-]")
+#: The one-character chunks that are tokens, as _TOKEN reads them (lower case only: a
+#: capital is lowered first).
+_ONE_CHARACTER_TOKENS: Final = frozenset("abcdefghijklmnopqrstuvwxyz0123456789,;:—-")
 # Every symbolic emoticon in the table has one of these characters; three capitals in
 # a row may be shouting. Sentences with neither take the fast path.
 _EMOTICON_CHARS: Final = ":;=^<>_"
@@ -222,37 +243,48 @@ def _contracted(body: str) -> bool:
     return head.isalnum() and rest.isalpha()
 
 
-def _words(chunks: list[str]) -> list[str] | None:
-    """The tokens of the lower-case text these chunks were split from, expanded
-    (:func:`_expand` of each of ``_TOKEN.findall``'s; no token spans white space),
-    without the regular expression for plain words: most chunks are one, or one with a
-    stop or comma after it. None where a chunk has three capitals in a row (it may be
-    shouting)."""
+def _add_chunk(chunk: str, out: list[str], ascii_chunk: bool) -> None:
+    """Append the tokens of one lower-case chunk (:func:`_expand` of each of
+    ``_TOKEN.findall``'s), without the regular expression where the chunk is one word,
+    or one with a stop or comma after it, or a lone character: most chunks are.
+    ``ascii_chunk`` says the chunk is known to be ASCII."""
+    if len(chunk) == 1:  # a one-letter word, or a mark spaced off ("How are you ?")
+        if chunk in _ONE_CHARACTER_TOKENS:
+            _expand(chunk, out)
+        return
+    if ascii_chunk or chunk.isascii():
+        if chunk.isalnum():
+            if len(chunk) <= MAX_TOKEN_CHARS and chunk not in CONTRACTIONS:
+                out.append(chunk)
+            else:
+                _expand(chunk, out)
+            return
+        body, last = chunk, chunk[-1]
+        if last in ".,!?":
+            body = chunk[:-1]
+        if body.isalnum() or ("'" in body and _contracted(body)):
+            _expand(body, out)
+            if last == ",":
+                out.append(",")
+            return
+    for word in _TOKEN.findall(chunk):
+        _expand(word, out)
+
+
+def _words(text: str) -> list[str] | None:
+    """The tokens of ``text`` (see :func:`_add_chunk`); None where a chunk has three
+    capitals in a row (it may be shouting)."""
+    ascii_text = text.isascii()  # for the whole text at once: CPython keeps it as a flag
     out: list[str] = []
-    for chunk in chunks:
-        if not chunk.islower():
+    for chunk in text.split():
+        lowered = chunk.lower()
+        if lowered != chunk:
             # A run of three capitals puts two after the first character: capitalised
             # words are told apart without a search.
             if len(chunk) >= 3 and not chunk[1:].islower() and _CAPITALS.search(chunk) is not None:
                 return None
-            chunk = chunk.lower()
-        if chunk.isascii():
-            if chunk.isalnum():
-                if len(chunk) <= MAX_TOKEN_CHARS and chunk not in CONTRACTIONS:
-                    out.append(chunk)
-                else:
-                    _expand(chunk, out)
-                continue
-            body, last = chunk, chunk[-1]
-            if last in ".,!?" and len(chunk) > 1:
-                body = chunk[:-1]
-            if body.isalnum() or ("'" in body and _contracted(body)):
-                _expand(body, out)
-                if last == "," and body is not chunk:
-                    out.append(",")
-                continue
-        for word in _TOKEN.findall(chunk):
-            _expand(word, out)
+            chunk = lowered
+        _add_chunk(chunk, out, ascii_text)
     return out
 
 
@@ -267,12 +299,12 @@ def tokenize(sentence: Sentence, emoticons: frozenset[str]) -> None:
     if " ’ " in text or " ' " in text:
         text = _SPACED_TAIL.sub("'", text)
     tokens = sentence.tokens
-    chunks = text.split()
     if not _symbolic(text):
-        words = _words(chunks)
+        words = _words(text)
         if words is not None:
             sentence.tokens = words
             return
+    chunks = text.split()
     emos = sentence.emoticons
     shouted: set[int] = set()
     sentence.shouted = shouted
@@ -298,8 +330,7 @@ def tokenize(sentence: Sentence, emoticons: frozenset[str]) -> None:
             continue
         if chunk.isupper() and sum(c.isalpha() for c in chunk) >= 3:
             shouted.add(len(tokens))
-        for word in _TOKEN.findall(chunk.lower()):
-            _expand(word, tokens)
+        _add_chunk(chunk.lower(), tokens, False)
 
 
 

@@ -68,19 +68,21 @@ def whole_processes(texts: list[str], peers: str | None, rounds: int = 3) -> Non
         if peers:
             starts["VADER"].append(timed([peers, "-c", VADER_LINES.replace("for line in sys.stdin", "for line in "
                                                                           "['I am so happy to see you!']")]))
-    for _ in range(rounds):
+    for _ in range(rounds):  # in turn, so that each round's pair meets the same machine
         runs["vcm"].append(timed([*vcm, "--jsonl", "--independent"], lines))
         if peers:
             runs["VADER"].append(timed([peers, "-c", VADER_LINES], lines))
     lines.unlink()
     print(f"start-up, one message as a whole process: vcm {1000 * statistics.median(starts['vcm']):.0f} ms"
           + (f", VADER {1000 * statistics.median(starts['VADER']):.0f} ms" if peers else "")
-          + " (median; goal for vcm: 150 ms)")
+          + f" (median of {len(starts['vcm'])}; goal for vcm: 150 ms)")
     ours = len(texts) / statistics.median(runs["vcm"])
     line = f"whole process, {len(texts):,} lines through --jsonl --independent: vcm {ours:,.0f} lines/s"
     if peers:
         theirs = len(texts) / statistics.median(runs["VADER"])
-        line += f", VADER {theirs:,.0f} lines/s, ratio {ours / theirs:.2f}x (goal 2.5x)"
+        ratios = sorted(v / o for o, v in zip(runs["vcm"], runs["VADER"]))
+        line += (f", VADER {theirs:,.0f} lines/s (medians); ratio {statistics.median(ratios):.2f}x, the median "
+                 f"of {len(ratios)} rounds' own ({ratios[0]:.2f}-{ratios[-1]:.2f}x; goal 2.5x)")
     print(line)
 
 
@@ -154,7 +156,7 @@ def main() -> None:
     t0 = time.perf_counter()
     doc = Analyser().analyse_document(article)
     print(f"100,000-word article: {time.perf_counter() - t0:.2f} s, {len(doc['sentences']):,} sentences")
-    whole_processes(texts, args.peers)
+    whole_processes(texts, args.peers, args.rounds)
 
 
 if __name__ == "__main__":

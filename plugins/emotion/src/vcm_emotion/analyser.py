@@ -576,7 +576,7 @@ class Analyser:
         lex = self.lexicon
         starts = lex.phrase_starts
         hits: list[Hit] = []
-        pairs, known = lex.phrase_pairs, self._known
+        seconds, known = lex.phrase_seconds, self._known
         n = len(tokens)
         done = 0  # tokens before this index belong to a phrase already found
         for i in lead_at:
@@ -584,7 +584,7 @@ class Analyser:
                 continue
             word = tokens[i]
             sizes = starts.get(word)
-            if sizes and i + 1 < n and ((word, tokens[i + 1]) in pairs or tokens[i + 1] == ","):
+            if sizes and i + 1 < n and (tokens[i + 1] in seconds[word] or tokens[i + 1] == ","):
                 span = _phrase_at(lex.phrases, starts, tokens, i, sizes)
                 if span is not None:
                     entry, done = span

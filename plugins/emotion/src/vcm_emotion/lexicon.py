@@ -142,15 +142,17 @@ class Lexicon:
                  emoticons: dict[str, Entry], acronyms: dict[str, Entry]) -> None:
         self.words = words if isinstance(words, Words) else Words({}, dict(words))
         self.phrases, self.emoticons, self.acronyms = phrases, emoticons, acronyms
-        # First word -> the lengths of the phrases it starts, longest first.
+        # First word -> the lengths of the phrases it starts, longest first, and the second
+        # words of those phrases: "i" starts phrases, "i need" none, and one set look-up
+        # says so before any slice is made.
         starts: dict[str, set[int]] = {}
+        seconds: dict[str, set[str]] = {}
         for key in phrases:
             starts.setdefault(key[0], set()).add(len(key))
+            seconds.setdefault(key[0], set()).add(key[1])
         self.phrase_starts = {w: tuple(sorted(sizes, reverse=True)) for w, sizes in starts.items()}
         self.phrase_start_set = frozenset(self.phrase_starts)
-        # The first two words of every phrase: "i" starts phrases, "i need" none, and
-        # one set look-up says so before any slice is made.
-        self.phrase_pairs = frozenset(key[:2] for key in phrases)
+        self.phrase_seconds = {w: frozenset(second) for w, second in seconds.items()}
         self.emoticon_set = frozenset(emoticons)
         self.acronym_set = frozenset(acronyms)
         self._affix: dict[str, Entry | None] = {}

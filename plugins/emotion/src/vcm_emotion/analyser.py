@@ -433,9 +433,8 @@ class Analyser:
         tense_at: dict[int, int] = {}
         thing_at: dict[int, int] = {}
         conditional = False
-        flag_of = _FLAGS.get
         for j, t in enumerate(tokens):
-            f = flag_of(t)
+            f = _FLAGS.get(t)
             if f is None:
                 continue
             if f & _BREAK:

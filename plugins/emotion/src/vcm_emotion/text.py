@@ -157,8 +157,10 @@ _TOKEN: Final = re.compile(r"[a-z0-9]+(?:['’][a-z]+)?|[,;:—-]")
 _ONE_CHARACTER_TOKENS: Final = frozenset("abcdefghijklmnopqrstuvwxyz0123456789,;:—-")
 # Every symbolic emoticon in the table has one of these characters; three capitals in
 # a row may be shouting. Sentences with neither take the fast path.
-_EMOTICON_CHARS: Final = ":;=^<>_"
+_EMOTICON_CHARS: Final = tuple(":;=^<>_")
 _CAPITALS: Final = re.compile(r"[A-Z]{3}")
+#: Every byte to a space but the ASCII capitals, which become "A" (see _shouts).
+_CAPITAL_MASK: Final = bytes(65 if 65 <= b <= 90 else 32 for b in range(256))
 _TAILS: Final = {"re": "are", "ve": "have", "ll": "will", "d": "would", "m": "am"}
 # Tokenised corpora (DailyDialog among them) write "don ’ t" and "I ’ m": put the
 # apostrophe back against a contraction tail so negation and person still read.
@@ -187,11 +189,11 @@ def _expand(word: str, out: list[str]) -> None:
         out.append(word)
 
 
-def _symbolic(text: str) -> bool:
+def _symbolic(text: str, ascii_text: bool) -> bool:
     for c in _EMOTICON_CHARS:
         if c in text:
             return True
-    return not text.isascii() and _has_symbols(text)
+    return not ascii_text and _has_symbols(text)
 
 
 #: Code points from here up are symbols (arrows, dingbats, emoji), never letters of a word.
@@ -271,19 +273,26 @@ def _add_chunk(chunk: str, out: list[str], ascii_chunk: bool) -> None:
         _expand(word, out)
 
 
-def _words(text: str) -> list[str] | None:
-    """The tokens of ``text`` (see :func:`_add_chunk`); None where a chunk has three
-    capitals in a row (it may be shouting)."""
-    ascii_text = text.isascii()  # for the whole text at once: CPython keeps it as a flag
+def _shouts(text: str, ascii_text: bool) -> bool:
+    """Whether ``text`` has three capitals (A-Z) in a row. An ASCII text is translated
+    byte for byte (capitals to "A", all else to a space), its capitals counted (most
+    sentences have one or two) and only then searched for "AAA": loops in C, where the
+    regular expression would step through it one character at a time."""
+    if ascii_text:
+        mask = text.encode("ascii").translate(_CAPITAL_MASK)
+        return mask.count(b"A") >= 3 and b"AAA" in mask
+    return _CAPITALS.search(text) is not None
+
+
+def _words(text: str, ascii_text: bool) -> list[str] | None:
+    """The tokens of ``text`` (see :func:`_add_chunk`; ``ascii_text`` says whether it is
+    ASCII); None where it has three capitals in a row (it may be shouting). The text is
+    lower-cased once, not chunk by chunk: no token spans white space, and neither does a
+    run of capitals."""
+    if _shouts(text, ascii_text):
+        return None
     out: list[str] = []
-    for chunk in text.split():
-        lowered = chunk.lower()
-        if lowered != chunk:
-            # A run of three capitals puts two after the first character: capitalised
-            # words are told apart without a search.
-            if len(chunk) >= 3 and not chunk[1:].islower() and _CAPITALS.search(chunk) is not None:
-                return None
-            chunk = lowered
+    for chunk in text.lower().split():
         _add_chunk(chunk, out, ascii_text)
     return out
 
@@ -299,8 +308,9 @@ def tokenize(sentence: Sentence, emoticons: frozenset[str]) -> None:
     if " ’ " in text or " ' " in text:
         text = _SPACED_TAIL.sub("'", text)
     tokens = sentence.tokens
-    if not _symbolic(text):
-        words = _words(text)
+    ascii_text = text.isascii()  # CPython keeps this as a flag: no scan
+    if not _symbolic(text, ascii_text):
+        words = _words(text, ascii_text)
         if words is not None:
             sentence.tokens = words
             return

@@ -73,15 +73,19 @@ class Distribution:
         return headers
 
     @property
+    def _stem(self) -> tuple[str, str]:
+        """(name, version) as the folder's name spells them: the fall-back for a missing header."""
+        name, _, version = os.path.basename(self.folder).rsplit(".", 1)[0].partition("-")
+        return name, version
+
+    @property
     def metadata(self) -> dict[str, str]:
-        """The ``Name`` (and ``Version``) headers, as ``importlib.metadata`` spells them."""
-        stem = os.path.basename(self.folder).rsplit(".", 1)[0]
-        return {"name": self._headers.get("Name", stem.split("-", 1)[0]), **self._headers}
+        """The headers vcm reads, keyed as ``importlib.metadata``'s ``metadata[...]`` answers."""
+        return {"name": self._headers.get("Name", self._stem[0]), "version": self.version}
 
     @property
     def version(self) -> str:
-        stem = os.path.basename(self.folder).rsplit(".", 1)[0]
-        return self._headers.get("Version", stem.split("-", 1)[1] if "-" in stem else "")
+        return self._headers.get("Version", self._stem[1])
 
     def __repr__(self) -> str:
         return f"Distribution({self.folder!r})"
@@ -151,4 +155,3 @@ def _read(folder: str, group: str) -> list[EntryPoint]:
             if sep:
                 out.append(EntryPoint(name.strip(), value.strip(), group, dist))
     return out
-

@@ -216,11 +216,11 @@ def _strongest(results: list[dict[str, Any]]) -> dict[str, Any] | None:
 def _best_category(scores: dict[str, float], levels: dict[str, int]) -> str:
     """The category of the highest score; of equal scores the higher level, then the one
     first in CATEGORIES."""
-    best = ""
+    best, best_rank = "", (0.0, 0, 0)
     for c in scores:
-        if not best or (scores[c], levels[c], -CATEGORIES.index(c)) > (scores[best], levels[best],
-                                                                       -CATEGORIES.index(best)):
-            best = c
+        rank = (scores[c], levels[c], -CATEGORIES.index(c))
+        if not best or rank > best_rank:
+            best, best_rank = c, rank
     return best
 
 

@@ -20,9 +20,16 @@ pytestmark = pytest.mark.slow
 VCM = str(Path(sys.executable).with_name("vcm"))
 
 
+def _interruptible() -> None:
+    """In the child: SIGINT at its default, as in a terminal. A suite started in the
+    background (``cmd &`` in a script) has SIGINT ignored, which children inherit, and
+    Python then installs no KeyboardInterrupt for it."""
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
+
+
 def _start(recipe: Path, out: Path) -> subprocess.Popen:
     return subprocess.Popen([VCM, "tiles", "run", str(recipe), "--out", str(out), "--workers", "2"],
-                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, preexec_fn=_interruptible)
 
 
 def _wait_for_tiles(out: Path, n: int, proc: subprocess.Popen, timeout: float = 120.0) -> None:

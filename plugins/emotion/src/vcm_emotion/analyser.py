@@ -259,10 +259,6 @@ def graded(raw: dict[str, float]) -> dict[str, float]:
 
 
 _NO_SCORES: Final = {c: 0.0 for c in CATEGORIES}
-#: A sentence result before the rules: copying it is cheaper than building a dict key by
-#: key (no insertions, no resizing), and keeps the keys in the same order.
-_NO_RESULT: Final[dict[str, Any]] = {"start": 0, "end": 0, "text": "", "emotion": None, "intensity": 0,
-                                     "emotions": None, "words": None, "rules": None}
 #: Graded scores by strength. A strength is a sum of a few steps, so a few hundred values
 #: recur, and a look-up is cheaper than the rounding.
 _SCORES: dict[float, float] = {}
@@ -384,9 +380,8 @@ class Analyser:
         tokenize(sentence, lex.emoticon_set)
         tokens = sentence.tokens
         rules: list[str] = []
-        out = dict(_NO_RESULT)  # the keys in their order; the containers are each result's own
-        out["start"], out["end"], out["text"] = sentence.start, sentence.end, sentence.text
-        out["emotions"], out["words"], out["rules"] = {}, [], rules
+        out = {"start": sentence.start, "end": sentence.end, "text": sentence.text, "emotion": None,
+               "intensity": 0, "emotions": {}, "words": [], "rules": rules}
         symbols = [lex.emoticons[e] for e in sentence.emoticons]
         lead_at, fresh, acronym = self._scan(tokens)
         if acronym:
@@ -542,8 +537,6 @@ class Analyser:
         if scores[best] < cfg.threshold:
             rules.append("below-threshold")
             return out
-        if len(scores) == 1:
-            return _decide(out, best, levels[best], {best: levels[best]})
         return _decide(out, best, levels[best], {c: levels[c] for c in sorted(scores, key=lambda c: -scores[c])})
 
     def _scan(self, tokens: list[str]) -> tuple[list[int], dict[str, tuple[Entry, str | None]], bool]:

@@ -53,20 +53,17 @@ def _run(args: argparse.Namespace) -> int:
         # orjson writes a result several times faster than json.dumps, which took about
         # as long as the analysis itself; the lines stay compact UTF-8 JSON.
         out = sys.stdout.buffer
-        # Local names: this loop runs in the interpreter once per line.
-        write, dumps, option = out.write, orjson.dumps, orjson.OPT_APPEND_NEWLINE
-        analyse, reset, independent, speaker = analyser.analyse, analyser.reset, args.independent, args.speaker
         for line in sys.stdin:
             text = line.rstrip("\n")
             if len(text) > MAX_LINE_CHARS:
                 text = text[:MAX_LINE_CHARS]
-            if independent:
-                reset()
-            result = analyse(text, speaker)
+            if args.independent:
+                analyser.reset()
+            result = analyser.analyse(text, args.speaker)
             try:
-                write(dumps(result, option=option))
+                out.write(orjson.dumps(result, option=orjson.OPT_APPEND_NEWLINE))
             except orjson.JSONEncodeError:  # undecodable input bytes kept as lone surrogates
-                write((json.dumps(result) + "\n").encode("ascii"))
+                out.write((json.dumps(result) + "\n").encode("ascii"))
         out.flush()
         return 0
     text = args.text if args.text is not None else sys.stdin.read()

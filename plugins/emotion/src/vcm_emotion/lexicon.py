@@ -135,6 +135,7 @@ class Words:
     def items(self) -> list[tuple[str, Entry]]:
         return [(w, self[w]) for w in self.keys()]
 
+
 class Lexicon:
     """Word, phrase and emoticon look-ups, with affix handling for unknown words."""
 

@@ -1,19 +1,23 @@
-"""Terrain meshing against pymartini (RTIN) at the same error, on the same height field.
+"""Terrain meshing against pydelatin and pymartini at the same error, on the same height field.
 
-    .venv/bin/python benchmarks/terrain.py [--size 4097] [--error 1.0] [--repeat 3]
+    .venv/bin/python benchmarks/terrain.py [--size 4097] [--error 1.0] [--repeat 5]
 
 The height field is the Rocky Mountain National Park DEM from ``../shared/data``
 resampled (bicubic) to ``--size`` × ``--size`` samples at 1 m spacing, so that its
 relief (2,281-4,261 m) becomes steep, detailed ground, or, where the data is absent,
-OpenSimplex hills. vcm's mesher is ``vcm_terrain.meshing.error_bounded`` (pydelatin);
-the peer is pymartini (Mapbox's Martini, RTIN), which needs a 2^k + 1 grid. Both are
-asked for ``--error`` metres; the maximum error of each mesh is then measured against
-every sample. Times are medians of ``--repeat`` runs, one core each.
+OpenSimplex hills. vcm's mesher is ``vcm_terrain.meshing.error_bounded`` (greedy
+insertion in tiles, on every core, and on one); the peers are pydelatin (the same
+greedy insertion, Garland and Heckbert's, in C++ on one core) and pymartini (Mapbox's
+Martini, RTIN, which needs a 2^k + 1 grid). All are asked for ``--error`` metres; the
+maximum error of each mesh is then measured against every sample. The meshers take
+turns, ``--repeat`` rounds; times are medians, and the ratio to pydelatin is the median
+of each round's own pair. vcm's compiled code is loaded (or compiled) once before.
 """
 
 from __future__ import annotations
 
 import argparse
+import os
 import statistics
 import sys
 import time
@@ -57,11 +61,20 @@ def max_error(heights: np.ndarray, rc: np.ndarray, faces: np.ndarray) -> float:
     return worst
 
 
-def vcm(heights: np.ndarray, error: float):
+def vcm(heights: np.ndarray, error: float, workers: int | None = None):
     from vcm_terrain.heights import HeightGrid
     from vcm_terrain.meshing import error_bounded
 
-    return error_bounded(HeightGrid(heights.astype(np.float64), 0.0, 0.0, 1.0), error)
+    return error_bounded(HeightGrid(heights.astype(np.float64), 0.0, 0.0, 1.0), error, workers=workers)
+
+
+def delatin(heights: np.ndarray, error: float):
+    from pydelatin import Delatin
+
+    rows, cols = heights.shape
+    tin = Delatin(heights.astype(np.float32), width=cols, height=rows, max_error=error)
+    xyz = np.asarray(tin.vertices, dtype=np.float64)  # x = col, y = rows - 1 - row
+    return np.column_stack([(rows - 1) - xyz[:, 1], xyz[:, 0]]), np.asarray(tin.triangles, dtype=np.int64)
 
 
 def martini(heights: np.ndarray, error: float):
@@ -77,25 +90,42 @@ def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--size", type=int, default=4097, help="samples a side (2^k + 1 for pymartini)")
     parser.add_argument("--error", type=float, default=1.0, help="the error bound (m)")
-    parser.add_argument("--repeat", type=int, default=3)
+    parser.add_argument("--repeat", type=int, default=5, help="rounds, each mesher once a round")
     args = parser.parse_args()
     heights = height_field(args.size)
-    print(f"{args.size} x {args.size} samples, {heights.min():.0f}-{heights.max():.0f} m, error {args.error} m\n")
-    print("| mesher | triangles | measured max error (m) | time (median) |\n| --- | --- | --- | --- |")
-    for name, run in (("vcm (pydelatin)", vcm), ("pymartini (RTIN)", martini)):
-        times, mesh = [], None
-        for _ in range(args.repeat):
+    cores = os.cpu_count() or 1
+    t = time.perf_counter()
+    vcm(heights[:65, :65].copy(), args.error)
+    print(f"{args.size} x {args.size} samples, {heights.min():.0f}-{heights.max():.0f} m, error {args.error} m; "
+          f"{cores} cores; vcm's compiled mesher loaded in {time.perf_counter() - t:.2f} s\n")
+    meshers = {f"vcm ({cores} threads)": lambda: vcm(heights, args.error),
+               "vcm (1 thread)": lambda: vcm(heights, args.error, workers=1),
+               "pydelatin": lambda: delatin(heights, args.error),
+               "pymartini (RTIN)": lambda: martini(heights, args.error)}
+    times: dict[str, list[float]] = {name: [] for name in meshers}
+    meshes: dict[str, tuple] = {}
+    for _ in range(args.repeat):
+        for name, run in meshers.items():
+            if name in meshes and not times[name]:
+                continue  # not installed
             t = time.perf_counter()
             try:
-                mesh = run(heights, args.error)
+                meshes[name] = run()
             except ImportError as exc:
-                print(f"| {name} | not installed ({exc}) | | |")
-                break
-            times.append(time.perf_counter() - t)
-        if mesh is None or not times:
+                print(f"{name}: not installed ({exc})", file=sys.stderr)
+                meshes[name] = ()
+                continue
+            times[name].append(time.perf_counter() - t)
+    print("| mesher | triangles | measured max error (m) | time (median) | time / pydelatin's |\n"
+          "| --- | --- | --- | --- | --- |")
+    peer = times["pydelatin"]
+    for name, took in times.items():
+        if not took:
             continue
-        rc, faces = mesh
-        print(f"| {name} | {len(faces):,} | {max_error(heights, rc, faces):.3f} | {statistics.median(times):.2f} s |")
+        rc, faces = meshes[name]
+        ratio = f"{statistics.median(a / b for a, b in zip(took, peer)):.2f}" if peer else ""
+        print(f"| {name} | {len(faces):,} | {max_error(heights, rc, faces):.3f} | "
+              f"{statistics.median(took):.2f} s ({min(took):.2f}-{max(took):.2f}) | {ratio} |")
     return 0
 
 

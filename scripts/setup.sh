@@ -22,6 +22,9 @@ echo "installing vcm-core and $plugins plugin(s) into .venv" >&2
 # Python may not write it itself (PYTHONDONTWRITEBYTECODE), every command would compile
 # the core and its plugins again at each start.
 .venv/bin/python -m compileall -q vcm_core plugins/*/src >/dev/null
+# The terrain mesher's machine code, which numba compiles once and caches beside its
+# source (about half a minute), so that the first terrain recipe does not wait for it.
+.venv/bin/python -m vcm_terrain.delatin
 
 if command -v npm >/dev/null 2>&1; then
   echo "installing the Node tools (npm gltf-validator, three, @vladmandic/face-api, cesium, 3d-tiles-tools)" >&2

@@ -1,7 +1,9 @@
-"""Type-check every module mypyc compiles (each plugin's ``COMPILED`` tuple) with mypy.
+"""Type-check every module that is compiled with mypy: what mypyc compiles (each
+plugin's ``COMPILED`` tuple) and what numba compiles (its ``JIT`` tuple).
 
 mypyc trusts the annotations of what it compiles, so these modules must be clean; the
-compiled build checks types at run time only where they are not. Run by scripts/test.sh.
+compiled build checks types at run time only where they are not. numba infers its own
+types, and the annotations say what it is given. Run by scripts/test.sh.
 """
 
 from __future__ import annotations
@@ -19,8 +21,9 @@ def compiled_modules() -> list[tuple[Path, list[str]]]:
     out = []
     for init in sorted(ROOT.glob("plugins/*/src/*/__init__.py")):
         tree = ast.parse(init.read_text())
-        names = next((ast.literal_eval(node.value) for node in tree.body if isinstance(node, ast.Assign)
-                      and getattr(node.targets[0], "id", None) == "COMPILED"), ())
+        names = [name for node in tree.body if isinstance(node, ast.Assign)
+                 and getattr(node.targets[0], "id", None) in ("COMPILED", "JIT")
+                 for name in ast.literal_eval(node.value)]
         if names:
             src = init.parent.parent
             out.append((src, [f"{init.parent.name}/{name}.py" for name in names]))

@@ -1,26 +1,86 @@
-"""Height grids to triangle meshes: error-bounded (Delatin) or the paper's regular grid,
+"""Height grids to triangle meshes: error-bounded (greedy insertion, in tiles) or the paper's regular grid,
 with UVs over the grid and skirts hanging from its edges."""
 
 from __future__ import annotations
+
+import os
 
 import numpy as np
 
 from vcm_terrain.heights import HeightGrid
 
+# A tile's side, in sample intervals: small enough that a tile's heights stay in a core's
+# cache while it is meshed, large enough that the lines between tiles add few vertices.
+TILE_SAMPLES = 256
 
-def error_bounded(grid: HeightGrid, max_error_m: float) -> tuple[np.ndarray, np.ndarray]:
+
+def error_bounded(grid: HeightGrid, max_error_m: float, workers: int | None = None) -> tuple[np.ndarray, np.ndarray]:
     """A mesh of the grid whose heights differ from every grid sample by at most
-    ``max_error_m`` (pydelatin: greedy insertion of the worst sample into a Delaunay
-    triangulation, Garland and Heckbert 1995). Returns (row, col) float vertices and
-    counter-clockwise (seen from above) faces."""
-    from pydelatin import Delatin
+    ``max_error_m``: greedy insertion of the worst sample into a Delaunay triangulation
+    (Garland and Heckbert 1995; :mod:`vcm_terrain.delatin`), tile by tile on ``workers``
+    threads (default: one per core). Returns (row, col) float vertices and
+    counter-clockwise (seen from above) faces; the same for any number of workers.
 
-    rows, cols = grid.heights.shape
-    tin = Delatin(grid.heights.astype(np.float32), width=cols, height=rows, max_error=max_error_m)
-    xyz = np.asarray(tin.vertices, dtype=np.float64)  # x = col, y = rows - 1 - row (y up), z
-    faces = np.asarray(tin.triangles, dtype=np.int64)
-    row, col = (rows - 1) - xyz[:, 1], xyz[:, 0]
-    return np.column_stack([row, col]), _upward(faces, col, -row)
+    Tiles meet vertex for vertex: the samples along the lines between them are first
+    simplified to the bound on their own, and each tile keeps those points as vertices."""
+    from concurrent.futures import ThreadPoolExecutor
+
+    from vcm_terrain import delatin
+
+    heights = np.ascontiguousarray(grid.heights, dtype=np.float64)
+    rows, cols = heights.shape
+    if rows < 2 or cols < 2:
+        raise ValueError(f"a height grid to mesh needs at least 2 x 2 samples, not {rows} x {cols}")
+    row_cuts, col_cuts = _cuts(rows - 1), _cuts(cols - 1)
+    shared = _shared_line_points(heights, row_cuts, col_cuts, max_error_m - delatin.LINE_SLACK)
+    tiles = [(r0, c0, r1, c1) for r0, r1 in zip(row_cuts, row_cuts[1:]) for c0, c1 in zip(col_cuts, col_cuts[1:])]
+
+    def mesh(tile: tuple[int, int, int, int]) -> tuple[np.ndarray, np.ndarray]:
+        return delatin.greedy_mesh(heights, *tile, _on_outline(shared, *tile), max_error_m)
+
+    with ThreadPoolExecutor(max_workers=workers or os.cpu_count() or 1) as pool:
+        parts = list(pool.map(mesh, tiles))
+    points = np.concatenate([p for p, _ in parts])
+    offsets = np.cumsum([0] + [len(p) for p, _ in parts[:-1]])
+    faces = np.concatenate([f + o for (_, f), o in zip(parts, offsets)])
+    keys, index = np.unique(points[:, 0] * cols + points[:, 1], return_inverse=True)
+    row, col = (keys // cols).astype(np.float64), (keys % cols).astype(np.float64)
+    return np.column_stack([row, col]), _upward(index.reshape(-1)[faces], col, -row)
+
+
+def _cuts(last: int) -> list[int]:
+    """Where tiles of about TILE_SAMPLES intervals split 0..last."""
+    count = max(1, round(last / TILE_SAMPLES))
+    return [round(i * last / count) for i in range(count + 1)]
+
+
+def _shared_line_points(heights: np.ndarray, row_cuts: list[int], col_cuts: list[int],
+                        tolerance: float) -> np.ndarray:
+    """The (row, col) vertices of the lines between tiles: each piece of a line from one
+    tile corner to the next, simplified to ``tolerance`` on its own."""
+    from vcm_terrain.delatin import simplified_profile
+
+    found = []
+    for r in row_cuts[1:-1]:
+        for c0, c1 in zip(col_cuts, col_cuts[1:]):
+            cols = c0 + simplified_profile(heights[r, c0:c1 + 1], tolerance)
+            found.append(np.column_stack([np.full(len(cols), r), cols]))
+    for c in col_cuts[1:-1]:
+        for r0, r1 in zip(row_cuts, row_cuts[1:]):
+            rows = r0 + simplified_profile(np.ascontiguousarray(heights[r0:r1 + 1, c]), tolerance)
+            found.append(np.column_stack([rows, np.full(len(rows), c)]))
+    if not found:
+        return np.zeros((0, 2), np.int64)
+    return np.unique(np.concatenate(found).astype(np.int64), axis=0)
+
+
+def _on_outline(points: np.ndarray, r0: int, c0: int, r1: int, c1: int) -> np.ndarray:
+    """The points on a tile's outline, less its corners (which every tile starts with)."""
+    r, c = points[:, 0], points[:, 1]
+    inside = (r >= r0) & (r <= r1) & (c >= c0) & (c <= c1)
+    outline = inside & ((r == r0) | (r == r1) | (c == c0) | (c == c1))
+    corner = ((r == r0) | (r == r1)) & ((c == c0) | (c == c1))
+    return np.ascontiguousarray(points[outline & ~corner])
 
 
 def regular(grid: HeightGrid, segments: int) -> tuple[np.ndarray, np.ndarray]:

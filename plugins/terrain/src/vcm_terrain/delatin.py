@@ -28,9 +28,9 @@ import numpy as np
 from numba import njit
 
 # A mesh under construction: its points (column, row, height), triangles and half-edges,
-# each triangle's candidate and error, the heap, the triangles awaiting rasterising, and
-# the flips' stack. ``n`` counts what is used of the arrays.
-Mesh = namedtuple("Mesh", "xs ys zs tri half cand_x cand_y err heap heap_err heap_at pending stack n")
+# each triangle's candidate, the heap (triangles and their errors), the triangles awaiting
+# rasterising, and the flips' stack. ``n`` counts what is used of the arrays.
+Mesh = namedtuple("Mesh", "xs ys zs tri half cand_x cand_y heap heap_err heap_at pending stack n")
 POINTS, TRIANGLES, HEAP, PENDING = 0, 1, 2, 3
 # Where a triangle's edge crosses a row, in columns: exact crossings are fractions k / d
 # with d at most the tile's height in samples, so at least 1 / d from any other column.
@@ -46,21 +46,21 @@ _jit = njit(cache=True, nogil=True)
 def _new_mesh(points: int, triangles: int) -> Mesh:
     return Mesh(np.empty(points, np.int64), np.empty(points, np.int64), np.empty(points, np.float64),
                 np.empty(3 * triangles, np.int64), np.empty(3 * triangles, np.int64),
-                np.empty(triangles, np.int64), np.empty(triangles, np.int64), np.empty(triangles, np.float64),
+                np.empty(triangles, np.int64), np.empty(triangles, np.int64),
                 np.empty(triangles, np.int64), np.empty(triangles, np.float64), np.empty(triangles, np.int64),
                 np.empty(triangles, np.int64), np.empty(2 * points + 8, np.int64), np.zeros(4, np.int64))
 
 
 @_jit
 def _has_room(m: Mesh, points: int, triangles: int) -> bool:
-    return m.n[POINTS] + points <= len(m.xs) and m.n[TRIANGLES] + triangles <= len(m.err)
+    return m.n[POINTS] + points <= len(m.xs) and m.n[TRIANGLES] + triangles <= len(m.cand_x)
 
 
 @_jit
 def _grown(m: Mesh, points: int, triangles: int) -> Mesh:
     """A copy of ``m`` with twice the room, and at least ``points`` more points and
     ``triangles`` more triangles."""
-    out = _new_mesh(2 * len(m.xs) + points, 2 * len(m.err) + triangles)
+    out = _new_mesh(2 * len(m.xs) + points, 2 * len(m.cand_x) + triangles)
     p, t = m.n[POINTS], m.n[TRIANGLES]
     out.xs[:p] = m.xs[:p]
     out.ys[:p] = m.ys[:p]
@@ -69,7 +69,6 @@ def _grown(m: Mesh, points: int, triangles: int) -> Mesh:
     out.half[:3 * t] = m.half[:3 * t]
     out.cand_x[:t] = m.cand_x[:t]
     out.cand_y[:t] = m.cand_y[:t]
-    out.err[:t] = m.err[:t]
     out.heap_at[:t] = m.heap_at[:t]
     q = m.n[HEAP]
     out.heap[:q] = m.heap[:q]
@@ -318,7 +317,7 @@ def _worst_sample(m: Mesh, heights: np.ndarray, t: int) -> None:
                 worst, wx, wy = error, x, y
     if (wx == xa and wy == ya) or (wx == xb and wy == yb) or (wx == xc and wy == yc):
         worst = 0.0
-    m.cand_x[t], m.cand_y[t], m.err[t] = wx, wy, worst
+    m.cand_x[t], m.cand_y[t] = wx, wy
     _heap_push(m, t, worst)
 
 

@@ -1,4 +1,4 @@
-"""Type-check every module that is compiled with mypy: what mypyc compiles (each
+"""Type-check with mypy every module that is compiled: what mypyc compiles (each
 plugin's ``COMPILED`` tuple) and what numba compiles (its ``JIT`` tuple).
 
 mypyc trusts the annotations of what it compiles, so these modules must be clean; the

@@ -104,16 +104,17 @@ def main() -> int:
                "pymartini (RTIN)": lambda: martini(heights, args.error)}
     times: dict[str, list[float]] = {name: [] for name in meshers}
     meshes: dict[str, tuple] = {}
+    missing: set[str] = set()
     for _ in range(args.repeat):
         for name, run in meshers.items():
-            if name in meshes and not times[name]:
-                continue  # not installed
+            if name in missing:
+                continue
             t = time.perf_counter()
             try:
                 meshes[name] = run()
             except ImportError as exc:
                 print(f"{name}: not installed ({exc})", file=sys.stderr)
-                meshes[name] = ()
+                missing.add(name)
                 continue
             times[name].append(time.perf_counter() - t)
     print("| mesher | triangles | measured max error (m) | time (median) | time / pydelatin's |\n"

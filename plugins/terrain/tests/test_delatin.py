@@ -1,5 +1,6 @@
-"""The error-bounded mesher: its bound, tiles that meet vertex for vertex, the same mesh
-on any number of threads, and compiled code that behaves as its Python source."""
+"""The error-bounded mesher: its bound (on synthetic ground and on the real DEM), tiles
+that meet vertex for vertex, the same mesh on any number of threads, and compiled code
+that behaves as its Python source."""
 
 from __future__ import annotations
 
@@ -11,7 +12,10 @@ import sys
 import numpy as np
 import pytest
 
+from vcm_core.geo import GeoFrame, GeoPoint
+from vcm_core.testing.data import shared_file
 from vcm_terrain import delatin, meshing
+from vcm_terrain import heights as H
 from vcm_terrain.heights import HeightGrid
 
 
@@ -48,6 +52,18 @@ def test_every_sample_is_within_the_bound_across_tiles(shape, error):
     rc, faces = meshing.error_bounded(grid(heights), error)
     assert mesh_error(heights, rc, faces) <= error + 1e-9
     assert np.array_equal(rc, np.round(rc))  # vertices are samples
+
+
+@pytest.mark.shared
+@pytest.mark.parametrize("error", [2.0, 10.0, 50.0])
+def test_the_mesh_of_a_real_dem_keeps_within_its_error_bound_of_every_sample(error):
+    rmnp = shared_file("dem/rmnp-dem.tif")
+    frame = GeoFrame(GeoPoint(40.35, -105.7))
+    box = H.extent_in_frame(rmnp, frame)
+    grid = H.read_dem(rmnp, frame, box[:4], box[4])
+    rc, faces = meshing.error_bounded(grid, error)
+    assert mesh_error(grid.heights, rc, faces) <= error + 1e-3
+    assert len(faces) < 2 * grid.heights.size  # fewer than the full grid's triangles
 
 
 def test_tiles_meet_vertex_for_vertex():

@@ -1,4 +1,4 @@
-"""terrain.ground: the error bound, CRS handling, hills, grids, skirts, drapes and output."""
+"""terrain.ground: CRS handling, hills, grids, skirts, drapes and output."""
 
 from __future__ import annotations
 
@@ -19,7 +19,6 @@ from vcm_core.testing import GeneratorContract, recipe_error
 from vcm_core.testing.data import shared_file
 from vcm_core.testing.gltf import assert_valid_gltf, read_glb
 from vcm_terrain import heights as H
-from vcm_terrain import meshing
 from vcm_terrain.ground import Ground
 
 ROOT = Path(__file__).resolve().parents[3]
@@ -29,32 +28,9 @@ def ctx() -> StepContext:
     return StepContext(label="t", base_dir=Path("."), tty=False)
 
 
-def interpolate(grid: H.HeightGrid, rc: np.ndarray, faces: np.ndarray) -> np.ndarray:
-    """The mesh's height at every grid sample (barycentric, over the triangle holding it)."""
-    from matplotlib.tri import LinearTriInterpolator, Triangulation
-
-    z = grid.heights[np.round(rc[:, 0]).astype(int), np.round(rc[:, 1]).astype(int)]
-    tri = Triangulation(rc[:, 1], rc[:, 0], faces)
-    rows, cols = grid.heights.shape
-    cc, rr = np.meshgrid(np.arange(cols), np.arange(rows))
-    return np.asarray(LinearTriInterpolator(tri, z)(cc, rr))
-
-
 @pytest.fixture(scope="module")
 def rmnp():
     return shared_file("dem/rmnp-dem.tif")
-
-
-@pytest.mark.shared
-@pytest.mark.parametrize("error", [2.0, 10.0, 50.0])
-def test_the_mesh_keeps_within_its_error_bound_of_every_sample(rmnp, error):
-    frame = GeoFrame(GeoPoint(40.35, -105.7))
-    box = H.extent_in_frame(rmnp, frame)
-    grid = H.read_dem(rmnp, frame, box[:4], box[4])
-    rc, faces = meshing.error_bounded(grid, error)
-    worst = np.nanmax(np.abs(interpolate(grid, rc, faces) - grid.heights))
-    assert worst <= error + 1e-3
-    assert len(faces) < 2 * grid.heights.size  # fewer than the full grid's triangles
 
 
 @pytest.mark.shared

@@ -287,8 +287,7 @@ def _shouts(text: str, ascii_text: bool) -> bool:
 def _words(text: str, ascii_text: bool) -> list[str] | None:
     """The tokens of ``text`` (see :func:`_add_chunk`; ``ascii_text`` says whether it is
     ASCII); None where it has three capitals in a row (it may be shouting). The text is
-    lower-cased once, not chunk by chunk: no token spans white space, and neither does a
-    run of capitals."""
+    lower-cased as a whole, which is safe because no token spans white space."""
     if _shouts(text, ascii_text):
         return None
     out: list[str] = []

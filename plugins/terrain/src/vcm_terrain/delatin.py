@@ -38,6 +38,9 @@ SPAN_SLACK = 1e-7
 # How much tighter than the bound the lines between tiles are simplified, so that no
 # sample on them can be found over the bound by the rasteriser's own rounding.
 LINE_SLACK = 1e-6
+# What one insertion adds at most: a point, and two triangles (a split edge's four
+# triangles reuse the two slots of the pair they replace).
+STEP_POINTS, STEP_TRIANGLES = 1, 2
 
 _jit = njit(cache=True, nogil=True)
 
@@ -366,14 +369,14 @@ def greedy_mesh(heights: np.ndarray, row0: int, col0: int, row1: int, col1: int,
     first = _add_triangle(m, d, a, c, -1, -1, -1, -1)
     _add_triangle(m, a, d, b, first, -1, -1, -1)
     for k in range(len(fixed)):
-        if not _has_room(m, 1, 2):
-            m = _grown(m, 1, 2)
+        if not _has_room(m, STEP_POINTS, STEP_TRIANGLES):
+            m = _grown(m, STEP_POINTS, STEP_TRIANGLES)
         y, x = fixed[k, 0], fixed[k, 1]
         _insert_fixed(m, x, y, heights[y, x])
     _rasterise_pending(m, heights)
     while m.n[HEAP] > 0 and m.heap_err[0] > max_error:
-        if not _has_room(m, 1, 2):
-            m = _grown(m, 1, 2)
+        if not _has_room(m, STEP_POINTS, STEP_TRIANGLES):
+            m = _grown(m, STEP_POINTS, STEP_TRIANGLES)
         t = _heap_pop(m)
         x, y = m.cand_x[t], m.cand_y[t]
         _insert(m, t, x, y, heights[y, x])
@@ -386,7 +389,9 @@ def greedy_mesh(heights: np.ndarray, row0: int, col0: int, row1: int, col1: int,
 
 @_jit
 def _insert_fixed(m: Mesh, x: int, y: int, z: float) -> None:
-    """Insert an outline point: it lies on an outline edge of some triangle."""
+    """Insert an outline point: it lies on an outline edge of some triangle, found by
+    looking through them all (a tile has a few hundred such points, before its interior
+    is meshed)."""
     for t in range(m.n[TRIANGLES]):
         e0 = 3 * t
         for k in range(3):

@@ -149,3 +149,44 @@ def test_cli_text_mode_escapes_terminal_control_bytes():
     assert done.returncode == 0
     assert "\x1b" not in done.stdout and "\x07" not in done.stdout
     assert "I am so \\x1b[2Jhappy\\x07 today!" in done.stdout
+
+
+def test_cli_jsonl_answers_a_line_before_the_input_ends():
+    """A chat client writes a line and waits for its answer with the pipe still open."""
+    import selectors
+
+    proc = subprocess.Popen([sys.executable, "-m", "vcm_core.cli", "emotion", "analyse", "--jsonl"],
+                            stdin=subprocess.PIPE, stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+    assert proc.stdin is not None and proc.stdout is not None
+    try:
+        answers = []
+        with selectors.DefaultSelector() as selector:
+            selector.register(proc.stdout, selectors.EVENT_READ)
+            for line in (b"I am so happy!\n", b"I am furious.\n"):
+                proc.stdin.write(line)
+                proc.stdin.flush()
+                assert selector.select(timeout=60), "no answer while the input stays open"
+                answers.append(json.loads(proc.stdout.readline()))
+        assert [a["emotion"] for a in answers] == ["happy", "anger"]
+    finally:
+        proc.stdin.close()
+        proc.wait(timeout=60)
+    assert proc.returncode == 0, proc.stderr.read() if proc.stderr else ""
+
+
+def test_jsonl_splits_lines_as_text_mode_does(monkeypatch):
+    """Read a few bytes at a time, line ends (\\n, \\r\\n, \\r), characters of several bytes and
+    a last line without its newline come out as ``for line in sys.stdin`` reads them."""
+    import io
+
+    from vcm_emotion import cli
+
+    raw = "I am happy\r\nso sad\rété furieux 😀\n\nlast one".encode()
+    for block in (1, 2, 3, 5, 64):
+        monkeypatch.setattr(cli, "READ_BLOCK", block)
+        out = io.BytesIO()
+        monkeypatch.setattr(sys, "stdin", io.TextIOWrapper(io.BytesIO(raw), encoding="utf-8"))
+        monkeypatch.setattr(sys, "stdout", io.TextIOWrapper(out, encoding="utf-8"))
+        cli._jsonl(make_analyser(), "user", independent=True)
+        texts = [json.loads(x)["text"] for x in out.getvalue().decode().splitlines()]
+        assert texts == ["I am happy", "so sad", "été furieux 😀", "", "last one"], block

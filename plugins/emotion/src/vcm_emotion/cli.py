@@ -9,6 +9,8 @@ import sys
 from vcm_core.cli_command import Command, printable
 
 MAX_LINE_CHARS = 10_000_000
+#: The most bytes of stdin one read of ``--jsonl`` takes.
+READ_BLOCK = 1 << 16
 
 
 def _configure(p: argparse.ArgumentParser) -> None:
@@ -42,29 +44,60 @@ def _human(result: dict) -> str:
     return "\n".join(lines)
 
 
+def _jsonl(analyser, speaker: str, independent: bool) -> None:
+    """One JSON result per stdin line, a block of input at a time.
+
+    Each read takes what has arrived, up to READ_BLOCK bytes, and its results go out in
+    one write: a chat client piping a line gets its answer as soon as the line is in, and
+    a file goes through in few system calls. Lines are split as text mode splits them
+    (universal newlines, stdin's encoding and error handler).
+    """
+    import codecs
+    import io
+
+    import orjson
+
+    source, out = sys.stdin.buffer, sys.stdout.buffer
+    decoder = io.IncrementalNewlineDecoder(codecs.getincrementaldecoder(sys.stdin.encoding)(sys.stdin.errors),
+                                           translate=True)
+    analyse, reset, dumps, newline = analyser.analyse, analyser.reset, orjson.dumps, orjson.OPT_APPEND_NEWLINE
+    partial: list[str] = []  # the start of a line that has not ended yet
+    while True:
+        block = source.read1(READ_BLOCK)
+        text = decoder.decode(block, final=not block)
+        if "\n" not in text and block:
+            partial.append(text)
+            continue
+        lines = ("".join(partial) + text if partial else text).split("\n")
+        partial = [lines.pop()]
+        if not block and partial[0]:  # the last line, without its newline
+            lines.append(partial[0])
+        results = []
+        for line in lines:
+            if len(line) > MAX_LINE_CHARS:
+                line = line[:MAX_LINE_CHARS]
+            if independent:
+                reset()
+            result = analyse(line, speaker)
+            try:
+                # orjson writes a result several times faster than json.dumps, which took
+                # about as long as the analysis itself; the lines stay compact UTF-8 JSON.
+                results.append(dumps(result, option=newline))
+            except orjson.JSONEncodeError:  # undecodable input bytes kept as lone surrogates
+                results.append((json.dumps(result) + "\n").encode("ascii"))
+        out.write(b"".join(results))
+        out.flush()
+        if not block:
+            return
+
+
 def _run(args: argparse.Namespace) -> int:
     from vcm_emotion.component import make_analyser
 
     perspective = args.perspective or ("any" if args.document else "speaker")
     analyser = make_analyser(perspective, dictionary=args.dictionary)
     if args.jsonl:
-        import orjson
-
-        # orjson writes a result several times faster than json.dumps, which took about
-        # as long as the analysis itself; the lines stay compact UTF-8 JSON.
-        out = sys.stdout.buffer
-        for line in sys.stdin:
-            text = line.rstrip("\n")
-            if len(text) > MAX_LINE_CHARS:
-                text = text[:MAX_LINE_CHARS]
-            if args.independent:
-                analyser.reset()
-            result = analyser.analyse(text, args.speaker)
-            try:
-                out.write(orjson.dumps(result, option=orjson.OPT_APPEND_NEWLINE))
-            except orjson.JSONEncodeError:  # undecodable input bytes kept as lone surrogates
-                out.write((json.dumps(result) + "\n").encode("ascii"))
-        out.flush()
+        _jsonl(analyser, args.speaker, args.independent)
         return 0
     text = args.text if args.text is not None else sys.stdin.read()
     result = analyser.analyse_document(text) if args.document else analyser.analyse(text, args.speaker)

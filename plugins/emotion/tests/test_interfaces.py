@@ -190,3 +190,17 @@ def test_jsonl_splits_lines_as_text_mode_does(monkeypatch):
         cli._jsonl(make_analyser(), "user", independent=True)
         texts = [json.loads(x)["text"] for x in out.getvalue().decode().splitlines()]
         assert texts == ["I am happy", "so sad", "été furieux 😀", "", "last one"], block
+
+
+@pytest.mark.parametrize("args,closed,message", [
+    (["analyse", "--jsonl"], "<&-", "stdin is closed"),
+    (["analyse"], "<&-", "stdin is closed"),
+    (["analyse", "--jsonl"], ">&-", "stdout is closed"),
+])
+def test_cli_says_which_stream_is_closed(args, closed, message):
+    import shlex
+
+    command = " ".join(shlex.quote(a) for a in [sys.executable, "-m", "vcm_core.cli", "emotion", *args])
+    done = subprocess.run(["bash", "-c", f"{command} {closed}"], input="I am happy\n", capture_output=True,
+                          text=True, timeout=120, check=False)
+    assert done.returncode == 1 and message in done.stderr and "Traceback" not in done.stderr

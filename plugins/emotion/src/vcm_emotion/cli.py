@@ -7,6 +7,7 @@ import json
 import sys
 
 from vcm_core.cli_command import Command, printable
+from vcm_core.errors import VcmError
 
 MAX_LINE_CHARS = 10_000_000
 #: The most bytes of stdin one read of ``--jsonl`` takes.
@@ -94,6 +95,12 @@ def _jsonl(analyser, speaker: str, independent: bool) -> None:
 def _run(args: argparse.Namespace) -> int:
     from vcm_emotion.component import make_analyser
 
+    # A process started with a standard stream closed (``<&-``) has it as None.
+    if (args.jsonl or args.text is None) and sys.stdin is None:
+        raise VcmError("stdin is closed: give the text as an argument, or pipe it in (one message a line "
+                       "with --jsonl)")
+    if args.jsonl and sys.stdout is None:
+        raise VcmError("stdout is closed: --jsonl has nowhere to write its results")
     perspective = args.perspective or ("any" if args.document else "speaker")
     analyser = make_analyser(perspective, dictionary=args.dictionary)
     if args.jsonl:

@@ -160,3 +160,15 @@ def test_animate_takes_the_analysers_json(tmp_path):
     (tmp_path / "bad.jsonl").write_text('{"text": "hi", "sentences": []}\n{oops\n')
     done = vcm("animate", "--analysis", str(tmp_path / "bad.jsonl"), "-o", str(tmp_path / "b.glb"))
     assert done.returncode == 2 and "bad.jsonl:2" in done.stderr and not (tmp_path / "b.glb").exists()
+    (tmp_path / "latin1.jsonl").write_bytes(b'{"text": "caf\xe9", "sentences": []}\n')
+    done = vcm("animate", "--analysis", str(tmp_path / "latin1.jsonl"), "-o", str(tmp_path / "c.glb"))
+    assert done.returncode == 2 and "latin1.jsonl: not UTF-8 text" in done.stderr and "Traceback" not in done.stderr
+
+
+def test_animate_says_when_stdin_is_closed(tmp_path):
+    import shlex
+
+    command = " ".join(shlex.quote(a) for a in [sys.executable, "-m", "vcm_core.cli", "face", "animate",
+                                                   "--analysis", "-", "-o", str(tmp_path / "a.glb")])
+    done = subprocess.run(["bash", "-c", f"{command} <&-"], capture_output=True, text=True, timeout=120, check=False)
+    assert done.returncode == 2 and "<stdin>: stdin is closed" in done.stderr and "Traceback" not in done.stderr

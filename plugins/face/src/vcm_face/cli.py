@@ -151,10 +151,14 @@ def _read_analyses(path: Path) -> list[dict]:
     import json
 
     name = "<stdin>" if str(path) == "-" else str(path)
+    if str(path) == "-" and sys.stdin is None:  # started with stdin closed (<&-)
+        raise InputError("<stdin>: stdin is closed")
     try:
         text = sys.stdin.read() if str(path) == "-" else path.read_text(encoding="utf-8")
     except OSError as exc:
         raise InputError(f"{name}: cannot read: {exc.strerror}") from None
+    except UnicodeDecodeError as exc:
+        raise InputError(f"{name}: not UTF-8 text (byte {exc.start}: {exc.reason})") from None
     try:
         found = [json.loads(text)]
     except ValueError:

@@ -84,6 +84,24 @@ def test_custom_csv_dictionary_and_its_errors(tmp_path):
         make_analyser(dictionary=path)
     with pytest.raises(InputError, match="dictionary not found"):
         make_analyser(dictionary=tmp_path / "none.yaml")
+    path.write_bytes(b'word,category\r\n"brexit",fear\r\n')  # Windows line ends, a quoted word
+    assert make_analyser(dictionary=path).analyse("Brexit.")["emotion"] == "fear"
+
+
+@pytest.mark.parametrize("name,content,message", [
+    ("latin1.csv", "caf\xe9,happy\n".encode("latin-1"), r"latin1\.csv: not UTF-8 text \(byte 3"),
+    ("binary.yaml", b"\xff\xfe\x00words", r"binary\.yaml: not UTF-8 text"),
+    ("number.yaml", b"words: {brexit: 3}\n", r"number\.yaml: 'brexit': expected a category"),
+    ("folder.yaml", None, r"folder\.yaml: cannot read"),
+])
+def test_unreadable_dictionaries_are_errors_naming_the_file(tmp_path, name, content, message):
+    path = tmp_path / name
+    if content is None:
+        path.mkdir()
+    else:
+        path.write_bytes(content)
+    with pytest.raises(InputError, match=message):
+        make_analyser(dictionary=path)
 
 
 def test_document_mode_distribution():

@@ -214,38 +214,58 @@ def read_domain(path: Path) -> list[tuple[str, str | None, int]]:
     """(word, category or None, intensity) rows of a domain dictionary, checked."""
     if not path.exists():
         raise InputError(f"{path}: dictionary not found")
-    rows: list[tuple[str, str | None, int]] = []
-    if path.suffix.lower() in (".yaml", ".yml"):
-        import yaml
-
-        try:
-            doc = yaml.safe_load(path.read_text(encoding="utf-8")) or {}
-        except yaml.YAMLError as exc:
-            raise InputError(f"{path}: not valid YAML: {exc}") from None
-        entries = doc.get("words", doc) if isinstance(doc, dict) else None
-        if not isinstance(entries, dict):
-            raise InputError(f"{path}: expected a mapping of word: {{category, intensity}}")
-        for word, spec in entries.items():
-            if spec in (None, "none"):
-                rows.append((str(word).lower(), None, 0))
-                continue
-            if isinstance(spec, str):
-                spec = {"category": spec}
-            rows.append(_checked(path, str(word), spec.get("category"), spec.get("intensity", 2)))
-    elif path.suffix.lower() == ".csv":
-        import csv
-
-        with path.open(newline="", encoding="utf-8") as fh:
-            for n, row in enumerate(csv.reader(fh), start=1):
-                if not row or row[0].startswith("#") or (n == 1 and row[0].lower() == "word"):
-                    continue
-                category = row[1] if len(row) > 1 else None
-                if category in (None, "", "none"):
-                    rows.append((row[0].lower(), None, 0))
-                    continue
-                rows.append(_checked(path, row[0], category, row[2] if len(row) > 2 else 2, line=n))
-    else:
+    suffix = path.suffix.lower()
+    if suffix not in (".yaml", ".yml", ".csv"):
         raise InputError(f"{path}: dictionaries are .yaml or .csv")
+    try:
+        text = path.read_text(encoding="utf-8")
+    except UnicodeDecodeError as exc:
+        raise InputError(f"{path}: not UTF-8 text (byte {exc.start}: {exc.reason})") from None
+    except OSError as exc:
+        raise InputError(f"{path}: cannot read: {exc.strerror}") from None
+    return _yaml_rows(path, text) if suffix != ".csv" else _csv_rows(path, text)
+
+
+def _yaml_rows(path: Path, text: str) -> list[tuple[str, str | None, int]]:
+    import yaml
+
+    try:
+        doc = yaml.safe_load(text) or {}
+    except yaml.YAMLError as exc:
+        raise InputError(f"{path}: not valid YAML: {exc}") from None
+    entries = doc.get("words", doc) if isinstance(doc, dict) else None
+    if not isinstance(entries, dict):
+        raise InputError(f"{path}: expected a mapping of word: {{category, intensity}}")
+    rows: list[tuple[str, str | None, int]] = []
+    for word, spec in entries.items():
+        if spec in (None, "none"):
+            rows.append((str(word).lower(), None, 0))
+            continue
+        if isinstance(spec, str):
+            spec = {"category": spec}
+        if not isinstance(spec, dict):
+            raise InputError(f"{path}: {str(word)!r}: expected a category, or {{category, intensity}}, "
+                             f"got {spec!r}")
+        rows.append(_checked(path, str(word), spec.get("category"), spec.get("intensity", 2)))
+    return rows
+
+
+def _csv_rows(path: Path, text: str) -> list[tuple[str, str | None, int]]:
+    import csv
+    import io
+
+    rows: list[tuple[str, str | None, int]] = []
+    try:
+        for n, row in enumerate(csv.reader(io.StringIO(text, newline="")), start=1):
+            if not row or row[0].startswith("#") or (n == 1 and row[0].lower() == "word"):
+                continue
+            category = row[1] if len(row) > 1 else None
+            if category in (None, "", "none"):
+                rows.append((row[0].lower(), None, 0))
+                continue
+            rows.append(_checked(path, row[0], category, row[2] if len(row) > 2 else 2, line=n))
+    except csv.Error as exc:
+        raise InputError(f"{path}: not valid CSV: {exc}") from None
     return rows
 
 

@@ -79,6 +79,12 @@ def problems(path: Path, registry, **kw) -> str:
     return str(exc.value)
 
 
+def test_a_recipe_that_is_a_folder_is_a_recipe_problem(tmp_path, registry):
+    (tmp_path / "r.yaml").mkdir()
+    assert f"{tmp_path / 'r.yaml'}:1:1: error: cannot read the recipe: Is a directory" in \
+        problems(tmp_path / "r.yaml", registry)
+
+
 # -- outputs: checked first, written all or nothing ---------------------------------------
 
 

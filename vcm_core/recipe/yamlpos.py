@@ -131,3 +131,5 @@ def read_text(path: Path) -> str:
         raise RecipeError([Problem(Mark(str(path), 1, 1), (), "recipe file not found")]) from None
     except UnicodeDecodeError as exc:
         raise RecipeError([Problem(Mark(str(path), 1, 1), (), f"recipe is not UTF-8 text ({exc.reason})")]) from None
+    except OSError as exc:  # a folder, no permission
+        raise RecipeError([Problem(Mark(str(path), 1, 1), (), f"cannot read the recipe: {exc.strerror}")]) from None

@@ -152,3 +152,18 @@ def test_digest_depends_on_content_only(tmp_path, registry):
     b = load_recipe(write(other, GOOD), registry).digest
     c = load_recipe(write(other, GOOD.replace("count: 2", "count: 3")), registry).digest
     assert a == b != c
+
+
+@pytest.mark.parametrize("written,hint", [
+    ("1e1", "YAML reads 1e1 as text; write it as 1.0e+01"),
+    ("'12'", "write it without quotes: 12"),
+    ("ten", None),
+])
+def test_a_number_yaml_read_as_text_says_how_to_write_it(tmp_path, registry, written, hint):
+    import yaml
+
+    (p,), text = problems(write(tmp_path, GOOD.replace("{count: 2}", f"{{count: 2, size_m: {written}}}")), registry)
+    assert p.path == ("steps", 0, "with", "size_m") and "must be a number, got a string" in p.message
+    assert p.hints == ((hint,) if hint else ())
+    if hint and "write it as" in hint:
+        assert yaml.safe_load(hint.rsplit(" ", 1)[1]) == float(written)  # the advice is a number to YAML

@@ -134,7 +134,7 @@ class Param:
             return None, [Issue(path, f"must be true or false, got {_show(value)}")]
         if kind in ("int", "float"):
             if isinstance(value, bool) or not isinstance(value, (int, float)):
-                return None, [Issue(path, f"must be {TYPES[kind]}, got {_show(value)}")]
+                return None, [Issue(path, f"must be {TYPES[kind]}, got {_show(value)}", _number_hint(value))]
             if kind == "int" and not float(value).is_integer():
                 return None, [Issue(path, f"must be an integer, got {value!r}")]
             if not math.isfinite(value):
@@ -198,6 +198,21 @@ class Param:
         close = difflib.get_close_matches(file.name, names, n=3, cutoff=0.5)
         hints = (f"did you mean: {', '.join(close)}?",) if close else ()
         return [Issue(path, f"file not found: {file}", hints)]
+
+
+def _number_hint(value: Any) -> tuple[str, ...]:
+    """A hint for a number YAML read as text: YAML 1.1 (PyYAML's) wants a dot in an
+    exponent's mantissa, so ``1e6`` is the string "1e6" and ``1.0e+6`` the number."""
+    if not isinstance(value, str):
+        return ()
+    try:
+        number = float(value)
+    except ValueError:
+        return ()
+    if not math.isfinite(number):
+        return ()
+    return (f"YAML reads {value} as text; write it as {number:.1e}" if "e" in value.lower()
+            else f"write it without quotes: {value}",)
 
 
 def _show(value: Any) -> str:

@@ -95,6 +95,13 @@ def prepare(recipe_path: Path, out: Path, overrides: list[str], *, restart: bool
     """The plan for ``out``: the one there if it was made from this very recipe, else a new one."""
     registry = Registry()
     recipe = load_recipe(recipe_path, registry, overrides)
+    if out.exists() and not out.is_dir():
+        raise VcmError(f"{out}: is a file; the tiles go in a folder (give one that is new, or one an earlier "
+                       "run of this recipe wrote)")
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise VcmError(f"{out}: cannot make the tileset's folder: {exc.strerror}") from None
     plan = Plan.load(out / build.PLAN)
     if plan is not None and plan.recipe_digest != recipe.digest:
         if not restart:

@@ -12,6 +12,7 @@ import json
 from pathlib import Path
 
 from vcm_core.cli_command import Command
+from vcm_core.errors import VcmError
 
 DEFAULT_DEST = Path("recipes/data/aerial_city.tif")
 
@@ -48,8 +49,21 @@ def _configure(p: argparse.ArgumentParser) -> None:
     p.add_argument("--off-nadir", type=float, default=12.0, help="the sensor's angle from straight down (deg)")
 
 
+#: The steepest view rendered, as aerial.rooftops' view accepts (degrees off nadir).
+MAX_OFF_NADIR_DEG = 60.0
+
+
 def _run(args: argparse.Namespace) -> int:
-    image, truth = render_sample(args.dest, seed=args.seed, off_nadir_deg=args.off_nadir)
+    if args.seed < 0:
+        raise VcmError(f"--seed must be 0 or more, got {args.seed}")
+    if not 0.0 <= args.off_nadir <= MAX_OFF_NADIR_DEG:
+        raise VcmError(f"--off-nadir must be 0 to {MAX_OFF_NADIR_DEG:g} degrees, got {args.off_nadir:g}")
+    if args.dest.is_dir():
+        raise VcmError(f"--dest {args.dest}: is a folder; name the GeoTIFF to write, e.g. {args.dest / 'city.tif'}")
+    try:
+        image, truth = render_sample(args.dest, seed=args.seed, off_nadir_deg=args.off_nadir)
+    except OSError as exc:  # rasterio's write errors are OSErrors too
+        raise VcmError(f"--dest {args.dest}: cannot write it: {exc}") from None
     print(f"{image}: a rendered city with its sun and view in the metadata; its answers in {truth}")
     return 0
 

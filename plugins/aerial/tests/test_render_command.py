@@ -1,0 +1,23 @@
+"""``vcm aerial render``: its arguments are checked before anything is drawn."""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+
+import pytest
+
+
+@pytest.mark.parametrize("args,message", [
+    (["--seed", "-1"], "--seed must be 0 or more, got -1"),
+    (["--off-nadir", "95"], "--off-nadir must be 0 to 60 degrees, got 95"),
+    (["--dest", "{tmp}"], "is a folder; name the GeoTIFF to write"),
+    (["--dest", "{tmp}/file.txt/city.tif"], "cannot write it"),
+])
+def test_bad_arguments_are_clear_errors(tmp_path, args, message):
+    (tmp_path / "file.txt").write_text("a file, not a folder")
+    argv = [a.replace("{tmp}", str(tmp_path)) for a in args]
+    done = subprocess.run([sys.executable, "-m", "vcm_core.cli", "aerial", "render", *argv], capture_output=True,
+                          text=True, timeout=120, check=False)
+    assert done.returncode == 1 and message in done.stderr and "Traceback" not in done.stderr
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["file.txt"]  # nothing written

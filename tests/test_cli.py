@@ -43,3 +43,24 @@ def test_validate_reports_errors_with_exit_status(tmp_path: Path):
 def test_no_command_prints_help():
     done = vcm()
     assert done.returncode == 2 and "COMMAND" in done.stdout
+
+
+def test_number_in_reads_numbers_in_range_and_names_the_option_otherwise(capsys):
+    import argparse
+
+    import pytest
+
+    from vcm_core.cli_command import number_in
+
+    parser = argparse.ArgumentParser(prog="t")
+    parser.add_argument("--port", type=number_in(int, 0, 65535))
+    parser.add_argument("--rate", type=number_in(float, 1.0))
+    assert parser.parse_args(["--port", "0", "--rate", "2.5"]) == argparse.Namespace(port=0, rate=2.5)
+    for argv, message in ((["--port", "65536"], "argument --port: must be 0 to 65535, got 65536"),
+                          (["--port", "1.5"], "argument --port: must be an integer, got '1.5'"),
+                          (["--rate", "0.5"], "argument --rate: must be 1 or more, got 0.5"),
+                          (["--rate", "inf"], "argument --rate: must be 1 or more, got inf"),
+                          (["--rate", "nan"], "argument --rate: must be 1 or more, got nan")):
+        with pytest.raises(SystemExit) as exc:
+            parser.parse_args(argv)
+        assert exc.value.code == 2 and message in capsys.readouterr().err

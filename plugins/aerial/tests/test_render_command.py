@@ -9,8 +9,9 @@ import pytest
 
 
 @pytest.mark.parametrize("args,message", [
-    (["--seed", "-1"], "--seed must be 0 or more, got -1"),
-    (["--off-nadir", "95"], "--off-nadir must be 0 to 60 degrees, got 95"),
+    (["--seed", "-1"], "argument --seed: must be 0 or more, got -1"),
+    (["--off-nadir", "95"], "argument --off-nadir: must be 0 to 60, got 95"),
+    (["--off-nadir", "nan"], "argument --off-nadir: must be 0 to 60, got nan"),
     (["--dest", "{tmp}"], "is a folder; name the GeoTIFF to write"),
     (["--dest", "{tmp}/file.txt/city.tif"], "cannot write it"),
 ])
@@ -19,5 +20,6 @@ def test_bad_arguments_are_clear_errors(tmp_path, args, message):
     argv = [a.replace("{tmp}", str(tmp_path)) for a in args]
     done = subprocess.run([sys.executable, "-m", "vcm_core.cli", "aerial", "render", *argv], capture_output=True,
                           text=True, timeout=120, check=False)
-    assert done.returncode == 1 and message in done.stderr and "Traceback" not in done.stderr
+    usage = message.startswith("argument")  # argparse's usage error: status 2
+    assert done.returncode == (2 if usage else 1) and message in done.stderr and "Traceback" not in done.stderr
     assert sorted(p.name for p in tmp_path.iterdir()) == ["file.txt"]  # nothing written

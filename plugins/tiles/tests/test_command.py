@@ -64,3 +64,9 @@ def test_a_tile_that_fails_fails_the_run_with_the_step_s_own_message(tmp_path):
     else:
         raise AssertionError("the run did not fail")
     assert not (tmp_path / "out" / "tileset.json").exists()
+
+
+def test_a_port_out_of_range_is_a_usage_error(tmp_path):
+    done = subprocess.run([VCM, "tiles", "serve", str(tmp_path), "--port", "70000"], capture_output=True, text=True,
+                          timeout=120)
+    assert done.returncode == 2 and "argument --port: must be 0 to 65535, got 70000" in done.stderr

@@ -11,10 +11,12 @@ import argparse
 import json
 from pathlib import Path
 
-from vcm_core.cli_command import Command
+from vcm_core.cli_command import Command, number_in
 from vcm_core.errors import VcmError
 
 DEFAULT_DEST = Path("recipes/data/aerial_city.tif")
+#: The steepest view rendered, as aerial.rooftops' view accepts (degrees off nadir).
+MAX_OFF_NADIR_DEG = 60.0
 
 
 def render_sample(dest: Path, *, size_m: float = 500.0, count: int = 60, seed: int = 1, gsd: float = 0.5,
@@ -45,19 +47,12 @@ def render_sample(dest: Path, *, size_m: float = 500.0, count: int = 60, seed: i
 def _configure(p: argparse.ArgumentParser) -> None:
     p.add_argument("action", choices=["render"], help="render: an aerial image of a known city, with its truth")
     p.add_argument("--dest", type=Path, default=DEFAULT_DEST, help=f"the GeoTIFF to write (default {DEFAULT_DEST})")
-    p.add_argument("--seed", type=int, default=1, help="which city")
-    p.add_argument("--off-nadir", type=float, default=12.0, help="the sensor's angle from straight down (deg)")
-
-
-#: The steepest view rendered, as aerial.rooftops' view accepts (degrees off nadir).
-MAX_OFF_NADIR_DEG = 60.0
+    p.add_argument("--seed", type=number_in(int, 0), default=1, help="which city")
+    p.add_argument("--off-nadir", type=number_in(float, 0.0, MAX_OFF_NADIR_DEG), default=12.0,
+                   help=f"the sensor's angle from straight down (deg, 0 to {MAX_OFF_NADIR_DEG:g})")
 
 
 def _run(args: argparse.Namespace) -> int:
-    if args.seed < 0:
-        raise VcmError(f"--seed must be 0 or more, got {args.seed}")
-    if not 0.0 <= args.off_nadir <= MAX_OFF_NADIR_DEG:
-        raise VcmError(f"--off-nadir must be 0 to {MAX_OFF_NADIR_DEG:g} degrees, got {args.off_nadir:g}")
     if args.dest.is_dir():
         raise VcmError(f"--dest {args.dest}: is a folder; name the GeoTIFF to write, e.g. {args.dest / 'city.tif'}")
     try:

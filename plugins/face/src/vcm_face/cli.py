@@ -6,7 +6,7 @@ import argparse
 import sys
 from pathlib import Path
 
-from vcm_core.cli_command import Command
+from vcm_core.cli_command import Command, number_in
 from vcm_core.errors import InputError, VcmError
 
 
@@ -31,8 +31,10 @@ def _configure(p: argparse.ArgumentParser) -> None:
     a.add_argument("--up", choices=("y", "z"), default="y", help="the --head file's up axis (default y)")
     a.add_argument("--no-hair", action="store_true",
                    help="give the --head mesh brows and lid lines but no hair shell (it has hair of its own)")
-    a.add_argument("--wpm", type=float, default=165.0, help="speaking rate in words per minute (default 165)")
-    a.add_argument("--fps", type=float, default=30.0, help="animation sample rate (default 30)")
+    a.add_argument("--wpm", type=number_in(float, 40.0, 600.0), default=165.0,
+                   help="speaking rate in words per minute, 40 to 600 (default 165)")
+    a.add_argument("--fps", type=number_in(float, 1.0, 240.0), default=30.0,
+                   help="animation sample rate, 1 to 240 (default 30)")
     a.add_argument("--phonemes", choices=("cmudict", "espeak"), default="cmudict",
                    help="cmudict: the CMU dictionary and a duration model (default); espeak: espeak-ng's "
                         "phonemes and timings (needs espeak-ng installed)")

@@ -9,7 +9,10 @@ import sys
 import time
 from pathlib import Path
 
-from vcm_core.cli_command import Command
+from vcm_core.cli_command import Command, number_in
+
+#: A screenshot's sides, in pixels.
+MIN_SIDE_PX, MAX_SIDE_PX = 16, 8192
 
 
 def _configure(p: argparse.ArgumentParser) -> None:
@@ -19,7 +22,8 @@ def _configure(p: argparse.ArgumentParser) -> None:
     r.add_argument("--out", type=Path, required=True, help="the tileset's folder (shared with every worker)")
     r.add_argument("--set", dest="overrides", action="append", default=[], metavar="PATH=VALUE",
                    help="override a recipe value, e.g. tiling.max_buildings=500")
-    r.add_argument("--workers", type=int, default=0, help="local worker processes (default: one per core)")
+    r.add_argument("--workers", type=number_in(int, 0), default=0,
+                   help="local worker processes (default, or 0: one per core)")
     r.add_argument("--scheduler", default=None, metavar="tcp://HOST:PORT",
                    help="run on an existing Dask cluster instead of a local one")
     r.add_argument("--restart", action="store_true",
@@ -28,7 +32,7 @@ def _configure(p: argparse.ArgumentParser) -> None:
     s = sub.add_parser("serve", help="show a tileset in CesiumJS in the browser")
     s.add_argument("out", type=Path, help="the folder vcm tiles run wrote")
     s.add_argument("--host", default="127.0.0.1")
-    s.add_argument("--port", type=int, default=8765)
+    s.add_argument("--port", type=number_in(int, 0, 65535), default=8765, help="(default 8765; 0: any free port)")
     s.add_argument("--screenshot", type=Path, default=None, metavar="PNG",
                    help="instead of serving, take the page's picture in headless Chromium and write it")
     s.add_argument("--size", default="1200x750", help="the picture's width x height in pixels")
@@ -41,8 +45,10 @@ def _run(args: argparse.Namespace) -> int:
         from vcm_tiles.serve import snapshot
 
         width, _, height = args.size.partition("x")
-        if not (width.isdigit() and height.isdigit()):
-            raise VcmError(f"--size {args.size!r}: give WIDTHxHEIGHT, e.g. 1200x750")
+        if not (width.isdigit() and height.isdigit() and all(MIN_SIDE_PX <= int(v) <= MAX_SIDE_PX
+                                                               for v in (width, height))):
+            raise VcmError(f"--size {args.size!r}: give WIDTHxHEIGHT, each {MIN_SIDE_PX} to {MAX_SIDE_PX} pixels, "
+                           "e.g. 1200x750")
         shot = snapshot(args.out, width=int(width), height=int(height))
         if shot.errors:
             raise VcmError("the page failed: " + "; ".join(shot.errors[:3]))

@@ -98,10 +98,9 @@ def prepare(recipe_path: Path, out: Path, overrides: list[str], *, restart: bool
     if out.exists() and not out.is_dir():
         raise VcmError(f"{out}: is a file; the tiles go in a folder (give one that is new, or one an earlier "
                        "run of this recipe wrote)")
-    try:
-        out.mkdir(parents=True, exist_ok=True)
-    except OSError as exc:
-        raise VcmError(f"{out}: cannot make the tileset's folder: {exc.strerror}") from None
+    above = next(p for p in out.parents if p.exists())
+    if not out.exists() and not above.is_dir():
+        raise VcmError(f"{out}: cannot make the tileset's folder: {above} is a file")
     plan = Plan.load(out / build.PLAN)
     if plan is not None and plan.recipe_digest != recipe.digest:
         if not restart:

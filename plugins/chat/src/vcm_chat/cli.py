@@ -9,8 +9,8 @@ import sys
 from dataclasses import replace
 from pathlib import Path
 
-from vcm_core.cli_command import Command
-from vcm_core.errors import InputError
+from vcm_core.cli_command import Command, number_in
+from vcm_core.errors import InputError, VcmError
 
 
 def _configure(p: argparse.ArgumentParser) -> None:
@@ -19,7 +19,7 @@ def _configure(p: argparse.ArgumentParser) -> None:
     s.add_argument("recipe", type=Path, help="a city recipe; its chat.rooms step names the rooms (else one "
                    "room, lobby, at the scene origin)")
     s.add_argument("--host", default="127.0.0.1", help="the address to listen on (default 127.0.0.1)")
-    s.add_argument("--port", type=int, default=8000, help="the port (default 8000)")
+    s.add_argument("--port", type=number_in(int, 0, 65535), default=8000, help="the port (default 8000)")
     s.add_argument("--db", type=Path, default=None,
                    help="the SQLite file of the chat history (default: chat.sqlite in the work folder)")
     s.add_argument("--redis", default=None, metavar="URL",
@@ -60,6 +60,23 @@ def build_world(recipe_path: Path, work: Path | None, rebuild: bool, stream=sys.
     return work, world, rooms
 
 
+def _check_address(host: str, port: int) -> None:
+    """Fail where the server could not listen on ``host:port`` (a port taken, an address
+    not this machine's), as binding it the way aiohttp will shows."""
+    import socket
+
+    try:
+        family, kind, proto, _, address = socket.getaddrinfo(host, port, type=socket.SOCK_STREAM)[0]
+    except socket.gaierror as exc:
+        raise VcmError(f"--host {host}: {exc.strerror}") from None
+    with socket.socket(family, kind, proto) as probe:
+        probe.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)  # as aiohttp does
+        try:
+            probe.bind(address)
+        except OSError as exc:
+            raise VcmError(f"cannot listen on {host}:{port}: {exc.strerror}") from None
+
+
 def _run(args: argparse.Namespace) -> int:
     import logging
 
@@ -73,10 +90,12 @@ def _run(args: argparse.Namespace) -> int:
         raise InputError(f"unknown action {args.action!r}")
     if not args.recipe.exists():
         raise InputError(f"{args.recipe}: no such recipe")
+    _check_address(args.host, args.port)  # before the world, which can take minutes to build
     logging.basicConfig(level=logging.INFO, format="vcm chat: %(message)s", stream=sys.stderr)
     logging.getLogger("aiohttp.access").setLevel(logging.WARNING)
+    given = History(args.db) if args.db else None  # a --db that cannot serve fails before the build
     work, world, rooms = build_world(args.recipe, args.work, args.rebuild)
-    history = History(args.db or work / "chat.sqlite")
+    history = given or History(work / "chat.sqlite")
     try:
         server = ChatServer(rooms, world=world, history=history, heads=HeadShop(work / "heads"),
                             redis_url=args.redis, allowed_origins=tuple(args.allow_origin))

@@ -13,6 +13,8 @@ import threading
 from pathlib import Path
 from typing import Any
 
+from vcm_core.errors import InputError
+
 SCHEMA = """
 CREATE TABLE IF NOT EXISTS messages (
     room TEXT NOT NULL,
@@ -29,12 +31,15 @@ class History:
 
     def __init__(self, path: Path | str) -> None:
         self.path = str(path)
-        self._db = sqlite3.connect(self.path, check_same_thread=False, timeout=10.0, isolation_level=None)
         self._lock = threading.Lock()
-        if self.path != ":memory:":
-            self._db.execute("PRAGMA journal_mode=WAL")
-        self._db.execute("PRAGMA busy_timeout=10000")
-        self._db.executescript(SCHEMA)
+        try:
+            self._db = sqlite3.connect(self.path, check_same_thread=False, timeout=10.0, isolation_level=None)
+            if self.path != ":memory:":
+                self._db.execute("PRAGMA journal_mode=WAL")
+            self._db.execute("PRAGMA busy_timeout=10000")
+            self._db.executescript(SCHEMA)
+        except sqlite3.Error as exc:  # a folder, a file of another kind, no permission
+            raise InputError(f"{self.path}: cannot keep the chat history there: {exc}") from None
 
     def last_seq(self, room: str) -> int:
         with self._lock:

@@ -1,0 +1,44 @@
+"""``vcm chat serve``: what cannot serve is a clear error before the world is built."""
+
+from __future__ import annotations
+
+import socket
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from vcm_chat.store import History
+from vcm_core.errors import InputError
+
+RECIPE = Path(__file__).resolve().parents[3] / "recipes" / "chat.yaml"
+
+
+def serve(*args):
+    return subprocess.run([sys.executable, "-m", "vcm_core.cli", "chat", "serve", str(RECIPE), *args],
+                          capture_output=True, text=True, timeout=120, check=False)
+
+
+def test_a_port_already_taken_is_named():
+    with socket.socket() as taken:
+        taken.bind(("127.0.0.1", 0))
+        taken.listen()
+        port = taken.getsockname()[1]
+        done = serve("--port", str(port))
+    assert done.returncode == 1 and f"cannot listen on 127.0.0.1:{port}" in done.stderr
+    assert "building the world" not in done.stderr and "Traceback" not in done.stderr
+
+
+def test_a_history_that_is_not_a_database_is_named(tmp_path):
+    (tmp_path / "notes.txt").write_text("not SQLite " * 100)
+    done = serve("--db", str(tmp_path / "notes.txt"))
+    assert done.returncode == 1 and "notes.txt: cannot keep the chat history there: file is not a database" \
+        in done.stderr
+    assert "building the world" not in done.stderr and "Traceback" not in done.stderr
+
+
+def test_a_history_in_a_folder_that_is_a_file(tmp_path):
+    (tmp_path / "f").write_text("")
+    with pytest.raises(InputError, match="cannot keep the chat history there"):
+        History(tmp_path / "f" / "chat.sqlite")

@@ -17,8 +17,9 @@ from collections.abc import Callable, Iterator
 from pathlib import Path
 
 
-def destination_problem(path: Path) -> str | None:
-    """Why ``path`` cannot be written as an output file, or None when it can.
+def destination_problem(path: Path, suffix: str = ".glb") -> str | None:
+    """Why ``path`` cannot be written as an output file, or None when it can; a folder's
+    problem suggests a file in it with ``suffix`` (unless the folder's name has one).
 
     Nothing is created: the nearest folder that exists is probed with a temporary
     file that is removed at once, which also catches read-only file systems and
@@ -26,7 +27,7 @@ def destination_problem(path: Path) -> str | None:
     """
     path = Path(path)
     if path.is_dir():
-        return f"{path} is a folder; name a file in it, e.g. {path / ('out' + (path.suffix or '.glb'))}"
+        return f"{path} is a folder; name a file in it, e.g. {path / ('out' + (path.suffix or suffix))}"
     parent = path.parent
     while not parent.exists():
         if parent == parent.parent:

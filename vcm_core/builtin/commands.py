@@ -173,7 +173,7 @@ def _run_run(args: argparse.Namespace) -> int:
         print(f"vcm: note: {args.recipe} has a tiling section; `vcm run` builds it whole, "
               "`vcm run --tiles DIR` tile by tile", file=sys.stderr)
     if args.report_json is not None:
-        problem = destination_problem(args.report_json)
+        problem = destination_problem(args.report_json, suffix=".json")
         if problem is not None:
             raise VcmError(f"--report-json: {problem}")
     with gc_paused():  # until the scene is gone (see gc_paused)

@@ -180,3 +180,10 @@ def test_rates_out_of_range_are_usage_errors(tmp_path, option, value, message):
     done = vcm("animate", "--text", "hi", option, value, "-o", str(tmp_path / "a.glb"))
     assert done.returncode == 2 and f"argument {option}: {message}" in done.stderr
     assert not (tmp_path / "a.glb").exists()
+
+
+def test_a_folder_given_for_a_file_suggests_a_file_of_its_kind(tmp_path):
+    done = vcm("sheet", "-o", str(tmp_path))
+    assert done.returncode == 2 and f"name a file in it, e.g. {tmp_path / 'out.png'}" in done.stderr
+    done = vcm("animate", "--text", "hi", "-o", str(tmp_path / "a.glb"), "--video", str(tmp_path))
+    assert done.returncode == 2 and f"e.g. {tmp_path / 'out.gif'}" in done.stderr

@@ -70,3 +70,15 @@ def test_a_port_out_of_range_is_a_usage_error(tmp_path):
     done = subprocess.run([VCM, "tiles", "serve", str(tmp_path), "--port", "70000"], capture_output=True, text=True,
                           timeout=120)
     assert done.returncode == 2 and "argument --port: must be 0 to 65535, got 70000" in done.stderr
+
+
+def test_a_report_or_screenshot_that_cannot_be_written_is_named_before_any_work(tmp_path):
+    recipe = write_recipe(tmp_path, 10, 5)
+    (tmp_path / "folder").mkdir()
+    done = subprocess.run([VCM, "tiles", "run", str(recipe), "--out", str(tmp_path / "out"), "--report-json",
+                           str(tmp_path / "folder")], capture_output=True, text=True, timeout=120)
+    assert done.returncode == 1 and "--report-json:" in done.stderr and "folder/out.json" in done.stderr
+    assert not (tmp_path / "out").exists() and "Traceback" not in done.stderr
+    done = subprocess.run([VCM, "tiles", "serve", str(tmp_path / "out"), "--screenshot", str(tmp_path / "folder")],
+                          capture_output=True, text=True, timeout=120)
+    assert done.returncode == 1 and "--screenshot:" in done.stderr and "folder/out.png" in done.stderr

@@ -78,11 +78,12 @@ def _check_outputs(args: argparse.Namespace) -> None:
     """Every file the command will write can be written, before any work."""
     from vcm_core.atomic import destination_problem
 
-    named = [("-o", getattr(args, "output", None)), ("--sheet", getattr(args, "sheet", None)),
-             ("--video", getattr(args, "video", None))]
-    for flag, path in named:
+    sheet_only = args.action == "sheet"  # its -o is the contact sheet
+    named = [("-o", getattr(args, "output", None), ".png" if sheet_only else ".glb"),
+             ("--sheet", getattr(args, "sheet", None), ".png"), ("--video", getattr(args, "video", None), ".gif")]
+    for flag, path, suffix in named:
         if path is not None:
-            problem = destination_problem(path)
+            problem = destination_problem(path, suffix)
             if problem is not None:
                 raise InputError(f"{flag} {path}: {problem}")
 

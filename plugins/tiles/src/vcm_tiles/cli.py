@@ -38,7 +38,20 @@ def _configure(p: argparse.ArgumentParser) -> None:
     s.add_argument("--size", default="1200x750", help="the picture's width x height in pixels")
 
 
+def _check_destinations(args: argparse.Namespace) -> None:
+    """The files the command writes (the report, the screenshot) can be written: before any work."""
+    from vcm_core.atomic import destination_problem
+    from vcm_core.errors import VcmError
+
+    for flag, path, suffix in (("--report-json", getattr(args, "report_json", None), ".json"),
+                               ("--screenshot", getattr(args, "screenshot", None), ".png")):
+        problem = destination_problem(path, suffix) if path is not None else None
+        if problem is not None:
+            raise VcmError(f"{flag}: {problem}")
+
+
 def _run(args: argparse.Namespace) -> int:
+    _check_destinations(args)
     if args.action == "serve" and args.screenshot is not None:
         from vcm_core.atomic import write_bytes_atomic
         from vcm_core.errors import VcmError
@@ -72,7 +85,9 @@ def _run(args: argparse.Namespace) -> int:
                         scheduler=args.scheduler, restart=args.restart, stream=sys.stderr)
     print(report.format())
     if args.report_json:
-        args.report_json.write_text(json.dumps(report.as_dict(), indent=2))
+        from vcm_core.atomic import write_bytes_atomic
+
+        write_bytes_atomic(args.report_json, (json.dumps(report.as_dict(), indent=2) + "\n").encode())
     return 0
 
 

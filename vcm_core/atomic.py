@@ -28,22 +28,41 @@ def destination_problem(path: Path, suffix: str = ".glb") -> str | None:
     path = Path(path)
     if path.is_dir():
         return f"{path} is a folder; name a file in it, e.g. {path / ('out' + (path.suffix or suffix))}"
-    parent = path.parent
-    while not parent.exists():
-        if parent == parent.parent:
-            break
-        parent = parent.parent
+    parent = _nearest_existing(path.parent)
     if not parent.is_dir():
         return f"{parent} is a file, so the folder {path.parent} cannot be made"
+    return _unwritable(parent)
+
+
+def _nearest_existing(path: Path) -> Path:
+    while not path.exists() and path != path.parent:
+        path = path.parent
+    return path
+
+
+def _unwritable(folder: Path) -> str | None:
+    """Why no file can be made in ``folder`` (probed with a temporary file), or None."""
     try:
-        with tempfile.TemporaryFile(dir=parent):
+        with tempfile.TemporaryFile(dir=folder):
             pass
     except OSError as exc:
         reason = os.strerror(exc.errno) if exc.errno else str(exc)
         if exc.errno in (errno.EACCES, errno.EPERM, errno.EROFS):
-            return f"cannot write in {parent} ({reason.lower()}); choose another folder (vcm run -o DIR)"
-        return f"cannot write in {parent} ({reason.lower()})"
+            return f"cannot write in {folder} ({reason.lower()}); choose another folder (vcm run -o DIR)"
+        return f"cannot write in {folder} ({reason.lower()})"
     return None
+
+
+def folder_problem(path: Path) -> str | None:
+    """Why ``path`` cannot be (or be made) a folder to write in, or None when it can.
+    Nothing is created."""
+    path = Path(path)
+    if path.exists() and not path.is_dir():
+        return f"{path} is a file, not a folder"
+    above = _nearest_existing(path)
+    if not above.is_dir():
+        return f"{above} is a file, so the folder {path} cannot be made"
+    return _unwritable(above)
 
 
 def temp_path_for(path: Path) -> Path:

@@ -187,3 +187,9 @@ def test_a_folder_given_for_a_file_suggests_a_file_of_its_kind(tmp_path):
     assert done.returncode == 2 and f"name a file in it, e.g. {tmp_path / 'out.png'}" in done.stderr
     done = vcm("animate", "--text", "hi", "-o", str(tmp_path / "a.glb"), "--video", str(tmp_path))
     assert done.returncode == 2 and f"e.g. {tmp_path / 'out.gif'}" in done.stderr
+
+
+def test_fetch_assets_names_a_destination_that_is_a_file(tmp_path):
+    (tmp_path / "file").write_text("")
+    done = vcm("fetch-assets", "--dest", str(tmp_path / "file"))
+    assert done.returncode == 2 and "--dest" in done.stderr and "file is a file, not a folder" in done.stderr

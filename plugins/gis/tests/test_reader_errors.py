@@ -97,3 +97,16 @@ def test_geojson_in_metres_without_a_crs_member_is_named(tmp_path):
                     '"geometry": {"type": "Polygon", "coordinates": [' + str(ring) + ']}}]}')
     with pytest.raises(InputError, match=r"metres.geojson: feature a has coordinates beyond longitude and latitude"):
         read_geojson(path)
+
+
+def test_fetch_sample_names_a_destination_it_cannot_write_before_downloading(tmp_path):
+    import subprocess
+    import sys
+
+    (tmp_path / "file").write_text("")
+    for dest, message in ((tmp_path, "is a folder; name a file in it"),
+                          (tmp_path / "file" / "x.osm.pbf", "file is a file, so the folder")):
+        done = subprocess.run([sys.executable, "-m", "vcm_core.cli", "gis", "fetch-sample", "--dest", str(dest)],
+                              capture_output=True, text=True, timeout=120, check=False)
+        assert done.returncode == 1 and message in done.stderr and "Traceback" not in done.stderr
+        assert "pip" not in done.stderr  # nothing was downloaded

@@ -178,9 +178,9 @@ def test_the_output_of_another_recipe_is_not_mixed_in(region, tmp_path):
 
 def test_an_out_that_is_a_file_is_a_clear_error_before_any_work(region, tmp_path):
     (tmp_path / "out").write_text("not a folder")
-    with pytest.raises(VcmError, match="out: is a file; the tiles go in a folder"):
+    with pytest.raises(VcmError, match="out is a file, not a folder; the tiles go in a folder"):
         run_region(region.recipe, tmp_path / "out", workers=1)
-    with pytest.raises(VcmError, match="cannot make the tileset's folder: .*out is a file"):
+    with pytest.raises(VcmError, match="out is a file, so the folder .*inside cannot be made"):
         run_region(region.recipe, tmp_path / "out" / "inside", workers=1)
     assert (tmp_path / "out").read_text() == "not a folder"
 

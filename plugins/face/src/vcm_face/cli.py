@@ -93,9 +93,13 @@ def _run(args: argparse.Namespace) -> int:
         if args.action != "fetch-assets":
             _check_outputs(args)
         if args.action == "fetch-assets":
+            from vcm_core.atomic import folder_problem
             from vcm_face.assets import asset_dir, fetch_assets
 
             dest = args.dest or asset_dir()
+            problem = folder_problem(dest)
+            if problem is not None:
+                raise InputError(f"--dest {dest}: {problem}")
             written = fetch_assets(dest)
             print(f"{dest}: {len(written)} files (MakeHuman head and Face Units, CC0; CMU dictionary, BSD-style)")
             return 0

@@ -21,6 +21,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TextIO
 
+from vcm_core.atomic import folder_problem
 from vcm_core.errors import VcmError
 from vcm_core.progress import Progress
 from vcm_core.recipe import load_recipe
@@ -95,12 +96,10 @@ def prepare(recipe_path: Path, out: Path, overrides: list[str], *, restart: bool
     """The plan for ``out``: the one there if it was made from this very recipe, else a new one."""
     registry = Registry()
     recipe = load_recipe(recipe_path, registry, overrides)
-    if out.exists() and not out.is_dir():
-        raise VcmError(f"{out}: is a file; the tiles go in a folder (give one that is new, or one an earlier "
-                       "run of this recipe wrote)")
-    above = next(p for p in out.parents if p.exists())
-    if not out.exists() and not above.is_dir():
-        raise VcmError(f"{out}: cannot make the tileset's folder: {above} is a file")
+    problem = folder_problem(out)
+    if problem is not None:
+        raise VcmError(f"--out {out}: {problem}; the tiles go in a folder that is new, or one an earlier run "
+                       "of this recipe wrote")
     plan = Plan.load(out / build.PLAN)
     if plan is not None and plan.recipe_digest != recipe.digest:
         if not restart:

@@ -167,3 +167,19 @@ def test_a_number_yaml_read_as_text_says_how_to_write_it(tmp_path, registry, wri
     assert p.hints == ((hint,) if hint else ())
     if hint and "write it as" in hint:
         assert yaml.safe_load(hint.rsplit(" ", 1)[1]) == float(written)  # the advice is a number to YAML
+
+
+def test_text_yaml_read_as_a_date_or_a_base_60_number_says_to_quote_it():
+    import yaml
+
+    from vcm_core.params import Param
+
+    text = Param("str", "", "a date or a time")
+    for written, hint in (("2026-06-21", "YAML reads 2026-06-21 as a date; quote it: '2026-06-21'"),
+                          ("10:00", "if you wrote a time such as 10:00, quote it"),
+                          ("7:05:09", "if you wrote a time such as 7:05:09, quote it")):
+        value = yaml.safe_load(f"v: {written}")["v"]
+        _, (issue,) = text.check(value, ("time",), None)
+        assert issue.message.startswith("must be a string") and issue.hints[0].startswith(hint), issue.hints
+    _, (issue,) = text.check(7, ("time",), None)
+    assert issue.hints == ()

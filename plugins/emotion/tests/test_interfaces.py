@@ -222,3 +222,21 @@ def test_cli_says_which_stream_is_closed(args, closed, message):
     done = subprocess.run(["bash", "-c", f"{command} {closed}"], input="I am happy\n", capture_output=True,
                           text=True, timeout=120, check=False)
     assert done.returncode == 1 and message in done.stderr and "Traceback" not in done.stderr
+
+
+@pytest.mark.parametrize("mode", ["--jsonl", "--json", None])
+def test_undecodable_input_is_analysed_in_any_locale(mode):
+    """Python reads stdin strictly in most locales (here forced by PYTHONIOENCODING): bytes
+    that are not UTF-8 are kept as lone surrogates all the same, and the JSON stays UTF-8."""
+    import os
+
+    args = [sys.executable, "-m", "vcm_core.cli", "emotion", "analyse", *([mode] if mode else [])]
+    done = subprocess.run(args, input=b"so \xff sad\r\n", capture_output=True, timeout=120, check=False,
+                          env={**os.environ, "PYTHONIOENCODING": "utf-8:strict"})
+    assert done.returncode == 0 and b"Traceback" not in done.stderr, done.stderr
+    out = done.stdout.decode("utf-8")  # valid UTF-8 whatever came in
+    if mode:
+        result = json.loads(out.splitlines()[0] if mode == "--jsonl" else out)
+        assert result["text"].startswith("so \udcff sad") and result["emotion"] == "sad"
+    else:
+        assert out.startswith("sad") and "\\udcff" in out

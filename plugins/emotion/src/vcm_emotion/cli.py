@@ -12,6 +12,10 @@ from vcm_core.errors import VcmError
 MAX_LINE_CHARS = 10_000_000
 #: The most bytes of stdin one read of ``--jsonl`` takes.
 READ_BLOCK = 1 << 16
+#: Bytes of stdin that its encoding cannot decode are kept as lone surrogates, whatever
+#: the locale (Python's own choice is strict in most): the analysis goes on, and the
+#: JSON shows them as \udcXX escapes.
+UNDECODABLE = "surrogateescape"
 
 
 def _configure(p: argparse.ArgumentParser) -> None:
@@ -51,7 +55,7 @@ def _jsonl(analyser, speaker: str, independent: bool) -> None:
     Each read takes what has arrived, up to READ_BLOCK bytes, and its results go out in
     one write: a chat client piping a line gets its answer as soon as the line is in, and
     a file goes through in few system calls. Lines are split as text mode splits them
-    (universal newlines, stdin's encoding and error handler).
+    (universal newlines, stdin's encoding); undecodable bytes are kept (see UNDECODABLE).
     """
     import codecs
     import io
@@ -59,7 +63,7 @@ def _jsonl(analyser, speaker: str, independent: bool) -> None:
     import orjson
 
     source, out = sys.stdin.buffer, sys.stdout.buffer
-    decoder = io.IncrementalNewlineDecoder(codecs.getincrementaldecoder(sys.stdin.encoding)(sys.stdin.errors),
+    decoder = io.IncrementalNewlineDecoder(codecs.getincrementaldecoder(sys.stdin.encoding)(UNDECODABLE),
                                            translate=True)
     analyse, reset, dumps, newline = analyser.analyse, analyser.reset, orjson.dumps, orjson.OPT_APPEND_NEWLINE
     partial: list[str] = []  # the start of a line that has not ended yet
@@ -92,6 +96,12 @@ def _jsonl(analyser, speaker: str, independent: bool) -> None:
             return
 
 
+def _all_of_stdin() -> str:
+    """All of stdin as text mode reads it (universal newlines), undecodable bytes kept."""
+    text = sys.stdin.buffer.read().decode(sys.stdin.encoding, UNDECODABLE)
+    return text.replace("\r\n", "\n").replace("\r", "\n")
+
+
 def _run(args: argparse.Namespace) -> int:
     from vcm_emotion.component import make_analyser
 
@@ -106,10 +116,17 @@ def _run(args: argparse.Namespace) -> int:
     if args.jsonl:
         _jsonl(analyser, args.speaker, args.independent)
         return 0
-    text = args.text if args.text is not None else sys.stdin.read()
+    text = args.text if args.text is not None else _all_of_stdin()
     result = analyser.analyse_document(text) if args.document else analyser.analyse(text, args.speaker)
     if args.json:
-        print(json.dumps(result, ensure_ascii=False, indent=1))
+        shown = json.dumps(result, ensure_ascii=False, indent=1) + "\n"
+        try:
+            data = shown.encode("utf-8")
+        except UnicodeEncodeError:  # undecodable input bytes kept as lone surrogates
+            data = (json.dumps(result, indent=1) + "\n").encode("ascii")
+        sys.stdout.flush()
+        sys.stdout.buffer.write(data)
+        sys.stdout.buffer.flush()
     else:
         print(_human(result))
         if args.document:

@@ -119,14 +119,12 @@ def _run(args: argparse.Namespace) -> int:
     text = args.text if args.text is not None else _all_of_stdin()
     result = analyser.analyse_document(text) if args.document else analyser.analyse(text, args.speaker)
     if args.json:
-        shown = json.dumps(result, ensure_ascii=False, indent=1) + "\n"
+        shown = json.dumps(result, ensure_ascii=False, indent=1)
         try:
-            data = shown.encode("utf-8")
-        except UnicodeEncodeError:  # undecodable input bytes kept as lone surrogates
-            data = (json.dumps(result, indent=1) + "\n").encode("ascii")
-        sys.stdout.flush()
-        sys.stdout.buffer.write(data)
-        sys.stdout.buffer.flush()
+            shown.encode("utf-8")
+        except UnicodeEncodeError:  # undecodable input bytes kept as lone surrogates: \u escapes
+            shown = json.dumps(result, indent=1)
+        print(shown)
     else:
         print(_human(result))
         if args.document:

@@ -240,3 +240,13 @@ def test_undecodable_input_is_analysed_in_any_locale(mode):
         assert result["text"].startswith("so \udcff sad") and result["emotion"] == "sad"
     else:
         assert out.startswith("sad") and "\\udcff" in out
+
+
+def test_stdin_replaced_by_a_text_stream_is_read(monkeypatch, capsys):
+    import io
+
+    from vcm_core.cli import main
+
+    monkeypatch.setattr(sys, "stdin", io.StringIO("I am furious!"))
+    assert main(["emotion", "analyse", "--json"]) == 0
+    assert json.loads(capsys.readouterr().out)["emotion"] == "anger"

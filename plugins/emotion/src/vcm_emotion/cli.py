@@ -98,6 +98,8 @@ def _jsonl(analyser, speaker: str, independent: bool) -> None:
 
 def _all_of_stdin() -> str:
     """All of stdin as text mode reads it (universal newlines), undecodable bytes kept."""
+    if not hasattr(sys.stdin, "buffer"):  # a text stream put in its place (io.StringIO, in-process)
+        return sys.stdin.read()
     text = sys.stdin.buffer.read().decode(sys.stdin.encoding, UNDECODABLE)
     return text.replace("\r\n", "\n").replace("\r", "\n")
 

@@ -155,7 +155,9 @@ def test_digest_depends_on_content_only(tmp_path, registry):
 
 
 @pytest.mark.parametrize("written,hint", [
-    ("1e1", "YAML reads 1e1 as text; write it as 1.0e+01"),
+    ("1e1", "YAML reads 1e1 as text; write it as 1.0e+1"),
+    ("1.25e2", "YAML reads 1.25e2 as text; write it as 1.25e+2"),
+    ("5E-1", "YAML reads 5E-1 as text; write it as 5.0e-1"),
     ("'12'", "write it without quotes: 12"),
     ("ten", None),
 ])

@@ -211,8 +211,12 @@ def _number_hint(value: Any) -> tuple[str, ...]:
         return ()
     if not math.isfinite(number):
         return ()
-    return (f"YAML reads {value} as text; write it as {number:.1e}" if "e" in value.lower()
-            else f"write it without quotes: {value}",)
+    mantissa, e, exponent = value.strip().lower().partition("e")
+    if not e:
+        return (f"write it without quotes: {value.strip()}",)
+    mantissa = mantissa if "." in mantissa else mantissa + ".0"
+    exponent = exponent if exponent[:1] in "+-" else "+" + exponent
+    return (f"YAML reads {value} as text; write it as {mantissa}e{exponent}",)
 
 
 def _text_hint(value: Any) -> tuple[str, ...]:

@@ -12,8 +12,8 @@ import pytest
     (["--seed", "-1"], "argument --seed: must be 0 or more, got -1"),
     (["--off-nadir", "95"], "argument --off-nadir: must be 0 to 60, got 95"),
     (["--off-nadir", "nan"], "argument --off-nadir: must be 0 to 60, got nan"),
-    (["--dest", "{tmp}"], "is a folder; name the GeoTIFF to write"),
-    (["--dest", "{tmp}/file.txt/city.tif"], "cannot write it"),
+    (["--dest", "{tmp}"], "is a folder; name a file in it, e.g. {tmp}/out.tif"),
+    (["--dest", "{tmp}/file.txt/city.tif"], "file.txt is a file, so the folder"),
 ])
 def test_bad_arguments_are_clear_errors(tmp_path, args, message):
     (tmp_path / "file.txt").write_text("a file, not a folder")
@@ -21,5 +21,6 @@ def test_bad_arguments_are_clear_errors(tmp_path, args, message):
     done = subprocess.run([sys.executable, "-m", "vcm_core.cli", "aerial", "render", *argv], capture_output=True,
                           text=True, timeout=120, check=False)
     usage = message.startswith("argument")  # argparse's usage error: status 2
+    message = message.replace("{tmp}", str(tmp_path))
     assert done.returncode == (2 if usage else 1) and message in done.stderr and "Traceback" not in done.stderr
     assert sorted(p.name for p in tmp_path.iterdir()) == ["file.txt"]  # nothing written

@@ -53,8 +53,11 @@ def _configure(p: argparse.ArgumentParser) -> None:
 
 
 def _run(args: argparse.Namespace) -> int:
-    if args.dest.is_dir():
-        raise VcmError(f"--dest {args.dest}: is a folder; name the GeoTIFF to write, e.g. {args.dest / 'city.tif'}")
+    from vcm_core.atomic import destination_problem
+
+    problem = destination_problem(args.dest, ".tif")
+    if problem is not None:
+        raise VcmError(f"--dest {args.dest}: {problem}")
     try:
         image, truth = render_sample(args.dest, seed=args.seed, off_nadir_deg=args.off_nadir)
     except OSError as exc:  # rasterio's write errors are OSErrors too

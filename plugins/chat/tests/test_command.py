@@ -42,3 +42,22 @@ def test_a_history_in_a_folder_that_is_a_file(tmp_path):
     (tmp_path / "f").write_text("")
     with pytest.raises(InputError, match="cannot keep the chat history there"):
         History(tmp_path / "f" / "chat.sqlite")
+
+
+def test_a_kept_world_whose_rooms_cannot_be_read_is_built_again(chat_work, tmp_path):
+    import io
+    import shutil
+
+    from chat_helpers import TINY
+
+    from vcm_chat.cli import build_world
+
+    work = tmp_path / "work"
+    shutil.copytree(chat_work, work)
+    _, _, rooms = build_world(TINY, work, rebuild=False, stream=io.StringIO())
+    (work / "rooms.json").write_text('[{"name": "lobby"')  # cut short
+    said = io.StringIO()
+    _, _, again = build_world(TINY, work, rebuild=False, stream=said)
+    assert "building the world" in said.getvalue() and again == rooms
+    kept = io.StringIO()
+    assert build_world(TINY, work, rebuild=False, stream=kept)[2] == rooms and not kept.getvalue()

@@ -185,6 +185,19 @@ def test_an_out_that_is_a_file_is_a_clear_error_before_any_work(region, tmp_path
     assert (tmp_path / "out").read_text() == "not a folder"
 
 
+def test_an_unreadable_plan_is_named_and_restart_builds_afresh(region, tmp_path):
+    from vcm_tiles import build
+    from vcm_tiles.plan import PLAN_FILE
+
+    copy = tmp_path / "out"
+    shutil.copytree(region.out, copy)
+    (copy / build.PLAN / PLAN_FILE).write_text('{"tiles": [')  # cut short
+    with pytest.raises(VcmError, match="not a tile plan this vcm can read; .* or --restart"):
+        run_region(region.recipe, copy, workers=1)
+    report = run_region(region.recipe, copy, workers=1, restart=True)
+    assert report.reused == 0 and report.built == region.report.tiles
+
+
 def test_tiles_are_byte_identical_across_runs(region, tmp_path):
     report = run_region(region.recipe, tmp_path / "again", workers=1)
     assert report.built == region.report.tiles

@@ -42,6 +42,7 @@ def build_world(recipe_path: Path, work: Path | None, rebuild: bool, stream=sys.
     (the work folder, the world GLB, the rooms)."""
     from vcm_chat.heads import write_glb
     from vcm_chat.rooms import Room, rooms_of
+    from vcm_core.atomic import write_bytes_atomic
     from vcm_core.recipe import load_recipe
     from vcm_core.registry import Registry
     from vcm_core.run import run_recipe
@@ -50,14 +51,28 @@ def build_world(recipe_path: Path, work: Path | None, rebuild: bool, stream=sys.
     recipe = load_recipe(recipe_path, registry)
     work = work or _cache_root() / recipe.digest[:16]
     world, rooms_file = work / "world.glb", work / "rooms.json"
-    if rebuild or not world.exists() or not rooms_file.exists():
+    rooms = None if rebuild or not world.exists() else _kept_rooms(rooms_file)
+    if rooms is None:
         work.mkdir(parents=True, exist_ok=True)
         stream.write(f"vcm chat: building the world of {recipe_path}\n")
         scene, _ = run_recipe(replace(recipe, outputs=[]), registry, stream=stream)
         write_glb(scene, world)
-        rooms_file.write_text(json.dumps([r.as_dict() for r in rooms_of(scene)], indent=1))
-    rooms = [Room.from_dict(r) for r in json.loads(rooms_file.read_text())]
+        kept = json.dumps([r.as_dict() for r in rooms_of(scene)], indent=1)
+        # The rooms last: a world is kept only once both are written.
+        write_bytes_atomic(rooms_file, kept.encode())
+        rooms = [Room.from_dict(r) for r in json.loads(kept)]  # as a later start reads them
     return work, world, rooms
+
+
+def _kept_rooms(path: Path) -> list | None:
+    """The rooms kept beside a built world, or None where there are none or they cannot
+    be read (a cache edited or cut short): the world is then built again."""
+    from vcm_chat.rooms import Room
+
+    try:
+        return [Room.from_dict(r) for r in json.loads(path.read_text(encoding="utf-8"))]
+    except (OSError, ValueError, KeyError, TypeError):
+        return None
 
 
 def _check_address(host: str, port: int) -> None:

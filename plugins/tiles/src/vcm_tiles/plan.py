@@ -117,11 +117,15 @@ class Plan:
         path = folder / PLAN_FILE
         if not path.exists():
             return None
-        doc = json.loads(path.read_text())
-        tiles = {t["key"]: Tile(t["key"], t["z"], t["x"], t["y"], tuple(t["bbox"]), t["buildings"],
-                                tuple(t["children"])) for t in doc["tiles"]}
-        return cls(folder, doc["recipe_digest"], doc["sources"], tiles, doc["root"], doc["max_buildings"],
-                   doc["extract_of"], doc["notes"])
+        try:
+            doc = json.loads(path.read_text(encoding="utf-8"))
+            tiles = {t["key"]: Tile(t["key"], t["z"], t["x"], t["y"], tuple(t["bbox"]), t["buildings"],
+                                    tuple(t["children"])) for t in doc["tiles"]}
+            return cls(folder, doc["recipe_digest"], doc["sources"], tiles, doc["root"], doc["max_buildings"],
+                       doc["extract_of"], doc["notes"])
+        except (ValueError, KeyError, TypeError):  # edited, or written by another version
+            raise VcmError(f"{path}: not a tile plan this vcm can read; give another folder, or --restart to "
+                           "build it afresh") from None
 
 
 def make_plan(recipe: Recipe, registry: Registry, folder: Path) -> Plan:

@@ -100,7 +100,12 @@ def prepare(recipe_path: Path, out: Path, overrides: list[str], *, restart: bool
     if problem is not None:
         raise VcmError(f"--out {out}: {problem}; the tiles go in a folder that is new, or one an earlier run "
                        "of this recipe wrote")
-    plan = Plan.load(out / build.PLAN)
+    try:
+        plan = Plan.load(out / build.PLAN)
+    except VcmError:
+        if not restart:
+            raise
+        plan = None
     if plan is not None and plan.recipe_digest != recipe.digest:
         if not restart:
             raise VcmError(f"{out}: holds the tiles of another recipe, or of an earlier version of this one; "
@@ -128,7 +133,8 @@ def run_region(recipe_path: Path, out: Path, *, overrides: list[str] | None = No
     for key, tile in plan.tiles.items():
         path = build.summary_path(out, tile)
         if path.exists():
-            summaries[key] = json.loads(path.read_text())
+            with contextlib.suppress(ValueError):  # unreadable (edited): the tile is built again
+                summaries[key] = json.loads(path.read_text(encoding="utf-8"))
     report.reused = len(summaries)
     levels = [[t for t in plan.leaves()]] + plan.parents_deepest_first()
     todo = [[t for t in level if t.key not in summaries] for level in levels]

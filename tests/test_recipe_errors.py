@@ -185,3 +185,17 @@ def test_text_yaml_read_as_a_date_or_a_base_60_number_says_to_quote_it():
         assert issue.message.startswith("must be a string") and issue.hints[0].startswith(hint), issue.hints
     _, (issue,) = text.check(7, ("time",), None)
     assert issue.hints == ()
+
+
+def test_a_list_of_fixed_length_names_the_count_and_what_it_holds():
+    import pytest
+
+    from vcm_core.params import Param
+
+    position = Param("list", [0.0, 0.0], "[east, north] metres", item=Param("float"), length=2)
+    assert position.check([1, 2], ("p",), None) == ([1.0, 2.0], [])
+    _, (issue,) = position.check([1, 2, 3], ("p",), None)
+    assert (issue.message, issue.hints) == ("must have 2 entries, got 3", ("[east, north] metres",))
+    assert position.describe()["length"] == 2
+    with pytest.raises(ValueError, match="length= is for list parameters"):
+        Param("float", 1.0, "x", length=2)

@@ -38,6 +38,8 @@ def param_facts(param: Param) -> str:
         facts.append(f"{lo}..{hi}{unit}")
     elif param.unit and not numeric:
         facts.append(f"in{unit}")
+    if param.length is not None:
+        facts.append(f"{param.length} entries")
     if param.nullable:
         facts.append("may be null")
     if param.must_exist:

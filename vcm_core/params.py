@@ -57,6 +57,7 @@ class Param:
     - ``choices``: the strings a ``choice`` accepts.
     - ``item``: the :class:`Param` every entry of a ``list``, or every value of a
       ``mapping`` whose keys are free (``{2: roof.png}``), is checked against.
+    - ``length``: the number of entries a ``list`` must have (a position's two).
     - ``fields``: the :class:`Schema` a ``mapping``'s named keys are checked against
       (with neither ``fields`` nor ``item``, any mapping is taken as it is).
     - ``nullable``: ``null`` is accepted even though the default is not ``None``.
@@ -75,6 +76,7 @@ class Param:
     fields: Schema | None = None
     nullable: bool = False
     must_exist: bool = False
+    length: int | None = None
 
     def __post_init__(self) -> None:
         if self.type not in TYPES:
@@ -92,6 +94,8 @@ class Param:
             raise ValueError("give a mapping either fields= (named keys) or item= (any keys), not both")
         if self.fields is not None and self.type != "mapping":
             raise ValueError(f"fields= is for mapping parameters, not {self.type}")
+        if self.length is not None and self.type != "list":
+            raise ValueError(f"length= is for list parameters, not {self.type}")
 
     @property
     def required(self) -> bool:
@@ -117,6 +121,8 @@ class Param:
             out["nullable"] = True
         if self.must_exist:
             out["must_exist"] = True
+        if self.length is not None:
+            out["length"] = self.length
         return out
 
     def check(self, value: Any, path: tuple[str | int, ...], base: Path | None) -> tuple[Any, list[Issue]]:
@@ -163,6 +169,9 @@ class Param:
         if kind == "list":
             if not isinstance(value, list):
                 return None, [Issue(path, f"must be a list, got {_show(value)}")]
+            if self.length is not None and len(value) != self.length:
+                return None, [Issue(path, f"must have {self.length} entries, got {len(value)}",
+                                    (self.help,) if self.help else ())]
             if self.item is None:
                 return list(value), []
             out, issues = [], []

@@ -72,3 +72,18 @@ def test_explicit_look_options_override_the_seed():
     assert np.allclose(colour[:3], lin)
     width = {n: float(np.ptp(p.vertices[:, 0])) for n, p in skin_of.items()}
     assert width["deep"] / width["plain"] > 1.1
+
+
+def test_two_heads_of_one_name_or_a_position_of_one_number_are_recipe_errors(tmp_path):
+    import pytest
+
+    from vcm_core.recipe import RecipeError
+
+    for heads, message in (("[{name: ann}, {name: ann, position: [2, 0]}]", "head 'ann' is named twice (heads[0])"),
+                           ("[{name: ann, position: [2]}]", "must have 2 entries, got 1")):
+        recipe = tmp_path / "r.yaml"
+        recipe.write_text("vcm: 1\nscene: {name: t, location: {lat: 60.17, lon: 24.94}}\nsteps:\n"
+                          f"  - use: face.heads\n    with: {{heads: {heads}}}\noutputs: []\n")
+        with pytest.raises(RecipeError) as exc:
+            load_recipe(recipe, Registry())
+        assert message in str(exc.value) and "r.yaml:5:" in str(exc.value)

@@ -174,8 +174,8 @@ def test_animate_says_when_stdin_is_closed(tmp_path):
     assert done.returncode == 2 and "<stdin>: stdin is closed" in done.stderr and "Traceback" not in done.stderr
 
 
-@pytest.mark.parametrize("option,value,message", [("--fps", "0", "must be 1 to 240, got 0"),
-                                                  ("--wpm", "1e9", "must be 40 to 600, got 1e9")])
+@pytest.mark.parametrize("option,value,message", [("--fps", "0", "must be 5 to 120, got 0"),
+                                                  ("--wpm", "1e9", "must be 60 to 400, got 1e9")])
 def test_rates_out_of_range_are_usage_errors(tmp_path, option, value, message):
     done = vcm("animate", "--text", "hi", option, value, "-o", str(tmp_path / "a.glb"))
     assert done.returncode == 2 and f"argument {option}: {message}" in done.stderr

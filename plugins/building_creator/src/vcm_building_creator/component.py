@@ -26,13 +26,13 @@ PLAN = Schema(
     roof_shape=Param("str", None, "a registered roof shape (default: the step's)", nullable=True),
     levels=Param("int", None, "storeys below the roof", min=1, max=200),
     offset=Param("list", [0.0, 0.0], "[east, north] metres added to the plan's coordinates",
-                 item=Param("float")),
+                 item=Param("float"), length=2),
 )
 
 FOOTPRINT = Schema(
     name=Param("str", help="the building's node name"),
     points=Param("list", help="outline [[east, north], ...] in metres around the scene origin",
-                 item=Param("list", item=Param("float"))),
+                 item=Param("list", help="a corner: [east, north]", item=Param("float"), length=2)),
     height_m=Param("float", help="height of the roof's top above the ground", unit="m", min=1, max=1000),
     min_height_m=Param("float", 0.0, "height of the building's base", unit="m", min=0, max=999),
     roof_shape=Param("str", None, "a registered roof shape (default: the step's default_shape)", nullable=True),
@@ -68,7 +68,7 @@ class Roofs(SceneGenerator):
                               min=1.5, max=10),
         footprints=Param("list", [], "buildings drawn in the recipe", item=Param("mapping", fields=FOOTPRINT)),
         origin=Param("list", None, "[lat, lon] for drawn footprints when the scene has no location",
-                     item=Param("float")),
+                     item=Param("float"), length=2),
         plans=Param("list", [], "DXF ground plans whose closed polylines become buildings",
                     item=Param("mapping", fields=PLAN)),
         cornice_m=Param("float", 0.0, "a band standing out this far at each storey line and at the eaves",

@@ -33,7 +33,7 @@ SEATED_EYE_M, STANDING_EYE_M = 1.2, 1.6
 ROOM = Schema(
     name=Param("str", help="the room's name, as clients join it"),
     position=Param("list", [0.0, 0.0], "[east, north] of the room's centre in metres from the scene origin",
-                   item=Param("float")),
+                   item=Param("float"), length=2),
     ground_m=Param("float", 0.0, "height of the ground there", unit="m", min=-500, max=9000),
     layout=Param("choice", "table", "table: seats around a table; square: a ring of standing places; "
                  "street: two rows facing each other", choices=LAYOUTS),
@@ -116,7 +116,9 @@ class Rooms(SceneGenerator):
         issues = []
         for k, room in enumerate(options.get("rooms") or []):
             name = room.get("name")
-            if name in seen:
+            if isinstance(name, str) and not name.strip():
+                issues.append(Issue(("rooms", k, "name"), "a room needs a name for clients to join it by"))
+            elif name in seen:
                 issues.append(Issue(("rooms", k, "name"), f"room {name!r} is named twice (rooms[{seen[name]}])"))
             seen.setdefault(name, k)
         return issues

@@ -8,6 +8,7 @@ from pathlib import Path
 
 from vcm_core.cli_command import Command, number_in
 from vcm_core.errors import InputError, VcmError
+from vcm_face import DEFAULT_FPS, DEFAULT_WPM, FPS_RANGE, WPM_RANGE
 
 
 def _configure(p: argparse.ArgumentParser) -> None:
@@ -31,10 +32,11 @@ def _configure(p: argparse.ArgumentParser) -> None:
     a.add_argument("--up", choices=("y", "z"), default="y", help="the --head file's up axis (default y)")
     a.add_argument("--no-hair", action="store_true",
                    help="give the --head mesh brows and lid lines but no hair shell (it has hair of its own)")
-    a.add_argument("--wpm", type=number_in(float, 40.0, 600.0), default=165.0,
-                   help="speaking rate in words per minute, 40 to 600 (default 165)")
-    a.add_argument("--fps", type=number_in(float, 1.0, 240.0), default=30.0,
-                   help="animation sample rate, 1 to 240 (default 30)")
+    a.add_argument("--wpm", type=number_in(float, *WPM_RANGE), default=DEFAULT_WPM,
+                   help="speaking rate in words per minute, {:g} to {:g} (default {:g})".format(*WPM_RANGE,
+                                                                                                DEFAULT_WPM))
+    a.add_argument("--fps", type=number_in(float, *FPS_RANGE), default=DEFAULT_FPS,
+                   help="animation sample rate, {:g} to {:g} (default {:g})".format(*FPS_RANGE, DEFAULT_FPS))
     a.add_argument("--phonemes", choices=("cmudict", "espeak"), default="cmudict",
                    help="cmudict: the CMU dictionary and a duration model (default); espeak: espeak-ng's "
                         "phonemes and timings (needs espeak-ng installed)")

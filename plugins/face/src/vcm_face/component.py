@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from typing import ClassVar
+from typing import Any, ClassVar
 
 import numpy as np
 
@@ -10,12 +10,13 @@ from vcm_core.components import SceneGenerator
 from vcm_core.context import StepContext
 from vcm_core.params import Param, Schema
 from vcm_core.scene import Scene
+from vcm_face import DEFAULT_FPS, DEFAULT_WPM, FPS_RANGE, WPM_RANGE
 from vcm_face.controls import EMOTIONS
 
 HEAD = Schema(
     name=Param("str", help="the node's name (unique in the scene)"),
     position=Param("list", [0.0, 0.0], "[east, north] of the head in metres from the scene origin",
-                   item=Param("float")),
+                   item=Param("float"), length=2),
     ground_m=Param("float", 0.0, "height of the ground under the speaker", unit="m", min=-500, max=9000),
     eye_height_m=Param("float", 1.6, "eye height above the ground", unit="m", min=0.3, max=3.0),
     facing_deg=Param("float", 180.0, "direction the face looks, clockwise from north", unit="deg", min=0, max=360),
@@ -42,13 +43,28 @@ class Heads(SceneGenerator):
     name = "face.heads"
     params: ClassVar[Schema] = Schema(
         heads=Param("list", help="the heads to place", item=Param("mapping", fields=HEAD)),
-        wpm=Param("float", 165.0, "speaking rate", unit="words/min", min=60, max=400),
-        fps=Param("float", 30.0, "animation sample rate", unit="Hz", min=5, max=120),
+        wpm=Param("float", DEFAULT_WPM, "speaking rate", unit="words/min", min=WPM_RANGE[0], max=WPM_RANGE[1]),
+        fps=Param("float", DEFAULT_FPS, "animation sample rate", unit="Hz", min=FPS_RANGE[0], max=FPS_RANGE[1]),
         phonemes=Param("choice", "cmudict", "cmudict: the CMU dictionary and a duration model; espeak: "
                        "espeak-ng's phonemes and timings (needs espeak-ng)", choices=("cmudict", "espeak")),
         origin=Param("list", None, "[lat, lon] of the scene origin when the scene has no location",
-                     item=Param("float")),
+                     item=Param("float"), length=2),
     )
+
+    @classmethod
+    def check(cls, options: dict[str, Any]) -> list:
+        """Two heads of one name, found before any head is built (a name already taken by
+        an earlier step's node can only be seen when the step runs)."""
+        from vcm_core.params import Issue
+
+        seen: dict[str, int] = {}
+        issues = []
+        for k, head in enumerate(options.get("heads") or []):
+            name = head.get("name")
+            if name in seen:
+                issues.append(Issue(("heads", k, "name"), f"head {name!r} is named twice (heads[{seen[name]}])"))
+            seen.setdefault(name, k)
+        return issues
 
     def generate(self, scene: Scene, ctx: StepContext) -> None:
         from vcm_core.errors import InputError

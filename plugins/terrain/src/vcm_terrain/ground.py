@@ -26,7 +26,7 @@ GROUND_MATERIAL = 60
 
 HILL = Schema(
     position=Param("list", [0.0, 0.0], "[east, north] of the hill's top, metres from the scene origin",
-                   item=Param("float")),
+                   item=Param("float"), length=2),
     radius_m=Param("float", 200.0, "how far the hill reaches", unit="m", min=1, max=100_000),
     height_m=Param("float", 50.0, "its height (negative: a hollow)", unit="m", min=-10_000, max=10_000),
     noise=Param("float", 0.2, "OpenSimplex roughness, as a share of the height", min=0, max=2),

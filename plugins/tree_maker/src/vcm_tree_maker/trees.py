@@ -64,7 +64,7 @@ class Trees(SceneGenerator):
         row_spacing_m=Param("float", None, "distance between rows (north; default: spacing_m)", unit="m",
                             min=0.1, max=10_000),
         origin=Param("list", [0.0, 0.0], "[east, north] of the first tree, metres from the scene origin",
-                     item=Param("float")),
+                     item=Param("float"), length=2),
         source=Param("path", None, "an OpenStreetMap file (.osm.pbf or .osm): its natural=tree nodes, and "
                      "natural=tree_row ways planted every spacing_m", must_exist=True),
         planes=Param("int", 4, "crossed planes per tree: 2, 4, 6 or 8", min=2, max=8),

@@ -306,3 +306,16 @@ def test_a_styled_head_keeps_its_rig_and_still_validates(tmp_path, style):
     assert styled and all(len(p["targets"]) == len(before[0].morph_targets) for p in styled)
     assert all("JOINTS_0" in p["attributes"] for p in styled)
     assert doc["animations"], "the head's clips still play"
+
+
+def test_a_kind_no_node_has_is_a_warning_naming_the_kinds_there():
+    checked, _ = Style.params.validate({"kinds": ["buildings", "building"]}, ())
+    context = ctx()
+    scene = _scene(trimesh.creation.box((10, 10, 10)))
+    run_step(Style.configured(checked), scene, context)
+    assert context.warnings == ["city_shader.style: no node of kind 'buildings' to restyle; the scene's kinds "
+                                "are building"]
+    assert scene.nodes[0].primitives[0].material != 1  # the building was restyled all the same
+    quiet = ctx()
+    run_step(Style.configured(Style.params.validate({}, ())[0]), _scene(trimesh.creation.box((5, 5, 5))), quiet)
+    assert quiet.warnings == []  # the default kinds a scene lacks are no typo

@@ -27,6 +27,8 @@ from vcm_core.scene import Material, Node, Primitive, Scene
 STYLES = ("cel", "line", "hatching", "watercolour", "photoreal")
 #: Kinds whose closed solids get the inverted-hull outline.
 OUTLINED_KINDS = ("building", "head")
+#: The kinds of node restyled unless the recipe names others.
+DEFAULT_KINDS = ("building", "terrain", "landcover", "head", "chat_room")
 
 
 class Style(Shader):
@@ -39,7 +41,7 @@ class Style(Shader):
     params: ClassVar[Schema] = Schema(
         style=Param("choice", "cel", "cel, line, hatching, watercolour, or photoreal (the scene as it is)",
                     choices=STYLES),
-        kinds=Param("list", ["building", "terrain", "landcover", "head", "chat_room"],
+        kinds=Param("list", list(DEFAULT_KINDS),
                     "the kinds of node to restyle (trees and the sky stay as they are unless named)",
                     item=Param("str")),
         per_kind=Param("mapping", {}, "options for one kind of node, e.g. {terrain: {tones: 2}}",
@@ -110,6 +112,11 @@ class Style(Shader):
         for node in scene.nodes:
             if node.kind in o["kinds"] and node.primitives:
                 by_kind.setdefault(node.kind, []).append(node)
+        present = sorted({node.kind for node in scene.nodes if node.primitives})
+        for kind in o["kinds"]:
+            if kind not in present and kind not in DEFAULT_KINDS:  # a kind named by hand: a typo?
+                ctx.warn(f"{self.name}: no node of kind {kind!r} to restyle; the scene's kinds are "
+                         f"{', '.join(present) or 'none'}")
         progress = ctx.progress(sum(len(nodes) for nodes in by_kind.values()))
         for kind, nodes in by_kind.items():  # a batch per kind: each kind may have options of its own
             opt = self.options_for(kind)

@@ -181,6 +181,11 @@ class TestBadInput:
         assert "bare.tif: the image has no coordinate reference system" in message
         assert "==> At key: steps[0].with.image" in message or "image" in message
 
+    def test_an_image_too_small_to_hold_a_roof(self, tmp_path):
+        synthetic.write_geotiff(tmp_path / "sliver.tif", np.full((8, 300), 0.5, dtype=np.float32), 0.5)
+        message = recipe_error(tmp_path, "- use: aerial.rooftops\n  with: {image: sliver.tif}")
+        assert "sliver.tif: the image is 300 x 8 pixels; rooftops are looked for in images of at least 16" in message
+
     def test_a_file_that_is_not_an_image(self, tmp_path):
         message = recipe_error(tmp_path, "- use: aerial.rooftops\n  with: {image: x.tif}", {"x.tif": "text"})
         assert "x.tif: not an image GDAL can read" in message

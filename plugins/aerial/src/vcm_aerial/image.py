@@ -20,6 +20,8 @@ from vcm_core.geo import GeoFrame, GeoPoint, lonlat_centre
 
 #: Pixel values are stretched to [0, 1] between these percentiles of the valid pixels.
 STRETCH_PERCENTILES = (1.0, 99.0)
+#: The smallest image side looked at, in pixels (a small house's roof at 0.5 m spans about 16).
+MIN_SIDE_PX = 16
 
 
 @dataclass
@@ -82,6 +84,9 @@ def _check(src, path: Path, band: int | None) -> None:
     _check_georeference(src, path)
     if band is not None and not 1 <= band <= src.count:
         raise InputError(f"{path}: band {band} does not exist (the image has {src.count})")
+    if min(src.width, src.height) < MIN_SIDE_PX:
+        raise InputError(f"{path}: the image is {src.width} x {src.height} pixels; rooftops are looked for in "
+                         f"images of at least {MIN_SIDE_PX} pixels a side")
 
 
 def check_image(path: Path, band: int | None = None) -> None:

@@ -67,6 +67,14 @@ def test_the_report_counts_height_sources_and_warns_when_all_are_the_default(tmp
     assert "height_source.default" in report.format()
 
 
+def test_heights_that_could_not_be_used_are_named_in_the_warning(tmp_path):
+    shp = write_shapefile(tmp_path / "b", {"height": "N"}, [{"height": -3}, {"height": -4}])
+    _, report = run_recipe_text(tmp_path, geojson_recipe(shp))
+    warnings = [w for _, _, _, ws in report.entries for w in ws]
+    assert any("all 2 buildings got the default height (9 m): the step could not use its heights (2 negative)"
+               in w for w in warnings), warnings
+
+
 def test_heights_from_a_field_are_counted_without_a_warning(tmp_path):
     shp = write_shapefile(tmp_path / "b", {"height": "N"}, [{"height": 12}, {"height": 15}])
     _, report = run_recipe_text(tmp_path, geojson_recipe(shp))

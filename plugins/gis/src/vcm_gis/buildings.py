@@ -236,9 +236,13 @@ def _warn_if_empty(layer: Layer, kept: list, opt: dict, ctx: StepContext) -> Non
         why = ", ".join(f"{k} {v}" for k, v in sorted(dropped.items())) or "the source holds no footprints"
         ctx.warn(f"{layer.path.name}: no buildings were kept of {len(layer.features)} read ({why})")
     elif all(h.height_source == "default" for h in kept):
+        rejected = {k.removeprefix("height_rejected."): v for k, v in ctx.counts.items()
+                    if k.startswith("height_rejected.")}
+        why = ("the step could not use its heights (" + ", ".join(f"{v} {k}" for k, v in sorted(rejected.items()))
+               + ")" if rejected else "the source has no height, levels or building type attribute the step "
+               "knows; name one with height_field or levels_field")
         ctx.warn(f"{layer.path.name}: all {len(kept)} buildings got the default height "
-                 f"({opt['default_height_m']:g} m): the source has no height, levels or building type "
-                 "attribute the step knows; name one with height_field or levels_field")
+                 f"({opt['default_height_m']:g} m): {why}")
 
 
 def _metadata(f: Feature, h, kind: str) -> dict:

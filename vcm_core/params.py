@@ -209,6 +209,19 @@ class Param:
         return [Issue(path, f"file not found: {file}", hints)]
 
 
+def repeated_names(entries: list[dict[str, Any]], key: str, noun: str) -> list[Issue]:
+    """An :class:`Issue` at each of ``entries`` (the mappings of the list parameter ``key``)
+    whose ``name`` an earlier one has: "room 'lobby' is named twice (rooms[0])"."""
+    first: dict[Any, int] = {}
+    issues = []
+    for k, entry in enumerate(entries):
+        name = entry.get("name")
+        if name in first:
+            issues.append(Issue((key, k, "name"), f"{noun} {name!r} is named twice ({key}[{first[name]}])"))
+        first.setdefault(name, k)
+    return issues
+
+
 def _number_hint(value: Any) -> tuple[str, ...]:
     """A hint for a number YAML read as text: YAML 1.1 (PyYAML's) wants a dot in an
     exponent's mantissa, so ``1e6`` is the string "1e6" and ``1.0e+6`` the number."""

@@ -53,9 +53,7 @@ def test_a_room_named_twice_is_a_recipe_error(tmp_path):
     ("{name: plaza, position: [5]}", "must have 2 entries, got 1"),
 ])
 def test_a_room_no_one_could_find_is_a_recipe_error(tmp_path, room, message):
-    recipe = tmp_path / "r.yaml"
-    recipe.write_text("vcm: 1\nscene: {name: t, location: {lat: 60.17, lon: 24.94}}\nsteps:\n"
-                      f"  - use: chat.rooms\n    with:\n      rooms:\n        - {room}\noutputs: []\n")
-    with pytest.raises(RecipeError) as exc:
-        load_recipe(recipe, Registry())
-    assert message in str(exc.value) and "r.yaml:7:" in str(exc.value)
+    from vcm_core.testing import recipe_error
+
+    text = recipe_error(tmp_path, f"- use: chat.rooms\n  with: {{rooms: [{room}]}}")
+    assert message in text and "r.yaml:5:" in text

@@ -75,15 +75,9 @@ def test_explicit_look_options_override_the_seed():
 
 
 def test_two_heads_of_one_name_or_a_position_of_one_number_are_recipe_errors(tmp_path):
-    import pytest
-
-    from vcm_core.recipe import RecipeError
+    from vcm_core.testing import recipe_error
 
     for heads, message in (("[{name: ann}, {name: ann, position: [2, 0]}]", "head 'ann' is named twice (heads[0])"),
                            ("[{name: ann, position: [2]}]", "must have 2 entries, got 1")):
-        recipe = tmp_path / "r.yaml"
-        recipe.write_text("vcm: 1\nscene: {name: t, location: {lat: 60.17, lon: 24.94}}\nsteps:\n"
-                          f"  - use: face.heads\n    with: {{heads: {heads}}}\noutputs: []\n")
-        with pytest.raises(RecipeError) as exc:
-            load_recipe(recipe, Registry())
-        assert message in str(exc.value) and "r.yaml:5:" in str(exc.value)
+        text = recipe_error(tmp_path, f"- use: face.heads\n  with: {{heads: {heads}}}")
+        assert message in text and "r.yaml:5:" in text

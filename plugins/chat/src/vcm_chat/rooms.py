@@ -110,18 +110,12 @@ class Rooms(SceneGenerator):
 
     @classmethod
     def check(cls, options: dict[str, Any]) -> list:
-        from vcm_core.params import Issue
+        from vcm_core.params import Issue, repeated_names
 
-        seen: dict[str, int] = {}
-        issues = []
-        for k, room in enumerate(options.get("rooms") or []):
-            name = room.get("name")
-            if isinstance(name, str) and not name.strip():
-                issues.append(Issue(("rooms", k, "name"), "a room needs a name for clients to join it by"))
-            elif name in seen:
-                issues.append(Issue(("rooms", k, "name"), f"room {name!r} is named twice (rooms[{seen[name]}])"))
-            seen.setdefault(name, k)
-        return issues
+        rooms = options.get("rooms") or []
+        blank = [Issue(("rooms", k, "name"), "a room needs a name for clients to join it by")
+                 for k, room in enumerate(rooms) if isinstance(room.get("name"), str) and not room["name"].strip()]
+        return blank + repeated_names(rooms, "rooms", "room")
 
     def generate(self, scene: Scene, ctx: StepContext) -> None:
         rooms = self.options["rooms"]

@@ -55,16 +55,9 @@ class Heads(SceneGenerator):
     def check(cls, options: dict[str, Any]) -> list:
         """Two heads of one name, found before any head is built (a name already taken by
         an earlier step's node can only be seen when the step runs)."""
-        from vcm_core.params import Issue
+        from vcm_core.params import repeated_names
 
-        seen: dict[str, int] = {}
-        issues = []
-        for k, head in enumerate(options.get("heads") or []):
-            name = head.get("name")
-            if name in seen:
-                issues.append(Issue(("heads", k, "name"), f"head {name!r} is named twice (heads[{seen[name]}])"))
-            seen.setdefault(name, k)
-        return issues
+        return repeated_names(options.get("heads") or [], "heads", "head")
 
     def generate(self, scene: Scene, ctx: StepContext) -> None:
         from vcm_core.errors import InputError

@@ -176,7 +176,7 @@ def test_text_yaml_read_as_a_date_or_a_base_60_number_says_to_quote_it():
 
     from vcm_core.params import Param
 
-    text = Param("str", "", "a date or a time")
+    text = Param("str", "", "a day YYYY-MM-DD, or a time HH:MM")
     for written, hint in (("2026-06-21", "YAML reads 2026-06-21 as a date; quote it: '2026-06-21'"),
                           ("10:00", "if you wrote a time such as 10:00, quote it"),
                           ("7:05:09", "if you wrote a time such as 7:05:09, quote it")):
@@ -185,6 +185,8 @@ def test_text_yaml_read_as_a_date_or_a_base_60_number_says_to_quote_it():
         assert issue.message.startswith("must be a string") and issue.hints[0].startswith(hint), issue.hints
     _, (issue,) = text.check(7, ("time",), None)
     assert issue.hints == ()
+    _, (issue,) = Param("str", "", "a name").check(600, ("name",), None)
+    assert issue.hints == ()  # a number given for a name is no time
 
 
 def test_a_list_of_fixed_length_names_the_count_and_what_it_holds():

@@ -156,7 +156,8 @@ class Param:
             return value, self._existence(value, path)
         if kind in ("str", "path", "choice"):
             if not isinstance(value, str):
-                return None, [Issue(path, f"must be {TYPES[kind]}, got {_show(value)}", _text_hint(value))]
+                return None, [Issue(path, f"must be {TYPES[kind]}, got {_show(value)}",
+                                    _text_hint(value, clock="HH:MM" in self.help))]
             if kind == "path":
                 resolved = base / value if base is not None else Path(value)
                 return resolved, self._existence(resolved, path)
@@ -241,14 +242,15 @@ def _number_hint(value: Any) -> tuple[str, ...]:
     return (f"YAML reads {value} as text; write it as {mantissa}e{exponent}",)
 
 
-def _text_hint(value: Any) -> tuple[str, ...]:
-    """A hint for text YAML 1.1 read as something else: a date (2026-06-21), or a time
-    read as a base-60 number (10:00 is 600)."""
+def _text_hint(value: Any, clock: bool) -> tuple[str, ...]:
+    """A hint for text YAML 1.1 read as something else: a date (2026-06-21), or, for a
+    parameter that takes a time of day (``clock``), a time read as a base-60 number
+    (10:00 is 600)."""
     import datetime
 
     if isinstance(value, (datetime.date, datetime.datetime)):
         return (f"YAML reads {value.isoformat()} as a date; quote it: '{value.isoformat()}'",)
-    if isinstance(value, int) and not isinstance(value, bool) and 60 <= value < 24 * 3600:
+    if clock and isinstance(value, int) and not isinstance(value, bool) and 60 <= value < 24 * 3600:
         hours, rest = divmod(value, 3600)
         minutes, seconds = divmod(rest, 60)
         written = f"{hours}:{minutes:02d}:{seconds:02d}" if hours else f"{minutes}:{seconds:02d}"

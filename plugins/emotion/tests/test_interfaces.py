@@ -86,6 +86,9 @@ def test_custom_csv_dictionary_and_its_errors(tmp_path):
         make_analyser(dictionary=tmp_path / "none.yaml")
     path.write_bytes(b'word,category\r\n"brexit",fear\r\n')  # Windows line ends, a quoted word
     assert make_analyser(dictionary=path).analyse("Brexit.")["emotion"] == "fear"
+    path.write_text('word,category\n"brexit\nday",fear\noops,worry\n')  # a quoted field over two lines
+    with pytest.raises(InputError, match=r"d\.csv:4: category must be one of"):
+        make_analyser(dictionary=path)
 
 
 @pytest.mark.parametrize("name,content,message", [

@@ -255,8 +255,10 @@ def _csv_rows(path: Path, text: str) -> list[tuple[str, str | None, int]]:
     import io
 
     rows: list[tuple[str, str | None, int]] = []
+    reader = csv.reader(io.StringIO(text, newline=""))
     try:
-        for n, row in enumerate(csv.reader(io.StringIO(text, newline="")), start=1):
+        for row in reader:
+            n = reader.line_num  # the line a row ends on (a quoted field may span lines)
             if not row or row[0].startswith("#") or (n == 1 and row[0].lower() == "word"):
                 continue
             category = row[1] if len(row) > 1 else None

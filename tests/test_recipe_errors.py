@@ -201,3 +201,20 @@ def test_a_list_of_fixed_length_names_the_count_and_what_it_holds():
     assert position.describe()["length"] == 2
     with pytest.raises(ValueError, match="length= is for list parameters"):
         Param("float", 1.0, "x", length=2)
+
+
+@pytest.mark.parametrize("output,problem", [
+    ("{format: glb, path: out/t.png}", "out/t.png ends in .png, the suffix of png files, but this output writes glb"),
+    ("{format: glb, path: out/t.PNG}", "out/t.PNG ends in .PNG, the suffix of png files"),
+    ("{format: glb, path: out/t.bin}", None),  # a suffix no format claims is the recipe's choice
+    ("{format: geojson, path: out/t.json}", None),  # one of the format's own
+])
+def test_an_output_named_with_another_formats_suffix_is_a_problem(tmp_path, vcm_registry, output, problem):
+    registry = vcm_registry("core", extra=[EXAMPLE])
+    path = write(tmp_path, GOOD.replace("{format: glb, path: out/t.glb}", output))
+    if problem is None:
+        load_recipe(path, registry)
+        return
+    (p,), _ = problems(path, registry)
+    assert p.path == ("outputs", 0, "path") and p.message.startswith(problem)
+    assert p.hints[0].startswith("name it out/t.glb, or give format: png")

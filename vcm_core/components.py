@@ -129,6 +129,9 @@ class Exporter(Component):
 
     kind = "exporter"
     format: ClassVar[str] = ""
+    #: The file suffixes this format's files take, first the usual one (``(".glb",)``).
+    #: A recipe naming an output with the suffix of another format is a recipe problem.
+    suffixes: ClassVar[tuple[str, ...]] = ()
 
     @abstractmethod
     def write(self, scene: Scene, path: Path, ctx: StepContext) -> None:

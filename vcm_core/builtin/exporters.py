@@ -27,6 +27,7 @@ class GlbExporter(Exporter):
 
     name = "core.glb"
     format = "glb"
+    suffixes = (".glb",)
     params: ClassVar[Schema] = Schema(**_LAYOUT)
 
     def write(self, scene: Scene, path: Path, ctx: StepContext) -> None:
@@ -40,6 +41,7 @@ class GltfExporter(Exporter):
 
     name = "core.gltf"
     format = "gltf"
+    suffixes = (".gltf",)
     params: ClassVar[Schema] = Schema(**_LAYOUT)
 
     def write(self, scene: Scene, path: Path, ctx: StepContext) -> None:
@@ -52,6 +54,7 @@ class PngExporter(Exporter):
 
     name = "core.png"
     format = "png"
+    suffixes = (".png",)
     params: ClassVar[Schema] = Schema(
         width=Param("int", 1600, "image width", unit="px", min=64, max=8192),
         height=Param("int", 1000, "image height", unit="px", min=64, max=8192),
@@ -105,6 +108,7 @@ class GeoJsonExporter(Exporter):
 
     name = "core.geojson"
     format = "geojson"
+    suffixes = (".geojson", ".json")
     params: ClassVar[Schema] = Schema(
         kinds=Param("list", ["building"], "the node kinds written", item=Param("str")),
         precision=Param("int", 8, "decimal places of the degrees (8: about a millimetre)", min=4, max=12),

@@ -137,6 +137,14 @@ def load_recipe(path: str | Path, registry: Registry, overrides: list[str] | Non
                       "output folder")
             continue
         destination = out_base / rel
+        other = _format_of_suffix(destination, registry)
+        if other is not None and other != fmt and destination.suffix.lower() not in info.cls.suffixes:
+            usual = info.cls.suffixes[0] if info.cls.suffixes else ""
+            found.add(("outputs", i, "path"), f"{rel} ends in {destination.suffix}, the suffix of {other} files, "
+                      f"but this output writes {fmt}",
+                      (f"name it {Path(rel).with_suffix(usual)}, or give format: {other}" if usual
+                       else f"give format: {other}",))
+            continue
         if destination in written:
             found.add(("outputs", i, "path"), f"{destination} is also outputs[{written[destination]}]; "
                       "give each output its own file")
@@ -208,6 +216,14 @@ def _input_files(steps: list[Step]) -> list[Path]:
             if param.type == "path" and isinstance(value, Path):
                 out[value] = None
     return list(out)
+
+
+def _format_of_suffix(path: Path, registry: Registry) -> str | None:
+    """The format whose usual file suffix ``path`` has (``.png``: png, the one named like
+    it among those sharing it), or None."""
+    suffix = path.suffix.lower()
+    named = sorted(name for name, info in registry.formats.items() if info.cls.suffixes[:1] == (suffix,))
+    return suffix[1:] if suffix[1:] in named else (named[0] if named else None)
 
 
 def _format_hints(fmt: str, registry: Registry) -> tuple[str, ...]:

@@ -280,6 +280,12 @@ class ExporterContract(ComponentContract):
     def test_is_an_exporter(self, info) -> None:
         assert issubclass(info.cls, Exporter) and info.cls.format
 
+    def test_suffixes_are_file_suffixes(self, info) -> None:
+        """Where given, each is a lower-case suffix with its dot (``.glb``), as recipes'
+        output paths are checked against them."""
+        for suffix in info.cls.suffixes:
+            assert suffix.startswith(".") and suffix == suffix.lower() and len(suffix) > 1, suffix
+
 
 class CommandContract:
     """A CLI sub-command has a unique name, help, and a parser that builds."""

@@ -47,6 +47,7 @@ class DebugExporter(Exporter):
 
     name = "aerial.debug"
     format = "aerial_debug"
+    suffixes = (".png",)
     params: ClassVar[Schema] = Schema(
         scale=Param("int", 2, "picture pixels per image pixel", min=1, max=4),
     )

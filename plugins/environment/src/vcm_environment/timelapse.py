@@ -26,6 +26,7 @@ class GifExporter(Exporter):
 
     name = "environment.gif"
     format = "gif"
+    suffixes = (".gif",)
     params: ClassVar[Schema] = Schema(
         width=Param("int", 960, "frame width", unit="px", min=64, max=4096),
         height=Param("int", 600, "frame height", unit="px", min=64, max=4096),

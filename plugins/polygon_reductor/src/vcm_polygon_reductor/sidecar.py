@@ -27,6 +27,7 @@ class SidecarExporter(Exporter):
 
     name = "polygon_reductor.vpm"
     format = "vpm"
+    suffixes = (".vpm",)
     params: ClassVar[Schema] = Schema()
 
     def write(self, scene: Scene, path: Path, ctx: StepContext) -> None:

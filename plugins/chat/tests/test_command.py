@@ -61,3 +61,14 @@ def test_a_kept_world_whose_rooms_cannot_be_read_is_built_again(chat_work, tmp_p
     assert "building the world" in said.getvalue() and again == rooms
     kept = io.StringIO()
     assert build_world(TINY, work, rebuild=False, stream=kept)[2] == rooms and not kept.getvalue()
+
+
+@pytest.mark.parametrize("url,message", [("notaurl", "Redis URL must specify one of the following schemes"),
+                                         ("redis://127.0.0.1:{port}/0", "no Redis answers there")])
+def test_a_redis_that_cannot_serve_is_named_before_the_build(url, message):
+    with socket.socket() as closed:  # a port with no server behind it
+        closed.bind(("127.0.0.1", 0))
+        port = closed.getsockname()[1]
+    done = serve("--redis", url.format(port=port))
+    assert done.returncode == 1 and "--redis" in done.stderr and message in done.stderr
+    assert "building the world" not in done.stderr and "Traceback" not in done.stderr

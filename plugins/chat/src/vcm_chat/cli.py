@@ -92,6 +92,22 @@ def _check_address(host: str, port: int) -> None:
             raise VcmError(f"cannot listen on {host}:{port}: {exc.strerror}") from None
 
 
+def _check_redis(url: str) -> None:
+    """Fail where ``--redis`` is no Redis URL, or no Redis answers there."""
+    import redis
+
+    try:
+        client = redis.Redis.from_url(url, socket_connect_timeout=5, socket_timeout=5)
+    except ValueError as exc:  # not redis://, rediss:// or unix://
+        raise VcmError(f"--redis {url}: {exc}") from None
+    try:
+        client.ping()
+    except redis.RedisError as exc:
+        raise VcmError(f"--redis {url}: no Redis answers there ({exc})") from None
+    finally:
+        client.close()
+
+
 def _run(args: argparse.Namespace) -> int:
     import logging
 
@@ -106,6 +122,8 @@ def _run(args: argparse.Namespace) -> int:
     if not args.recipe.exists():
         raise InputError(f"{args.recipe}: no such recipe")
     _check_address(args.host, args.port)  # before the world, which can take minutes to build
+    if args.redis:
+        _check_redis(args.redis)
     logging.basicConfig(level=logging.INFO, format="vcm chat: %(message)s", stream=sys.stderr)
     logging.getLogger("aiohttp.access").setLevel(logging.WARNING)
     given = History(args.db) if args.db else None  # a --db that cannot serve fails before the build

@@ -72,3 +72,10 @@ def test_a_redis_that_cannot_serve_is_named_before_the_build(url, message):
     done = serve("--redis", url.format(port=port))
     assert done.returncode == 1 and "--redis" in done.stderr and message in done.stderr
     assert "building the world" not in done.stderr and "Traceback" not in done.stderr
+
+
+def test_a_work_folder_that_is_a_file_is_named(tmp_path):
+    (tmp_path / "notes.txt").write_text("")
+    done = serve("--work", str(tmp_path / "notes.txt"))
+    assert done.returncode == 1 and "--work" in done.stderr and "notes.txt is a file, not a folder" in done.stderr
+    assert "Traceback" not in done.stderr

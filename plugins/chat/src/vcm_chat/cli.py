@@ -122,6 +122,12 @@ def _run(args: argparse.Namespace) -> int:
     if not args.recipe.exists():
         raise InputError(f"{args.recipe}: no such recipe")
     _check_address(args.host, args.port)  # before the world, which can take minutes to build
+    if args.work is not None:
+        from vcm_core.atomic import folder_problem
+
+        problem = folder_problem(args.work)
+        if problem is not None:
+            raise VcmError(f"--work {args.work}: {problem}")
     if args.redis:
         _check_redis(args.redis)
     logging.basicConfig(level=logging.INFO, format="vcm chat: %(message)s", stream=sys.stderr)

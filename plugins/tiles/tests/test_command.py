@@ -82,3 +82,26 @@ def test_a_report_or_screenshot_that_cannot_be_written_is_named_before_any_work(
     done = subprocess.run([VCM, "tiles", "serve", str(tmp_path / "out"), "--screenshot", str(tmp_path / "folder")],
                           capture_output=True, text=True, timeout=120)
     assert done.returncode == 1 and "--screenshot:" in done.stderr and "folder/out.png" in done.stderr
+
+
+def test_a_scheduler_address_that_is_none_is_named_before_planning(tmp_path):
+    recipe = write_recipe(tmp_path, 10, 5)
+    for address, message in (("notaurl", "Invalid url scheme"), ("tcp://host", "missing port number")):
+        done = subprocess.run([VCM, "tiles", "run", str(recipe), "--out", str(tmp_path / "out"), "--scheduler",
+                               address], capture_output=True, text=True, timeout=120)
+        assert done.returncode == 1 and f"--scheduler {address}: " in done.stderr and message in done.stderr
+        assert "give tcp://HOST:PORT" in done.stderr and "Traceback" not in done.stderr
+    assert not (tmp_path / "out").exists()
+
+
+def test_a_scheduler_that_does_not_answer_is_named(tmp_path):
+    import socket
+
+    recipe = write_recipe(tmp_path, 10, 5)
+    with socket.socket() as closed:
+        closed.bind(("127.0.0.1", 0))
+        port = closed.getsockname()[1]
+    done = subprocess.run([VCM, "tiles", "run", str(recipe), "--out", str(tmp_path / "out"), "--scheduler",
+                           f"tcp://127.0.0.1:{port}"], capture_output=True, text=True, timeout=120)
+    assert done.returncode == 1 and "no Dask scheduler answers there" in done.stderr
+    assert "Traceback" not in done.stderr

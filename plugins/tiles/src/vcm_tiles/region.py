@@ -78,18 +78,37 @@ class RegionReport:
                 "counts": dict(sorted(self.counts.items())), "warnings": dict(self.warnings), "notes": self.notes}
 
 
+#: How long to wait for an existing Dask scheduler to answer (seconds).
+SCHEDULER_TIMEOUT_S = 10
+
+
 @contextlib.contextmanager
 def _client(scheduler: str | None, workers: int):
     from distributed import Client, LocalCluster
 
     if scheduler:
-        with Client(scheduler) as client:
+        try:
+            client = Client(scheduler, timeout=SCHEDULER_TIMEOUT_S)
+        except (OSError, TimeoutError) as exc:
+            raise VcmError(f"--scheduler {scheduler}: no Dask scheduler answers there ({exc})") from None
+        with client:
             yield client, len(client.scheduler_info().get("workers", {}))
         return
     n = workers or os.cpu_count() or 1
     with LocalCluster(n_workers=n, threads_per_worker=1, processes=True, dashboard_address=None,
                       silence_logs=logging.CRITICAL) as cluster, Client(cluster) as client:
         yield client, n
+
+
+def _check_scheduler(address: str) -> None:
+    """Fail, before any planning, where ``address`` is no scheduler address (tcp://HOST:PORT)."""
+    from distributed.comm.addressing import parse_address, parse_host_port
+
+    try:
+        _, where = parse_address(address, strict=True)
+        parse_host_port(where)
+    except ValueError as exc:
+        raise VcmError(f"--scheduler {address}: {exc}; give tcp://HOST:PORT") from None
 
 
 def prepare(recipe_path: Path, out: Path, overrides: list[str], *, restart: bool = False) -> Plan:
@@ -127,6 +146,8 @@ def run_region(recipe_path: Path, out: Path, *, overrides: list[str] | None = No
     started = time.perf_counter()
     overrides = list(overrides or [])
     out = out.resolve()
+    if scheduler:
+        _check_scheduler(scheduler)
     plan = prepare(recipe_path, out, overrides, restart=restart)
     report = RegionReport(out, tiles=len(plan.tiles), leaves=len(plan.leaves()), notes=list(plan.notes))
     summaries: dict[str, dict] = {}

@@ -108,6 +108,19 @@ def _check_redis(url: str) -> None:
         client.close()
 
 
+def _check_serving(args: argparse.Namespace) -> None:
+    """What the server will need besides the world: its address, its work folder, and
+    the Redis it shares rooms through."""
+    from vcm_core.atomic import folder_problem
+
+    _check_address(args.host, args.port)
+    problem = folder_problem(args.work) if args.work is not None else None
+    if problem is not None:
+        raise VcmError(f"--work {args.work}: {problem}")
+    if args.redis:
+        _check_redis(args.redis)
+
+
 def _run(args: argparse.Namespace) -> int:
     import logging
 
@@ -121,15 +134,7 @@ def _run(args: argparse.Namespace) -> int:
         raise InputError(f"unknown action {args.action!r}")
     if not args.recipe.exists():
         raise InputError(f"{args.recipe}: no such recipe")
-    _check_address(args.host, args.port)  # before the world, which can take minutes to build
-    if args.work is not None:
-        from vcm_core.atomic import folder_problem
-
-        problem = folder_problem(args.work)
-        if problem is not None:
-            raise VcmError(f"--work {args.work}: {problem}")
-    if args.redis:
-        _check_redis(args.redis)
+    _check_serving(args)  # before the world, which can take minutes to build
     logging.basicConfig(level=logging.INFO, format="vcm chat: %(message)s", stream=sys.stderr)
     logging.getLogger("aiohttp.access").setLevel(logging.WARNING)
     given = History(args.db) if args.db else None  # a --db that cannot serve fails before the build

@@ -32,11 +32,11 @@ def _configure(p: argparse.ArgumentParser) -> None:
     a.add_argument("--up", choices=("y", "z"), default="y", help="the --head file's up axis (default y)")
     a.add_argument("--no-hair", action="store_true",
                    help="give the --head mesh brows and lid lines but no hair shell (it has hair of its own)")
-    a.add_argument("--wpm", type=number_in(float, *WPM_RANGE), default=DEFAULT_WPM,
-                   help="speaking rate in words per minute, {:g} to {:g} (default {:g})".format(*WPM_RANGE,
-                                                                                                DEFAULT_WPM))
-    a.add_argument("--fps", type=number_in(float, *FPS_RANGE), default=DEFAULT_FPS,
-                   help="animation sample rate, {:g} to {:g} (default {:g})".format(*FPS_RANGE, DEFAULT_FPS))
+    (slowest, fastest), (fewest, most) = WPM_RANGE, FPS_RANGE
+    a.add_argument("--wpm", type=number_in(float, slowest, fastest), default=DEFAULT_WPM,
+                   help=f"speaking rate in words per minute, {slowest:g} to {fastest:g} (default {DEFAULT_WPM:g})")
+    a.add_argument("--fps", type=number_in(float, fewest, most), default=DEFAULT_FPS,
+                   help=f"animation sample rate, {fewest:g} to {most:g} (default {DEFAULT_FPS:g})")
     a.add_argument("--phonemes", choices=("cmudict", "espeak"), default="cmudict",
                    help="cmudict: the CMU dictionary and a duration model (default); espeak: espeak-ng's "
                         "phonemes and timings (needs espeak-ng installed)")

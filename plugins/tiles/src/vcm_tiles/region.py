@@ -117,8 +117,8 @@ def prepare(recipe_path: Path, out: Path, overrides: list[str], *, restart: bool
     recipe = load_recipe(recipe_path, registry, overrides)
     problem = folder_problem(out)
     if problem is not None:
-        raise VcmError(f"--out {out}: {problem}; the tiles go in a folder that is new, or one an earlier run "
-                       "of this recipe wrote")
+        raise VcmError(f"{problem}; the tiles go in a folder that is new, or one an earlier run of this "
+                       "recipe wrote")
     try:
         plan = Plan.load(out / build.PLAN)
     except VcmError:

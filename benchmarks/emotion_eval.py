@@ -290,7 +290,7 @@ def main() -> None:
 
 def emoji_effect(texts: list[str], gold: list[str], pred: list[str], perspective: str) -> tuple[int, int, int]:
     """(texts with a known emoji, correct as read, correct with the symbols taken out)."""
-    from vcm_emotion.component import make_analyser
+    from vcm_emotion.dictionaries import make_analyser
     from vcm_emotion.text import SYMBOLS_FROM
 
     known = {line.split("\t", 1)[0] for line in

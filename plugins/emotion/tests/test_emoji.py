@@ -11,7 +11,7 @@ from pathlib import Path
 
 import pytest
 
-from vcm_emotion.component import make_analyser
+from vcm_emotion.dictionaries import make_analyser
 
 PLUGIN = Path(__file__).resolve().parents[1]
 

@@ -11,7 +11,7 @@ import pytest
 
 from vcm_core.errors import InputError
 from vcm_core.testing import CommandContract, TextAnalyserContract
-from vcm_emotion.component import make_analyser
+from vcm_emotion.dictionaries import make_analyser
 
 
 class TestRulesAnalyser(TextAnalyserContract):

@@ -6,7 +6,7 @@ from __future__ import annotations
 import pytest
 
 from vcm_emotion.analyser import CATEGORIES, graded
-from vcm_emotion.component import make_analyser
+from vcm_emotion.dictionaries import make_analyser
 
 
 def scores(text: str, perspective: str = "speaker") -> dict[str, float]:

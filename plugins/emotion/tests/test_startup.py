@@ -16,7 +16,9 @@ HEAVY = ("numpy", "pyproj", "pyvista", "trimesh", "shapely", "aiohttp", "scipy",
          # importlib.metadata, the lexicon's tables without importlib.resources, and the
          # other commands' modules defer what only their own runs need.
          "importlib.metadata", "importlib.resources", "email", "yaml", "csv", "zipfile", "tempfile", "logging",
-         "hashlib", "subprocess")
+         "hashlib", "subprocess",
+         # The component machinery: the command makes its analyser directly.
+         "vcm_core.components", "vcm_core.params")
 
 
 def test_the_analyse_command_imports_no_geometry_numerics_or_web_stack():

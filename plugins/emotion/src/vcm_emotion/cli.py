@@ -105,7 +105,7 @@ def _all_of_stdin() -> str:
 
 
 def _run(args: argparse.Namespace) -> int:
-    from vcm_emotion.component import make_analyser
+    from vcm_emotion.dictionaries import make_analyser
 
     # A process started with a standard stream closed (``<&-``) has it as None.
     if (args.jsonl or args.text is None) and sys.stdin is None:

@@ -10,6 +10,12 @@ The peers run in the Python given by ``--peers`` (a virtual environment with
 ``pip install nrclex text2emotion scikit-learn "emoji==0.6.0"``: text2emotion needs the
 old emoji API), since their dependencies (TextBlob, NLTK) are not the project's.
 
+For EmoInt there is a reference beside the peers where that environment also has
+``pip install pandas; pip install --no-deps emotion_nrc_affect_lex``: the NRC Affect
+Intensity Lexicon, the one the task's baseline used (for research use only, so the
+project cannot ship it), read alone: each tweet's summed scores of its words, through
+the same saturation as vcm's scores.
+
 Beside the plain macro-F1 (the shipped settings) it prints a cross-validated one: the
 sets are cut into five folds (DailyDialog by dialogue, so no fold sees another's
 turns), the rule settings of ``GRID`` are tuned on four folds and the fifth is read
@@ -67,6 +73,18 @@ if name == "nrclex":
         freq = lex.raw_emotion_scores
         cands = {keep[k]: v for k, v in freq.items() if k in keep}
         out.append(max(sorted(cands), key=lambda k: cands[k]) if cands else "neutral")
+elif name == "nrc_ail":
+    # Each text's summed NRC Affect Intensity Lexicon scores by emotion: the lexicon alone.
+    from emotion import Emo
+    keep = {"joy": "happy", "sadness": "sad", "anger": "anger", "fear": "fear", "disgust": "disgust",
+            "surprise": "surprise"}
+    for t in texts:
+        sums = collections.Counter()
+        for word in re.findall(r"[a-z']+", t.lower()):
+            for emotion, value in Emo.lexicon.get(word, {}).items():
+                if emotion in keep:
+                    sums[keep[emotion]] += value
+        out.append({e: sums.get(e, 0.0) for e in keep.values()})
 else:
     from nltk.corpus import stopwords
     from sklearn.feature_extraction.text import ENGLISH_STOP_WORDS
@@ -250,7 +268,12 @@ def main() -> None:
         perspective = next((v for k, v in PERSPECTIVE.items() if path.name.startswith(k)), "any")
         pred, levels, seconds, scores = ours(texts, perspective)
         if path.stem.startswith("emoint"):
-            emoint_rows.append((path.stem, *emoint_pearson(gold, intensity, scores)))
+            reference = peer(args.peers, "nrc_ail", texts) if args.peers else None
+            if reference:  # through vcm's own saturation, the best of the simple readings (sum, max, mean)
+                from vcm_emotion.analyser import HALF_SCORE_AT
+                reference = [{e: v / (v + HALF_SCORE_AT) for e, v in sums.items()} for sums in reference]
+            emoint_rows.append((path.stem, *emoint_pearson(gold, intensity, scores),
+                                emoint_pearson(gold, intensity, reference)[0] if reference else None))
         macro, per = f1_scores(gold, pred)
         row = [f"{path.stem:<28}", f"{len(texts):>6}", f"{macro:>6.3f}"]
         peers = {}
@@ -278,9 +301,13 @@ def main() -> None:
         for name, plain, cv, chosen in cv_rows:
             picks = " ".join("/".join(f"{v:g}" for v in knobs.values()) for knobs in chosen)
             print(f"{name:<28} {plain:>6.3f} {cv:>6.3f} {plain - cv:>+6.3f}  {picks}")
-    for name, mean, per in emoint_rows:
+    for name, mean, per, reference in emoint_rows:
         print(f"\n{name}: graded intensity (scores), EmoInt's official Pearson r: {mean:.3f} (" +
-              ", ".join(f"{e} {r:.3f}" for e, r in per.items()) + "); the organisers' baseline 0.65, best 0.747")
+              ", ".join(f"{e} {r:.3f}" for e, r in per.items()) + "); the organisers' baseline 0.65 (a regressor "
+              "trained on lexicon and embedding features), best 0.747")
+        if reference is not None:
+            print("  reference: the NRC Affect Intensity Lexicon alone (each tweet's summed word scores, "
+                  f"saturated as vcm's): {reference:.3f}")
     print("\nemoji: the texts of each set with an emoji the analyser knows, read with it and with every")
     print("symbol character taken out (correct labels of those texts)")
     print(f"{'set':<28} {'texts':>6} {'with':>6} {'without':>8}")

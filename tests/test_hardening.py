@@ -108,6 +108,52 @@ def test_two_outputs_to_one_file_are_refused(tmp_path, registry):
     assert "is also outputs[0]; give each output its own file" in text
 
 
+def test_an_output_name_too_long_for_its_temporary_name_is_a_recipe_problem(tmp_path, registry):
+    # 245 bytes is a name the file system takes, but not with the 15 that the staged
+    # write adds to it (vcm_core.atomic.temp_path_for): the run would fail at the end.
+    text = problems(write(tmp_path, RECIPE.replace("out/t.glb", "out/" + "n" * 241 + ".glb")), registry)
+    assert "==> At key: outputs[0].path" in text
+    assert "names are at most 240 here (the file system allows 255, less 15 for the name it is first written under)" \
+        in text
+
+
+def test_a_folder_name_too_long_is_named_without_the_temporary_names_share(tmp_path, registry):
+    text = problems(write(tmp_path, RECIPE), registry, out_dir=str(tmp_path / ("d" * 300)))
+    assert "is a name of 300 bytes: names are at most 255 here\n" in text
+
+
+def test_input_names_no_file_can_have_are_recipe_problems(tmp_path):
+    from vcm_core.plugin.manager import get_plugin_manager
+    from vcm_core.registry import Registry
+
+    registry = Registry(get_plugin_manager(only=["core"], plugins=[("reads", generators(Reads))]))
+    long = RECIPE.replace("example.boxes", "reads.file").replace("{count: 2}", "{source: " + "x" * 300 + ".pbf}")
+    assert "r.yaml:7:20: error: " + "x" * 40 + "... is a name of 304 bytes: names are at most 255 here" in \
+        problems(write(tmp_path, long), registry)
+    nul = RECIPE.replace("example.boxes", "reads.file").replace("{count: 2}", '{source: "a\\0b.pbf"}')
+    assert "holds a NUL character, which no file name can" in problems(write(tmp_path, nul), registry)
+
+
+def test_the_system_refusing_a_file_mid_run_is_a_message_not_a_traceback(tmp_path, monkeypatch, capsys):
+    from vcm_core import cli
+
+    def refuse(args):
+        raise OSError(28, "No space left on device", str(tmp_path / "out.glb"))
+
+    monkeypatch.setattr(cli, "build_parser", lambda *a, **k: _parser_running(refuse))
+    assert cli.main(["anything"]) == 1
+    assert capsys.readouterr().err == f"vcm: {tmp_path / 'out.glb'}: no space left on device\n"
+
+
+def _parser_running(run):
+    import argparse
+
+    parser = argparse.ArgumentParser()
+    parser.add_argument("word")
+    parser.set_defaults(_run=run)
+    return parser
+
+
 def one_building(tmp_path: Path) -> Path:
     """A recipe of one GeoJSON building, for runs of the real ``vcm`` command."""
     pytest.importorskip("vcm_gis", reason="these runs read a GeoJSON file with vcm-gis")

@@ -16,6 +16,12 @@ import tempfile
 from collections.abc import Callable, Iterator
 from pathlib import Path
 
+from vcm_core.filenames import name_problem
+
+#: Bytes that temp_path_for adds to a name: "." before it, then "." with mkstemp's eight
+#: random characters and ".part" after it.
+TEMP_NAME_EXTRA = len(".") + len(".") + 8 + len(".part")
+
 
 def destination_problem(path: Path, suffix: str = ".glb") -> str | None:
     """Why ``path`` cannot be written as an output file, or None when it can; a folder's
@@ -26,6 +32,9 @@ def destination_problem(path: Path, suffix: str = ".glb") -> str | None:
     permissions that ``os.access`` reports wrongly (for root, say).
     """
     path = Path(path)
+    unnamable = name_problem(path, reserve=TEMP_NAME_EXTRA)
+    if unnamable:
+        return unnamable
     if path.is_dir():
         return f"{path} is a folder; name a file in it, e.g. {path / ('out' + (path.suffix or suffix))}"
     parent = _nearest_existing(path.parent)
@@ -57,6 +66,9 @@ def folder_problem(path: Path) -> str | None:
     """Why ``path`` cannot be (or be made) a folder to write in, or None when it can.
     Nothing is created."""
     path = Path(path)
+    unnamable = name_problem(path)
+    if unnamable:
+        return unnamable
     if path.exists() and not path.is_dir():
         return f"{path} is a file, not a folder"
     above = _nearest_existing(path)

@@ -69,6 +69,13 @@ def main(argv: list[str] | None = None) -> int:
         devnull = os.open(os.devnull, os.O_WRONLY)
         os.dup2(devnull, sys.stdout.fileno())
         return 128 + signal.SIGPIPE
+    except OSError as exc:
+        # What the system refused that no check before the work foresaw (a disk that
+        # filled, a file taken away): its own words and the file, not a traceback.
+        # The outputs are staged (vcm_core.atomic), so none is left half written.
+        where = f"{exc.filename}: " if exc.filename else ""
+        print(f"vcm: {where}{(exc.strerror or str(exc)).lower()}", file=sys.stderr)
+        return 1
 
 
 if __name__ == "__main__":

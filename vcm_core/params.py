@@ -14,6 +14,8 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+from vcm_core.filenames import name_problem
+
 _REQUIRED = object()
 
 #: Parameter types a schema understands, and what a recipe writes for each.
@@ -197,7 +199,12 @@ class Param:
 
     def _existence(self, file: Path, path: tuple[str | int, ...]) -> list[Issue]:
         """A missing input file, with the nearest names in its folder."""
-        if not self.must_exist or file.is_file():
+        if not self.must_exist:
+            return []
+        unnamable = name_problem(file)
+        if unnamable:
+            return [Issue(path, unnamable)]
+        if file.is_file():
             return []
         if file.is_dir():
             return [Issue(path, f"{file} is a folder, not a file")]

@@ -107,6 +107,11 @@ def test_unreadable_dictionaries_are_errors_naming_the_file(tmp_path, name, cont
         make_analyser(dictionary=path)
 
 
+def test_a_dictionary_name_no_file_can_have_is_an_error(tmp_path):
+    with pytest.raises(InputError, match=r"--dictionary: x{40}\.\.\. is a name of 305 bytes"):
+        make_analyser(dictionary=tmp_path / ("x" * 300 + ".yaml"))
+
+
 def test_document_mode_distribution():
     a = make_analyser(perspective="any")
     doc = a.analyse_document("The team won. Fans were thrilled! Then the stadium collapsed. People were terrified.")

@@ -10,6 +10,7 @@ from pathlib import Path
 from typing import Any
 
 from vcm_core.errors import InputError
+from vcm_core.filenames import name_problem
 from vcm_emotion.analyser import Analyser, Settings
 from vcm_emotion.lexicon import Lexicon
 
@@ -28,6 +29,9 @@ def resolve_dictionary(name: str | Path | None) -> Path | None:
     text = str(name)
     if text in shipped_domains():
         return DOMAINS / f"{text}.yaml"
+    unnamable = name_problem(text)
+    if unnamable:
+        raise InputError(f"--dictionary: {unnamable}")
     path = Path(text)
     if not path.exists():
         raise InputError(f"{path}: dictionary not found (shipped domains: {', '.join(shipped_domains())})")

@@ -1,0 +1,64 @@
+"""Whether the system can have a file of a given name at all, asked before any work.
+
+``Path.exists()`` raises, where it does not say False, for names no file system
+takes: a part longer than the file system's limit (``ENAMETOOLONG``) or a NUL
+character (``ValueError``). :func:`name_problem` finds both, so that a recipe or
+a command line names the problem instead of failing with a traceback.
+"""
+
+from __future__ import annotations
+
+import os
+import sys
+from pathlib import Path
+
+#: The longest name of one part of a path, in bytes, where the system does not say.
+DEFAULT_NAME_MAX = 255
+#: The longest whole path, in bytes (Linux's PATH_MAX, which counts the closing NUL).
+PATH_MAX = 4096
+#: Characters of a long name shown in a message.
+SHOWN = 40
+
+
+def name_problem(path: str | os.PathLike[str], reserve: int = 0) -> str | None:
+    """Why no file can be named ``path``, or None when one can.
+
+    ``reserve`` keeps that many bytes of the last part (the file's own name) free, for
+    a name made from it: the temporary name an output is first written under, say.
+    """
+    text = os.fspath(path)
+    if "\0" in text:
+        return f"{text!r} holds a NUL character, which no file name can"
+    try:
+        size = len(os.fsencode(text))
+    except UnicodeEncodeError:
+        return f"{text!r} cannot be written in this system's file names ({sys.getfilesystemencoding()})"
+    if size >= PATH_MAX:
+        return f"{_shown(text)} is {size:,} bytes long: paths are under {PATH_MAX:,} here"
+    most = _name_max(Path(text))
+    parts = Path(text).parts
+    for i, part in enumerate(parts):
+        held = reserve if i == len(parts) - 1 else 0
+        if len(os.fsencode(part)) > most - held:
+            return (f"{_shown(part)} is a name of {len(os.fsencode(part)):,} bytes: names are at most {most - held} "
+                    f"here" + (f" (the file system allows {most}, less {held} for the name it is first written "
+                               "under)" if held else ""))
+    return None
+
+
+def _name_max(path: Path) -> int:
+    """The file system's longest name, asked of the nearest folder of ``path`` that exists."""
+    folder = path.absolute().parent
+    while True:
+        try:
+            if folder.is_dir():
+                return int(os.pathconf(folder, "PC_NAME_MAX"))
+        except (OSError, ValueError):
+            pass
+        if folder == folder.parent:
+            return DEFAULT_NAME_MAX
+        folder = folder.parent
+
+
+def _shown(text: str) -> str:
+    return text if len(text) <= SHOWN else f"{text[:SHOWN]}..."

@@ -72,7 +72,7 @@ def main(argv: list[str] | None = None) -> int:
     except OSError as exc:
         # What the system refused that no check before the work foresaw (a disk that
         # filled, a file taken away): its own words and the file, not a traceback.
-        # The outputs are staged (vcm_core.atomic), so none is left half written.
+        # A recipe's outputs are staged (vcm_core.atomic): none is left half written.
         where = f"{exc.filename}: " if exc.filename else ""
         print(f"vcm: {where}{(exc.strerror or str(exc)).lower()}", file=sys.stderr)
         return 1

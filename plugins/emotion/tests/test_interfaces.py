@@ -108,7 +108,7 @@ def test_unreadable_dictionaries_are_errors_naming_the_file(tmp_path, name, cont
 
 
 def test_a_dictionary_name_no_file_can_have_is_an_error(tmp_path):
-    with pytest.raises(InputError, match=r"--dictionary: x{40}\.\.\. is a name of 305 bytes"):
+    with pytest.raises(InputError, match=r"dictionary: x{40}\.\.\. is a name of 305 bytes"):
         make_analyser(dictionary=tmp_path / ("x" * 300 + ".yaml"))
 
 

@@ -31,7 +31,7 @@ def resolve_dictionary(name: str | Path | None) -> Path | None:
         return DOMAINS / f"{text}.yaml"
     unnamable = name_problem(text)
     if unnamable:
-        raise InputError(f"--dictionary: {unnamable}")
+        raise InputError(f"dictionary: {unnamable}")
     path = Path(text)
     if not path.exists():
         raise InputError(f"{path}: dictionary not found (shipped domains: {', '.join(shipped_domains())})")

@@ -10,6 +10,7 @@ from __future__ import annotations
 import io
 import json
 import os
+import stat
 import subprocess
 import sys
 import textwrap
@@ -201,6 +202,44 @@ def test_a_rename_failing_half_way_puts_every_file_back(tmp_path, monkeypatch):
     assert first in calls, "the first file was renamed before the second failed"
     assert first.read_bytes() == b"old a" and not second.exists()
     assert sorted(p.name for p in tmp_path.iterdir()) == ["a.glb"]
+
+
+def test_an_output_to_a_named_pipe_is_written_into_it_not_renamed_over(tmp_path):
+    # Renaming a staged file over /dev/null (-o /dev/null, to discard) put a plain file
+    # in the device's place. A named pipe is the same kind of stream, safe to test with.
+    import threading
+
+    pipe, plain = tmp_path / "pipe", tmp_path / "a.glb"
+    os.mkfifo(pipe)
+    got = []
+    reader = threading.Thread(target=lambda: got.append(pipe.read_bytes()))
+    reader.start()
+    assert atomic.destination_problem(pipe) is None
+    with atomic.staged_outputs() as stage:
+        stage(plain).write_bytes(b"file")
+        stage(pipe).write_bytes(b"streamed")
+    reader.join(timeout=10)
+    assert got == [b"streamed"] and plain.read_bytes() == b"file"
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["a.glb", "pipe"]
+    assert stat.S_ISFIFO(os.stat(pipe).st_mode)
+
+
+def test_an_output_through_a_symbolic_link_replaces_the_file_and_keeps_the_link(tmp_path):
+    target, link = tmp_path / "v3.glb", tmp_path / "city.glb"
+    target.write_bytes(b"old")
+    link.symlink_to(target)
+    atomic.write_bytes_atomic(link, b"new")
+    assert link.is_symlink() and target.read_bytes() == b"new"
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["city.glb", "v3.glb"]
+
+
+def test_outputs_to_a_socket_are_refused_before_any_work(tmp_path):
+    import socket
+
+    path = tmp_path / "s"
+    with socket.socket(socket.AF_UNIX) as sock:
+        sock.bind(str(path))
+        assert atomic.destination_problem(path) == f"{path} is a socket, not a file"
 
 
 def test_an_output_that_became_a_folder_during_the_run_writes_nothing(tmp_path, vcm_registry):

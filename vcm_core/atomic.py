@@ -4,6 +4,12 @@
 :func:`staged_outputs` writes every output to a temporary name beside it and
 renames them only when all were written, putting back the files they replaced if a
 rename fails half way.
+
+A path that is a symbolic link is written through: the file it points to is
+replaced, the link stays. A path that is a stream (a character device such as
+``/dev/null`` or ``/dev/stdout``'s terminal, or a named pipe) is not renamed over,
+which would put a plain file in the device's place: its content is staged in the
+temporary folder and copied into the stream once every renamed output is in place.
 """
 
 from __future__ import annotations
@@ -12,6 +18,7 @@ import contextlib
 import errno
 import os
 import shutil
+import stat
 import tempfile
 from collections.abc import Callable, Iterator
 from pathlib import Path
@@ -37,10 +44,43 @@ def destination_problem(path: Path, suffix: str = ".glb") -> str | None:
         return unnamable
     if path.is_dir():
         return f"{path} is a folder; name a file in it, e.g. {path / ('out' + (path.suffix or suffix))}"
+    kind = _special_kind(path)
+    if kind is not None:
+        if kind not in STREAMS:
+            return f"{path} is a {kind}, not a file"
+        return None if os.access(path, os.W_OK) else f"cannot write to {path} (permission denied)"
+    path = _written_through(path)
     parent = _nearest_existing(path.parent)
     if not parent.is_dir():
         return f"{parent} is a file, so the folder {path.parent} cannot be made"
     return _unwritable(parent)
+
+
+#: The kinds of file an output may be that are written into rather than replaced.
+STREAMS = ("character device", "named pipe")
+
+
+def _special_kind(path: Path) -> str | None:
+    """What ``path`` is where it exists and is neither a file nor a folder (following
+    links): a character device, a named pipe, a block device or a socket."""
+    try:
+        mode = os.stat(path).st_mode
+    except OSError:
+        return None
+    kinds = ((stat.S_ISCHR, "character device"), (stat.S_ISFIFO, "named pipe"), (stat.S_ISBLK, "block device"),
+             (stat.S_ISSOCK, "socket"))
+    return next((name for test, name in kinds if test(mode)), None)
+
+
+def is_stream(path: Path) -> bool:
+    """Whether ``path`` is written into (a character device, a named pipe), not replaced."""
+    return _special_kind(path) in STREAMS
+
+
+def _written_through(path: Path) -> Path:
+    """The file a symbolic link at ``path`` leads to (``path`` itself if it is none), so
+    that a rename replaces the file and keeps the link."""
+    return Path(os.path.realpath(path)) if path.is_symlink() else path
 
 
 def _nearest_existing(path: Path) -> Path:
@@ -110,8 +150,16 @@ def staged_outputs() -> Iterator[Callable[[Path], Path]]:
     a rename fails after others succeeded (those are undone).
     """
     staged: list[tuple[Path, Path]] = []
+    streamed: list[tuple[Path, Path]] = []
 
     def stage(path: Path) -> Path:
+        path = Path(path)
+        if is_stream(path):
+            fd, name = tempfile.mkstemp(prefix=f"vcm-{path.name}.", suffix=".part")
+            os.close(fd)
+            streamed.append((Path(name), path))
+            return Path(name)
+        path = _written_through(path)
         tmp = temp_path_for(path)
         staged.append((tmp, path))
         return tmp
@@ -119,8 +167,11 @@ def staged_outputs() -> Iterator[Callable[[Path], Path]]:
     try:
         yield stage
         _commit(staged)
+        for tmp, path in streamed:
+            with tmp.open("rb") as src, path.open("wb") as out:
+                shutil.copyfileobj(src, out)
     finally:
-        for tmp, _ in staged:
+        for tmp, _ in staged + streamed:
             with contextlib.suppress(FileNotFoundError):
                 tmp.unlink()
 

@@ -19,10 +19,15 @@ DEFAULT_DEST = Path("recipes/data/aerial_city.tif")
 MAX_OFF_NADIR_DEG = 60.0
 
 
-def render_sample(dest: Path, *, size_m: float = 500.0, count: int = 60, seed: int = 1, gsd: float = 0.5,
-                  sun_azimuth_deg: float = 150.0, sun_elevation_deg: float = 40.0, off_nadir_deg: float = 12.0,
-                  view_azimuth_deg: float = 100.0) -> tuple[Path, Path]:
-    """Write the image and its truth; returns both paths."""
+def truth_path(dest: Path) -> Path:
+    """Where the answers to the image ``dest`` are written: beside it."""
+    return dest.with_suffix(".truth.geojson")
+
+
+def render_sample(dest: Path, *, truth: Path | None = None, size_m: float = 500.0, count: int = 60, seed: int = 1,
+                  gsd: float = 0.5, sun_azimuth_deg: float = 150.0, sun_elevation_deg: float = 40.0,
+                  off_nadir_deg: float = 12.0, view_azimuth_deg: float = 100.0) -> tuple[Path, Path]:
+    """Write the image and its truth (by default :func:`truth_path`); returns both paths."""
     from vcm_aerial.synthetic import CRS, ORIGIN, random_city, render, write_geotiff
     from vcm_aerial.viewing import Geometry
 
@@ -38,7 +43,7 @@ def render_sample(dest: Path, *, size_m: float = 500.0, count: int = 60, seed: i
         ring = [[round(x + ORIGIN[0], 3), round(y + ORIGIN[1], 3)] for x, y in b.footprint().exterior.coords]
         features.append({"type": "Feature", "id": f"b{i + 1}", "properties": {"height_m": round(b.height_m, 3)},
                          "geometry": {"type": "Polygon", "coordinates": [ring]}})
-    truth = dest.with_suffix(".truth.geojson")
+    truth = truth if truth is not None else truth_path(dest)
     truth.write_text(json.dumps({"type": "FeatureCollection", "crs": {"type": "name", "properties": {
         "name": CRS}}, "features": features}) + "\n", encoding="utf-8")
     return dest, truth
@@ -53,16 +58,21 @@ def _configure(p: argparse.ArgumentParser) -> None:
 
 
 def _run(args: argparse.Namespace) -> int:
-    from vcm_core.atomic import destination_problem
+    from vcm_core.atomic import destination_problem, is_stream, staged_outputs
 
-    problem = destination_problem(args.dest, ".tif")
+    problem = destination_problem(args.dest, ".tif") or destination_problem(truth_path(args.dest), ".geojson")
+    if problem is None and is_stream(args.dest):
+        problem = "the answers are written beside the image, so name a file, not a stream"
     if problem is not None:
         raise VcmError(f"--dest {args.dest}: {problem}")
     try:
-        image, truth = render_sample(args.dest, seed=args.seed, off_nadir_deg=args.off_nadir)
+        with staged_outputs() as stage:  # the image and its answers appear together, or neither
+            render_sample(stage(args.dest), truth=stage(truth_path(args.dest)), seed=args.seed,
+                          off_nadir_deg=args.off_nadir)
     except OSError as exc:  # rasterio's write errors are OSErrors too
         raise VcmError(f"--dest {args.dest}: cannot write it: {exc}") from None
-    print(f"{image}: a rendered city with its sun and view in the metadata; its answers in {truth}")
+    print(f"{args.dest}: a rendered city with its sun and view in the metadata; its answers in "
+          f"{truth_path(args.dest)}")
     return 0
 
 

@@ -123,7 +123,7 @@ def test_a_folder_name_too_long_is_named_without_the_temporary_names_share(tmp_p
     assert "is a name of 300 bytes: names are at most 255 here\n" in text
 
 
-def test_input_names_no_file_can_have_are_recipe_problems(tmp_path):
+def test_input_names_no_file_can_have_and_inputs_that_are_no_files_are_recipe_problems(tmp_path):
     from vcm_core.plugin.manager import get_plugin_manager
     from vcm_core.registry import Registry
 
@@ -133,6 +133,10 @@ def test_input_names_no_file_can_have_are_recipe_problems(tmp_path):
         problems(write(tmp_path, long), registry)
     nul = RECIPE.replace("example.boxes", "reads.file").replace("{count: 2}", '{source: "a\\0b.pbf"}')
     assert "holds a NUL character, which no file name can" in problems(write(tmp_path, nul), registry)
+    os.mkfifo(tmp_path / "pipe.pbf")  # a reader would wait on it: not "file not found" either
+    pipe = RECIPE.replace("example.boxes", "reads.file").replace("{count: 2}", "{source: pipe.pbf}")
+    assert f"r.yaml:7:20: error: {tmp_path / 'pipe.pbf'} is a named pipe, not a file" in \
+        problems(write(tmp_path, pipe), registry)
 
 
 def test_the_system_refusing_a_file_mid_run_is_a_message_not_a_traceback(tmp_path, monkeypatch, capsys):

@@ -18,12 +18,11 @@ import contextlib
 import errno
 import os
 import shutil
-import stat
 import tempfile
 from collections.abc import Callable, Iterator
 from pathlib import Path
 
-from vcm_core.filenames import name_problem
+from vcm_core.filenames import name_problem, special_kind
 
 #: Bytes that temp_path_for adds to a name: "." before it, then "." with mkstemp's eight
 #: random characters and ".part" after it.
@@ -44,7 +43,7 @@ def destination_problem(path: Path, suffix: str = ".glb") -> str | None:
         return unnamable
     if path.is_dir():
         return f"{path} is a folder; name a file in it, e.g. {path / ('out' + (path.suffix or suffix))}"
-    kind = _special_kind(path)
+    kind = special_kind(path)
     if kind is not None:
         if kind not in STREAMS:
             return f"{path} is a {kind}, not a file"
@@ -60,21 +59,9 @@ def destination_problem(path: Path, suffix: str = ".glb") -> str | None:
 STREAMS = ("character device", "named pipe")
 
 
-def _special_kind(path: Path) -> str | None:
-    """What ``path`` is where it exists and is neither a file nor a folder (following
-    links): a character device, a named pipe, a block device or a socket."""
-    try:
-        mode = os.stat(path).st_mode
-    except OSError:
-        return None
-    kinds = ((stat.S_ISCHR, "character device"), (stat.S_ISFIFO, "named pipe"), (stat.S_ISBLK, "block device"),
-             (stat.S_ISSOCK, "socket"))
-    return next((name for test, name in kinds if test(mode)), None)
-
-
 def is_stream(path: Path) -> bool:
     """Whether ``path`` is written into (a character device, a named pipe), not replaced."""
-    return _special_kind(path) in STREAMS
+    return special_kind(path) in STREAMS
 
 
 def _written_through(path: Path) -> Path:

@@ -1,4 +1,5 @@
-"""Whether the system can have a file of a given name at all, asked before any work.
+"""Whether the system can have a file of a given name at all, and what kind of file a
+path is where it is no plain file or folder; asked before any work.
 
 ``Path.exists()`` raises, where it does not say False, for names no file system
 takes: a part longer than the file system's limit (``ENAMETOOLONG``) or a NUL
@@ -9,6 +10,7 @@ a command line names the problem instead of failing with a traceback.
 from __future__ import annotations
 
 import os
+import stat
 import sys
 from pathlib import Path
 
@@ -44,6 +46,18 @@ def name_problem(path: str | os.PathLike[str], reserve: int = 0) -> str | None:
                     f"here" + (f" (the file system allows {most}, less {held} for the name it is first written "
                                "under)" if held else ""))
     return None
+
+
+def special_kind(path: str | os.PathLike[str]) -> str | None:
+    """What ``path`` is where it exists and is neither a file nor a folder (following
+    links): a character device, a named pipe, a block device or a socket."""
+    try:
+        mode = os.stat(path).st_mode
+    except (OSError, ValueError):
+        return None
+    kinds = ((stat.S_ISCHR, "character device"), (stat.S_ISFIFO, "named pipe"), (stat.S_ISBLK, "block device"),
+             (stat.S_ISSOCK, "socket"))
+    return next((name for test, name in kinds if test(mode)), None)
 
 
 def _name_max(path: Path) -> int:

@@ -14,7 +14,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from vcm_core.filenames import name_problem
+from vcm_core.filenames import name_problem, special_kind
 
 _REQUIRED = object()
 
@@ -208,6 +208,9 @@ class Param:
             return []
         if file.is_dir():
             return [Issue(path, f"{file} is a folder, not a file")]
+        kind = special_kind(file)
+        if kind is not None:  # /dev/zero, a pipe: a reader would wait on it or never finish
+            return [Issue(path, f"{file} is a {kind}, not a file")]
         folder = file.parent
         if not folder.is_dir():
             return [Issue(path, f"file not found: {file} (no folder {folder})")]

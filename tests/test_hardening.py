@@ -80,6 +80,11 @@ def problems(path: Path, registry, **kw) -> str:
     return str(exc.value)
 
 
+def test_a_recipe_that_never_ends_is_a_recipe_problem_not_read_into_memory(registry):
+    assert "/dev/zero:1:1: error: not a recipe: over 16 MiB (it is a character device)" in \
+        problems(Path("/dev/zero"), registry)
+
+
 def test_a_recipe_that_is_a_folder_is_a_recipe_problem(tmp_path, registry):
     (tmp_path / "r.yaml").mkdir()
     assert f"{tmp_path / 'r.yaml'}:1:1: error: cannot read the recipe: Is a directory" in \

@@ -76,3 +76,18 @@ def _name_max(path: Path) -> int:
 
 def _shown(text: str) -> str:
     return text if len(text) <= SHOWN else f"{text[:SHOWN]}..."
+
+
+class TooLarge(ValueError):
+    """Raised by :func:`read_at_most` for input that runs past its limit."""
+
+
+def read_at_most(path: str | os.PathLike[str], limit: int) -> bytes:
+    """The bytes of ``path``, reading no more than ``limit`` of them: a device such as
+    ``/dev/zero`` never ends, and a reader of all of it would fill the memory.
+    Raises :class:`TooLarge` where there is more (and ``OSError`` as ``open`` does)."""
+    with open(path, "rb") as fh:
+        data = fh.read(limit + 1)
+    if len(data) > limit:
+        raise TooLarge(f"{os.fspath(path)} holds more than {limit:,} bytes")
+    return data

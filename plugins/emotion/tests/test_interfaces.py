@@ -112,6 +112,12 @@ def test_a_dictionary_name_no_file_can_have_is_an_error(tmp_path):
         make_analyser(dictionary=tmp_path / ("x" * 300 + ".yaml"))
 
 
+def test_a_dictionary_that_never_ends_is_refused_not_read_into_memory(tmp_path):
+    (tmp_path / "zero.yaml").symlink_to("/dev/zero")
+    with pytest.raises(InputError, match=r"zero\.yaml: more than 64 MiB, not a dictionary"):
+        make_analyser(dictionary=tmp_path / "zero.yaml")
+
+
 def test_document_mode_distribution():
     a = make_analyser(perspective="any")
     doc = a.analyse_document("The team won. Fans were thrilled! Then the stadium collapsed. People were terrified.")

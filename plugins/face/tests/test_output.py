@@ -165,6 +165,13 @@ def test_animate_takes_the_analysers_json(tmp_path):
     assert done.returncode == 2 and "latin1.jsonl: not UTF-8 text" in done.stderr and "Traceback" not in done.stderr
 
 
+def test_an_analysis_file_that_never_ends_is_refused_not_read_into_memory(tmp_path):
+    # /dev/zero was read whole, until the memory ran out.
+    done = vcm("animate", "--analysis", "/dev/zero", "-o", str(tmp_path / "a.glb"))
+    assert done.returncode == 2 and "/dev/zero: more than 256 MiB, not analyses" in done.stderr
+    assert "Traceback" not in done.stderr and not (tmp_path / "a.glb").exists()
+
+
 def test_animate_says_when_stdin_is_closed(tmp_path):
     import shlex
 

@@ -15,6 +15,7 @@ from pathlib import Path
 from typing import Final, final
 
 from vcm_core.errors import InputError
+from vcm_core.filenames import TooLarge, read_at_most
 from vcm_emotion.text import words as words_of
 
 CATEGORIES: Final = ("happy", "sad", "anger", "fear", "disgust", "surprise")
@@ -210,6 +211,10 @@ class Lexicon:
         return Lexicon(words, phrases, self.emoticons, self.acronyms)
 
 
+#: The most of a domain dictionary read: a device such as /dev/zero never ends.
+MAX_DICTIONARY_BYTES: Final = 64 << 20
+
+
 def read_domain(path: Path) -> list[tuple[str, str | None, int]]:
     """(word, category or None, intensity) rows of a domain dictionary, checked."""
     if not path.exists():
@@ -218,7 +223,9 @@ def read_domain(path: Path) -> list[tuple[str, str | None, int]]:
     if suffix not in (".yaml", ".yml", ".csv"):
         raise InputError(f"{path}: dictionaries are .yaml or .csv")
     try:
-        text = path.read_text(encoding="utf-8")
+        text = read_at_most(path, MAX_DICTIONARY_BYTES).decode("utf-8").replace("\r\n", "\n").replace("\r", "\n")
+    except TooLarge:
+        raise InputError(f"{path}: more than {MAX_DICTIONARY_BYTES >> 20} MiB, not a dictionary") from None
     except UnicodeDecodeError as exc:
         raise InputError(f"{path}: not UTF-8 text (byte {exc.start}: {exc.reason})") from None
     except OSError as exc:

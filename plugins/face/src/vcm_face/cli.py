@@ -155,6 +155,10 @@ def _animate(args: argparse.Namespace) -> int:
     return 0
 
 
+#: The most of an --analysis file read: a device such as /dev/zero never ends.
+MAX_ANALYSIS_BYTES = 256 << 20
+
+
 def _read_analyses(path: Path) -> list[dict]:
     """Analyser results from a JSON document or JSON lines; errors name the file and line."""
     import json
@@ -162,8 +166,12 @@ def _read_analyses(path: Path) -> list[dict]:
     name = "<stdin>" if str(path) == "-" else str(path)
     if str(path) == "-" and sys.stdin is None:  # started with stdin closed (<&-)
         raise InputError("<stdin>: stdin is closed")
+    from vcm_core.filenames import TooLarge, read_at_most
+
     try:
-        text = sys.stdin.read() if str(path) == "-" else path.read_text(encoding="utf-8")
+        text = sys.stdin.read() if str(path) == "-" else read_at_most(path, MAX_ANALYSIS_BYTES).decode("utf-8")
+    except TooLarge:
+        raise InputError(f"{name}: more than {MAX_ANALYSIS_BYTES >> 20} MiB, not analyses") from None
     except OSError as exc:
         raise InputError(f"{name}: cannot read: {exc.strerror}") from None
     except UnicodeDecodeError as exc:

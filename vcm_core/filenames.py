@@ -1,10 +1,13 @@
-"""Whether the system can have a file of a given name at all, and what kind of file a
-path is where it is no plain file or folder; asked before any work.
+"""Files as the system sees them: names it cannot have, kinds that are no plain file,
+and input that never ends; asked before any work.
 
-``Path.exists()`` raises, where it does not say False, for names no file system
-takes: a part longer than the file system's limit (``ENAMETOOLONG``) or a NUL
-character (``ValueError``). :func:`name_problem` finds both, so that a recipe or
-a command line names the problem instead of failing with a traceback.
+- :func:`name_problem`: ``Path.exists()`` raises, where it does not say False, for
+  names no file system takes: a part longer than the file system's limit
+  (``ENAMETOOLONG``) or a NUL character (``ValueError``). This names both, so that a
+  recipe or a command line says the problem instead of failing with a traceback.
+- :func:`special_kind`: a character device, a named pipe, a block device or a socket.
+- :func:`read_at_most`: an input read up to a limit, since a device such as
+  ``/dev/zero`` never ends.
 """
 
 from __future__ import annotations

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import os
 import socket
 import subprocess
 import sys
@@ -42,6 +43,14 @@ def test_a_history_in_a_folder_that_is_a_file(tmp_path):
     (tmp_path / "f").write_text("")
     with pytest.raises(InputError, match="cannot keep the chat history there"):
         History(tmp_path / "f" / "chat.sqlite")
+
+
+def test_a_history_that_is_a_pipe_is_refused_before_sqlite_writes_beside_it(tmp_path):
+    # --db /dev/zero made SQLite write /dev/zero-journal into /dev.
+    os.mkfifo(tmp_path / "pipe")
+    with pytest.raises(InputError, match="pipe: cannot keep the chat history there: a named pipe, not a file"):
+        History(tmp_path / "pipe")
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["pipe"]
 
 
 def test_a_kept_world_whose_rooms_cannot_be_read_is_built_again(chat_work, tmp_path):

@@ -14,6 +14,7 @@ from pathlib import Path
 from typing import Any
 
 from vcm_core.errors import InputError
+from vcm_core.filenames import special_kind
 
 SCHEMA = """
 CREATE TABLE IF NOT EXISTS messages (
@@ -32,6 +33,9 @@ class History:
     def __init__(self, path: Path | str) -> None:
         self.path = str(path)
         self._lock = threading.Lock()
+        kind = special_kind(self.path) if self.path != ":memory:" else None
+        if kind is not None:  # SQLite would try, and leave its journal beside it (/dev/zero-journal)
+            raise InputError(f"{self.path}: cannot keep the chat history there: a {kind}, not a file")
         try:
             self._db = sqlite3.connect(self.path, check_same_thread=False, timeout=10.0, isolation_level=None)
             if self.path != ":memory:":

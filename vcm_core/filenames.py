@@ -6,8 +6,8 @@ and input that never ends; asked before any work.
   (``ENAMETOOLONG``) or a NUL character (``ValueError``). This names both, so that a
   recipe or a command line says the problem instead of failing with a traceback.
 - :func:`special_kind`: a character device, a named pipe, a block device or a socket.
-- :func:`read_at_most`: an input read up to a limit, since a device such as
-  ``/dev/zero`` never ends.
+- :func:`read_at_most` and :func:`read_text_at_most`: an input read up to a limit,
+  since a device such as ``/dev/zero`` never ends.
 """
 
 from __future__ import annotations
@@ -44,10 +44,11 @@ def name_problem(path: str | os.PathLike[str], reserve: int = 0) -> str | None:
     parts = Path(text).parts
     for i, part in enumerate(parts):
         held = reserve if i == len(parts) - 1 else 0
-        if len(os.fsencode(part)) > most - held:
-            return (f"{_shown(part)} is a name of {len(os.fsencode(part)):,} bytes: names are at most {most - held} "
-                    f"here" + (f" (the file system allows {most}, less {held} for the name it is first written "
-                               "under)" if held else ""))
+        length = len(os.fsencode(part))
+        if length > most - held:
+            return (f"{_shown(part)} is a name of {length:,} bytes: names are at most {most - held} here"
+                    + (f" (the file system allows {most}, less {held} for the name it is first written under)"
+                       if held else ""))
     return None
 
 
@@ -94,3 +95,10 @@ def read_at_most(path: str | os.PathLike[str], limit: int) -> bytes:
     if len(data) > limit:
         raise TooLarge(f"{os.fspath(path)} holds more than {limit:,} bytes")
     return data
+
+
+def read_text_at_most(path: str | os.PathLike[str], limit: int) -> str:
+    """:func:`read_at_most` as UTF-8 text, its line ends read as text mode reads them
+    (universal newlines). Raises :class:`TooLarge`, ``UnicodeDecodeError`` or ``OSError``."""
+    text = read_at_most(path, limit).decode("utf-8")
+    return text.replace("\r\n", "\n").replace("\r", "\n")

@@ -7,7 +7,7 @@ from typing import Any
 
 import yaml
 
-from vcm_core.filenames import TooLarge, read_at_most, special_kind
+from vcm_core.filenames import TooLarge, read_text_at_most, special_kind
 from vcm_core.recipe.errors import Mark, Problem, RecipeError
 
 
@@ -131,11 +131,11 @@ MAX_RECIPE_BYTES = 16 << 20
 
 def read_text(path: Path) -> str:
     try:
-        text = read_at_most(path, MAX_RECIPE_BYTES).decode("utf-8")
-        return text.replace("\r\n", "\n").replace("\r", "\n")  # universal newlines, as text mode reads
+        return read_text_at_most(path, MAX_RECIPE_BYTES)
     except TooLarge:
+        kind = special_kind(path)
         raise RecipeError([Problem(Mark(str(path), 1, 1), (), f"not a recipe: over {MAX_RECIPE_BYTES >> 20} MiB"
-                                   + (f" (it is a {special_kind(path)})" if special_kind(path) else ""))]) from None
+                                   + (f" (it is a {kind})" if kind else ""))]) from None
     except FileNotFoundError:
         raise RecipeError([Problem(Mark(str(path), 1, 1), (), "recipe file not found")]) from None
     except UnicodeDecodeError as exc:

@@ -60,19 +60,18 @@ def _configure(p: argparse.ArgumentParser) -> None:
 def _run(args: argparse.Namespace) -> int:
     from vcm_core.atomic import destination_problem, is_stream, staged_outputs
 
-    problem = destination_problem(args.dest, ".tif") or destination_problem(truth_path(args.dest), ".geojson")
+    truth = truth_path(args.dest)
+    problem = destination_problem(args.dest, ".tif") or destination_problem(truth, ".geojson")
     if problem is None and is_stream(args.dest):
         problem = "the answers are written beside the image, so name a file, not a stream"
     if problem is not None:
         raise VcmError(f"--dest {args.dest}: {problem}")
     try:
         with staged_outputs() as stage:  # the image and its answers appear together, or neither
-            render_sample(stage(args.dest), truth=stage(truth_path(args.dest)), seed=args.seed,
-                          off_nadir_deg=args.off_nadir)
+            render_sample(stage(args.dest), truth=stage(truth), seed=args.seed, off_nadir_deg=args.off_nadir)
     except OSError as exc:  # rasterio's write errors are OSErrors too
         raise VcmError(f"--dest {args.dest}: cannot write it: {exc}") from None
-    print(f"{args.dest}: a rendered city with its sun and view in the metadata; its answers in "
-          f"{truth_path(args.dest)}")
+    print(f"{args.dest}: a rendered city with its sun and view in the metadata; its answers in {truth}")
     return 0
 
 

@@ -15,7 +15,7 @@ from pathlib import Path
 from typing import Final, final
 
 from vcm_core.errors import InputError
-from vcm_core.filenames import TooLarge, read_at_most
+from vcm_core.filenames import TooLarge, read_text_at_most
 from vcm_emotion.text import words as words_of
 
 CATEGORIES: Final = ("happy", "sad", "anger", "fear", "disgust", "surprise")
@@ -223,7 +223,7 @@ def read_domain(path: Path) -> list[tuple[str, str | None, int]]:
     if suffix not in (".yaml", ".yml", ".csv"):
         raise InputError(f"{path}: dictionaries are .yaml or .csv")
     try:
-        text = read_at_most(path, MAX_DICTIONARY_BYTES).decode("utf-8").replace("\r\n", "\n").replace("\r", "\n")
+        text = read_text_at_most(path, MAX_DICTIONARY_BYTES)
     except TooLarge:
         raise InputError(f"{path}: more than {MAX_DICTIONARY_BYTES >> 20} MiB, not a dictionary") from None
     except UnicodeDecodeError as exc:

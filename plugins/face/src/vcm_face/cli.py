@@ -163,13 +163,13 @@ def _read_analyses(path: Path) -> list[dict]:
     """Analyser results from a JSON document or JSON lines; errors name the file and line."""
     import json
 
-    from vcm_core.filenames import TooLarge, read_at_most
+    from vcm_core.filenames import TooLarge, read_text_at_most
 
     name = "<stdin>" if str(path) == "-" else str(path)
     if str(path) == "-" and sys.stdin is None:  # started with stdin closed (<&-)
         raise InputError("<stdin>: stdin is closed")
     try:
-        text = sys.stdin.read() if str(path) == "-" else read_at_most(path, MAX_ANALYSIS_BYTES).decode("utf-8")
+        text = sys.stdin.read() if str(path) == "-" else read_text_at_most(path, MAX_ANALYSIS_BYTES)
     except TooLarge:
         raise InputError(f"{name}: more than {MAX_ANALYSIS_BYTES >> 20} MiB, not analyses") from None
     except OSError as exc:
